@@ -1,0 +1,1 @@
+# hepatica-cli: every algorithm as a batch subcommand.

@@ -1,0 +1,19 @@
+# hepatica_core: scene graph, file I/O and every algorithm. No Qt here.
+add_library(hepatica_core SHARED)
+target_include_directories(hepatica_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hepatica_core
+  PUBLIC ${VTK_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE ${ITK_LIBRARIES} PkgConfig::LIBZIP ZLIB::ZLIB)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(hepatica_core PRIVATE OpenMP::OpenMP_CXX)
+endif()
+target_compile_options(hepatica_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
+set_target_properties(hepatica_core PROPERTIES OUTPUT_NAME hepatica-core
+  CXX_VISIBILITY_PRESET default)
+install(TARGETS hepatica_core LIBRARY DESTINATION ${HEPATICA_LIB_INSTALL_DIR})
+
+# Each area lists its own sources (keeps parallel work out of one file).
+include(util/sources.cmake)
+include(scene/sources.cmake)
+include(io/sources.cmake OPTIONAL)
+include(phantom/sources.cmake OPTIONAL)

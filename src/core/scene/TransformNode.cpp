@@ -1,0 +1,54 @@
+#include "scene/TransformNode.h"
+
+#include <set>
+
+#include <nlohmann/json.hpp>
+#include <vtkObjectFactory.h>
+
+namespace hepatica {
+
+vtkStandardNewMacro(TransformNode);
+
+void TransformNode::copyFrom(const Node& other) {
+  ModifyScope batch(this);
+  Node::copyFrom(other);
+  if (auto* o = TransformNode::SafeDownCast(const_cast<Node*>(&other))) setMatrixToParent(o->matrix_);
+}
+
+void TransformNode::setMatrixToParent(const vtkMatrix4x4* m) {
+  if (!m) return;
+  bool same = true;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) same &= m->GetElement(i, j) == matrix_->GetElement(i, j);
+  if (same) return;
+  matrix_->DeepCopy(m);
+  Modified();
+}
+
+void TransformNode::matrixToWorld(vtkMatrix4x4* out) const {
+  out->DeepCopy(matrix_);
+  std::set<const TransformNode*> seen{this};  // guard against reference cycles
+  for (const TransformNode* p = referenced<TransformNode>(role::Transform); p && !seen.count(p);
+       p = p->referenced<TransformNode>(role::Transform)) {
+    seen.insert(p);
+    vtkMatrix4x4::Multiply4x4(p->matrix_, out, out);
+  }
+}
+
+void TransformNode::writeProperties(nlohmann::json& out) const {
+  Node::writeProperties(out);
+  std::vector<double> m(16);
+  for (int i = 0; i < 16; ++i) m[i] = matrix_->GetElement(i / 4, i % 4);
+  out["matrixToParent"] = m;
+}
+
+void TransformNode::readProperties(const nlohmann::json& in) {
+  ModifyScope batch(this);
+  Node::readProperties(in);
+  auto m = in.value("matrixToParent", std::vector<double>{});
+  if (m.size() == 16)
+    for (int i = 0; i < 16; ++i) matrix_->SetElement(i / 4, i % 4, m[i]);
+  Modified();
+}
+
+} // namespace hepatica

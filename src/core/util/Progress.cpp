@@ -1,0 +1,30 @@
+#include "util/Progress.h"
+
+#include <algorithm>
+
+namespace hepatica {
+
+void Progress::report(double fraction, const std::string& message) {
+  check();
+  fraction = std::clamp(fraction, 0.0, 1.0);
+  if (parent_) {
+    parent_->report(begin_ + fraction * (end_ - begin_), message);
+    return;
+  }
+  if (callback_) callback_(fraction, message);
+}
+
+void Progress::check() const {
+  if (isCancelled() || (parent_ && parent_->isCancelled())) throw Cancelled();
+}
+
+Progress Progress::sub(double begin, double end) {
+  return Progress(this, begin, end);
+}
+
+Progress& noProgress() {
+  thread_local Progress none;
+  return none;
+}
+
+} // namespace hepatica

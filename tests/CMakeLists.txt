@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# hepatica_add_gtest(NAME SOURCES a.cpp b.cpp LIBS x y [GUI])
+# GUI tests run under xvfb-run (see scripts/test.sh); they carry the label "gui".
+function(hepatica_add_gtest name)
+  cmake_parse_arguments(T "GUI" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    HEPATICA_SHARED_DATA_DIR="${HEPATICA_SHARED_DATA_DIR}"
+    HEPATICA_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}/tests"
+    HEPATICA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  set(labels core)
+  if(T_GUI)
+    set(labels gui)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${labels}" TIMEOUT 300)
+endfunction()
+
+include(core/scene/tests.cmake OPTIONAL)
+include(core/io/tests.cmake OPTIONAL)
+include(core/phantom/tests.cmake OPTIONAL)
+include(cli/tests.cmake OPTIONAL)
+if(HEPATICA_BUILD_GUI)
+  include(app/tests.cmake OPTIONAL)
+  include(modules/tests.cmake OPTIONAL)
+endif()
