@@ -3,7 +3,7 @@ add_library(hepatica_core SHARED)
 target_include_directories(hepatica_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hepatica_core
   PUBLIC ${VTK_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE ${ITK_LIBRARIES} PkgConfig::LIBZIP ZLIB::ZLIB)
+  PRIVATE ${ITK_LIBRARIES} PkgConfig::LIBZIP ZLIB::ZLIB ${OpenCV_LIBS} PkgConfig::MAXFLOW)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(hepatica_core PRIVATE OpenMP::OpenMP_CXX)
 endif()
@@ -17,3 +17,11 @@ include(util/sources.cmake)
 include(scene/sources.cmake)
 include(io/sources.cmake OPTIONAL)
 include(phantom/sources.cmake OPTIONAL)
+include(image/sources.cmake OPTIONAL)
+include(mesh/sources.cmake)
+include(segmentation/sources.cmake OPTIONAL)
+include(evaluation/sources.cmake OPTIONAL)
+
+# Opening any file as scene nodes (over the format readers in io/).
+target_sources(hepatica_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io/DataLoader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/phantom/PhantomScene.cpp)

@@ -1,6 +1,7 @@
 #include "scene/Node.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -22,6 +23,11 @@ vtkSmartPointer<Node> Node::clone() const {
   copy->copyFrom(*this);
   copy->id_ = id_;
   return copy;
+}
+
+void Node::setID(const std::string& id) {
+  if (scene_) throw std::logic_error("cannot change the ID of node " + id_ + " while it is in a scene");
+  id_ = id;
 }
 
 void Node::setName(const std::string& name) {

@@ -41,6 +41,10 @@ public:
   vtkSmartPointer<Node> clone() const;
 
   const std::string& id() const { return id_; }
+  /// Sets the ID of a node that is not in a scene, so that loading a saved
+  /// scene keeps the saved IDs (Scene::addNode keeps a free ID).
+  /// Throws std::logic_error when the node is in a scene.
+  void setID(const std::string& id);
   const std::string& name() const { return name_; }
   void setName(const std::string& name);
 

@@ -72,6 +72,18 @@ void Scene::clear() {
   idCounters_.clear();
 }
 
+void Scene::takeContentFrom(Scene& other) {
+  if (&other == this) return;
+  startBatch();
+  clear();
+  std::vector<vtkSmartPointer<Node>> moved(other.order_.begin(), other.order_.end());
+  other.clear();
+  for (auto& n : moved) addNode(n); // IDs are free here, so they are kept
+  setLayout(other.layout_);
+  endBatch();
+  undo_->clear();
+}
+
 Node* Scene::nodeByID(const std::string& id) const {
   auto it = byID_.find(id);
   return it == byID_.end() ? nullptr : it->second;

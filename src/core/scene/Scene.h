@@ -52,6 +52,10 @@ public:
   void removeNodeAndDisplays(Node* node);
   /// Removes every node and clears undo history.
   void clear();
+  /// Replaces this scene's content by `other`'s nodes (IDs kept) and layout,
+  /// leaving `other` empty; one batch, undo history cleared. Lets a scene be
+  /// loaded off-line and swapped in only once loading has succeeded.
+  void takeContentFrom(Scene& other);
 
   Node* nodeByID(const std::string& id) const;
   std::vector<Node*> nodes() const;

@@ -1,0 +1,25 @@
+#pragma once
+// Parsing of comma-separated option values ("512,512,300").
+#include <array>
+#include <sstream>
+#include <string>
+
+#include "CliSupport.h"
+
+namespace hepatica::cli {
+
+template <class T> std::array<T, 3> parseTriple(const std::string& text, const std::string& option) {
+  std::array<T, 3> out{};
+  std::stringstream in(text);
+  std::string part;
+  for (int i = 0; i < 3; ++i) {
+    if (!std::getline(in, part, ',')) throw BadInputError(option + " needs three comma-separated values, got '" + text + "'");
+    std::stringstream value(part);
+    if (!(value >> out[i]) || !value.eof())
+      throw BadInputError(option + ": '" + part + "' is not a number (in '" + text + "')");
+  }
+  if (std::getline(in, part, ',')) throw BadInputError(option + " needs exactly three values, got '" + text + "'");
+  return out;
+}
+
+} // namespace hepatica::cli

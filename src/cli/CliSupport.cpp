@@ -1,0 +1,57 @@
+#include "CliSupport.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/IOCommon.h"
+
+namespace hepatica::cli {
+
+int runGuarded(const std::string& command, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const io::IOError& e) {
+    std::cerr << "hepatica-cli " << command << ": error: " << e.what() << "\n";
+    return BadInput;
+  } catch (const BadInputError& e) {
+    std::cerr << "hepatica-cli " << command << ": error: " << e.what() << "\n";
+    return BadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "hepatica-cli " << command << ": error: " << e.what() << "\n";
+    return BadInput;
+  } catch (const Cancelled&) {
+    std::cerr << "hepatica-cli " << command << ": cancelled\n";
+    return InternalError;
+  } catch (const std::exception& e) {
+    std::cerr << "hepatica-cli " << command << ": internal error: " << e.what() << "\n";
+    return InternalError;
+  }
+}
+
+StderrProgress::StderrProgress(std::string command, bool quiet)
+    : command_(std::move(command)), progress_([this, quiet](double f, const std::string& msg) {
+        int percent = static_cast<int>(f * 100.0);
+        if (quiet || percent == lastPercent_) return;
+        lastPercent_ = percent;
+        std::fprintf(stderr, "%s: %3d%% %s\n", command_.c_str(), percent, msg.c_str());
+      }) {}
+
+void writeJson(const nlohmann::json& j, const std::string& path) {
+  const std::string text = j.dump(2) + "\n";
+  if (path == "-" || path.empty()) {
+    std::cout << text;
+    return;
+  }
+  io::detail::AtomicWrite write(path, {});
+  {
+    std::ofstream out(write.tempPath(), std::ios::binary);
+    out << text;
+    if (!out) throw io::IOError(path, "could not write");
+  }
+  write.commit();
+}
+
+} // namespace hepatica::cli

@@ -1,0 +1,130 @@
+// hepatica-cli through its real executable: exit codes, messages, outputs.
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "TestData.h"
+#include "io/MarkupsIO.h"
+#include "io/SegmentationIO.h"
+#include "io/VolumeIO.h"
+#include "scene/MarkupsNode.h"
+#include "scene/SegmentationNode.h"
+#include "scene/VolumeNode.h"
+
+namespace fs = std::filesystem;
+using namespace hepatica;
+
+namespace {
+struct Run {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Run cli(const std::string& args) {
+  static int counter = 0;
+  fs::path dir = fs::temp_directory_path() / ("hepatica-cli-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::path out = dir / ("out" + std::to_string(counter) + ".txt");
+  fs::path err = dir / ("err" + std::to_string(counter++) + ".txt");
+  std::string cmd = std::string(HEPATICA_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+} // namespace
+
+TEST(Cli, HelpForEverySubcommand) {
+  for (const char* sub : {"info", "convert", "phantom", "demo"}) {
+    Run r = cli(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << ": " << r.out;
+  }
+}
+
+TEST(Cli, UnknownSubcommandOrMissingArgumentIsBadInput) {
+  EXPECT_EQ(cli("frobnicate").code, 2);
+  EXPECT_EQ(cli("info").code, 2);
+  EXPECT_EQ(cli("phantom --size 0,10,10 --output-ct /tmp/x.nrrd --output-label /tmp/y.nrrd").code, 2);
+}
+
+TEST(Cli, MissingFileNamesTheFile) {
+  Run r = cli("info /nonexistent/ct.nii.gz");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/ct.nii.gz"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not found"), std::string::npos) << r.err;
+}
+
+TEST(Cli, CorruptFileIsBadInputNotACrash) {
+  fs::path dir = test::tempDir("cli-corrupt");
+  std::ofstream(dir / "broken.nii.gz") << "this is not a nifti file";
+  std::ofstream(dir / "broken.stl") << "solid x\nfacet normal nan\n";
+  for (const char* f : {"broken.nii.gz", "broken.stl"}) {
+    Run r = cli("info " + (dir / f).string());
+    EXPECT_EQ(r.code, 2) << f << ": " << r.err;
+    EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
+  }
+}
+
+TEST(Cli, PhantomThenInfoAndConvert) {
+  fs::path dir = test::tempDir("cli-phantom");
+  const std::string ct = (dir / "ct.nrrd").string(), label = (dir / "liver.seg.nrrd").string();
+  const std::string seeds = (dir / "seeds.mrk.json").string();
+  Run r = cli("phantom --output-ct " + ct + " --output-label " + label + " --size 96,96,40 --spacing 0.8,0.8,2.5 "
+              "--seed 3 --seeds-out " + seeds);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("%"), std::string::npos) << "progress on stderr expected: " << r.err;
+
+  auto volume = io::readVolume(ct);
+  int dims[3];
+  volume->imageData()->GetDimensions(dims);
+  EXPECT_EQ(dims[0], 96);
+  EXPECT_EQ(dims[2], 40);
+  EXPECT_NEAR(volume->geometry().spacing[2], 2.5, 1e-9);
+  auto seg = io::readSegmentation(label);
+  ASSERT_FALSE(seg->segments().empty());
+  EXPECT_GT(seg->voxelCount(seg->segments().front().id), 1000u);
+  auto markups = io::readMarkups(seeds);
+  ASSERT_EQ(markups.size(), 1u);
+  EXPECT_EQ(markups.front()->pointCount(), 2);
+
+  Run info = cli("info --json " + ct);
+  ASSERT_EQ(info.code, 0) << info.err;
+  auto j = nlohmann::json::parse(info.out);
+  EXPECT_EQ(j["kind"], "volume");
+  EXPECT_EQ(j["dimensions"][1], 96);
+  EXPECT_EQ(j["scalarType"], "short");
+
+  const std::string nii = (dir / "ct.nii.gz").string();
+  ASSERT_EQ(cli("convert " + ct + " " + nii).code, 0);
+  auto converted = io::readVolume(nii);
+  EXPECT_TRUE(converted->geometry().approxEquals(volume->geometry(), 1e-4));
+
+  // Refuses to overwrite its own input, and to convert across kinds.
+  Run same = cli("convert " + ct + " " + ct);
+  EXPECT_EQ(same.code, 2);
+  EXPECT_EQ(cli("convert " + ct + " " + (dir / "x.stl").string()).code, 2);
+}
+
+TEST(Cli, DemoWritesResultsAndReport) {
+  fs::path dir = test::tempDir("cli-demo");
+  Run r = cli("demo --output " + dir.string() + " --size 96,96,40");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(dir / "report.json"));
+  auto report = nlohmann::json::parse(slurp(dir / "report.json"));
+  EXPECT_GT(report["phantom"]["liver_volume_ml"].get<double>(), 50.0);
+  EXPECT_TRUE(fs::exists(dir / "ct.nrrd"));
+  EXPECT_TRUE(fs::exists(dir / "liver.seg.nrrd"));
+  EXPECT_TRUE(fs::exists(dir / "liver-surface.vtp"));
+  EXPECT_TRUE(fs::exists(dir / "scene" / "scene.json"));
+  EXPECT_TRUE(report["surface"]["closed"].get<bool>());
+}
