@@ -9,7 +9,7 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
 # Only VTK modules without Qt: Debian's VTK Qt support is built against Qt5.
 find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
+  CommonCore CommonComputationalGeometry CommonDataModel CommonExecutionModel CommonMath CommonTransforms
   FiltersCore FiltersGeneral FiltersGeometry FiltersModeling FiltersSources FiltersExtraction
   ImagingCore ImagingGeneral ImagingMath ImagingStencil ImagingMorphological ImagingSources
   IOCore IOLegacy IOXML IOGeometry IOPLY IOImage

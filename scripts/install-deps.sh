@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git file dpkg-dev
-  qt6-base-dev libqt6opengl6-dev libgl-dev libglx-dev
+  qt6-base-dev libqt6opengl6-dev libqt6svg6 libgl-dev libglx-dev
   libvtk9-dev
   libinsighttoolkit5-dev libgdcm-tools
   libopencv-dev

@@ -13,10 +13,14 @@ function(hepatica_add_gtest name)
     HEPATICA_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}/tests"
     HEPATICA_BINARY_DIR="${CMAKE_BINARY_DIR}")
   set(labels core)
+  set(discovery POST_BUILD)
   if(T_GUI)
     set(labels gui)
+    # GUI tests need a display even to list themselves: list them when ctest
+    # runs (under xvfb-run), not at build time.
+    set(discovery PRE_TEST)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE ${discovery}
     PROPERTIES LABELS "${labels}" TIMEOUT 300)
 endfunction()
 

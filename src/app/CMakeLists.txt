@@ -5,7 +5,8 @@ set(CMAKE_AUTORCC ON)
 # hepatica_gui: views, main window, module interface and registry; shared so
 # that module plugins and the application use one copy of it.
 add_library(hepatica_gui SHARED)
-target_include_directories(hepatica_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# Headers are included as "shell/X.h" and "views/X.h".
+target_include_directories(hepatica_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hepatica_gui PUBLIC hepatica_core Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets
   Qt6::Concurrent)
 target_compile_options(hepatica_gui PRIVATE -Wall -Wextra -Wno-unused-parameter)

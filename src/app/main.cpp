@@ -38,7 +38,6 @@ Options parse(QApplication& app) {
 void saveScreenshotAndQuit(hepatica::MainWindow& window, const QString& path) {
   // Let the views render the loaded data before grabbing.
   QTimer::singleShot(300, &window, [&window, path] {
-    window.views()->renderAll();
     QApplication::processEvents();
     bool ok = window.grab().save(path);
     std::fprintf(ok ? stdout : stderr, ok ? "screenshot saved: %s\n" : "could not save screenshot: %s\n",

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 using namespace hepatica;
 
 namespace {
-struct Run {
+struct CliRun {
   int code;
   std::string out, err;
 };
@@ -31,7 +31,7 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-Run cli(const std::string& args) {
+CliRun cli(const std::string& args) {
   static int counter = 0;
   fs::path dir = fs::temp_directory_path() / ("hepatica-cli-test-" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -45,7 +45,7 @@ Run cli(const std::string& args) {
 
 TEST(Cli, HelpForEverySubcommand) {
   for (const char* sub : {"info", "convert", "phantom", "demo"}) {
-    Run r = cli(std::string(sub) + " --help");
+    CliRun r = cli(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << ": " << r.out;
   }
@@ -58,7 +58,7 @@ TEST(Cli, UnknownSubcommandOrMissingArgumentIsBadInput) {
 }
 
 TEST(Cli, MissingFileNamesTheFile) {
-  Run r = cli("info /nonexistent/ct.nii.gz");
+  CliRun r = cli("info /nonexistent/ct.nii.gz");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("/nonexistent/ct.nii.gz"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("not found"), std::string::npos) << r.err;
@@ -69,7 +69,7 @@ TEST(Cli, CorruptFileIsBadInputNotACrash) {
   std::ofstream(dir / "broken.nii.gz") << "this is not a nifti file";
   std::ofstream(dir / "broken.stl") << "solid x\nfacet normal nan\n";
   for (const char* f : {"broken.nii.gz", "broken.stl"}) {
-    Run r = cli("info " + (dir / f).string());
+    CliRun r = cli("info " + (dir / f).string());
     EXPECT_EQ(r.code, 2) << f << ": " << r.err;
     EXPECT_NE(r.err.find(f), std::string::npos) << r.err;
   }
@@ -79,7 +79,7 @@ TEST(Cli, PhantomThenInfoAndConvert) {
   fs::path dir = test::tempDir("cli-phantom");
   const std::string ct = (dir / "ct.nrrd").string(), label = (dir / "liver.seg.nrrd").string();
   const std::string seeds = (dir / "seeds.mrk.json").string();
-  Run r = cli("phantom --output-ct " + ct + " --output-label " + label + " --size 96,96,40 --spacing 0.8,0.8,2.5 "
+  CliRun r = cli("phantom --output-ct " + ct + " --output-label " + label + " --size 256,192,48 --spacing 0.8,0.8,3.0 "
               "--seed 3 --seeds-out " + seeds);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("%"), std::string::npos) << "progress on stderr expected: " << r.err;
@@ -87,9 +87,10 @@ TEST(Cli, PhantomThenInfoAndConvert) {
   auto volume = io::readVolume(ct);
   int dims[3];
   volume->imageData()->GetDimensions(dims);
-  EXPECT_EQ(dims[0], 96);
-  EXPECT_EQ(dims[2], 40);
-  EXPECT_NEAR(volume->geometry().spacing[2], 2.5, 1e-9);
+  EXPECT_EQ(dims[0], 256);
+  EXPECT_EQ(dims[1], 192);
+  EXPECT_EQ(dims[2], 48);
+  EXPECT_NEAR(volume->geometry().spacing[2], 3.0, 1e-9);
   auto seg = io::readSegmentation(label);
   ASSERT_FALSE(seg->segments().empty());
   EXPECT_GT(seg->voxelCount(seg->segments().front().id), 1000u);
@@ -97,11 +98,11 @@ TEST(Cli, PhantomThenInfoAndConvert) {
   ASSERT_EQ(markups.size(), 1u);
   EXPECT_EQ(markups.front()->pointCount(), 2);
 
-  Run info = cli("info --json " + ct);
+  CliRun info = cli("info --json " + ct);
   ASSERT_EQ(info.code, 0) << info.err;
   auto j = nlohmann::json::parse(info.out);
   EXPECT_EQ(j["kind"], "volume");
-  EXPECT_EQ(j["dimensions"][1], 96);
+  EXPECT_EQ(j["dimensions"][1], 192);
   EXPECT_EQ(j["scalarType"], "short");
 
   const std::string nii = (dir / "ct.nii.gz").string();
@@ -110,14 +111,14 @@ TEST(Cli, PhantomThenInfoAndConvert) {
   EXPECT_TRUE(converted->geometry().approxEquals(volume->geometry(), 1e-4));
 
   // Refuses to overwrite its own input, and to convert across kinds.
-  Run same = cli("convert " + ct + " " + ct);
+  CliRun same = cli("convert " + ct + " " + ct);
   EXPECT_EQ(same.code, 2);
   EXPECT_EQ(cli("convert " + ct + " " + (dir / "x.stl").string()).code, 2);
 }
 
 TEST(Cli, DemoWritesResultsAndReport) {
   fs::path dir = test::tempDir("cli-demo");
-  Run r = cli("demo --output " + dir.string() + " --size 96,96,40");
+  CliRun r = cli("demo --output " + dir.string() + " --size 96,96,40");
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_TRUE(fs::exists(dir / "report.json"));
   auto report = nlohmann::json::parse(slurp(dir / "report.json"));

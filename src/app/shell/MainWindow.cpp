@@ -1,6 +1,7 @@
 #include "shell/MainWindow.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
@@ -26,6 +27,7 @@
 
 #include "io/DataLoader.h"
 #include "io/SceneBundle.h"
+#include "phantom/AbdominalPhantom.h"
 #include "phantom/PhantomScene.h"
 #include "scene/MarkupsNode.h"
 #include "scene/Scene.h"
@@ -101,6 +103,7 @@ MainWindow::~MainWindow() {
   tasks_->cancel();
   tasks_->waitForFinished();
   scene_->RemoveObserver(undoObserver_);
+  scene_->RemoveObserver(layoutObserver_);
 }
 
 void MainWindow::buildMenus() {
@@ -143,17 +146,15 @@ void MainWindow::buildMenus() {
   redoAction_->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
-  auto* layoutGroup = new QActionGroup(this);
+  layoutGroup_ = new QActionGroup(this);
   for (const auto& [id, label] : layoutChoices()) {
     QAction* a = view->addAction(label, this, [this, id = id] { scene_->setLayout(id.toStdString()); });
     a->setCheckable(true);
     a->setChecked(scene_->layout() == id.toStdString());
     a->setData(id);
-    layoutGroup->addAction(a);
+    layoutGroup_->addAction(a);
   }
-  scene_->AddObserver(Scene::LayoutChangedEvent, this, [this, layoutGroup](vtkObject*, unsigned long, void*) {
-    for (QAction* a : layoutGroup->actions()) a->setChecked(a->data().toString().toStdString() == scene_->layout());
-  });
+  layoutObserver_ = scene_->AddObserver(Scene::LayoutChangedEvent, this, &MainWindow::syncLayoutActions);
   view->addSeparator();
   view->addAction(tr("Reset &views"), QKeySequence(Qt::Key_R | Qt::CTRL), this, [this] { views_->resetViews(); });
 
@@ -339,6 +340,10 @@ void MainWindow::updateUndoActions() {
   redoAction_->setEnabled(undo.canRedo());
   undoAction_->setText(undo.canUndo() ? tr("&Undo %1").arg(QString::fromStdString(undo.undoLabel())) : tr("&Undo"));
   redoAction_->setText(undo.canRedo() ? tr("&Redo %1").arg(QString::fromStdString(undo.redoLabel())) : tr("&Redo"));
+}
+
+void MainWindow::syncLayoutActions() {
+  for (QAction* a : layoutGroup_->actions()) a->setChecked(a->data().toString().toStdString() == scene_->layout());
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

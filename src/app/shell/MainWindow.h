@@ -11,6 +11,7 @@
 #include "shell/ModuleContext.h"
 #include "shell/ModuleRegistry.h"
 
+class QActionGroup;
 class QComboBox;
 class QLabel;
 class QMenu;
@@ -66,6 +67,7 @@ private:
   void addRecentFile(const QString& path);
   void updateRecentMenu();
   void updateUndoActions();
+  void syncLayoutActions();
   void onTaskStarted(const QString& title);
   void onTaskFinished(bool ok, const QString& title, const QString& message);
   void openNext();
@@ -91,6 +93,8 @@ private:
   std::function<void()> openDone_;
   bool nonInteractive_ = false;
   unsigned long undoObserver_ = 0;
+  unsigned long layoutObserver_ = 0;
+  QActionGroup* layoutGroup_ = nullptr;
 };
 
 } // namespace hepatica

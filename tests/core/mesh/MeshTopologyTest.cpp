@@ -20,6 +20,8 @@ vtkSmartPointer<vtkPolyData> cleaned(vtkAlgorithm* source) {
   tri->SetInputConnection(source->GetOutputPort());
   vtkNew<vtkCleanPolyData> clean;
   clean->SetInputConnection(tri->GetOutputPort());
+  clean->ToleranceIsAbsoluteOn(); // parametric seams repeat points up to rounding
+  clean->SetAbsoluteTolerance(1e-6);
   clean->Update();
   return clean->GetOutput();
 }

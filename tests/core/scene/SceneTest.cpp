@@ -8,6 +8,7 @@
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
 #include "scene/SegmentationNode.h"
+#include "scene/UndoStack.h"
 #include "scene/VolumeNode.h"
 
 using namespace hepatica;
@@ -151,4 +152,23 @@ TEST(Scene, UniqueNameAndLayout) {
   scene->setLayout("fourUp");
   EXPECT_EQ(layout.count, 1);
   EXPECT_EQ(scene->layout(), "fourUp");
+}
+
+TEST(Scene, TakeContentFromMovesNodesWithTheirIDs) {
+  vtkNew<Scene> loaded;
+  auto* ct = loaded->addNew<VolumeNode>("CT");
+  ct->ensureDisplayNode();
+  loaded->setLayout("3dOnly");
+  vtkNew<Scene> scene;
+  scene->addNew<ModelNode>("old");
+  EventCounter endBatch(scene, Scene::EndBatchProcessEvent);
+  scene->takeContentFrom(*loaded);
+  EXPECT_EQ(loaded->nodeCount(), 0u);
+  ASSERT_EQ(scene->nodeCount(), 2u);
+  EXPECT_EQ(scene->nodeByID("Volume1"), ct);
+  EXPECT_EQ(ct->scene(), scene.GetPointer());
+  EXPECT_NE(ct->displayNode(), nullptr);
+  EXPECT_EQ(scene->layout(), "3dOnly");
+  EXPECT_EQ(endBatch.count, 1);
+  EXPECT_FALSE(scene->undoStack().canUndo());
 }

@@ -1,0 +1,18 @@
+find_package(benchmark REQUIRED)
+
+add_executable(hepatica_bench_phantom phantom_bench.cpp)
+target_link_libraries(hepatica_bench_phantom PRIVATE hepatica_core benchmark::benchmark)
+
+# Slice-view scrolling speed (GUI; run under xvfb-run). Views engineer.
+if(TARGET hepatica_gui)
+  add_executable(slice_scroll_bench slice_scroll_bench.cpp)
+  target_link_libraries(slice_scroll_bench PRIVATE hepatica_gui)
+endif()
+
+# SLIVER07 metrics on 512 x 512 x 200 masks. Evaluation engineer.
+add_executable(hepatica_bench_evaluation evaluation_bench.cpp)
+target_link_libraries(hepatica_bench_evaluation PRIVATE hepatica_core benchmark::benchmark)
+
+# Liver segmentation speed and accuracy (segmentation engineer; docs/segmentation.md).
+add_executable(hepatica_bench_segmentation segmentation_bench.cpp)
+target_link_libraries(hepatica_bench_segmentation PRIVATE hepatica_core benchmark::benchmark)

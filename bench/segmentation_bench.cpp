@@ -1,0 +1,316 @@
+// Liver segmentation: speed and accuracy (docs/segmentation.md).
+//
+// Speed (Google Benchmark; a 512x512x200 phantom at 0.7x0.7x1.5 mm, 2 threads):
+//   build-seg/bin/hepatica_bench_segmentation --benchmark_filter=BM_
+// Accuracy on phantoms (paper preset vs best, 2D vs 3D cut) as a markdown table:
+//   build-seg/bin/hepatica_bench_segmentation --accuracy [--quick]
+// Real CT (TotalSegmentator examples; liver = label 5; seeds placed automatically
+// at the two deepest points of the reference liver):
+//   build-seg/bin/hepatica_bench_segmentation --totalseg ../shared/data/totalseg-ct
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <vtkImageData.h>
+
+#include "evaluation/SegmentationMetrics.h"
+#include "io/SegmentationIO.h"
+#include "io/VolumeIO.h"
+#include "phantom/AbdominalPhantom.h"
+#include "scene/SegmentationNode.h"
+#include "scene/VolumeNode.h"
+#include "segmentation/LiverSegmentationPipeline.h"
+
+using namespace hepatica;
+
+namespace {
+
+struct Case {
+  uint64_t seed = 1;
+  double noise = 15;
+  double sliceMM = 2.0;
+  std::array<int, 3> size{384, 384, 120};
+  Vec3 spacing{0.75, 0.75, 2.0};
+};
+
+Phantom makePhantom(const Case& c) {
+  PhantomOptions o;
+  o.seed = c.seed;
+  o.noiseSigma = c.noise;
+  o.size = c.size;
+  o.spacing = c.spacing;
+  o.organMap = false;
+  return generatePhantom(o);
+}
+
+Mask referenceMask(const SegmentationNode& seg, const std::array<double, 3>& sp) {
+  auto m = seg.segmentMask(seg.segments().at(0).id);
+  return maskFromImage(m, sp);
+}
+
+SegmentationMetrics evaluate(const Mask& seg, const Mask& ref) {
+  return evaluateMasks(seg.data.data(), ref.data.data(), {seg.nx, seg.ny, seg.nz},
+                       {seg.spacing[0], seg.spacing[1], seg.spacing[2]});
+}
+
+// ------------------------------------------------------------- benchmarks
+
+struct BigPhantom {
+  Phantom ph;
+  Volume<float> ct;
+  BigPhantom() {
+    Case c;
+    c.size = {512, 512, 200};
+    c.spacing = {0.7, 0.7, 1.5};
+    ph = makePhantom(c);
+    ct = volumeFromNode(*ph.ct);
+  }
+  static BigPhantom& get() {
+    static BigPhantom b;
+    return b;
+  }
+};
+
+void runEndToEnd(benchmark::State& state, LiverSegmentationParameters p) {
+  auto& b = BigPhantom::get();
+  Mask ref = referenceMask(*b.ph.liverLabel, b.ct.spacing);
+  for (auto _ : state) {
+    auto r = segmentLiver(*b.ph.ct, b.ph.seeds, p);
+    for (const auto& t : r.timings) state.counters[t.stage] = t.seconds;
+    auto m = evaluate(r.mask, ref);
+    state.counters["VOE%"] = m.voe;
+    state.counters["ASDmm"] = m.asd;
+    state.counters["graphNodes"] = double(r.graphNodes);
+  }
+}
+
+void BM_EndToEnd_Best(benchmark::State& s) { runEndToEnd(s, LiverSegmentationParameters::best()); }
+void BM_EndToEnd_Paper(benchmark::State& s) { runEndToEnd(s, LiverSegmentationParameters::paper()); }
+void BM_EndToEnd_3D6(benchmark::State& s) {
+  auto p = LiverSegmentationParameters::best();
+  p.graphCut.mode = GraphCutMode::Volume3D;
+  p.graphCut.neighbourhood = 6;
+  runEndToEnd(s, p);
+}
+
+void BM_SeedProbability(benchmark::State& state) {
+  auto& b = BigPhantom::get();
+  std::vector<std::array<int, 3>> seeds;
+  for (const auto& s : b.ph.seeds) {
+    auto ijk = b.ph.ct->geometry().physicalToIndex(s);
+    seeds.push_back({int(ijk[0] + 0.5), int(ijk[1] + 0.5), int(ijk[2] + 0.5)});
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(seedProbability(b.ct, seeds, SeedModelParameters{}, 2).data.data());
+}
+
+void BM_MRL(benchmark::State& state) {
+  Volume<float> p(300, 250, 110, {0.7, 0.7, 1.5});
+  for (size_t i = 0; i < p.size(); ++i) p.data[i] = float((i * 2654435761u) % 1000) / 1000.f;
+  for (auto _ : state) benchmark::DoNotOptimize(relaxationLabeling(p, MRLParameters{}, 2).data.data());
+}
+
+} // namespace
+
+BENCHMARK(BM_SeedProbability)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_MRL)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_EndToEnd_Best)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_EndToEnd_Paper)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_EndToEnd_3D6)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// ------------------------------------------------------------- accuracy
+
+namespace {
+
+struct Variant {
+  std::string name;
+  LiverSegmentationParameters p;
+};
+
+std::vector<Variant> variants(const char* only) {
+  std::vector<Variant> v;
+  auto best = LiverSegmentationParameters::best();
+  auto paper = LiverSegmentationParameters::paper();
+  v.push_back({"paper (2D, 8-nb)", paper});
+  v.push_back({"best", best});
+  auto b2 = best;
+  b2.graphCut.mode = GraphCutMode::Slice2D;
+  b2.graphCut.neighbourhood = 8;
+  v.push_back({"best, 2D 8-nb cut", b2});
+  auto b3 = best;
+  b3.graphCut.mode = GraphCutMode::Volume3D;
+  b3.graphCut.neighbourhood = 6;
+  v.push_back({"best, 3D 6-nb cut", b3});
+  auto nc = best;
+  nc.compensateWindow = false;
+  v.push_back({"best without window compensation", nc});
+  auto nb = best;
+  nb.postProcessing.bottleneck = false;
+  v.push_back({"best without bottleneck", nb});
+  auto na = best;
+  na.graphCut.useAnisotropy = false;
+  v.push_back({"best with F = 1 (no anisotropy)", na});
+  if (only) {
+    std::vector<Variant> o;
+    for (auto& x : v)
+      if (x.name.find(only) != std::string::npos) o.push_back(x);
+    return o;
+  }
+  for (auto& x : v) x.p.computeSurface = false;
+  return v;
+}
+
+int accuracy(bool quick, const char* only) {
+  std::vector<Case> cases;
+  for (uint64_t seed : {1, 2, 3})
+    for (double noise : {10.0, 20.0, 30.0})
+      for (double dz : {1.0, 2.0, 3.0}) {
+        Case c;
+        c.seed = seed;
+        c.noise = noise;
+        c.sliceMM = dz;
+        c.spacing = {0.75, 0.75, dz};
+        c.size = {384, 384, int(240.0 / dz)};
+        if (quick && !(dz == 2.0 && (noise == 20.0 || seed == 1))) continue;
+        cases.push_back(c);
+      }
+  auto vs = variants(only);
+  if (quick && !only) vs = {vs[0], vs[1], vs[3]};
+  for (auto& v : vs) v.p.computeSurface = false;
+  std::printf("| variant | phantom seed | noise HU | slice mm | VOE %% | RVD %% | ASD mm | RMSD mm | MSD mm | score | time s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<std::vector<SegmentationMetrics>> all(vs.size());
+  std::vector<double> times(vs.size(), 0);
+  for (const auto& c : cases) {
+    Phantom ph = makePhantom(c);
+    const Mask ref = referenceMask(*ph.liverLabel, {c.spacing[0], c.spacing[1], c.spacing[2]});
+    for (size_t k = 0; k < vs.size(); ++k) {
+      auto r = segmentLiver(*ph.ct, ph.seeds, vs[k].p);
+      const auto m = evaluate(r.mask, ref);
+      all[k].push_back(m);
+      times[k] += r.totalSeconds();
+      std::printf("| %s | %llu | %.0f | %.0f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f |\n", vs[k].name.c_str(),
+                  (unsigned long long)c.seed, c.noise, c.sliceMM, m.voe, m.rvd, m.asd, m.rmsd, m.msd, m.scores.total,
+                  r.totalSeconds());
+      std::fflush(stdout);
+    }
+  }
+  std::printf("\n| variant | cases | VOE %% | RVD %% | ASD mm | RMSD mm | MSD mm | score | mean time s |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (size_t k = 0; k < vs.size(); ++k) {
+    double s[6] = {0, 0, 0, 0, 0, 0};
+    for (const auto& m : all[k]) {
+      s[0] += m.voe, s[1] += m.rvd, s[2] += m.asd, s[3] += m.rmsd, s[4] += m.msd, s[5] += m.scores.total;
+    }
+    const double n = double(all[k].size());
+    std::printf("| %s | %zu | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f |\n", vs[k].name.c_str(), all[k].size(),
+                s[0] / n, s[1] / n, s[2] / n, s[3] / n, s[4] / n, s[5] / n, times[k] / n);
+  }
+  return 0;
+}
+
+// Two deepest liver voxels (by repeated 3D erosion), one per half along x:
+// where a user would click inside the right and left lobe.
+std::vector<Vec3> automaticSeeds(const Mask& liver, const ImageGeometry& g) {
+  std::vector<Vec3> seeds;
+  int xs = 0;
+  size_t n = 0;
+  for (int z = 0; z < liver.nz; ++z)
+    for (int y = 0; y < liver.ny; ++y)
+      for (int x = 0; x < liver.nx; ++x)
+        if (liver.at(x, y, z)) xs += x, ++n;
+  if (n == 0) return seeds;
+  const int midX = int(xs / long(n));
+  for (int half = 0; half < 2; ++half) {
+    Mask m = liver;
+    for (int z = 0; z < m.nz; ++z)
+      for (int y = 0; y < m.ny; ++y)
+        for (int x = 0; x < m.nx; ++x)
+          if ((half == 0) != (x < midX)) m.at(x, y, z) = 0;
+    std::array<int, 3> last{-1, -1, -1};
+    for (;;) {
+      Mask e = m;
+      bool any = false;
+      for (int z = 0; z < m.nz; ++z)
+        for (int y = 0; y < m.ny; ++y)
+          for (int x = 0; x < m.nx; ++x) {
+            if (!m.at(x, y, z)) continue;
+            last = {x, y, z};
+            const int d[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+            for (const auto& o : d)
+              if (!m.contains(x + o[0], y + o[1], z + o[2]) || !m.at(x + o[0], y + o[1], z + o[2])) {
+                e.at(x, y, z) = 0;
+                break;
+              }
+            any = any || e.at(x, y, z);
+          }
+      if (!any) break;
+      m = std::move(e);
+    }
+    if (last[0] >= 0) seeds.push_back(g.indexToPhysical({double(last[0]), double(last[1]), double(last[2])}));
+  }
+  return seeds;
+}
+
+int totalseg(const std::string& dir) {
+  struct Pair {
+    std::string ct, seg;
+  };
+  const std::vector<Pair> pairs = {{"example_ct_sm.nii.gz", "example_seg.nii.gz"},
+                                   {"example_ct.nii.gz", "example_seg_fast_force_split.nii.gz"},
+                                   {"example_ct_dicom", "example_seg_dicom.nii.gz"}};
+  std::printf("| CT | reference | variant | VOE %% | RVD %% | ASD mm | RMSD mm | MSD mm | score | time s |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& pr : pairs) {
+    try {
+      auto ct = io::readVolume(dir + "/" + pr.ct);
+      io::SegmentationReadOptions o;
+      o.labelValue = 5;
+      auto seg = io::readSegmentation(dir + "/" + pr.seg, o);
+      const auto& sp = ct->geometry().spacing;
+      Mask ref = referenceMask(*seg, {sp[0], sp[1], sp[2]});
+      if (ref.nx != ct->imageData()->GetDimensions()[0] || ref.nz != ct->imageData()->GetDimensions()[2]) {
+        std::printf("| %s | %s | grids differ | | | | | | | |\n", pr.ct.c_str(), pr.seg.c_str());
+        continue;
+      }
+      auto seeds = automaticSeeds(ref, ct->geometry());
+      for (auto& v : variants(nullptr)) {
+        if (v.name.find("without") != std::string::npos || v.name.find("F = 1") != std::string::npos) continue;
+        v.p.computeSurface = false;
+        try {
+          auto r = segmentLiver(*ct, seeds, v.p);
+          auto m = evaluate(r.mask, ref);
+          std::printf("| %s | %s | %s | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f |\n", pr.ct.c_str(),
+                      pr.seg.c_str(), v.name.c_str(), m.voe, m.rvd, m.asd, m.rmsd, m.msd, m.scores.total,
+                      r.totalSeconds());
+        } catch (const std::exception& e) {
+          std::printf("| %s | %s | %s | error: %s |\n", pr.ct.c_str(), pr.seg.c_str(), v.name.c_str(), e.what());
+        }
+        std::fflush(stdout);
+      }
+    } catch (const std::exception& e) {
+      std::printf("| %s | %s | cannot read: %s |\n", pr.ct.c_str(), pr.seg.c_str(), e.what());
+    }
+  }
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  const char* only = nullptr;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--quick")) quick = true;
+    if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[i + 1];
+  }
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--accuracy")) return accuracy(quick, only);
+    if (!std::strcmp(argv[i], "--totalseg") && i + 1 < argc) return totalseg(argv[i + 1]);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

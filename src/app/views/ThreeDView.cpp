@@ -1,0 +1,155 @@
+#include "views/ThreeDView.h"
+
+#include <QMouseEvent>
+#include <vtkCamera.h>
+#include <vtkCellPicker.h>
+#include <vtkImageProperty.h>
+#include <vtkImageSlice.h>
+#include <vtkImageSliceMapper.h>
+#include <vtkRenderer.h>
+
+#include "views/DisplayableManager.h"
+#include "views/SliceView.h"
+#include "views/ThreeDDisplayableManagers.h"
+
+namespace hepatica {
+
+ThreeDView::ThreeDView(QWidget* parent) : VtkOpenGLWidget(parent) {
+  setObjectName("3d");
+  vtkRenderer* ren = renderer();
+  ren->GradientBackgroundOn();
+  ren->SetBackground(0.06, 0.06, 0.12);  // bottom
+  ren->SetBackground2(0.45, 0.50, 0.65); // top
+  managers_ = std::make_unique<DisplayableManagerGroup>([this] { requestRender(); });
+  managers_->addManager(std::make_unique<ModelDisplayableManager>(ren));
+  managers_->addManager(std::make_unique<SegmentationSurfaceDisplayableManager>(ren));
+  managers_->addManager(std::make_unique<MarkupsDisplayableManager>(ren));
+  setCameraPreset(CameraPreset::Anterior);
+}
+
+void ThreeDView::prepareRender() {
+  // The first content frames the camera (like Slicer on load). Done at
+  // render time: computing bounds runs the surface pipelines.
+  if (!cameraInitialized_) setCameraPreset(CameraPreset::Anterior);
+}
+
+ThreeDView::~ThreeDView() { managers_.reset(); }
+
+void ThreeDView::setScene(Scene* scene) {
+  cameraInitialized_ = false;
+  managers_->setScene(scene);
+  requestRender();
+}
+
+Scene* ThreeDView::scene() const { return managers_->scene(); }
+
+void ThreeDView::resetCamera() {
+  renderer()->ResetCamera();
+  noteCameraFramed();
+  requestRender();
+}
+
+void ThreeDView::noteCameraFramed() {
+  // Once the camera framed real content, automatic framing stops.
+  double b[6];
+  renderer()->ComputeVisiblePropBounds(b);
+  if (b[0] <= b[1]) cameraInitialized_ = true;
+}
+
+void ThreeDView::setCameraPreset(CameraPreset preset) {
+  // Directions in LPS from the focal point to the camera, and view-up.
+  double dir[3] = {0, -1, 0}, up[3] = {0, 0, 1};
+  switch (preset) {
+    case CameraPreset::Anterior: dir[1] = -1; break;
+    case CameraPreset::Posterior: dir[1] = 1; break;
+    case CameraPreset::Left: dir[0] = 1, dir[1] = 0; break;
+    case CameraPreset::Right: dir[0] = -1, dir[1] = 0; break;
+    case CameraPreset::Superior: dir[1] = 0, dir[2] = 1, up[1] = -1, up[2] = 0; break;
+    case CameraPreset::Inferior: dir[1] = 0, dir[2] = -1, up[1] = -1, up[2] = 0; break;
+  }
+  vtkCamera* cam = renderer()->GetActiveCamera();
+  cam->SetFocalPoint(0, 0, 0);
+  cam->SetPosition(dir);
+  cam->SetViewUp(up);
+  renderer()->ResetCamera();
+  noteCameraFramed();
+  requestRender();
+}
+
+bool ThreeDView::pickSurface(const QPointF& pos, Vec3& lps) {
+  vtkNew<vtkCellPicker> picker;
+  picker->SetTolerance(0.0005);
+  const double dpr = devicePixelRatioF();
+  if (!picker->Pick(pos.x() * dpr, (height() - pos.y()) * dpr, 0, renderer())) return false;
+  double p[3];
+  picker->GetPickPosition(p);
+  lps = {p[0], p[1], p[2]};
+  return true;
+}
+
+void ThreeDView::addSliceView(SliceView* view) {
+  SlicePlane plane;
+  plane.view = view;
+  plane.actor = vtkSmartPointer<vtkImageSlice>::New();
+  vtkNew<vtkImageSliceMapper> mapper;
+  mapper->SliceAtFocalPointOff();
+  mapper->SliceFacesCameraOff();
+  mapper->BorderOn();
+  plane.actor->SetMapper(mapper);
+  plane.actor->PickableOff();
+  // The slice view owns the plane's placement matrix and updates it in place.
+  plane.actor->SetUserMatrix(view->sliceToLPS());
+  renderer()->AddViewProp(plane.actor);
+  planes_.push_back(plane);
+  const size_t index = planes_.size() - 1;
+  // The plane shows the slice view's current image (slice, W/L, colour map):
+  // follow its renders.
+  connect(view, &SliceView::rendered, this, [this] { if (slicePlanesVisible_) requestRender(); });
+  connect(view, &SliceView::backgroundChanged, this, [this, index] { bindSlicePlane(planes_[index]); });
+  bindSlicePlane(planes_.back());
+}
+
+void ThreeDView::bindSlicePlane(SlicePlane& plane) {
+  auto* mapper = vtkImageSliceMapper::SafeDownCast(plane.actor->GetMapper());
+  vtkAlgorithmOutput* port = plane.view ? plane.view->backgroundOutputPort() : nullptr;
+  if (port) {
+    mapper->SetInputConnection(port);
+    plane.actor->SetProperty(plane.view->backgroundProperty());
+  }
+  plane.actor->SetVisibility(slicePlanesVisible_ && port);
+  requestRender();
+}
+
+void ThreeDView::setSlicePlanesVisible(bool on) {
+  slicePlanesVisible_ = on;
+  for (auto& p : planes_) bindSlicePlane(p);
+
+}
+
+void ThreeDView::mousePressEvent(QMouseEvent* e) {
+  setFocus();
+  if (placementMode_ && e->button() == Qt::LeftButton) {
+    placing_ = true;
+    pressPos_ = e->position();
+    return; // no rotation while placing
+  }
+  VtkOpenGLWidget::mousePressEvent(e);
+}
+
+void ThreeDView::mouseMoveEvent(QMouseEvent* e) {
+  if (placing_) return;
+  VtkOpenGLWidget::mouseMoveEvent(e);
+}
+
+void ThreeDView::mouseReleaseEvent(QMouseEvent* e) {
+  if (placing_ && e->button() == Qt::LeftButton) {
+    placing_ = false;
+    Vec3 lps;
+    if ((e->position() - pressPos_).manhattanLength() <= 3 && pickSurface(e->position(), lps))
+      emit pointPlaced(lps, "3d");
+    return;
+  }
+  VtkOpenGLWidget::mouseReleaseEvent(e);
+}
+
+} // namespace hepatica

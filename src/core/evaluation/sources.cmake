@@ -1,0 +1,3 @@
+target_sources(hepatica_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/DistanceTransform.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SegmentationMetrics.cpp)

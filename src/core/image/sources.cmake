@@ -1,0 +1,2 @@
+target_sources(hepatica_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/ResampleVolume.cpp)

@@ -1,0 +1,301 @@
+#include "segmentation/AnatomicalPostProcessing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <opencv2/imgproc.hpp>
+
+namespace hepatica {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+cv::Mat sliceView(Mask& m, int z) { return cv::Mat(m.ny, m.nx, CV_8U, m.slice(z)); }
+
+// Object-side angle (degrees, 0-360) at vertex i of a polygon with the given orientation.
+double objectSideAngle(const std::vector<cv::Point>& poly, size_t i, bool ccw) {
+  const size_t n = poly.size();
+  const cv::Point2d a = poly[(i + n - 1) % n], b = poly[i], c = poly[(i + 1) % n];
+  const cv::Point2d u = a - b, v = c - b;
+  double ang = std::atan2(u.x * v.y - u.y * v.x, u.x * v.x + u.y * v.y) * 180.0 / kPi; // from u to v
+  if (ang < 0) ang += 360.0;
+  // With a positive shoelace area the object lies on the left of the travel
+  // direction, i.e. clockwise from (prev - b) to (next - b).
+  return ccw ? 360.0 - ang : ang;
+}
+
+double shoelace(const std::vector<cv::Point>& poly) {
+  double a = 0;
+  for (size_t i = 0, n = poly.size(); i < n; ++i) {
+    const cv::Point &p = poly[i], &q = poly[(i + 1) % n];
+    a += double(p.x) * q.y - double(q.x) * p.y;
+  }
+  return 0.5 * a;
+}
+} // namespace
+
+double interSliceThreshold(const PostProcessingParameters& p, double d) {
+  return std::clamp(p.overlapBase - p.overlapPerMM * (d - 1.0), 0.05, 0.95);
+}
+
+namespace {
+bool findBottleneckCv(const std::vector<cv::Point>& poly, const PostProcessingParameters& p, int& bi, int& bj,
+                      double* bestEps) {
+  const size_t n = poly.size();
+  if (n < 4) return false;
+  const bool ccw = shoelace(poly) > 0;
+  std::vector<double> arc(n + 1, 0.0);
+  for (size_t i = 0; i < n; ++i) arc[i + 1] = arc[i] + cv::norm(poly[(i + 1) % n] - poly[i]);
+  const double perimeter = arc[n];
+  // Prefix sums of the shoelace terms give the area of either side of a chord in O(1).
+  std::vector<double> cross(n + 1, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const cv::Point &a = poly[i], &b = poly[(i + 1) % n];
+    cross[i + 1] = cross[i] + double(a.x) * b.y - double(b.x) * a.y;
+  }
+  const double total = std::fabs(0.5 * cross[n]);
+  std::vector<size_t> cand;
+  for (size_t i = 0; i < n; ++i) {
+    const double a = objectSideAngle(poly, i, ccw);
+    if (a < p.outerAngleDeg) continue;
+    if (p.concavityMarginDeg >= 0 && a <= 180.0 + p.concavityMarginDeg) continue;
+    cand.push_back(i);
+  }
+  double best = p.bottleneckRatio;
+  bool found = false;
+  for (size_t a = 0; a < cand.size(); ++a)
+    for (size_t b = a + 1; b < cand.size(); ++b) {
+      const size_t i = cand[a], j = cand[b];
+      const double along = arc[j] - arc[i];
+      const double shorter = std::min(along, perimeter - along);
+      if (shorter < p.minArcPixels) continue;
+      const double eps = cv::norm(poly[i] - poly[j]) / shorter;
+      if (eps >= best) continue;
+      const double chord = double(poly[j].x) * poly[i].y - double(poly[i].x) * poly[j].y;
+      const double sideA = std::fabs(0.5 * (cross[j] - cross[i] + chord));
+      if (std::min(sideA, total - sideA) > p.maxNoduleFraction * total) continue;
+      // The neck chord must run through the object, not across a bay.
+      const cv::Point2f mid((poly[i].x + poly[j].x) * 0.5f, (poly[i].y + poly[j].y) * 0.5f);
+      if (cv::pointPolygonTest(poly, mid, false) < 0) continue;
+      best = eps;
+      bi = int(i);
+      bj = int(j);
+      found = true;
+    }
+  if (found && bestEps) *bestEps = best;
+  return found;
+}
+} // namespace
+
+bool findBottleneck(const Polygon& poly, const PostProcessingParameters& p, int& i, int& j, double* eps) {
+  std::vector<cv::Point> cvPoly;
+  for (const auto& q : poly) cvPoly.emplace_back(q[0], q[1]);
+  return findBottleneckCv(cvPoly, p, i, j, eps);
+}
+
+namespace {
+// One cut on one component's mask (CV_8U 0/1): erase the smaller side.
+bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(comp.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  if (contours.empty()) return false;
+  auto& c = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
+    return cv::contourArea(a) < cv::contourArea(b);
+  });
+  std::vector<cv::Point> poly;
+  cv::approxPolyDP(c, poly, p.approxEpsilonPixels, true);
+  int i = 0, j = 0;
+  if (!findBottleneckCv(poly, p, i, j, nullptr)) return false;
+  if (i > j) std::swap(i, j);
+  std::vector<cv::Point> sideA(poly.begin() + i, poly.begin() + j + 1);
+  std::vector<cv::Point> sideB(poly.begin() + j, poly.end());
+  sideB.insert(sideB.end(), poly.begin(), poly.begin() + i + 1);
+  const auto& nodule = std::fabs(cv::contourArea(sideA)) < std::fabs(cv::contourArea(sideB)) ? sideA : sideB;
+  // Erase the nodule polygon and the neck line, then keep the main part (the
+  // largest remaining piece, which also drops slivers the decimation left).
+  cv::fillPoly(comp, std::vector<std::vector<cv::Point>>{nodule}, cv::Scalar(0));
+  const cv::Mat beforeLine = comp.clone();
+  cv::line(comp, poly[i], poly[j], cv::Scalar(0), 2);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(comp, labels, stats, centroids, 8, CV_32S);
+  int keep = 0, area = 0;
+  for (int l = 1; l < n; ++l)
+    if (stats.at<int>(l, cv::CC_STAT_AREA) > area) {
+      area = stats.at<int>(l, cv::CC_STAT_AREA);
+      keep = l;
+    }
+  if (keep == 0) {
+    comp.setTo(0);
+    return true;
+  }
+  cv::compare(labels, keep, comp, cv::CMP_EQ);
+  // Give back the erased neck-line pixels that touch the kept part.
+  cv::dilate(comp, comp, cv::Mat());
+  comp &= beforeLine * 255;
+  comp /= 255;
+  return true;
+}
+} // namespace
+
+int removeBottlenecks(uint8_t* data, int nx, int ny, const PostProcessingParameters& p) {
+  cv::Mat slice(ny, nx, CV_8U, data);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(slice, labels, stats, centroids, 8, CV_32S);
+  int cuts = 0;
+  cv::Mat result = cv::Mat::zeros(slice.size(), CV_8U);
+  for (int l = 1; l < n; ++l) {
+    cv::Mat comp;
+    cv::compare(labels, l, comp, cv::CMP_EQ);
+    comp /= 255;
+    // Small components cannot have a 60-pixel neck pair: skip the search.
+    const double perimeterBound = 2.0 * (stats.at<int>(l, cv::CC_STAT_WIDTH) + stats.at<int>(l, cv::CC_STAT_HEIGHT));
+    for (int k = 0; k < p.maxCutsPerContour && perimeterBound >= 2 * p.minArcPixels; ++k) {
+      if (!cutOnce(comp, p)) break;
+      ++cuts;
+    }
+    result |= comp;
+  }
+  result.copyTo(slice);
+  return cuts;
+}
+
+void fillHolesSlice(uint8_t* data, int nx, int ny, double maxHolePixels) {
+  cv::Mat slice(ny, nx, CV_8U, data);
+  std::vector<std::vector<cv::Point>> contours;
+  if (maxHolePixels <= 0) {
+    cv::findContours(slice.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    cv::drawContours(slice, contours, -1, cv::Scalar(1), cv::FILLED);
+    return;
+  }
+  // Holes are the background components that do not touch the border.
+  cv::Mat bg = 1 - slice, labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(bg, labels, stats, centroids, 4, CV_32S);
+  std::vector<uint8_t> fill(size_t(n), 0);
+  for (int l = 1; l < n; ++l) {
+    const int x = stats.at<int>(l, cv::CC_STAT_LEFT), y = stats.at<int>(l, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(l, cv::CC_STAT_WIDTH), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
+    const bool border = x == 0 || y == 0 || x + w == nx || y + h == ny;
+    fill[size_t(l)] = !border && stats.at<int>(l, cv::CC_STAT_AREA) <= maxHolePixels;
+  }
+  for (int y = 0; y < ny; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < nx; ++x)
+      if (fill[size_t(l[x])]) data[size_t(y) * nx + x] = 1;
+  }
+}
+
+namespace {
+struct SliceComponents {
+  cv::Mat labels;            // CV_32S, 0 = background
+  std::vector<int> area;     // index = label
+  std::vector<uint8_t> kept; // index = label
+};
+
+SliceComponents components(Mask& m, int z) {
+  SliceComponents s;
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(sliceView(m, z), s.labels, stats, centroids, 8, CV_32S);
+  s.area.resize(size_t(n));
+  for (int l = 0; l < n; ++l) s.area[size_t(l)] = stats.at<int>(l, cv::CC_STAT_AREA);
+  s.kept.assign(size_t(n), 0);
+  return s;
+}
+
+// Marks the components of `cur` that overlap a kept one of `prev` by > ts.
+void propagate(const SliceComponents& prev, SliceComponents& cur, double ts) {
+  const size_t np = prev.area.size(), nc = cur.area.size();
+  std::vector<int> overlap(np * nc, 0);
+  const int total = cur.labels.rows * cur.labels.cols;
+  const int* a = prev.labels.ptr<int>();
+  const int* b = cur.labels.ptr<int>();
+  for (int i = 0; i < total; ++i)
+    if (a[i] > 0 && b[i] > 0) ++overlap[size_t(a[i]) * nc + size_t(b[i])];
+  for (size_t j = 1; j < np; ++j) {
+    if (!prev.kept[j]) continue;
+    for (size_t k = 1; k < nc; ++k) {
+      const int o = overlap[j * nc + k];
+      if (o > 0 && o > ts * std::min(prev.area[j], cur.area[k])) cur.kept[k] = 1;
+    }
+  }
+}
+
+void applyKept(Mask& m, int z, const SliceComponents& s) {
+  uint8_t* d = m.slice(z);
+  const int* l = s.labels.ptr<int>();
+  for (size_t i = 0; i < m.sliceSize(); ++i) d[i] = s.kept[size_t(l[i])] ? 1 : 0;
+}
+} // namespace
+
+void interSliceConstraint(Mask& mask, const PostProcessingParameters& p) {
+  if (mask.nz == 0) return;
+  std::vector<size_t> area(size_t(mask.nz), 0);
+  for (int z = 0; z < mask.nz; ++z)
+    area[size_t(z)] = size_t(std::count_if(mask.slice(z), mask.slice(z) + mask.sliceSize(), [](uint8_t v) { return v; }));
+  const int start = int(std::max_element(area.begin(), area.end()) - area.begin());
+  if (area[size_t(start)] == 0) return;
+  const double ts = interSliceThreshold(p, mask.spacing[2]);
+  SliceComponents first = components(mask, start);
+  std::fill(first.kept.begin() + 1, first.kept.end(), 1);
+  for (int dir = -1; dir <= 1; dir += 2) {
+    SliceComponents prev = first;
+    for (int z = start + dir; z >= 0 && z < mask.nz; z += dir) {
+      SliceComponents cur = components(mask, z);
+      propagate(prev, cur, ts);
+      applyKept(mask, z, cur);
+      prev = std::move(cur);
+    }
+  }
+}
+
+size_t keepLargestComponent(Mask& m) {
+  std::vector<int> label(m.size(), 0);
+  std::vector<size_t> sizes{0};
+  std::vector<size_t> stack;
+  const int dx[6] = {1, -1, 0, 0, 0, 0}, dy[6] = {0, 0, 1, -1, 0, 0}, dz[6] = {0, 0, 0, 0, 1, -1};
+  for (size_t s = 0; s < m.size(); ++s) {
+    if (!m.data[s] || label[s]) continue;
+    const int id = int(sizes.size());
+    size_t count = 0;
+    stack.push_back(s);
+    label[s] = id;
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      ++count;
+      const int x = int(i % m.nx), y = int((i / m.nx) % m.ny), z = int(i / m.sliceSize());
+      for (int k = 0; k < 6; ++k) {
+        const int qx = x + dx[k], qy = y + dy[k], qz = z + dz[k];
+        if (!m.contains(qx, qy, qz)) continue;
+        const size_t j = m.index(qx, qy, qz);
+        if (m.data[j] && !label[j]) {
+          label[j] = id;
+          stack.push_back(j);
+        }
+      }
+    }
+    sizes.push_back(count);
+  }
+  if (sizes.size() <= 1) return 0;
+  const int best = int(std::max_element(sizes.begin() + 1, sizes.end()) - sizes.begin());
+  for (size_t i = 0; i < m.size(); ++i) m.data[i] = label[i] == best ? 1 : 0;
+  return sizes[size_t(best)];
+}
+
+void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads) {
+  parallelFor(0, mask.nz, threads, [&](int z) {
+    if (p.bottleneck) removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p);
+    if (p.fillHoles)
+      fillHolesSlice(mask.slice(z), mask.nx, mask.ny, p.maxHoleAreaMM2 / (mask.spacing[0] * mask.spacing[1]));
+  });
+  if (p.interSlice) interSliceConstraint(mask, p);
+  if (p.largestComponent) keepLargestComponent(mask);
+}
+
+void reapplyAnatomicalConstraints(Mask& mask, const PostProcessingParameters& p, int threads) {
+  PostProcessingParameters q = p;
+  q.bottleneck = false;
+  anatomicalPostProcessing(mask, q, threads);
+}
+
+} // namespace hepatica

@@ -1,0 +1,74 @@
+#pragma once
+// Stage 5 (paper §2.6): anatomical constraints on the per-slice contours of a
+// liver mask: bottleneck (narrow neck) removal (eq. 12), the inter-slice
+// overlap constraint (§2.6.2), hole filling per slice and the largest 3D
+// connected component.
+#include <array>
+#include <vector>
+
+#include "segmentation/Volume.h"
+
+namespace hepatica {
+
+struct PostProcessingParameters {
+  bool bottleneck = true;
+  double bottleneckRatio = 0.6;     ///< T_b of eq. 12
+  double outerAngleDeg = 135.0;     ///< T_c: vertices with a smaller object-side angle are no candidates
+  /// Our addition (see docs/segmentation.md): both ends of a neck must be
+  /// concave by at least this much (object-side angle > 180 + margin).
+  /// Without it eq. 12 also cuts across the short axis of any elongated
+  /// convex section (a 3:1 ellipse has eps ~ 0.3). < 0 disables.
+  double concavityMarginDeg = 10.0;
+  /// Our addition: the part cut off (the smaller side) may hold at most this
+  /// fraction of the contour's area, so a neck between two large liver parts
+  /// (a lobe) is never taken for a nodule. 0.5 = no limit.
+  double maxNoduleFraction = 0.3;
+  double minArcPixels = 60.0;       ///< the pair must be this far apart along the contour
+  double approxEpsilonPixels = 1.5; ///< approxPolyDP tolerance before the search
+  int maxCutsPerContour = 4;
+  bool interSlice = true;
+  /// T_s = base - perMM (D - 1), D = slice distance in mm.
+  double overlapBase = 0.8, overlapPerMM = 0.05;
+  bool fillHoles = true;
+  /// Holes larger than this (mm^2) stay open: the IVC enclosed by the liver
+  /// in a few slices is not liver, while the vessels inside it are. 0 = fill all (the paper).
+  double maxHoleAreaMM2 = 0;
+  bool largestComponent = true;
+};
+
+/// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
+double interSliceThreshold(const PostProcessingParameters& p, double sliceDistanceMM);
+
+/// Finds the best bottleneck of a closed polygon (decimated contour): the pair
+/// (i, j) with the smallest eps of eq. 12 among the candidates; false if none.
+using Polygon = std::vector<std::array<int, 2>>;
+bool findBottleneck(const Polygon& poly, const PostProcessingParameters& p, int& i, int& j,
+                    double* eps = nullptr);
+
+/// Bottleneck removal on one binary slice (nx*ny bytes, 0/1, in place):
+/// every nodule beyond a neck (the smaller side of the cut) is erased.
+/// Returns the number of cuts.
+int removeBottlenecks(uint8_t* slice, int nx, int ny, const PostProcessingParameters& p);
+
+/// Fills the holes of every 8-connected component of a binary slice (in
+/// place); with maxHolePixels > 0 only holes up to that many pixels.
+void fillHolesSlice(uint8_t* slice, int nx, int ny, double maxHolePixels = 0);
+
+/// §2.6.2 on a mask, in place: from the slice with the largest area walk up
+/// and down; a slice component survives only if it overlaps a kept component
+/// of the previous slice by more than T_s of the smaller of the two areas.
+void interSliceConstraint(Mask& mask, const PostProcessingParameters& p);
+
+/// Keeps the largest 6-connected component (in place); returns its size.
+size_t keepLargestComponent(Mask& mask);
+
+/// The whole stage: bottlenecks and holes per slice, the inter-slice
+/// constraint, the largest component. Slices run in parallel.
+void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads = 2);
+
+/// The paper's editing workflow: after the user erased e.g. the IVC on a few
+/// slices, re-run the inter-slice constraint, hole filling and the largest
+/// component (no bottleneck search: the user's cut is authoritative).
+void reapplyAnatomicalConstraints(Mask& mask, const PostProcessingParameters& p, int threads = 2);
+
+} // namespace hepatica

@@ -1,0 +1,412 @@
+#include "segmentation/LiverSegmentationPipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
+
+#include "scene/MarkupsNode.h"
+#include "scene/SegmentationNode.h"
+#include "scene/VolumeNode.h"
+
+namespace hepatica {
+
+// ---------------------------------------------------------------- presets
+
+LiverSegmentationParameters LiverSegmentationParameters::paper() {
+  LiverSegmentationParameters p;
+  p.graphCut.mode = GraphCutMode::Slice2D;
+  p.graphCut.neighbourhood = 8;
+  p.compensateWindow = false;
+  p.seedModel.covarianceScale = 1.0;
+  p.postProcessing.concavityMarginDeg = -1;  // the paper's eq. 12 and T_c only
+  p.postProcessing.maxNoduleFraction = 0.5;
+  p.postProcessing.maxHoleAreaMM2 = 0;
+  return p;
+}
+
+LiverSegmentationParameters LiverSegmentationParameters::best() {
+  LiverSegmentationParameters p = paper();
+  p.compensateWindow = true;
+  p.seedModel.covarianceScale = 4.0;
+  p.postProcessing.bottleneckRatio = 0.4;
+  p.postProcessing.maxNoduleFraction = 0.15;
+  p.postProcessing.maxHoleAreaMM2 = 0;  // 250 measured: VOE equal, ASD worse (docs)
+  return p;
+}
+
+// ---------------------------------------------------------------- JSON
+
+namespace {
+std::string modeName(GraphCutMode m) { return m == GraphCutMode::Slice2D ? "slice2d" : "volume3d"; }
+GraphCutMode modeFromName(const std::string& s) {
+  if (s == "slice2d") return GraphCutMode::Slice2D;
+  if (s == "volume3d") return GraphCutMode::Volume3D;
+  throw std::invalid_argument("graphCut.mode must be \"slice2d\" or \"volume3d\", not \"" + s + "\"");
+}
+
+// Reads j[key] into v when present; records the key as known.
+struct Reader {
+  const nlohmann::json& j;
+  std::string section;
+  std::vector<std::string> known;
+  template <class T>
+  void operator()(const char* key, T& v) {
+    known.push_back(key);
+    if (!j.contains(key)) return;
+    try {
+      v = j.at(key).get<T>();
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument("parameter " + section + key + ": " + e.what());
+    }
+  }
+  void finish() const {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (std::find(known.begin(), known.end(), it.key()) == known.end())
+        throw std::invalid_argument("unknown segmentation parameter \"" + section + it.key() + "\"");
+  }
+};
+
+template <class F>
+void readSection(const nlohmann::json& j, const char* name, F&& f) {
+  if (!j.contains(name)) return;
+  if (!j.at(name).is_object()) throw std::invalid_argument(std::string("parameter section ") + name + " must be an object");
+  Reader r{j.at(name), std::string(name) + ".", {}};
+  f(r);
+  r.finish();
+}
+} // namespace
+
+void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
+  const auto& s = p.seedModel;
+  const auto& a = p.anisotropy;
+  const auto& g = p.graphCut;
+  const auto& q = p.postProcessing;
+  j = nlohmann::json{
+      {"seedModel", {{"window", s.window}, {"covarianceFloor", s.covarianceFloor}, {"covarianceScale", s.covarianceScale}}},
+      {"mrl", {{"iterations", p.mrl.iterations}}},
+      {"anisotropy",
+       {{"window", a.window}, {"kernelRadius", a.kernelRadius}, {"lambda", a.lambda},
+        {"intensityScale", a.intensityScale}, {"flatTrace", a.flatTrace}}},
+      {"graphCut",
+       {{"mode", modeName(g.mode)}, {"neighbourhood", g.neighbourhood}, {"alpha", g.alpha},
+        {"noiseSigma", g.noiseSigma}, {"useAnisotropy", g.useAnisotropy}, {"seedRadius", g.seedRadius},
+        {"bandRadius", g.bandRadius}, {"bandLow", g.bandLow}, {"bandHigh", g.bandHigh}}},
+      {"postProcessing",
+       {{"bottleneck", q.bottleneck}, {"bottleneckRatio", q.bottleneckRatio}, {"outerAngleDeg", q.outerAngleDeg},
+        {"concavityMarginDeg", q.concavityMarginDeg}, {"maxNoduleFraction", q.maxNoduleFraction},
+        {"minArcPixels", q.minArcPixels},
+        {"approxEpsilonPixels", q.approxEpsilonPixels}, {"maxCutsPerContour", q.maxCutsPerContour},
+        {"interSlice", q.interSlice}, {"overlapBase", q.overlapBase}, {"overlapPerMM", q.overlapPerMM},
+        {"fillHoles", q.fillHoles}, {"maxHoleAreaMM2", q.maxHoleAreaMM2}, {"largestComponent", q.largestComponent}}},
+      {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}}},
+      {"seedCheck", {{"minHU", p.minSeedHU}, {"maxHU", p.maxSeedHU}}},
+      {"compensateWindow", p.compensateWindow},
+      {"threads", p.threads},
+      {"keepIntermediateMaps", p.keepIntermediateMaps},
+      {"computeSurface", p.computeSurface},
+      {"surface",
+       {{"maskSmoothingVoxels", p.surface.maskSmoothingVoxels}, {"smoothingIterations", p.surface.smoothingIterations},
+        {"passBand", p.surface.passBand}, {"targetVertices", p.surface.targetVertices}}}};
+}
+
+void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
+  if (!j.is_object()) throw std::invalid_argument("segmentation parameters must be a JSON object");
+  readSection(j, "seedModel", [&](Reader& r) {
+    r("window", p.seedModel.window);
+    r("covarianceFloor", p.seedModel.covarianceFloor);
+    r("covarianceScale", p.seedModel.covarianceScale);
+  });
+  readSection(j, "mrl", [&](Reader& r) { r("iterations", p.mrl.iterations); });
+  readSection(j, "anisotropy", [&](Reader& r) {
+    r("window", p.anisotropy.window);
+    r("kernelRadius", p.anisotropy.kernelRadius);
+    r("lambda", p.anisotropy.lambda);
+    r("intensityScale", p.anisotropy.intensityScale);
+    r("flatTrace", p.anisotropy.flatTrace);
+  });
+  readSection(j, "graphCut", [&](Reader& r) {
+    std::string mode = modeName(p.graphCut.mode);
+    r("mode", mode);
+    p.graphCut.mode = modeFromName(mode);
+    r("neighbourhood", p.graphCut.neighbourhood);
+    r("alpha", p.graphCut.alpha);
+    r("noiseSigma", p.graphCut.noiseSigma);
+    r("useAnisotropy", p.graphCut.useAnisotropy);
+    r("seedRadius", p.graphCut.seedRadius);
+    r("bandRadius", p.graphCut.bandRadius);
+    r("bandLow", p.graphCut.bandLow);
+    r("bandHigh", p.graphCut.bandHigh);
+  });
+  readSection(j, "postProcessing", [&](Reader& r) {
+    auto& q = p.postProcessing;
+    r("bottleneck", q.bottleneck);
+    r("bottleneckRatio", q.bottleneckRatio);
+    r("outerAngleDeg", q.outerAngleDeg);
+    r("concavityMarginDeg", q.concavityMarginDeg);
+    r("maxNoduleFraction", q.maxNoduleFraction);
+    r("minArcPixels", q.minArcPixels);
+    r("approxEpsilonPixels", q.approxEpsilonPixels);
+    r("maxCutsPerContour", q.maxCutsPerContour);
+    r("interSlice", q.interSlice);
+    r("overlapBase", q.overlapBase);
+    r("overlapPerMM", q.overlapPerMM);
+    r("fillHoles", q.fillHoles);
+    r("maxHoleAreaMM2", q.maxHoleAreaMM2);
+    r("largestComponent", q.largestComponent);
+  });
+  readSection(j, "voi", [&](Reader& r) {
+    r("threshold", p.voiThreshold);
+    r("marginMM", p.voiMarginMM);
+  });
+  readSection(j, "seedCheck", [&](Reader& r) {
+    r("minHU", p.minSeedHU);
+    r("maxHU", p.maxSeedHU);
+  });
+  readSection(j, "surface", [&](Reader& r) {
+    r("maskSmoothingVoxels", p.surface.maskSmoothingVoxels);
+    r("smoothingIterations", p.surface.smoothingIterations);
+    r("passBand", p.surface.passBand);
+    r("targetVertices", p.surface.targetVertices);
+  });
+  Reader top{j, "", {"seedModel", "mrl", "anisotropy", "graphCut", "postProcessing", "voi", "seedCheck", "surface"}};
+  top("compensateWindow", p.compensateWindow);
+  top("threads", p.threads);
+  top("keepIntermediateMaps", p.keepIntermediateMaps);
+  top("computeSurface", p.computeSurface);
+  top.finish();
+}
+
+// ---------------------------------------------------------------- helpers
+
+double LiverSegmentationResult::totalSeconds() const {
+  double t = 0;
+  for (const auto& s : timings) t += s.seconds;
+  return t;
+}
+
+nlohmann::json LiverSegmentationResult::report() const {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& s : timings) stages.push_back({{"stage", s.stage}, {"seconds", s.seconds}});
+  return {{"timings", stages},
+          {"totalSeconds", totalSeconds()},
+          {"voi", {{"lo", voi.lo}, {"hi", voi.hi}}},
+          {"noiseSigma", noiseSigma},
+          {"graphNodes", graphNodes},
+          {"liverVoxels", countNonZero(mask)}};
+}
+
+Volume<float> expandToGrid(const Volume<float>& voiMap, const Box& voi, int nx, int ny, int nz) {
+  Volume<float> out(nx, ny, nz, voiMap.spacing, 0.f);
+  if (voiMap.size()) paste(voiMap, voi, out);
+  return out;
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+class StageTimer {
+public:
+  StageTimer(LiverSegmentationResult& r, Progress& p) : r_(r), p_(p) {}
+  void begin(const std::string& name, double fraction) {
+    end();
+    p_.report(fraction, name);
+    name_ = name;
+    t0_ = Clock::now();
+  }
+  void end() {
+    if (name_.empty()) return;
+    r_.timings.push_back({name_, std::chrono::duration<double>(Clock::now() - t0_).count()});
+    name_.clear();
+  }
+
+private:
+  LiverSegmentationResult& r_;
+  Progress& p_;
+  std::string name_;
+  Clock::time_point t0_;
+};
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+void checkIsCT(const Volume<float>& ct) {
+  if (ct.size() == 0) throw std::invalid_argument("the CT volume is empty");
+  if (ct.nx < 9 || ct.ny < 9) throw std::invalid_argument("the CT slices are too small (need at least 9x9 voxels)");
+  const auto mm = std::minmax_element(ct.data.begin(), ct.data.end());
+  // Every abdominal CT shows air (outside the body, lungs, bowel gas) near
+  // -1000 HU; MR, PET or a labelmap do not have negative values at all.
+  if (*mm.first > -300.f || *mm.second > 40000.f)
+    throw std::invalid_argument("the volume does not look like a CT in Hounsfield units (values " + fmt(*mm.first) +
+                                " .. " + fmt(*mm.second) + "; a CT shows air near -1000 HU)");
+}
+
+std::vector<std::array<int, 3>> seedVoxels(const Volume<float>& ct, const ImageGeometry& g,
+                                           const std::vector<Vec3>& seedsLPS, const LiverSegmentationParameters& p) {
+  if (seedsLPS.empty()) throw std::invalid_argument("no seeds: place at least one seed inside the liver");
+  std::vector<std::array<int, 3>> out;
+  for (size_t i = 0; i < seedsLPS.size(); ++i) {
+    const Vec3& s = seedsLPS[i];
+    const Vec3 ijk = g.physicalToIndex(s);
+    const std::array<int, 3> v{int(std::lround(ijk[0])), int(std::lround(ijk[1])), int(std::lround(ijk[2]))};
+    const std::string name = "seed " + std::to_string(i + 1) + " (" + fmt(s[0]) + ", " + fmt(s[1]) + ", " + fmt(s[2]) + ")";
+    if (!ct.contains(v[0], v[1], v[2])) throw std::invalid_argument(name + " is outside the volume");
+    // Mean over the model window: a single voxel is too noisy to judge.
+    const int r = p.seedModel.window / 2;
+    double sum = 0;
+    int n = 0;
+    for (int y = std::max(0, v[1] - r); y <= std::min(ct.ny - 1, v[1] + r); ++y)
+      for (int x = std::max(0, v[0] - r); x <= std::min(ct.nx - 1, v[0] + r); ++x, ++n) sum += ct.at(x, y, v[2]);
+    const double hu = sum / n;
+    if (hu < p.minSeedHU || hu > p.maxSeedHU)
+      throw std::invalid_argument(name + " lies at " + fmt(hu) + " HU, outside the plausible liver range " +
+                                  fmt(p.minSeedHU) + " .. " + fmt(p.maxSeedHU) + " HU");
+    out.push_back(v);
+  }
+  return out;
+}
+} // namespace
+
+/// Bounding box (+ margin) of the region of prob > t 26-connected to a seed,
+/// found on a 2x2x1 max-pooled grid for speed.
+Box volumeOfInterest(const Volume<float>& prob, const std::vector<std::array<int, 3>>& seeds, double t,
+                     double marginMM) {
+  const int cx = (prob.nx + 1) / 2, cy = (prob.ny + 1) / 2, cz = prob.nz;
+  Mask coarse(cx, cy, cz, prob.spacing, 0);
+  for (int z = 0; z < prob.nz; ++z)
+    for (int y = 0; y < prob.ny; ++y)
+      for (int x = 0; x < prob.nx; ++x)
+        if (prob.at(x, y, z) > t) coarse.at(x / 2, y / 2, z) = 1;
+  std::vector<size_t> stack;
+  for (const auto& s : seeds) {
+    const size_t i = coarse.index(s[0] / 2, s[1] / 2, s[2]);
+    coarse.data[i] = 2;  // the seed's own window always counts
+    stack.push_back(i);
+  }
+  std::array<int, 3> lo{cx, cy, cz}, hi{-1, -1, -1};
+  while (!stack.empty()) {
+    const size_t i = stack.back();
+    stack.pop_back();
+    const int x = int(i % cx), y = int((i / cx) % cy), z = int(i / (size_t(cx) * cy));
+    lo = {std::min(lo[0], x), std::min(lo[1], y), std::min(lo[2], z)};
+    hi = {std::max(hi[0], x), std::max(hi[1], y), std::max(hi[2], z)};
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!coarse.contains(x + dx, y + dy, z + dz)) continue;
+          uint8_t& c = coarse.at(x + dx, y + dy, z + dz);
+          if (c == 1) {
+            c = 2;
+            stack.push_back(coarse.index(x + dx, y + dy, z + dz));
+          }
+        }
+  }
+  const int m[3] = {int(std::ceil(marginMM / prob.spacing[0])), int(std::ceil(marginMM / prob.spacing[1])),
+                    int(std::ceil(marginMM / prob.spacing[2]))};
+  Box b;
+  b.lo = {std::max(0, 2 * lo[0] - m[0]), std::max(0, 2 * lo[1] - m[1]), std::max(0, lo[2] - m[2])};
+  b.hi = {std::min(prob.nx, 2 * hi[0] + 2 + m[0]), std::min(prob.ny, 2 * hi[1] + 2 + m[1]),
+          std::min(prob.nz, hi[2] + 1 + m[2])};
+  return b;
+}
+
+LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometry& geometry,
+                                     const std::vector<Vec3>& seedsLPS, const LiverSegmentationParameters& p,
+                                     Progress& progress) {
+  LiverSegmentationResult r;
+  StageTimer timer(r, progress);
+  const int threads = resolveThreads(p.threads);
+  timer.begin("input checks", 0.0);
+  checkIsCT(ct);
+  const auto seeds = seedVoxels(ct, geometry, seedsLPS, p);
+
+  timer.begin("seed probability", 0.02);
+  Volume<float> prob = seedProbability(ct, seeds, p.seedModel, threads);
+
+  timer.begin("volume of interest", 0.15);
+  r.voi = volumeOfInterest(prob, seeds, p.voiThreshold, p.voiMarginMM);
+  const Box& voi = r.voi;
+  Volume<float> ctVoi = crop(ct, voi);
+  Volume<float> probVoi = crop(prob, voi);
+  prob = {};
+  std::vector<std::array<int, 3>> seedsVoi;
+  for (const auto& s : seeds) seedsVoi.push_back({s[0] - voi.lo[0], s[1] - voi.lo[1], s[2] - voi.lo[2]});
+
+  if (p.compensateWindow) dilateInPlane(probVoi, p.seedModel.window / 2, threads);
+
+  timer.begin("relaxation labeling", 0.2);
+  Volume<float> mrl = relaxationLabeling(probVoi, p.mrl, threads);
+
+  timer.begin("anisotropy", 0.35);
+  Volume<float> g;
+  if (p.graphCut.useAnisotropy) g = localAnisotropy(ctVoi, p.anisotropy, false, threads).g;
+
+  timer.begin("graph cut", 0.45);
+  GraphCutInfo info;
+  Mask cut = liverGraphCut(ctVoi, mrl, p.graphCut.useAnisotropy ? &g : nullptr, seedsVoi, p.graphCut, threads, &info);
+  r.noiseSigma = info.noiseSigma;
+  r.graphNodes = info.nodes;
+
+  timer.begin("post-processing", 0.75);
+  Mask liver = cut;
+  anatomicalPostProcessing(liver, p.postProcessing, threads);
+  if (countNonZero(liver) == 0)
+    throw std::invalid_argument("the segmentation is empty: check that the seeds lie inside the liver");
+  r.mask = Mask(ct.nx, ct.ny, ct.nz, ct.spacing, 0);
+  paste(liver, voi, r.mask);
+
+  if (p.computeSurface) {
+    timer.begin("surface", 0.85);
+    ImageGeometry sub = geometry;
+    sub.origin = geometry.indexToPhysical({double(voi.lo[0]), double(voi.lo[1]), double(voi.lo[2])});
+    Progress sp = progress.sub(0.85, 1.0);
+    r.surface = surfaceFromMask(imageFromMask(liver), sub, p.surface, sp);
+  }
+  timer.end();
+  if (p.keepIntermediateMaps) {
+    r.probability = std::move(probVoi);
+    r.mrl = std::move(mrl);
+    r.anisotropy = std::move(g);
+    r.graphCut = std::move(cut);
+  }
+  progress.report(1.0, "done");
+  return r;
+}
+
+LiverSegmentationResult segmentLiver(const VolumeNode& ct, const std::vector<Vec3>& seedsLPS,
+                                     const LiverSegmentationParameters& p, Progress& progress) {
+  vtkImageData* img = ct.imageData();
+  if (!img || !img->GetPointData()->GetScalars()) throw std::invalid_argument("the CT volume has no image data");
+  if (img->GetScalarType() == VTK_UNSIGNED_CHAR)
+    throw std::invalid_argument("the volume is 8-bit (a labelmap or screenshot?), not a CT in HU");
+  return segmentLiver(volumeFromNode(ct), ct.geometry(), seedsLPS, p, progress);
+}
+
+LiverSegmentationResult segmentLiver(const VolumeNode& ct, const MarkupsNode& seeds,
+                                     const LiverSegmentationParameters& p, Progress& progress) {
+  std::vector<Vec3> pts;
+  for (const auto& cp : seeds.points())
+    if (cp.status == PositionStatus::Defined) pts.push_back(cp.position);
+  return segmentLiver(ct, pts, p, progress);
+}
+
+vtkSmartPointer<SegmentationNode> liverSegmentationNode(const VolumeNode& ct, const Mask& mask,
+                                                        const std::string& segmentName) {
+  auto seg = vtkSmartPointer<SegmentationNode>::New();
+  int dims[3] = {mask.nx, mask.ny, mask.nz};
+  seg->setGrid(dims, ct.geometry());
+  const std::string id = seg->addSegment(segmentName, Color{0.86, 0.46, 0.2});
+  seg->setSegmentMask(id, imageFromMask(mask));
+  return seg;
+}
+
+} // namespace hepatica

@@ -1,0 +1,71 @@
+#pragma once
+// Stage 1 (paper §2.1, eq. 1): liver probability from local statistics.
+// Every voxel q gets F_q = [mu_q, sigma_q], the mean and standard deviation
+// of the CT over the in-plane N x N window around it (O(1) per voxel from
+// integral images). Each seed p gets a bivariate Gaussian fitted to the F_q
+// of the N x N patch around it; the liver probability is the maximum over
+// the seeds.
+#include <array>
+#include <vector>
+
+#include "segmentation/Volume.h"
+
+namespace hepatica {
+
+struct SeedModelParameters {
+  int window = 9; ///< N, odd: the window of the local statistics and the seed patch
+  /// Added to both variances of every seed's covariance, in HU^2 (units of
+  /// [mu, sigma]). It keeps a flat (noise-free) patch from giving a singular
+  /// covariance and widens over-confident models; 1 HU^2 is negligible
+  /// against the variances of a real CT patch (tens of HU^2).
+  double covarianceFloor = 1.0;
+  /// Multiplies every covariance (1 = the paper). Values > 1 make the model
+  /// tolerate the smooth parenchyma inhomogeneity the seeds did not sample.
+  double covarianceScale = 1.0;
+};
+
+/// Mean and (population) standard deviation over an in-plane window.
+struct LocalStatistics {
+  Volume<float> mean, stddev;
+};
+
+/// One seed's Gaussian over [mu, sigma].
+struct SeedGaussian {
+  std::array<double, 2> mean{0, 0};
+  std::array<double, 4> covariance{0, 0, 0, 0};  ///< row-major 2x2, after regularisation
+  std::array<double, 4> inverse{0, 0, 0, 0};
+  double determinant = 0;
+  /// exp(-d^2/2) with d the Mahalanobis distance: the density divided by its peak.
+  double normalisedDensity(double mu, double sigma) const;
+  /// Eq. 1 as written (1/(2 pi |S|^1/2) exp(...)).
+  double density(double mu, double sigma) const;
+};
+
+/// Local statistics of one slice (`in` has nx*ny values) into mean/stddev.
+/// The window is clipped at the slice border (fewer samples there). Sums are
+/// in double after subtracting the slice's first value, so sigma keeps full
+/// precision even for large HU offsets (no catastrophic cancellation).
+void localStatisticsSlice(const float* in, int nx, int ny, int window, float* mean, float* stddev);
+LocalStatistics localStatistics(const Volume<float>& ct, int window, int threads = 2);
+
+/// Fits the model of one seed (voxel index, rounded) from local statistics.
+SeedGaussian fitSeedGaussian(const LocalStatistics& stats, const std::array<int, 3>& seed,
+                             const SeedModelParameters& params);
+
+/// P*(F_q) normalised to [0, 1]: each seed's Gaussian is divided by its own
+/// peak value 1/(2 pi |S|^1/2), i.e. P_i = exp(-d_i^2/2), then the maximum
+/// over seeds is taken. So a voxel whose statistics equal a seed's mean gets
+/// exactly 1; all seeds count equally whatever the spread of their patch.
+/// Only voxels inside `box` are computed; the rest of the output is 0.
+Volume<float> seedProbability(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
+                              const SeedModelParameters& params, int threads = 2,
+                              const Box* box = nullptr);
+
+/// In-plane grey dilation (max over a (2r+1) x (2r+1) square), in place.
+/// With r = N/2 it undoes the erosion the N x N window causes: a voxel whose
+/// window straddles the liver border gets a foreign mean and ~0 probability,
+/// so the raw map stops N/2 voxels inside the liver (our addition, see
+/// docs/segmentation.md; off in the paper preset).
+void dilateInPlane(Volume<float>& v, int radius, int threads = 2);
+
+} // namespace hepatica

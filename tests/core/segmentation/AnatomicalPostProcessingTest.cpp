@@ -1,0 +1,105 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "SegTestUtil.h"
+#include "segmentation/AnatomicalPostProcessing.h"
+
+using namespace hepatica;
+using namespace segtest;
+
+namespace {
+int area(const cv::Mat& m) { return cv::countNonZero(m); }
+} // namespace
+
+TEST(PostProcessing, BottleneckCutRemovesANoduleOnAThinNeck) {
+  cv::Mat s = cv::Mat::zeros(200, 260, CV_8U);
+  cv::circle(s, {90, 100}, 60, cv::Scalar(1), cv::FILLED);        // liver section
+  cv::circle(s, {200, 100}, 28, cv::Scalar(1), cv::FILLED);       // nodule (e.g. IVC / stomach)
+  cv::rectangle(s, cv::Rect(145, 94, 30, 12), cv::Scalar(1), cv::FILLED);  // neck 12 px wide
+  PostProcessingParameters p;
+  const int before = area(s);
+  EXPECT_GE(removeBottlenecks(s.data, s.cols, s.rows, p), 1);
+  EXPECT_EQ(s.at<uint8_t>(100, 200), 0);      // nodule centre gone
+  EXPECT_EQ(s.at<uint8_t>(100, 90), 1);       // liver kept
+  EXPECT_GT(area(s), before - int(3.1416 * 28 * 28) - 600);
+  EXPECT_NEAR(area(s), 3.1416 * 60 * 60, 600);
+}
+
+TEST(PostProcessing, ConvexShapesAreKeptWhole) {
+  cv::Mat s = cv::Mat::zeros(200, 300, CV_8U);
+  cv::circle(s, {80, 100}, 60, cv::Scalar(1), cv::FILLED);
+  cv::ellipse(s, {220, 100}, {70, 22}, 0, 0, 360, cv::Scalar(1), cv::FILLED);  // 3:1 ellipse, eps ~ 0.3
+  const cv::Mat before = s.clone();
+  EXPECT_EQ(removeBottlenecks(s.data, s.cols, s.rows, PostProcessingParameters{}), 0);
+  EXPECT_EQ(area(s), area(before));
+}
+
+TEST(PostProcessing, HolesAreFilled) {
+  cv::Mat s = cv::Mat::zeros(60, 60, CV_8U);
+  cv::circle(s, {30, 30}, 20, cv::Scalar(1), cv::FILLED);
+  cv::circle(s, {30, 30}, 5, cv::Scalar(0), cv::FILLED);  // a vessel
+  fillHolesSlice(s.data, s.cols, s.rows);
+  EXPECT_EQ(s.at<uint8_t>(30, 30), 1);
+  EXPECT_EQ(s.at<uint8_t>(2, 2), 0);
+}
+
+TEST(PostProcessing, InterSliceThreshold) {
+  PostProcessingParameters p;
+  EXPECT_NEAR(interSliceThreshold(p, 1.0), 0.8, 1e-12);
+  EXPECT_NEAR(interSliceThreshold(p, 3.0), 0.7, 1e-12);
+}
+
+TEST(PostProcessing, InterSliceConstraintDropsADetachedContour) {
+  // A cylinder through all slices plus a blob that appears from slice 5 on
+  // away from it, and a blob overlapping the cylinder only slightly.
+  Mask m = maskOf(60, 60, 10, [](int x, int y, int z) {
+    const bool cyl = (x - 20) * (x - 20) + (y - 30) * (y - 30) <= 100;
+    const bool far = z >= 5 && (x - 48) * (x - 48) + (y - 30) * (y - 30) <= 25;
+    return cyl || far;
+  }, {1, 1, 1});
+  // Make slice 3 the largest so the walk starts there.
+  for (int y = 15; y < 45; ++y)
+    for (int x = 5; x < 35; ++x)
+      if ((x - 20) * (x - 20) + (y - 30) * (y - 30) <= 196) m.at(x, y, 3) = 1;
+  interSliceConstraint(m, PostProcessingParameters{});
+  EXPECT_EQ(m.at(48, 30, 7), 0);  // detached blob dropped
+  EXPECT_EQ(m.at(20, 30, 9), 1);  // cylinder kept up to the top
+  EXPECT_EQ(m.at(20, 30, 0), 1);
+}
+
+TEST(PostProcessing, LargestComponentAndReapply) {
+  Mask m = maskOf(30, 30, 6, [](int x, int y, int z) {
+    return (x < 12 && y < 12) || (x > 25 && y > 25 && z == 2);
+  });
+  // Erase a hole in one slice: reapply fills it and drops the small island.
+  m.at(5, 5, 3) = 0;
+  reapplyAnatomicalConstraints(m, PostProcessingParameters{}, 2);
+  EXPECT_EQ(m.at(5, 5, 3), 1);
+  EXPECT_EQ(m.at(27, 27, 2), 0);
+  EXPECT_EQ(keepLargestComponent(m), size_t(12 * 12 * 6));
+}
+
+TEST(PostProcessing, FullStageDeterministic) {
+  Mask m = maskOf(80, 80, 8, [](int x, int y, int z) {
+    return (x - 40) * (x - 40) + (y - 40) * (y - 40) < 900 - 20 * z || (x > 70 && y > 70);
+  });
+  Mask a = m, b = m;
+  anatomicalPostProcessing(a, PostProcessingParameters{}, 1);
+  anatomicalPostProcessing(b, PostProcessingParameters{}, 3);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_EQ(a.at(75, 75, 3), 0);
+  EXPECT_EQ(a.at(40, 40, 3), 1);
+}
+
+TEST(PostProcessing, HoleSizeLimitKeepsLargeHolesOpen) {
+  cv::Mat s = cv::Mat::zeros(100, 100, CV_8U);
+  cv::circle(s, {50, 50}, 40, cv::Scalar(1), cv::FILLED);
+  cv::circle(s, {35, 50}, 3, cv::Scalar(0), cv::FILLED);   // vessel: ~29 px
+  cv::circle(s, {62, 50}, 12, cv::Scalar(0), cv::FILLED);  // IVC-sized: ~450 px
+  fillHolesSlice(s.data, s.cols, s.rows, 200);
+  EXPECT_EQ(s.at<uint8_t>(50, 35), 1);
+  EXPECT_EQ(s.at<uint8_t>(50, 62), 0);
+  EXPECT_EQ(s.at<uint8_t>(1, 1), 0);
+}
