@@ -1,6 +1,9 @@
-// Phantom generation time. Run:
+// Phantom generation time (wall; process CPU of all threads as a counter).
+// Run, e.g.:
 //   build-phantom/bin/hepatica_bench_phantom --benchmark_repetitions=5 \
 //       --benchmark_report_aggregates_only=true
+#include <ctime>
+
 #include <benchmark/benchmark.h>
 
 #include "phantom/AbdominalPhantom.h"
@@ -14,7 +17,10 @@ void generate(benchmark::State& state, std::array<int, 3> size, hepatica::Vec3 s
   size_t voxels = 0;
   for (auto _ : state) {
     o.seed++;
+    // Process CPU time (all threads): wall time alone hides a loaded machine.
+    const std::clock_t c0 = std::clock();
     auto ph = hepatica::generatePhantom(o);
+    state.counters["processCPU_s"] = double(std::clock() - c0) / CLOCKS_PER_SEC;
     benchmark::DoNotOptimize(ph.ct.GetPointer());
     voxels = size_t(size[0]) * size[1] * size[2];
     state.counters["liverML"] = ph.liverVolumeML;

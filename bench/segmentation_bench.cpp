@@ -11,6 +11,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <map>
+
+#include <nlohmann/json.hpp>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -21,6 +25,7 @@
 #include "io/SegmentationIO.h"
 #include "io/VolumeIO.h"
 #include "phantom/AbdominalPhantom.h"
+#include "phantom/PhantomAnatomy.h"
 #include "scene/SegmentationNode.h"
 #include "scene/VolumeNode.h"
 #include "segmentation/LiverSegmentationPipeline.h"
@@ -296,6 +301,58 @@ int totalseg(const std::string& dir) {
   return 0;
 }
 
+// Error attribution on one phantom (generated with the organ map): false
+// positives and false negatives per phantom organ, so each change can be
+// traced to the anatomy it fixes or breaks.
+//   --diagnose SEED NOISE SLICE_MM [--params P.json] [--preset paper]
+int diagnose(int argc, char** argv, int at) {
+  Case c;
+  c.seed = std::stoull(argv[at + 1]);
+  c.noise = std::stod(argv[at + 2]);
+  c.sliceMM = std::stod(argv[at + 3]);
+  c.spacing = {0.75, 0.75, c.sliceMM};
+  c.size = {384, 384, int(240.0 / c.sliceMM)};
+  auto p = LiverSegmentationParameters::best();
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (!std::strcmp(argv[i], "--preset") && !std::strcmp(argv[i + 1], "paper")) p = LiverSegmentationParameters::paper();
+  }
+  for (int i = 1; i + 1 < argc; ++i)
+    if (!std::strcmp(argv[i], "--params")) {
+      std::ifstream f(argv[i + 1]);
+      nlohmann::json j = nlohmann::json::parse(f);
+      nlohmann::json cur = p;
+      cur.merge_patch(j);
+      p = cur.get<LiverSegmentationParameters>();
+    }
+  p.computeSurface = false;
+  PhantomOptions o;
+  o.seed = c.seed;
+  o.noiseSigma = c.noise;
+  o.size = c.size;
+  o.spacing = c.spacing;
+  o.organMap = true;
+  Phantom ph = generatePhantom(o);
+  const Mask ref = referenceMask(*ph.liverLabel, {c.spacing[0], c.spacing[1], c.spacing[2]});
+  const uint8_t* organ = static_cast<const uint8_t*>(ph.organs->layer(0)->GetScalarPointer());
+  auto r = segmentLiver(*ph.ct, ph.seeds, p);
+  const auto m = evaluate(r.mask, ref);
+  std::printf("VOE %.2f RVD %.2f ASD %.2f RMSD %.2f MSD %.1f score %.1f time %.2f s delta %.1f\n", m.voe, m.rvd, m.asd,
+              m.rmsd, m.msd, m.scores.total, r.totalSeconds(), r.noiseSigma);
+  std::map<int, size_t> fp, fn;
+  size_t nfp = 0, nfn = 0;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    if (r.mask.data[i] && !ref.data[i]) ++fp[organ[i]], ++nfp;
+    if (!r.mask.data[i] && ref.data[i]) ++fn[organ[i]], ++nfn;
+  }
+  std::printf("FP %zu:", nfp);
+  for (auto& [k, v] : fp) std::printf(" %s %zu", phantom::organName(phantom::Organ(k)), v);
+  std::printf("\nFN %zu:", nfn);
+  for (auto& [k, v] : fn) std::printf(" %s %zu", phantom::organName(phantom::Organ(k)), v);
+  std::printf("\n");
+  for (const auto& t : r.timings) std::printf("  %s %.2f s\n", t.stage.c_str(), t.seconds);
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -308,6 +365,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--accuracy")) return accuracy(quick, only);
     if (!std::strcmp(argv[i], "--totalseg") && i + 1 < argc) return totalseg(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--diagnose") && i + 3 < argc) return diagnose(argc, argv, i);
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

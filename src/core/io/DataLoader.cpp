@@ -26,6 +26,13 @@ std::string baseName(const std::string& path) {
   return name.empty() ? std::string("data") : name;
 }
 
+bool looksLikeLabelmapName(const std::string& name) {
+  const std::string n = detail::lower(name);
+  for (const char* word : {"seg", "label", "mask"})
+    if (n.find(word) != std::string::npos) return true;
+  return false;
+}
+
 // A volume whose values are all small non-negative integers is most likely a labelmap.
 bool looksLikeCT(const VolumeNode& v) {
   double range[2];
@@ -52,6 +59,10 @@ std::vector<vtkSmartPointer<Node>> loadDataFile(const std::string& path, Progres
   const std::string name = baseName(path);
   switch (detectFileKind(path)) {
   case FileKind::Volume:
+    // Plain labelmaps look like any volume; their names usually say what they are.
+    if (looksLikeLabelmapName(name)) nodes.push_back(readSegmentation(path));
+    else nodes.push_back(readVolume(path));
+    break;
   case FileKind::DicomDirectory: nodes.push_back(readVolume(path)); break;
   case FileKind::Segmentation: nodes.push_back(readSegmentation(path)); break;
   case FileKind::Model: nodes.push_back(readModel(path)); break;

@@ -16,8 +16,10 @@ class Scene;
 namespace hepatica::io {
 
 /// Reads a volume, DICOM folder, segmentation, mesh or markups file into new
-/// nodes that are not in any scene (safe on a worker thread). Scene bundles
-/// are loaded with loadScene() instead. Throws IOError.
+/// nodes that are not in any scene (safe on a worker thread). A volume file
+/// whose name contains "seg", "label" or "mask" is read as a labelmap
+/// segmentation (each label a segment). Scene bundles are loaded with
+/// loadScene() instead. Throws IOError.
 std::vector<vtkSmartPointer<Node>> loadDataFile(const std::string& path, Progress& progress = noProgress());
 
 /// Adds loaded nodes to the scene with display nodes and sensible defaults:

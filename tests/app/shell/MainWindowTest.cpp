@@ -20,6 +20,9 @@
 #include "shell/MainWindow.h"
 #include "shell/Module.h"
 #include "shell/TaskRunner.h"
+#include "views/SliceView.h"
+#include "views/ViewLayout.h"
+#include <QPushButton>
 
 using namespace hepatica;
 
@@ -140,4 +143,51 @@ TEST(MainWindow, ApplicationScreenshotShowsTheDemoCase) {
   for (int y = 0; y < image.height(); y += 7)
     for (int x = 0; x < image.width(); x += 7) colours.insert(image.pixel(x, y));
   EXPECT_GT(colours.size(), 50);
+}
+
+// The whole path a user takes: Markups module, Place, click in the axial view.
+TEST(MainWindow, ClickingInTheAxialViewInPlaceModeAddsAMarkupThere) {
+  auto dir = test::tempDir("mainwindow-place");
+  const std::string path = writeSmallVolume(dir);
+  MainWindow window;
+  window.setNonInteractive(true);
+  window.loadModules({moduleDir()});
+  window.resize(1400, 900);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  window.openFiles({QString::fromStdString(path)});
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  window.scene()->setLayout("singleSlice");
+  QCoreApplication::processEvents();
+
+  window.selectModule("Markups");
+  auto* place = window.findChild<QPushButton*>("placeButton");
+  ASSERT_NE(place, nullptr);
+  place->click();
+  ASSERT_TRUE(place->isChecked());
+
+  SliceView* axial = window.views()->sliceView("axial");
+  ASSERT_NE(axial, nullptr);
+  ASSERT_TRUE(axial->isVisible());
+  const QPoint click(axial->width() / 2 + 13, axial->height() / 2 - 7);
+  const Vec3 expected = axial->widgetToLPS(click);
+  QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, click);
+  QCoreApplication::processEvents();
+
+  auto markups = window.scene()->nodesOfType<MarkupsNode>();
+  ASSERT_EQ(markups.size(), 1u);
+  ASSERT_EQ(markups.front()->pointCount(), 1);
+  const Vec3 placed = markups.front()->point(0).position;
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(placed[a], expected[a], 1e-6) << "axis " << a;
+  // On the axial plane shown, and inside the volume's footprint.
+  EXPECT_NEAR(placed[2], axial->sliceOffset(), 1e-6);
+  auto* volume = window.scene()->nodesOfType<VolumeNode>().front();
+  auto b = volume->physicalBounds();
+  EXPECT_GT(placed[0], b[0] - 1);
+  EXPECT_LT(placed[0], b[1] + 1);
+
+  // Undo takes the point away again.
+  window.scene()->undoStack().undo();
+  EXPECT_EQ(markups.front()->pointCount(), 0);
 }

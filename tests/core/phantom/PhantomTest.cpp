@@ -244,32 +244,6 @@ TEST_F(DefaultPhantom, IntrahepaticVesselsAreInTheLabelAndBright) {
   EXPECT_EQ(portalOutsideLabelled, size_t(0));
 }
 
-TEST_F(DefaultPhantom, SeedsLieDeepInParenchymaOfBothLobes) {
-  const Grid g(ph());
-  ASSERT_EQ(ph().seeds.size(), 2u);
-  EXPECT_LT(ph().seeds[0][0], -40.0); // right lobe: patient's right
-  EXPECT_GT(ph().seeds[1][0], 0.0);   // left lobe: left of the midline
-  for (const Vec3& s : ph().seeds) {
-    const auto c = g.index(s);
-    ASSERT_TRUE(g.inside(c[0], c[1], c[2]));
-    EXPECT_EQ(g.organ[g.at(c[0], c[1], c[2])], uint8_t(Organ::Liver));
-    // Every voxel centre within 10 mm is labelled liver; within 3 mm is parenchyma.
-    const Vec3& sp = g.g.spacing;
-    const int r = int(std::ceil(10 / sp[0])), rz = int(std::ceil(10 / sp[2]));
-    for (int c2 = -rz; c2 <= rz; ++c2)
-      for (int b = -r; b <= r; ++b)
-        for (int a = -r; a <= r; ++a) {
-          const Vec3 p = g.g.indexToPhysical({double(c[0] + a), double(c[1] + b), double(c[2] + c2)});
-          const double d = phantom::norm(phantom::sub(p, s));
-          if (d > 10) continue;
-          ASSERT_TRUE(g.inside(c[0] + a, c[1] + b, c[2] + c2));
-          const size_t v = g.at(c[0] + a, c[1] + b, c[2] + c2);
-          ASSERT_EQ(g.label[v], 1) << "label boundary within " << d << " mm of seed";
-          if (d <= 3) EXPECT_EQ(g.organ[v], uint8_t(Organ::Liver));
-        }
-  }
-}
-
 namespace {
 
 /// Voxels of `organ` face-adjacent to the liver label (the label dilated by
@@ -290,16 +264,64 @@ std::pair<size_t, double> contactWithLiver(const Grid& g, Organ organ) {
   return {n, n ? sum / double(n) : 0.0};
 }
 
-} // namespace
+/// Seeds: one per lobe, every voxel within 10 mm labelled, parenchyma within 3 mm.
+void expectSeedsDeepInBothLobes(const Phantom& p) {
+  const Grid g(p);
+  ASSERT_EQ(p.seeds.size(), 2u);
+  EXPECT_LT(p.seeds[0][0], -40.0); // right lobe: patient's right
+  EXPECT_GT(p.seeds[1][0], 0.0);   // left lobe: left of the midline
+  for (const Vec3& s : p.seeds) {
+    const auto c = g.index(s);
+    ASSERT_TRUE(g.inside(c[0], c[1], c[2]));
+    EXPECT_EQ(g.organ[g.at(c[0], c[1], c[2])], uint8_t(Organ::Liver));
+    // Every voxel centre within 10 mm is labelled liver; within 3 mm is parenchyma.
+    const Vec3& sp = g.g.spacing;
+    const int r = int(std::ceil(10 / sp[0])), rz = int(std::ceil(10 / sp[2]));
+    for (int c2 = -rz; c2 <= rz; ++c2)
+      for (int b = -r; b <= r; ++b)
+        for (int a = -r; a <= r; ++a) {
+          const Vec3 q = g.g.indexToPhysical({double(c[0] + a), double(c[1] + b), double(c[2] + c2)});
+          const double d = phantom::norm(phantom::sub(q, s));
+          if (d > 10) continue;
+          ASSERT_TRUE(g.inside(c[0] + a, c[1] + b, c[2] + c2));
+          const size_t v = g.at(c[0] + a, c[1] + b, c[2] + c2);
+          ASSERT_EQ(g.label[v], 1) << "label boundary within " << d << " mm of seed";
+          if (d <= 3) EXPECT_EQ(g.organ[v], uint8_t(Organ::Liver));
+        }
+  }
+}
 
-TEST_F(DefaultPhantom, SpleenAndStomachTouchTheLiverWithSimilarIntensity) {
-  const Grid g(ph());
+/// Spleen and stomach touch the liver with CT numbers within 30 HU of it.
+void expectNeighboursTouchTheLiver(const Phantom& p) {
+  const Grid g(p);
   for (Organ o : {Organ::Spleen, Organ::Stomach}) {
     const auto [n, hu] = contactWithLiver(g, o);
     EXPECT_GT(n, size_t(200)) << phantom::organName(o) << " does not touch the liver";
     EXPECT_NEAR(hu, PhantomOptions{}.liverHU, 30.0) << phantom::organName(o);
   }
 }
+
+} // namespace
+
+TEST_F(DefaultPhantom, SeedsLieDeepInParenchymaOfBothLobes) { expectSeedsDeepInBothLobes(ph()); }
+
+TEST_F(DefaultPhantom, SpleenAndStomachTouchTheLiverWithSimilarIntensity) { expectNeighboursTouchTheLiver(ph()); }
+
+class OtherSeeds : public ::testing::TestWithParam<uint64_t> {};
+
+TEST_P(OtherSeeds, KeepTheHardPartsAndValidSeeds) {
+  PhantomOptions o;
+  o.seed = GetParam();
+  o.tumourCount = 3;
+  const Phantom p = generatePhantom(o);
+  EXPECT_GT(p.liverVolumeML, 1200);
+  EXPECT_LT(p.liverVolumeML, 1900);
+  EXPECT_EQ(p.tumours.size(), 3u);
+  expectSeedsDeepInBothLobes(p);
+  expectNeighboursTouchTheLiver(p);
+}
+
+INSTANTIATE_TEST_SUITE_P(Phantom, OtherSeeds, ::testing::Values(2, 7));
 
 TEST_F(DefaultPhantom, TumoursAreDarkAndInsideTheLabel) {
   const Grid g(ph());
