@@ -15,4 +15,4 @@ target_link_libraries(hepatica_bench_evaluation PRIVATE hepatica_core benchmark:
 
 # Liver segmentation speed and accuracy (segmentation engineer; docs/segmentation.md).
 add_executable(hepatica_bench_segmentation segmentation_bench.cpp)
-target_link_libraries(hepatica_bench_segmentation PRIVATE hepatica_core benchmark::benchmark)
+target_link_libraries(hepatica_bench_segmentation PRIVATE hepatica_core benchmark::benchmark ${VTK_LIBRARIES})

@@ -15,6 +15,9 @@
 #include <map>
 
 #include <nlohmann/json.hpp>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkUnsignedCharArray.h>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -301,6 +304,45 @@ int totalseg(const std::string& dir) {
   return 0;
 }
 
+// Per-slice error counts and PNGs (grey CT, red = false positive, blue =
+// false negative, green = reference border) of the worst slices.
+void writeErrorSlices(const Volume<float>& ct, const Mask& seg, const Mask& ref, const uint8_t* organ,
+                      const std::string& dir) {
+  std::vector<std::pair<size_t, int>> err;
+  for (int z = 0; z < ct.nz; ++z) {
+    size_t fp = 0, fn = 0;
+    for (size_t i = z * ct.sliceSize(); i < (z + 1) * ct.sliceSize(); ++i) {
+      fp += seg.data[i] && !ref.data[i];
+      fn += !seg.data[i] && ref.data[i];
+    }
+    if (fp + fn > 0) std::printf("z %d fp %zu fn %zu\n", z, fp, fn);
+    err.push_back({fp + fn, z});
+  }
+  std::sort(err.rbegin(), err.rend());
+  for (int k = 0; k < 6 && k < int(err.size()); ++k) {
+    const int z = err[size_t(k)].second;
+    auto img = vtkSmartPointer<vtkImageData>::New();
+    img->SetDimensions(ct.nx, ct.ny, 1);
+    img->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+    auto* px = static_cast<uint8_t*>(img->GetScalarPointer());
+    for (int y = 0; y < ct.ny; ++y)
+      for (int x = 0; x < ct.nx; ++x) {
+        const size_t i = ct.index(x, y, z);
+        const uint8_t g = uint8_t(std::clamp((ct.data[i] + 60.f) * 255.f / 300.f, 0.f, 255.f));
+        uint8_t c[3] = {g, g, g};
+        if (seg.data[i] && !ref.data[i]) c[0] = 255, c[1] = 0, c[2] = 0;
+        if (!seg.data[i] && ref.data[i]) c[0] = 0, c[1] = 0, c[2] = 255;
+        if (seg.data[i] && ref.data[i]) c[0] = g / 2, c[1] = uint8_t(std::min(255, g / 2 + 60)), c[2] = g / 2;
+        // PNG rows run top-down; flip so anterior (small y) is at the top.
+        std::copy(c, c + 3, px + 3 * (size_t(ct.ny - 1 - y) * ct.nx + x));
+      }
+    auto w = vtkSmartPointer<vtkPNGWriter>::New();
+    w->SetInputData(img);
+    w->SetFileName((dir + "/slice" + std::to_string(z) + ".png").c_str());
+    w->Write();
+  }
+}
+
 // Error attribution on one phantom (generated with the organ map): false
 // positives and false negatives per phantom organ, so each change can be
 // traced to the anatomy it fixes or breaks.
@@ -350,6 +392,9 @@ int diagnose(int argc, char** argv, int at) {
   for (auto& [k, v] : fn) std::printf(" %s %zu", phantom::organName(phantom::Organ(k)), v);
   std::printf("\n");
   for (const auto& t : r.timings) std::printf("  %s %.2f s\n", t.stage.c_str(), t.seconds);
+  const Volume<float> ct = volumeFromNode(*ph.ct);
+  for (int i = 1; i + 1 < argc; ++i)
+    if (!std::strcmp(argv[i], "--png")) writeErrorSlices(ct, r.mask, ref, organ, argv[i + 1]);
   return 0;
 }
 

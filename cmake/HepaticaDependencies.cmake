@@ -23,3 +23,22 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
 # Segmentation: OpenCV for contours, libmaxflow (Boykov-Kolmogorov v3) for the graph cut.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
+
+# Surface preparation (src/core/mesh/CgalMeshOps.cpp only): CGAL 5.5's
+# header-only Polygon_mesh_processing (GPL-3, as the project), with Eigen 3
+# for the sparse solves of hole fairing.
+find_package(CGAL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(CGAL_Eigen3_support)
+
+# Spherical mapping (src/core/mapping): Eigen 3 and SuiteSparse CHOLMOD for
+# the sparse Cholesky solves (Debian libsuitesparse-dev). Mapping engineer.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+if(NOT TARGET Hepatica::CHOLMOD)
+  add_library(Hepatica::CHOLMOD INTERFACE IMPORTED)
+  set_target_properties(Hepatica::CHOLMOD PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}"
+    INTERFACE_LINK_LIBRARIES "${CHOLMOD_LIBRARY}")
+endif()

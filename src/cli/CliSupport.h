@@ -48,5 +48,6 @@ void addConvertCommand(CLI::App& app, int& exitCode);
 void addPhantomCommand(CLI::App& app, int& exitCode);
 void addDemoCommand(CLI::App& app, int& exitCode);
 void addEvaluateCommand(CLI::App& app, int& exitCode);
+void addSurfaceCommand(CLI::App& app, int& exitCode);
 
 } // namespace hepatica::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   hepatica::cli::addPhantomCommand(app, exitCode);
   hepatica::cli::addDemoCommand(app, exitCode);
   hepatica::cli::addEvaluateCommand(app, exitCode);
+  hepatica::cli::addSurfaceCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

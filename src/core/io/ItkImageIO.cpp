@@ -221,6 +221,29 @@ NiftiPeek peekNifti(const std::string& path) {
   return p;
 }
 
+/// ITK's NIfTI reader aborts (vnl assert) on non-finite geometry fields.
+void checkNiftiFinite(const std::string& path) {
+  unsigned char h[348];
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) return;
+  const int n = gzread(f, h, sizeof(h));
+  gzclose(f);
+  if (n != int(sizeof(h))) return;  // ITK reports short headers itself
+  int32_t size;
+  std::memcpy(&size, h, 4);
+  const bool swap = size != 348;
+  auto finite = [&](int offset) {
+    float v;
+    std::memcpy(&v, h + offset, 4);
+    if (swap) v = swapped(v);
+    return std::isfinite(v);
+  };
+  for (int off = 76; off < 108; off += 4)  // pixdim[8]
+    if (!finite(off)) throw IOError(path, "invalid NIfTI header (non-finite voxel size)");
+  for (int off = 256; off < 328; off += 4)  // quatern_b..qoffset_z, srow_x..z
+    if (!finite(off)) throw IOError(path, "invalid NIfTI header (non-finite orientation)");
+}
+
 /// Geometry from the sform (RAS -> LPS) when it is a rotation times a scale.
 bool sformGeometry(const NiftiPeek& p, ImageGeometry& g) {
   if (!p.valid || p.sformCode <= 0) return false;
@@ -259,6 +282,7 @@ void checkNiftiSize(const std::string& path, const NiftiPeek& p, std::uint64_t b
 
 RawImage readWithIO(itk::ImageIOBase* io, const std::string& path, std::uint64_t maxBytes) {
   io->SetFileName(path);
+  if (dynamic_cast<itk::NiftiImageIO*>(io)) checkNiftiFinite(path);
   if (!io->CanReadFile(path.c_str())) throw IOError(path, "not a valid " + std::string(io->GetNameOfClass()) + " file (bad or unrecognised header)");
   io->ReadImageInformation();
   const std::vector<size_t> dims = volumeDimensions(io, path);

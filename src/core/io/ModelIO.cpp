@@ -1,5 +1,7 @@
 #include "io/ModelIO.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -119,11 +121,24 @@ void requireBytes(const std::string& path, long double needed, std::uintmax_t av
                             std::to_string(available) + ")");
 }
 
+std::string wholeFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+/// Text formats with NUL bytes crash or stall VTK's parsers (found by fuzzing).
+void requireNoNul(const std::string& text, const std::string& path) {
+  if (text.find('\0') != std::string::npos) throw IOError(path, "text file contains binary (NUL) bytes");
+}
+
 void checkStl(const std::string& path) {
   const std::string head = detail::readPrefix(path, 84);
   const std::uintmax_t size = fileSize(path);
-  const bool ascii = detail::lower(head.substr(0, 5)) == "solid" && detail::readPrefix(path, 512).find("facet") != std::string::npos;
-  if (ascii) return;
+  // Like VTK, treat the file as binary as soon as its start holds non-text bytes.
+  const std::string start = detail::readPrefix(path, 256);
+  const bool text = std::all_of(start.begin(), start.end(), [](char c) { return (unsigned char)c >= 32 ? (unsigned char)c < 127 : std::isspace((unsigned char)c) != 0; });
+  const bool ascii = text && detail::lower(head.substr(0, 5)) == "solid" && detail::readPrefix(path, 512).find("facet") != std::string::npos;
+  if (ascii) return requireNoNul(wholeFile(path), path);
   if (head.size() < 84) throw IOError(path, "truncated file (binary STL shorter than its 84-byte header)");
   uint32_t n;
   std::memcpy(&n, head.data() + 80, 4);
@@ -139,6 +154,7 @@ int plyTypeSize(const std::string& t) {
 }
 
 struct PlyProperty {
+  std::string name;
   int size = 0;       // scalar size, or the list's item size
   int countSize = 0;  // > 0 for lists
 };
@@ -166,12 +182,15 @@ std::vector<PlyElement> parsePlyHeader(const std::string& header, std::string& f
     } else if (key == "property") {
       if (elements.empty()) throw IOError(path, "PLY property before any element");
       PlyProperty p;
-      if (a == "list") p.countSize = plyTypeSize(b), p.size = plyTypeSize(c);
-      else p.size = plyTypeSize(a);
+      if (a == "list") p.countSize = plyTypeSize(b), p.size = plyTypeSize(c), w >> p.name;
+      else p.size = plyTypeSize(a), p.name = b;
       if (p.size == 0 || (a == "list" && p.countSize == 0)) throw IOError(path, "unsupported PLY property type in '" + line + "'");
       elements.back().props.push_back(p);
     }
   }
+  for (const auto& e : elements)
+    if (e.name == "face" && !std::any_of(e.props.begin(), e.props.end(), [](auto& p) { return p.countSize > 0 && (p.name == "vertex_indices" || p.name == "vertex_index"); }))
+      throw IOError(path, "PLY face element without a vertex_indices list");  // VTK's reader crashes on these
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
     throw IOError(path, "unknown PLY format '" + format + "'");
   return elements;
@@ -254,6 +273,7 @@ int vtkTypeSize(const std::string& t) {
 void checkLegacyVtk(const std::string& path) {
   const std::string head = detail::readPrefix(path, 4096);
   const bool binary = head.find("\nBINARY") != std::string::npos;
+  if (!binary) requireNoNul(wholeFile(path), path);
   const size_t pos = head.find("\nPOINTS ");
   if (pos == std::string::npos) return;
   std::istringstream w(head.substr(pos + 8, 64));
@@ -264,10 +284,74 @@ void checkLegacyVtk(const std::string& path) {
                std::to_string(static_cast<unsigned long long>(std::min(n, 1.8e19L))) + " points");
 }
 
+/// Every face/line index must name an existing v/vt/vn (vtkOBJReader
+/// dereferences missing texture coordinates).
+void checkObj(const std::string& path) {
+  const std::string text = wholeFile(path);
+  requireNoNul(text, path);
+  std::istringstream in(text);
+  std::string line;
+  long long nv = 0, nvt = 0, nvn = 0;
+  for (int n = 1; std::getline(in, line); ++n) {
+    std::istringstream w(line);
+    std::string key, item;
+    w >> key;
+    if (key == "v") ++nv;
+    else if (key == "vt") ++nvt;
+    else if (key == "vn") ++nvn;
+    if (key != "f" && key != "l" && key != "p") continue;
+    while (w >> item) {
+      const long long counts[3] = {nv, nvt, nvn};
+      std::istringstream parts(item);
+      std::string part;
+      for (int k = 0; k < 3 && std::getline(parts, part, '/'); ++k) {
+        if (part.empty() && k > 0) continue;
+        char* end = nullptr;
+        const long long idx = std::strtoll(part.c_str(), &end, 10);
+        if (part.empty() || *end || idx == 0 || idx > counts[k] || idx < -counts[k])
+          throw IOError(path, "line " + std::to_string(n) + ": face refers to a missing vertex, texture coordinate or normal ('" + item + "')");
+      }
+    }
+  }
+}
+
+/// PLY headers may only hold the keywords of the format (VTK's PLY parser
+/// crashes on others).
+void checkPlyKeywords(const std::string& path) {
+  const std::string head = detail::readPrefix(path, 64 * 1024);
+  const size_t end = head.find("end_header");
+  if (end == std::string::npos) throw IOError(path, "not a PLY file (no end_header)");
+  requireNoNul(head.substr(0, end), path);
+  std::istringstream in(head.substr(0, end));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream w(line);
+    std::string key;
+    w >> key;
+    if (!key.empty() && key != "ply" && key != "format" && key != "comment" && key != "obj_info" && key != "element" && key != "property")
+      throw IOError(path, "unexpected PLY header line '" + line + "'");
+  }
+}
+
+/// VTK XML: counts far beyond what the file could hold (even compressed)
+/// make the reader allocate or loop for minutes.
+void checkVtp(const std::string& path) {
+  const std::string head = detail::readPrefix(path, 64 * 1024);
+  const long double limit = 1100.0L * fileSize(path) + (1 << 20);  // zlib cannot exceed ~1032:1
+  for (const char* attr : {"NumberOfPoints=\"", "NumberOfPolys=\"", "NumberOfLines=\"", "NumberOfStrips=\"", "NumberOfVerts=\""}) {
+    for (size_t pos = head.find(attr); pos != std::string::npos; pos = head.find(attr, pos + 1)) {
+      const long double n = std::strtold(head.c_str() + pos + std::strlen(attr), nullptr);
+      if (n < 0 || n * 4 > limit) throw IOError(path, "header declares " + std::string(attr).substr(0, std::strlen(attr) - 2) + " far beyond the file's content");
+    }
+  }
+}
+
 void checkDeclaredSizes(const std::string& ext, const std::string& path) {
   if (ext == ".stl") checkStl(path);
-  else if (ext == ".ply") checkPly(path);
+  else if (ext == ".ply") checkPlyKeywords(path), checkPly(path);
   else if (ext == ".vtk") checkLegacyVtk(path);
+  else if (ext == ".obj") checkObj(path);
+  else if (ext == ".vtp") checkVtp(path);
 }
 
 /// Cells must refer to existing points: later filters and rendering trust them.
@@ -415,8 +499,9 @@ namespace detail {
 vtkSmartPointer<vtkPolyData> readPolyData(const std::string& path) {
   requireReadableFile(path);
   const std::string ext = fullExtension(path);
+  if (std::find(modelExtensions().begin(), modelExtensions().end(), ext) != modelExtensions().end())
+    checkDeclaredSizes(ext, path);
   vtkSmartPointer<vtkAlgorithm> reader = makeReader(ext, path);
-  checkDeclaredSizes(ext, path);
   vtkSmartPointer<vtkPolyData> mesh = asPolyData(runReader(reader, path), path);
   checkMesh(mesh, path);
   if (markedRAS(path)) rasToLps(mesh);

@@ -9,6 +9,7 @@
 #include <vtkPolyDataToImageStencil.h>
 #include <vtkTransform.h>
 #include <vtkTransformPolyDataFilter.h>
+#include <vtkReverseSense.h>
 #include <vtkTriangleFilter.h>
 
 #include "phantom/PhantomLayout.h"
@@ -89,7 +90,7 @@ LiverModel makeProceduralLiver(uint64_t seed) {
 
 namespace {
 
-vtkSmartPointer<vtkPolyData> placeMesh(vtkPolyData* mesh) {
+vtkSmartPointer<vtkPolyData> placeMesh(vtkPolyData* mesh, bool mirrorX) {
   double b[6];
   mesh->GetBounds(b);
   const Box t = layout::liverTargetBox();
@@ -102,6 +103,7 @@ vtkSmartPointer<vtkPolyData> placeMesh(vtkPolyData* mesh) {
     if (!(extent > 1e-9)) throw std::invalid_argument("liver mesh is flat along axis " + std::to_string(a));
     s[a] = (t.hi[a] - t.lo[a]) / extent;
   }
+  if (mirrorX) s[0] = -s[0];
   xf->Scale(s);
   xf->Translate((t.lo[0] + t.hi[0]) / 2, (t.lo[1] + t.hi[1]) / 2, (t.lo[2] + t.hi[2]) / 2);
   auto tri = vtkSmartPointer<vtkTriangleFilter>::New();
@@ -109,8 +111,14 @@ vtkSmartPointer<vtkPolyData> placeMesh(vtkPolyData* mesh) {
   auto f = vtkSmartPointer<vtkTransformPolyDataFilter>::New();
   f->SetInputConnection(tri->GetOutputPort());
   f->SetTransform(xf);
-  f->Update();
-  vtkSmartPointer<vtkPolyData> out = f->GetOutput();
+  // A mirror turns the surface inside out: restore the winding.
+  auto reverse = vtkSmartPointer<vtkReverseSense>::New();
+  reverse->SetInputConnection(f->GetOutputPort());
+  reverse->ReverseCellsOn();
+  reverse->ReverseNormalsOn();
+  vtkAlgorithm* last = mirrorX ? static_cast<vtkAlgorithm*>(reverse) : static_cast<vtkAlgorithm*>(f);
+  last->Update();
+  vtkSmartPointer<vtkPolyData> out = vtkPolyData::SafeDownCast(last->GetOutputDataObject(0));
   return out;
 }
 
@@ -147,6 +155,14 @@ std::vector<uint8_t> voxelise(vtkPolyData* mesh, const Lattice& l) {
   return mask;
 }
 
+double centroidX(const std::vector<uint8_t>& mask, const Lattice& l) {
+  const auto& n = l.dims();
+  double sum = 0, count = 0;
+  for (size_t v = 0; v < mask.size(); ++v)
+    if (mask[v]) sum += l.origin()[0] + double(v % size_t(n[0])) * l.spacing(), ++count;
+  return count > 0 ? sum / count : 0.0;
+}
+
 } // namespace
 
 LiverModel makeMeshLiver(vtkPolyData* mesh) {
@@ -154,11 +170,19 @@ LiverModel makeMeshLiver(vtkPolyData* mesh) {
     throw std::invalid_argument("liver mesh is empty (needs a closed surface of polygons)");
   LiverModel m;
   m.fromMesh = true;
-  m.placedMesh = placeMesh(mesh);
+  m.placedMesh = placeMesh(mesh, false);
   checkClosed(m.placedMesh);
   // 1 mm lattice: fine enough for <1% volume error, coarse enough to be fast.
   m.sdf = Lattice(layout::liverTargetBox().inflated(8.0), 1.0);
-  signedDistanceFromMask(voxelise(m.placedMesh, m.sdf), m.sdf);
+  std::vector<uint8_t> mask = voxelise(m.placedMesh, m.sdf);
+  // The right lobe holds most of a liver's volume: a mesh whose volume lies
+  // mostly towards +x (patient's left) is mirrored (RAS or flipped image
+  // axes), so turn it back.
+  if (centroidX(mask, m.sdf) > 0.5 * (layout::liverTargetBox().lo[0] + layout::liverTargetBox().hi[0])) {
+    m.placedMesh = placeMesh(mesh, true);
+    mask = voxelise(m.placedMesh, m.sdf);
+  }
+  signedDistanceFromMask(mask, m.sdf);
   m.box = tightBox(m.sdf);
   m.volumeML = latticeVolumeML(m.sdf);
   if (m.volumeML <= 0) throw std::invalid_argument("liver mesh encloses no volume");

@@ -380,6 +380,7 @@ Anatomy buildAnatomy(const AnatomyOptions& o) {
   Builder b(a);
   addTumours(b, a.tumours, o.seed);
   addVessels(b, ivc[0], ivc[1], ivc[2]);
+  addSpine(b); // above the liver: a fitted mesh liver must not cover the vertebrae
   addLiverVessels(b);
   if (!o.liverMesh) addGallbladder(b);
   addLiver(b, o);
@@ -389,7 +390,6 @@ Anatomy buildAnatomy(const AnatomyOptions& o) {
   addRetroperitoneum(b);
   addSmallBowel(b, o.seed);
   addHeart(b);
-  addSpine(b);
   addRibs(b);
   addThoraxCavity(b);
   addBodyWall(b);

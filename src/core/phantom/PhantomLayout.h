@@ -51,6 +51,6 @@ inline double cavityDistance(const Vec3& p) { return outlineDistance(p[0], p[1],
 constexpr double kDiaphragmThickness = 5.0;
 
 /// Where an arbitrary liver mesh is fitted (the procedural liver's box).
-inline Box liverTargetBox() { return {{-108, -66, -82}, {58, 68, 68}}; }
+inline Box liverTargetBox() { return {{-112, -74, -82}, {54, 48, 68}}; }
 
 } // namespace hepatica::phantom::layout

@@ -31,13 +31,18 @@ public:
   SliceRasterizer(const Anatomy& a, const RasterGrid& g) : a_(a), g_(g) {
     if (a.tissues.size() >= size_t(kMaxTissues)) throw std::logic_error("phantom: too many tissues");
     const Vec3& s = g.spacing;
-    margin_ = kLipschitzSafety * 0.5 * std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
     const int n[3] = {subsamples(s[0]), subsamples(s[1]), subsamples(s[2])};
+    double reach = 0;
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i)
+        for (int i = 0; i < n[0]; ++i) {
           offsets_.push_back({((i + 0.5) / n[0] - 0.5) * s[0], ((j + 0.5) / n[1] - 0.5) * s[1],
                               ((k + 0.5) / n[2] - 0.5) * s[2]});
+          reach = std::max(reach, norm(offsets_.back()));
+        }
+    // A voxel needs supersampling only if a surface passes within reach of
+    // its sub-samples (not of its corners: they are never sampled).
+    margin_ = kLipschitzSafety * reach;
   }
 
   /// Noise-free HU, label and organ ids of slice k; returns the number of supersampled voxels.

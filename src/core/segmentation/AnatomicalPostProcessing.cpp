@@ -40,10 +40,18 @@ double interSliceThreshold(const PostProcessingParameters& p, double d) {
 }
 
 namespace {
-bool findBottleneckCv(const std::vector<cv::Point>& poly, const PostProcessingParameters& p, int& bi, int& bj,
-                      double* bestEps) {
+struct NeckCandidate {
+  double eps;
+  int i, j;
+};
+
+// Every pair of eq. 12 below T_b that passes the candidate rules, best
+// (smallest eps) first; the side cut off may hold at most `maxFraction` of the area.
+std::vector<NeckCandidate> neckCandidates(const std::vector<cv::Point>& poly, const PostProcessingParameters& p,
+                                          double maxFraction) {
+  std::vector<NeckCandidate> out;
   const size_t n = poly.size();
-  if (n < 4) return false;
+  if (n < 4) return out;
   const bool ccw = shoelace(poly) > 0;
   std::vector<double> arc(n + 1, 0.0);
   for (size_t i = 0; i < n; ++i) arc[i + 1] = arc[i] + cv::norm(poly[(i + 1) % n] - poly[i]);
@@ -62,8 +70,6 @@ bool findBottleneckCv(const std::vector<cv::Point>& poly, const PostProcessingPa
     if (p.concavityMarginDeg >= 0 && a <= 180.0 + p.concavityMarginDeg) continue;
     cand.push_back(i);
   }
-  double best = p.bottleneckRatio;
-  bool found = false;
   for (size_t a = 0; a < cand.size(); ++a)
     for (size_t b = a + 1; b < cand.size(); ++b) {
       const size_t i = cand[a], j = cand[b];
@@ -71,20 +77,27 @@ bool findBottleneckCv(const std::vector<cv::Point>& poly, const PostProcessingPa
       const double shorter = std::min(along, perimeter - along);
       if (shorter < p.minArcPixels) continue;
       const double eps = cv::norm(poly[i] - poly[j]) / shorter;
-      if (eps >= best) continue;
+      if (eps >= p.bottleneckRatio) continue;
       const double chord = double(poly[j].x) * poly[i].y - double(poly[i].x) * poly[j].y;
       const double sideA = std::fabs(0.5 * (cross[j] - cross[i] + chord));
-      if (std::min(sideA, total - sideA) > p.maxNoduleFraction * total) continue;
+      if (std::min(sideA, total - sideA) > maxFraction * total) continue;
       // The neck chord must run through the object, not across a bay.
       const cv::Point2f mid((poly[i].x + poly[j].x) * 0.5f, (poly[i].y + poly[j].y) * 0.5f);
       if (cv::pointPolygonTest(poly, mid, false) < 0) continue;
-      best = eps;
-      bi = int(i);
-      bj = int(j);
-      found = true;
+      out.push_back({eps, int(i), int(j)});
     }
-  if (found && bestEps) *bestEps = best;
-  return found;
+  std::stable_sort(out.begin(), out.end(), [](const NeckCandidate& u, const NeckCandidate& v) { return u.eps < v.eps; });
+  return out;
+}
+
+bool findBottleneckCv(const std::vector<cv::Point>& poly, const PostProcessingParameters& p, int& bi, int& bj,
+                      double* bestEps) {
+  const auto c = neckCandidates(poly, p, p.maxNoduleFraction);
+  if (c.empty()) return false;
+  bi = c[0].i;
+  bj = c[0].j;
+  if (bestEps) *bestEps = c[0].eps;
+  return true;
 }
 } // namespace
 
@@ -95,8 +108,68 @@ bool findBottleneck(const Polygon& poly, const PostProcessingParameters& p, int&
 }
 
 namespace {
-// One cut on one component's mask (CV_8U 0/1): erase the smaller side.
-bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p) {
+// The two sides of the chord (i, j) of a polygon.
+std::array<std::vector<cv::Point>, 2> chordSides(const std::vector<cv::Point>& poly, int i, int j) {
+  if (i > j) std::swap(i, j);
+  std::vector<cv::Point> a(poly.begin() + i, poly.begin() + j + 1);
+  std::vector<cv::Point> b(poly.begin() + j, poly.end());
+  b.insert(b.end(), poly.begin(), poly.begin() + i + 1);
+  return {a, b};
+}
+
+// Fraction of the object pixels inside `side` that the previous slice's result also holds.
+double overlapWithPrevious(const cv::Mat& comp, const std::vector<cv::Point>& side, const cv::Mat& previous) {
+  cv::Mat m = cv::Mat::zeros(comp.size(), CV_8U);
+  cv::fillPoly(m, std::vector<std::vector<cv::Point>>{side}, cv::Scalar(1));
+  m &= comp;
+  const int area = cv::countNonZero(m);
+  if (area == 0) return 1.0;
+  m &= previous;
+  return double(cv::countNonZero(m)) / area;
+}
+
+// Which side of a neck to erase, or -1 for none. Without a previous slice:
+// the smaller side (the paper). With one: the side the previous slice does
+// not hold (new tissue beyond a neck is a neighbouring organ; a lobe that
+// was liver one slice away stays liver, whatever its size).
+int sideToErase(const cv::Mat& comp, const std::array<std::vector<cv::Point>, 2>& sides, const cv::Mat* previous,
+                const PostProcessingParameters& p) {
+  if (!previous) return std::fabs(cv::contourArea(sides[0])) < std::fabs(cv::contourArea(sides[1])) ? 0 : 1;
+  const double o0 = overlapWithPrevious(comp, sides[0], *previous);
+  const double o1 = overlapWithPrevious(comp, sides[1], *previous);
+  const int s = o0 < o1 ? 0 : 1;
+  return std::min(o0, o1) < p.consistencyOverlap ? s : -1;
+}
+
+// Erase the nodule polygon and the neck line, then keep the main part (the
+// largest remaining piece, which also drops slivers the decimation left).
+void eraseSide(cv::Mat& comp, const std::vector<cv::Point>& nodule, cv::Point a, cv::Point b, const cv::Mat* previous) {
+  cv::fillPoly(comp, std::vector<std::vector<cv::Point>>{nodule}, cv::Scalar(0));
+  const cv::Mat beforeLine = comp.clone();
+  cv::line(comp, a, b, cv::Scalar(0), 2);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(comp, labels, stats, centroids, 8, CV_32S);
+  int keep = 0;
+  double best = -1;
+  for (int l = 1; l < n; ++l) {
+    // With a previous slice the piece it overlaps most is the liver, else the largest.
+    double score = stats.at<int>(l, cv::CC_STAT_AREA);
+    if (previous) score += 1e9 * cv::countNonZero((labels == l) & (*previous * 255));
+    if (score > best) best = score, keep = l;
+  }
+  if (keep == 0) {
+    comp.setTo(0);
+    return;
+  }
+  cv::compare(labels, keep, comp, cv::CMP_EQ);
+  // Give back the erased neck-line pixels that touch the kept part.
+  cv::dilate(comp, comp, cv::Mat());
+  comp &= beforeLine * 255;
+  comp /= 255;
+}
+
+// One cut on one component's mask (CV_8U 0/1).
+bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p, const cv::Mat* previous) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(comp.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   if (contours.empty()) return false;
@@ -105,41 +178,24 @@ bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p) {
   });
   std::vector<cv::Point> poly;
   cv::approxPolyDP(c, poly, p.approxEpsilonPixels, true);
-  int i = 0, j = 0;
-  if (!findBottleneckCv(poly, p, i, j, nullptr)) return false;
-  if (i > j) std::swap(i, j);
-  std::vector<cv::Point> sideA(poly.begin() + i, poly.begin() + j + 1);
-  std::vector<cv::Point> sideB(poly.begin() + j, poly.end());
-  sideB.insert(sideB.end(), poly.begin(), poly.begin() + i + 1);
-  const auto& nodule = std::fabs(cv::contourArea(sideA)) < std::fabs(cv::contourArea(sideB)) ? sideA : sideB;
-  // Erase the nodule polygon and the neck line, then keep the main part (the
-  // largest remaining piece, which also drops slivers the decimation left).
-  cv::fillPoly(comp, std::vector<std::vector<cv::Point>>{nodule}, cv::Scalar(0));
-  const cv::Mat beforeLine = comp.clone();
-  cv::line(comp, poly[i], poly[j], cv::Scalar(0), 2);
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(comp, labels, stats, centroids, 8, CV_32S);
-  int keep = 0, area = 0;
-  for (int l = 1; l < n; ++l)
-    if (stats.at<int>(l, cv::CC_STAT_AREA) > area) {
-      area = stats.at<int>(l, cv::CC_STAT_AREA);
-      keep = l;
-    }
-  if (keep == 0) {
-    comp.setTo(0);
+  // With a previous slice any neck may be cut (the overlap decides the side),
+  // so try the best few candidates instead of only the first.
+  const auto cands = neckCandidates(poly, p, previous ? 0.5 : p.maxNoduleFraction);
+  const size_t tries = previous ? std::min<size_t>(cands.size(), 12) : std::min<size_t>(cands.size(), 1);
+  for (size_t k = 0; k < tries; ++k) {
+    const auto sides = chordSides(poly, cands[k].i, cands[k].j);
+    const int s = sideToErase(comp, sides, previous, p);
+    if (s < 0) continue;
+    eraseSide(comp, sides[size_t(s)], poly[size_t(cands[k].i)], poly[size_t(cands[k].j)], previous);
     return true;
   }
-  cv::compare(labels, keep, comp, cv::CMP_EQ);
-  // Give back the erased neck-line pixels that touch the kept part.
-  cv::dilate(comp, comp, cv::Mat());
-  comp &= beforeLine * 255;
-  comp /= 255;
-  return true;
+  return false;
 }
-} // namespace
 
-int removeBottlenecks(uint8_t* data, int nx, int ny, const PostProcessingParameters& p) {
+int removeBottlenecksImpl(uint8_t* data, int nx, int ny, const PostProcessingParameters& p, const uint8_t* prev) {
   cv::Mat slice(ny, nx, CV_8U, data);
+  cv::Mat previous;
+  if (prev) previous = cv::Mat(ny, nx, CV_8U, const_cast<uint8_t*>(prev));
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(slice, labels, stats, centroids, 8, CV_32S);
   int cuts = 0;
@@ -151,7 +207,7 @@ int removeBottlenecks(uint8_t* data, int nx, int ny, const PostProcessingParamet
     // Small components cannot have a 60-pixel neck pair: skip the search.
     const double perimeterBound = 2.0 * (stats.at<int>(l, cv::CC_STAT_WIDTH) + stats.at<int>(l, cv::CC_STAT_HEIGHT));
     for (int k = 0; k < p.maxCutsPerContour && perimeterBound >= 2 * p.minArcPixels; ++k) {
-      if (!cutOnce(comp, p)) break;
+      if (!cutOnce(comp, p, prev ? &previous : nullptr)) break;
       ++cuts;
     }
     result |= comp;
@@ -159,11 +215,18 @@ int removeBottlenecks(uint8_t* data, int nx, int ny, const PostProcessingParamet
   result.copyTo(slice);
   return cuts;
 }
+} // namespace
 
-void fillHolesSlice(uint8_t* data, int nx, int ny, double maxHolePixels) {
+int removeBottlenecks(uint8_t* data, int nx, int ny, const PostProcessingParameters& p, const uint8_t* previous) {
+  return removeBottlenecksImpl(data, nx, ny, p, previous);
+}
+
+void fillHolesSlice(uint8_t* data, int nx, int ny, double maxHolePixels, const float* ct, double openMinPixels,
+                    double openAboveHU) {
   cv::Mat slice(ny, nx, CV_8U, data);
-  std::vector<std::vector<cv::Point>> contours;
-  if (maxHolePixels <= 0) {
+  const bool ivcRule = ct && openMinPixels > 0;
+  if (maxHolePixels <= 0 && !ivcRule) {
+    std::vector<std::vector<cv::Point>> contours;
     cv::findContours(slice.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
     cv::drawContours(slice, contours, -1, cv::Scalar(1), cv::FILLED);
     return;
@@ -171,12 +234,21 @@ void fillHolesSlice(uint8_t* data, int nx, int ny, double maxHolePixels) {
   // Holes are the background components that do not touch the border.
   cv::Mat bg = 1 - slice, labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(bg, labels, stats, centroids, 4, CV_32S);
+  std::vector<double> sum(size_t(n), 0.0);
+  if (ivcRule)
+    for (int y = 0; y < ny; ++y) {
+      const int* l = labels.ptr<int>(y);
+      for (int x = 0; x < nx; ++x) sum[size_t(l[x])] += ct[size_t(y) * nx + x];
+    }
   std::vector<uint8_t> fill(size_t(n), 0);
   for (int l = 1; l < n; ++l) {
     const int x = stats.at<int>(l, cv::CC_STAT_LEFT), y = stats.at<int>(l, cv::CC_STAT_TOP);
     const int w = stats.at<int>(l, cv::CC_STAT_WIDTH), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
+    const int area = stats.at<int>(l, cv::CC_STAT_AREA);
     const bool border = x == 0 || y == 0 || x + w == nx || y + h == ny;
-    fill[size_t(l)] = !border && stats.at<int>(l, cv::CC_STAT_AREA) <= maxHolePixels;
+    const bool small = maxHolePixels <= 0 || area <= maxHolePixels;
+    const bool ivc = ivcRule && area >= openMinPixels && sum[size_t(l)] / area > openAboveHU;
+    fill[size_t(l)] = !border && small && !ivc;
   }
   for (int y = 0; y < ny; ++y) {
     const int* l = labels.ptr<int>(y);
@@ -282,20 +354,58 @@ size_t keepLargestComponent(Mask& m) {
   return sizes[size_t(best)];
 }
 
-void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads) {
-  parallelFor(0, mask.nz, threads, [&](int z) {
-    if (p.bottleneck) removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p);
-    if (p.fillHoles)
-      fillHolesSlice(mask.slice(z), mask.nx, mask.ny, p.maxHoleAreaMM2 / (mask.spacing[0] * mask.spacing[1]));
+double medianInMask(const Volume<float>& ct, const Mask& mask) {
+  std::vector<float> v;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (mask.data[i]) v.push_back(ct.data[i]);
+  if (v.empty()) return 0;
+  auto mid = v.begin() + v.size() / 2;
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads) {
+  if (!p.sliceConsistency) {
+    parallelFor(0, mask.nz, threads, [&](int z) { removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p); });
+    return;
+  }
+  int start = 0;
+  size_t best = 0;
+  for (int z = 0; z < mask.nz; ++z) {
+    const size_t a = size_t(std::count(mask.slice(z), mask.slice(z) + mask.sliceSize(), uint8_t(1)));
+    if (a > best) best = a, start = z;
+  }
+  if (best == 0) return;
+  removeBottlenecks(mask.slice(start), mask.nx, mask.ny, p);
+  // The two directions are independent: one thread each.
+  parallelFor(0, 2, threads, [&](int dir) {
+    const int step = dir == 0 ? -1 : 1;
+    for (int z = start + step; z >= 0 && z < mask.nz; z += step)
+      removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, mask.slice(z - step));
   });
+}
+
+void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct) {
+  const double px = mask.spacing[0] * mask.spacing[1];
+  const bool ivcRule = ct && p.openHoleMinAreaMM2 > 0;
+  const double above = ivcRule ? medianInMask(*ct, mask) + p.openHoleContrastHU : 0;
+  parallelFor(0, mask.nz, threads, [&](int z) {
+    fillHolesSlice(mask.slice(z), mask.nx, mask.ny, p.maxHoleAreaMM2 / px, ivcRule ? ct->slice(z) : nullptr,
+                   p.openHoleMinAreaMM2 / px, above);
+  });
+}
+
+void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct) {
+  if (p.bottleneck) removeBottlenecksVolume(mask, p, threads);
+  if (p.fillHoles) fillHolesVolume(mask, p, threads, ct);
   if (p.interSlice) interSliceConstraint(mask, p);
   if (p.largestComponent) keepLargestComponent(mask);
 }
 
-void reapplyAnatomicalConstraints(Mask& mask, const PostProcessingParameters& p, int threads) {
+void reapplyAnatomicalConstraints(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct) {
   PostProcessingParameters q = p;
   q.bottleneck = false;
-  anatomicalPostProcessing(mask, q, threads);
+  anatomicalPostProcessing(mask, q, threads, ct);
 }
 
 } // namespace hepatica

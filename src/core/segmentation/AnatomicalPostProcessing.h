@@ -33,7 +33,21 @@ struct PostProcessingParameters {
   /// Holes larger than this (mm^2) stay open: the IVC enclosed by the liver
   /// in a few slices is not liver, while the vessels inside it are. 0 = fill all (the paper).
   double maxHoleAreaMM2 = 0;
+  /// Our addition (IVC suppression): a hole of at least this area (mm^2)
+  /// whose mean CT number exceeds the liver's median by openHoleContrastHU
+  /// stays open. The IVC enclosed by the liver in a slice is such a hole
+  /// (large, contrast-bright); tumours (dark) and the small intrahepatic
+  /// vessels are filled. 0 = off (the paper). Needs the CT.
+  double openHoleMinAreaMM2 = 0;
+  double openHoleContrastHU = 40;
   bool largestComponent = true;
+  /// Our addition: bottlenecks are cut slice by slice outward from the
+  /// slice of largest area, and the side erased is the one the already
+  /// processed neighbouring slice does not hold (overlap below
+  /// consistencyOverlap); a neck whose both sides continue the neighbour is
+  /// no nodule (a lobe). The start slice uses the paper's rule.
+  bool sliceConsistency = false;
+  double consistencyOverlap = 0.3;
 };
 
 /// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
@@ -47,12 +61,17 @@ bool findBottleneck(const Polygon& poly, const PostProcessingParameters& p, int&
 
 /// Bottleneck removal on one binary slice (nx*ny bytes, 0/1, in place):
 /// every nodule beyond a neck (the smaller side of the cut) is erased.
-/// Returns the number of cuts.
-int removeBottlenecks(uint8_t* slice, int nx, int ny, const PostProcessingParameters& p);
+/// Returns the number of cuts. With `previous` (the processed neighbouring
+/// slice, same size) the side to erase is chosen by overlap with it.
+int removeBottlenecks(uint8_t* slice, int nx, int ny, const PostProcessingParameters& p,
+                      const uint8_t* previous = nullptr);
 
 /// Fills the holes of every 8-connected component of a binary slice (in
-/// place); with maxHolePixels > 0 only holes up to that many pixels.
-void fillHolesSlice(uint8_t* slice, int nx, int ny, double maxHolePixels = 0);
+/// place); with maxHolePixels > 0 only holes up to that many pixels. With
+/// `ct` (the slice's CT), holes of at least openMinPixels whose mean CT
+/// exceeds openAboveHU stay open.
+void fillHolesSlice(uint8_t* slice, int nx, int ny, double maxHolePixels = 0, const float* ct = nullptr,
+                    double openMinPixels = 0, double openAboveHU = 0);
 
 /// §2.6.2 on a mask, in place: from the slice with the largest area walk up
 /// and down; a slice component survives only if it overlaps a kept component
@@ -64,11 +83,24 @@ size_t keepLargestComponent(Mask& mask);
 
 /// The whole stage: bottlenecks and holes per slice, the inter-slice
 /// constraint, the largest component. Slices run in parallel.
-void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads = 2);
+/// `ct` (same grid, may be null) is needed for openHoleMinAreaMM2.
+void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads = 2,
+                              const Volume<float>* ct = nullptr);
+
+/// Bottleneck removal over all slices (in parallel, or outward from the
+/// largest slice with sliceConsistency).
+void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads = 2);
+
+/// Median CT number over the mask (the liver level the hole rule compares with).
+double medianInMask(const Volume<float>& ct, const Mask& mask);
+
+/// Per-slice hole filling with the parameters' size and IVC rules.
+void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads = 2, const Volume<float>* ct = nullptr);
 
 /// The paper's editing workflow: after the user erased e.g. the IVC on a few
 /// slices, re-run the inter-slice constraint, hole filling and the largest
 /// component (no bottleneck search: the user's cut is authoritative).
-void reapplyAnatomicalConstraints(Mask& mask, const PostProcessingParameters& p, int threads = 2);
+void reapplyAnatomicalConstraints(Mask& mask, const PostProcessingParameters& p, int threads = 2,
+                                  const Volume<float>* ct = nullptr);
 
 } // namespace hepatica

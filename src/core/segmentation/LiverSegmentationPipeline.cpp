@@ -103,7 +103,15 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"minArcPixels", q.minArcPixels},
         {"approxEpsilonPixels", q.approxEpsilonPixels}, {"maxCutsPerContour", q.maxCutsPerContour},
         {"interSlice", q.interSlice}, {"overlapBase", q.overlapBase}, {"overlapPerMM", q.overlapPerMM},
-        {"fillHoles", q.fillHoles}, {"maxHoleAreaMM2", q.maxHoleAreaMM2}, {"largestComponent", q.largestComponent}}},
+        {"fillHoles", q.fillHoles}, {"maxHoleAreaMM2", q.maxHoleAreaMM2},
+        {"openHoleMinAreaMM2", q.openHoleMinAreaMM2}, {"openHoleContrastHU", q.openHoleContrastHU},
+        {"largestComponent", q.largestComponent}, {"sliceConsistency", q.sliceConsistency},
+        {"consistencyOverlap", q.consistencyOverlap}}},
+      {"refinement",
+       {{"enabled", p.refinement.enabled}, {"bandInsideMM", p.refinement.bandInsideMM},
+        {"bandOutsideMM", p.refinement.bandOutsideMM}, {"smoothingMM", p.refinement.smoothingMM},
+        {"outlierSigma", p.refinement.outlierSigma}, {"beta", p.refinement.beta},
+        {"edgeScale", p.refinement.edgeScale}, {"interiorMM", p.refinement.interiorMM}}},
       {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}}},
       {"seedCheck", {{"minHU", p.minSeedHU}, {"maxHU", p.maxSeedHU}}},
       {"compensateWindow", p.compensateWindow},
@@ -159,6 +167,21 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("fillHoles", q.fillHoles);
     r("maxHoleAreaMM2", q.maxHoleAreaMM2);
     r("largestComponent", q.largestComponent);
+    r("openHoleMinAreaMM2", q.openHoleMinAreaMM2);
+    r("openHoleContrastHU", q.openHoleContrastHU);
+    r("sliceConsistency", q.sliceConsistency);
+    r("consistencyOverlap", q.consistencyOverlap);
+  });
+  readSection(j, "refinement", [&](Reader& r) {
+    auto& q = p.refinement;
+    r("enabled", q.enabled);
+    r("bandInsideMM", q.bandInsideMM);
+    r("bandOutsideMM", q.bandOutsideMM);
+    r("smoothingMM", q.smoothingMM);
+    r("outlierSigma", q.outlierSigma);
+    r("beta", q.beta);
+    r("edgeScale", q.edgeScale);
+    r("interiorMM", q.interiorMM);
   });
   readSection(j, "voi", [&](Reader& r) {
     r("threshold", p.voiThreshold);
@@ -174,7 +197,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("passBand", p.surface.passBand);
     r("targetVertices", p.surface.targetVertices);
   });
-  Reader top{j, "", {"seedModel", "mrl", "anisotropy", "graphCut", "postProcessing", "voi", "seedCheck", "surface"}};
+  Reader top{j, "", {"seedModel", "mrl", "anisotropy", "graphCut", "postProcessing", "refinement", "voi", "seedCheck", "surface"}};
   top("compensateWindow", p.compensateWindow);
   top("threads", p.threads);
   top("keepIntermediateMaps", p.keepIntermediateMaps);
@@ -358,7 +381,13 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
 
   timer.begin("post-processing", 0.75);
   Mask liver = cut;
-  anatomicalPostProcessing(liver, p.postProcessing, threads);
+  anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi);
+  if (p.refinement.enabled) {
+    timer.begin("boundary refinement", 0.8);
+    refineBoundary(ctVoi, liver, p.refinement, threads);
+    if (p.postProcessing.fillHoles) fillHolesVolume(liver, p.postProcessing, threads, &ctVoi);
+    if (p.postProcessing.largestComponent) keepLargestComponent(liver);
+  }
   if (countNonZero(liver) == 0)
     throw std::invalid_argument("the segmentation is empty: check that the seeds lie inside the liver");
   r.mask = Mask(ct.nx, ct.ny, ct.nz, ct.spacing, 0);

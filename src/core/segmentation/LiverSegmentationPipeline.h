@@ -13,6 +13,7 @@
 #include "mesh/LabelSurface.h"
 #include "scene/ImageGeometry.h"
 #include "segmentation/AnatomicalPostProcessing.h"
+#include "segmentation/BoundaryRefinement.h"
 #include "segmentation/LiverGraphCut.h"
 #include "segmentation/LocalAnisotropy.h"
 #include "segmentation/MultiSliceRelaxationLabeling.h"
@@ -35,6 +36,9 @@ struct LiverSegmentationParameters {
   AnisotropyParameters anisotropy;
   GraphCutParameters graphCut;
   PostProcessingParameters postProcessing;
+  /// Narrow-band 3D cut on the CT after the post-processing, then holes and
+  /// the largest component again (not in the paper).
+  RefinementParameters refinement;
 
   // Volume of interest: bounding box of the seed-connected region where the
   // seed probability exceeds voiThreshold, grown by voiMarginMM.

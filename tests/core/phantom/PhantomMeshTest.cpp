@@ -54,7 +54,7 @@ PhantomOptions meshOptions(vtkPolyData* mesh) {
 }
 
 /// Volume (ml) of the voxels of non-liver structures drawn over the liver
-/// (IVC, aorta) whose centres lie inside the mesh: the label leaves them out.
+/// (IVC, aorta, spine) whose centres lie inside the mesh: the label leaves them out.
 double carvedVolumeML(const Phantom& ph) {
   int n[3];
   ph.ct->imageData()->GetDimensions(n);
@@ -64,7 +64,8 @@ double carvedVolumeML(const Phantom& ph) {
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
         const uint8_t o = organ[(size_t(k) * n[1] + j) * n[0] + i];
-        if (o == uint8_t(phantom::Organ::VenaCava) || o == uint8_t(phantom::Organ::Aorta)) {
+        if (o == uint8_t(phantom::Organ::VenaCava) || o == uint8_t(phantom::Organ::Aorta) ||
+            o == uint8_t(phantom::Organ::Bone)) {
           const Vec3 p = ph.ct->geometry().indexToPhysical({double(i), double(j), double(k)});
           points->InsertNextPoint(p.data());
         }

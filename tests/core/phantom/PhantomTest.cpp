@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <vtkImageData.h>
+#include <vtkOBJReader.h>
 #include <vtkPNGWriter.h>
 #include <vtkSmartPointer.h>
 
@@ -416,6 +417,12 @@ TEST(PhantomPreview, WritesPNGs) {
   const char* dir = std::getenv("HEPATICA_PHANTOM_PNG");
   if (!dir) GTEST_SKIP() << "set HEPATICA_PHANTOM_PNG=<dir> to write preview slices";
   PhantomOptions o;
+  if (const char* mesh = std::getenv("HEPATICA_PHANTOM_MESH")) { // optional: a liver OBJ
+    auto reader = vtkSmartPointer<vtkOBJReader>::New();
+    reader->SetFileName(mesh);
+    reader->Update();
+    o.liverMesh = reader->GetOutput();
+  }
   auto ph = generatePhantom(o);
   vtkImageData* img = ph.ct->imageData();
   int d[3];

@@ -1,0 +1,173 @@
+#include "mapping/ConstrainedSystem.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCholesky>
+
+namespace hepatica {
+
+const char* toString(SparseBackend backend) {
+  switch (backend) {
+  case SparseBackend::Auto: return "cholmod-auto";
+  case SparseBackend::CholmodSupernodal: return "cholmod-supernodal";
+  case SparseBackend::CholmodSimplicial: return "cholmod-simplicial";
+  case SparseBackend::EigenLDLT: return "eigen-ldlt";
+  }
+  return "?";
+}
+
+namespace {
+using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+// Local (row, col) of the six stored element entries.
+constexpr int kRow[6] = {0, 1, 2, 1, 2, 2};
+constexpr int kCol[6] = {0, 1, 2, 0, 1, 0};
+} // namespace
+
+struct ConstrainedSystem::Impl {
+  int n = 0;
+  Faces faces;
+  std::vector<int> constrained;
+  std::vector<int> freeIndex, conIndex; // per vertex, -1 when not of that kind
+  int nFree = 0;
+  SparseBackend backend;
+  SpMat A;                       // lower triangle of the free-free block
+  std::vector<int> slot;         // 6 per face: index into A's values, or -1
+  std::vector<int> diagonalSlot; // per free vertex
+  ElementMatrices elements;      // last factorised values (for the coupling in solve)
+  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
+  bool analysed = false, factorised = false;
+
+  int findSlot(int row, int col) const {
+    if (row < col) std::swap(row, col);
+    const int* begin = A.innerIndexPtr() + A.outerIndexPtr()[col];
+    const int* end = A.innerIndexPtr() + A.outerIndexPtr()[col + 1];
+    const int* it = std::lower_bound(begin, end, row);
+    return int(it - A.innerIndexPtr());
+  }
+
+  void buildPattern() {
+    std::vector<Eigen::Triplet<double, int>> triplets;
+    triplets.reserve(size_t(faces.rows()) * 6 + size_t(nFree));
+    for (int i = 0; i < nFree; ++i) triplets.emplace_back(i, i, 1.0);
+    for (Eigen::Index f = 0; f < faces.rows(); ++f)
+      for (int e = 0; e < 6; ++e) {
+        const int r = freeIndex[faces(f, kRow[e])], c = freeIndex[faces(f, kCol[e])];
+        if (r >= 0 && c >= 0) triplets.emplace_back(std::max(r, c), std::min(r, c), 1.0);
+      }
+    A.resize(nFree, nFree);
+    A.setFromTriplets(triplets.begin(), triplets.end());
+    A.makeCompressed();
+    slot.assign(size_t(faces.rows()) * 6, -1);
+    for (Eigen::Index f = 0; f < faces.rows(); ++f)
+      for (int e = 0; e < 6; ++e) {
+        const int r = freeIndex[faces(f, kRow[e])], c = freeIndex[faces(f, kCol[e])];
+        if (r >= 0 && c >= 0) slot[size_t(f) * 6 + e] = findSlot(r, c);
+      }
+    diagonalSlot.resize(size_t(nFree));
+    for (int i = 0; i < nFree; ++i) diagonalSlot[i] = findSlot(i, i);
+  }
+
+  void configureCholmod() {
+    switch (backend) {
+    case SparseBackend::CholmodSupernodal: cholmod.setMode(Eigen::CholmodSupernodalLLt); break;
+    case SparseBackend::CholmodSimplicial: cholmod.setMode(Eigen::CholmodLDLt); break;
+    default: cholmod.setMode(Eigen::CholmodAuto); break;
+    }
+    // AMD only: CHOLMOD's default also tries METIS when AMD fills much, which
+    // costs more in analysis than it saves on these planar-like graphs.
+    cholmod.cholmod().nmethods = 1;
+    cholmod.cholmod().method[0].ordering = CHOLMOD_AMD;
+    cholmod.cholmod().postorder = 1;
+  }
+};
+
+ConstrainedSystem::ConstrainedSystem(int vertexCount, const Faces& faces, std::vector<int> constrained,
+                                     SparseBackend backend)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.n = vertexCount;
+  m.faces = faces;
+  m.backend = backend;
+  std::sort(constrained.begin(), constrained.end());
+  constrained.erase(std::unique(constrained.begin(), constrained.end()), constrained.end());
+  m.constrained = std::move(constrained);
+  m.freeIndex.assign(size_t(vertexCount), 0);
+  m.conIndex.assign(size_t(vertexCount), -1);
+  for (size_t i = 0; i < m.constrained.size(); ++i) {
+    const int v = m.constrained[i];
+    if (v < 0 || v >= vertexCount) throw std::invalid_argument("constrained vertex index out of range");
+    m.conIndex[v] = int(i);
+    m.freeIndex[v] = -1;
+  }
+  for (int v = 0; v < vertexCount; ++v)
+    if (m.freeIndex[v] >= 0) m.freeIndex[v] = m.nFree++;
+  m.buildPattern();
+  if (backend != SparseBackend::EigenLDLT) m.configureCholmod();
+}
+
+ConstrainedSystem::~ConstrainedSystem() = default;
+
+bool ConstrainedSystem::factorize(const ElementMatrices& elements, const Eigen::VectorXd& diagonal) {
+  Impl& m = *impl_;
+  if (elements.rows() != m.faces.rows()) throw std::invalid_argument("one element matrix per face expected");
+  m.elements = elements;
+  double* values = m.A.valuePtr();
+  std::fill(values, values + m.A.nonZeros(), 0.0);
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
+    for (int e = 0; e < 6; ++e) {
+      const int s = m.slot[size_t(f) * 6 + e];
+      if (s >= 0) values[s] += elements(f, e);
+    }
+  if (diagonal.size() == m.n)
+    for (int v = 0; v < m.n; ++v)
+      if (m.freeIndex[v] >= 0) values[m.diagonalSlot[m.freeIndex[v]]] += diagonal[v];
+  m.factorised = false;
+  if (m.nFree == 0) return m.factorised = true;
+  if (m.backend == SparseBackend::EigenLDLT) {
+    if (!m.analysed) m.ldlt.analyzePattern(m.A);
+    m.ldlt.factorize(m.A);
+    m.factorised = m.ldlt.info() == Eigen::Success;
+  } else {
+    if (!m.analysed) m.cholmod.analyzePattern(m.A);
+    m.cholmod.factorize(m.A);
+    m.factorised = m.cholmod.info() == Eigen::Success;
+  }
+  m.analysed = true;
+  return m.factorised;
+}
+
+Eigen::MatrixXd ConstrainedSystem::solve(const Eigen::MatrixXd& constrainedValues, const Eigen::MatrixXd& rhs) const {
+  const Impl& m = *impl_;
+  if (!m.factorised) throw std::logic_error("ConstrainedSystem::solve before a successful factorize");
+  const Eigen::Index k = constrainedValues.cols();
+  if (constrainedValues.rows() != Eigen::Index(m.constrained.size()))
+    throw std::invalid_argument("one value row per constrained vertex expected");
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m.nFree, k);
+  if (rhs.size() > 0)
+    for (int v = 0; v < m.n; ++v)
+      if (m.freeIndex[v] >= 0) b.row(m.freeIndex[v]) = rhs.row(v);
+  // Move the known values to the right-hand side: b_f -= A_fc x_c.
+  for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
+    for (int e = 3; e < 6; ++e) {
+      const int vr = m.faces(f, kRow[e]), vc = m.faces(f, kCol[e]);
+      const double a = m.elements(f, e);
+      if (m.freeIndex[vr] >= 0 && m.conIndex[vc] >= 0) b.row(m.freeIndex[vr]) -= a * constrainedValues.row(m.conIndex[vc]);
+      else if (m.freeIndex[vc] >= 0 && m.conIndex[vr] >= 0)
+        b.row(m.freeIndex[vc]) -= a * constrainedValues.row(m.conIndex[vr]);
+    }
+  Eigen::MatrixXd xf;
+  if (m.nFree > 0) xf = m.backend == SparseBackend::EigenLDLT ? Eigen::MatrixXd(m.ldlt.solve(b)) : Eigen::MatrixXd(m.cholmod.solve(b));
+  Eigen::MatrixXd x(m.n, k);
+  for (int v = 0; v < m.n; ++v)
+    x.row(v) = m.freeIndex[v] >= 0 ? Eigen::MatrixXd(xf.row(m.freeIndex[v])) : Eigen::MatrixXd(constrainedValues.row(m.conIndex[v]));
+  return x;
+}
+
+const std::vector<int>& ConstrainedSystem::constrained() const { return impl_->constrained; }
+int ConstrainedSystem::freeCount() const { return impl_->nFree; }
+SparseBackend ConstrainedSystem::backend() const { return impl_->backend; }
+
+} // namespace hepatica

@@ -1,0 +1,61 @@
+#pragma once
+// FLASH: landmark-aligned spherical harmonic map (Choi, Lam & Lui 2015;
+// the paper's eq. 13). Starting from the spherical conformal map f1 of the
+// source and landmark targets on the target's sphere (f2(q_i)):
+//  1. a rotation that puts the north pole away from every landmark (the
+//     north triangle is pinned, so no landmark may need to move through it);
+//  2. a weighted least-squares similarity z -> a z + b in the stereographic
+//     plane that roughly aligns the landmarks;
+//  3. the landmark-constrained harmonic map (L/4 + gamma I_lm) z = gamma
+//     targets with the north triangle fixed (eq. 13 linearised);
+//  4. while triangles are folded (|mu| >= 1): smooth mu, clip |mu| to 0.99,
+//     linear Beltrami solve with the landmarks as hard constraints, blend the
+//     two coefficients, solve again without them (bounded iterations);
+//  5. exact landmark matching: a Beltrami solve with hard landmarks from the
+//     current coefficient, kept only if it folds nothing;
+//  6. the north-pole conformality fix above the landmarks, kept only if it
+//     folds nothing.
+// A map that still folds triangles is never returned silently: it throws
+// (or, with requireBijective off, reports flippedTriangles > 0).
+#include <string>
+#include <vector>
+
+#include "mapping/ConstrainedSystem.h"
+#include "mapping/MapQuality.h"
+#include "mapping/TriMesh.h"
+#include "util/Progress.h"
+
+namespace hepatica {
+
+struct FlashOptions {
+  double gamma = 10.0;          // landmark weight of eq. 13 (the reference demo's lambda)
+  int maxIterations = 40;       // of the bijectivity loop
+  double muBound = 0.99;        // |mu| clip in the loop
+  bool exactLandmarks = true;   // step 5
+  bool poleFix = true;          // step 6
+  bool requireBijective = true; // throw std::runtime_error when folds remain
+  SparseBackend backend = SparseBackend::Auto;
+};
+
+struct FlashResult {
+  Matrix3Xr sphere;               // source vertices on the target's sphere
+  LandmarkMismatch before;        // conformal map, no alignment
+  LandmarkMismatch afterSimilarity;
+  LandmarkMismatch after;
+  int initialOverlaps = 0;        // folded triangles after the harmonic solve
+  int iterations = 0;             // of the bijectivity loop
+  int flippedTriangles = 0;
+  bool exactLandmarks = false;    // step 5 was kept
+  bool poleFixApplied = false;
+  std::vector<std::string> notes;
+  double seconds = 0.0;
+};
+
+/// `sourceSphere`: the spherical conformal map of `source`; `landmarks`:
+/// source vertex indices; `targets`: their positions on the unit sphere (one
+/// row per landmark). Throws std::invalid_argument for fewer than 3
+/// landmarks, mismatched counts, repeated or out-of-range vertices.
+FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const std::vector<int>& landmarks,
+                     const Matrix3Xr& targets, const FlashOptions& options = {}, Progress& progress = noProgress());
+
+} // namespace hepatica

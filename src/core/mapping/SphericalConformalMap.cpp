@@ -1,0 +1,182 @@
+#include "mapping/SphericalConformalMap.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "mapping/LinearBeltramiSolver.h"
+#include "mapping/MappingGeometry.h"
+#include "mapping/MobiusNormalization.h"
+
+namespace hepatica {
+
+int mostRegularFace(const TriMesh& mesh) {
+  int best = 0;
+  double bestScore = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < mesh.faceCount(); ++f) {
+    double e[3];
+    for (int k = 0; k < 3; ++k) e[k] = (mesh.V.row(mesh.F(f, (k + 1) % 3)) - mesh.V.row(mesh.F(f, (k + 2) % 3))).norm();
+    const double sum = e[0] + e[1] + e[2];
+    if (!(sum > 0)) continue;
+    const double score = std::abs(e[0] / sum - 1.0 / 3) + std::abs(e[1] / sum - 1.0 / 3) + std::abs(e[2] / sum - 1.0 / 3);
+    if (score < bestScore) bestScore = score, best = f;
+  }
+  return best;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void requireSaneGeometry(const TriMesh& mesh) {
+  if (!mesh.V.allFinite()) throw std::invalid_argument("mesh has non-finite vertex coordinates");
+  const Eigen::VectorXd area = faceAreas(mesh.V, mesh.F);
+  const double h = meanEdgeLength(mesh.V, mesh.F);
+  const Eigen::Index degenerate = (area.array() <= 1e-14 * h * h).count();
+  if (degenerate > 0)
+    throw std::invalid_argument("mesh has " + std::to_string(degenerate) +
+                                " degenerate (zero-area) triangles; repair it first (hepatica-cli surface --repair)");
+}
+
+// Planar positions of the puncture triangle with its shape: p1 at 0, p2 at 1,
+// p3 above (or below, for an inward-oriented mesh, so that the map keeps the
+// surface's orientation).
+Eigen::VectorXcd pinnedPositions(const TriMesh& mesh, int face, double orientation) {
+  const Eigen::Vector3d p1 = mesh.V.row(mesh.F(face, 0)), p2 = mesh.V.row(mesh.F(face, 1)), p3 = mesh.V.row(mesh.F(face, 2));
+  const Eigen::Vector3d a = p2 - p1, b = p3 - p1;
+  const double scale = 1.0 / a.norm();
+  const double x3 = a.dot(b) / a.norm() * scale, y3 = a.cross(b).norm() / a.norm() * scale;
+  Eigen::VectorXcd z(3);
+  z << Complex(0, 0), Complex(1, 0), Complex(x3, orientation * y3);
+  return z;
+}
+
+Eigen::VectorXcd harmonicToPlane(const TriMesh& mesh, int face, double orientation, SparseBackend backend) {
+  const std::vector<int> pinned{mesh.F(face, 0), mesh.F(face, 1), mesh.F(face, 2)};
+  ConstrainedSystem system(mesh.vertexCount(), mesh.F, pinned, backend);
+  if (!system.factorize(cotangentElements(mesh.V, mesh.F)))
+    throw std::invalid_argument("the cotangent Laplacian is not positive definite (degenerate triangles?); "
+                                "repair the mesh first (hepatica-cli surface --repair)");
+  const Eigen::VectorXcd pin = pinnedPositions(mesh, face, orientation);
+  Eigen::MatrixXd values(3, 2);
+  for (int k = 0; k < 3; ++k) {
+    // The system keeps its constrained vertices sorted.
+    const int row = int(std::find(system.constrained().begin(), system.constrained().end(), pinned[k]) - system.constrained().begin());
+    values.row(row) << pin[k].real(), pin[k].imag();
+  }
+  const Eigen::MatrixXd x = system.solve(values);
+  Eigen::VectorXcd z(x.rows());
+  for (Eigen::Index v = 0; v < x.rows(); ++v) z[v] = Complex(x(v, 0), x(v, 1));
+  return z.array() - z.mean();
+}
+
+double meanPlanarEdge(const Eigen::VectorXcd& z, const Faces& F, int f) {
+  return (std::abs(z[F(f, 0)] - z[F(f, 1)]) + std::abs(z[F(f, 1)] - z[F(f, 2)]) + std::abs(z[F(f, 2)] - z[F(f, 0)])) / 3.0;
+}
+
+// Scale the plane so that the triangles at both poles end up the same size
+// on the sphere (otherwise the south is crowded).
+void balancePoles(Eigen::VectorXcd& z, const Faces& F, int puncture) {
+  int south = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (f == puncture) continue;
+    const double s = std::abs(z[F(f, 0)]) + std::abs(z[F(f, 1)]) + std::abs(z[F(f, 2)]);
+    if (s < best) best = s, south = int(f);
+  }
+  const Eigen::VectorXcd w = projectFromSouth(sphereFromNorthPlane(z));
+  const double north = meanPlanarEdge(z, F, puncture), southSize = meanPlanarEdge(w, F, south);
+  if (north > 0 && southSize > 0 && std::isfinite(southSize)) z *= std::sqrt(southSize / north);
+}
+
+} // namespace
+
+std::vector<int> southernmostVertices(const Matrix3Xr& sphere, int count) {
+  std::vector<int> order(size_t(sphere.rows()));
+  std::iota(order.begin(), order.end(), 0);
+  count = std::clamp(count, 0, int(order.size()));
+  std::nth_element(order.begin(), order.begin() + count - (count > 0), order.end(),
+                   [&](int a, int b) { return sphere(a, 2) < sphere(b, 2); });
+  order.resize(size_t(count));
+  return order;
+}
+
+Matrix3Xr fixNorthDistortion(const TriMesh& mesh, const Matrix3Xr& sphere, const std::vector<int>& fixed,
+                             SparseBackend backend) {
+  const Eigen::VectorXcd P = projectFromSouth(sphere);
+  const Eigen::VectorXcd mu = beltramiCoefficient(P, mesh.F, mesh.V);
+  LinearBeltramiSolver solver(P, mesh.F, fixed, backend);
+  Eigen::VectorXcd targets(Eigen::Index(fixed.size()));
+  for (size_t i = 0; i < fixed.size(); ++i) targets[Eigen::Index(i)] = P[fixed[i]];
+  const Eigen::VectorXcd z = solver.map(mu, targets);
+  if (z.size() == 0) return {};
+  return sphereFromSouthPlane(z);
+}
+
+namespace {
+
+// The pole fix with the reference's retry (5x more fixed vertices when the
+// solve degenerates); reverted when it would fold triangles.
+void applyPoleFix(const TriMesh& mesh, const SphericalConformalOptions& options, SphericalConformalResult& r) {
+  const int before = countFlipped(r.sphere, mesh.F, r.orientation);
+  int count = std::max(int(std::lround(mesh.vertexCount() * options.poleFixFraction)), 3);
+  for (int attempt = 0; attempt < 2; ++attempt, count *= 5) {
+    const std::vector<int> fixed = southernmostVertices(r.sphere, std::min(count, mesh.vertexCount()));
+    Matrix3Xr fixedSphere = fixNorthDistortion(mesh, r.sphere, fixed, options.backend);
+    if (fixedSphere.rows() == 0 || !fixedSphere.allFinite()) {
+      r.notes.push_back("pole fix degenerated with " + std::to_string(fixed.size()) + " fixed vertices");
+      continue;
+    }
+    const int after = countFlipped(fixedSphere, mesh.F, r.orientation);
+    if (after > before) {
+      r.notes.push_back("pole fix with " + std::to_string(fixed.size()) + " fixed vertices would flip " +
+                        std::to_string(after) + " triangles");
+      continue;
+    }
+    r.sphere = std::move(fixedSphere);
+    r.poleFixFixedVertices = int(fixed.size());
+    return;
+  }
+  r.notes.push_back("pole fix skipped: the harmonic map is kept");
+}
+
+} // namespace
+
+SphericalConformalResult sphericalConformalMap(const TriMesh& mesh, const SphericalConformalOptions& options,
+                                               Progress& progress) {
+  const auto start = Clock::now();
+  requireGenusZero(mesh);
+  requireSaneGeometry(mesh);
+  SphericalConformalResult r;
+  r.orientation = surfaceOrientationSign(mesh.V, mesh.F);
+  r.punctureFace = options.punctureFace >= 0 ? options.punctureFace : mostRegularFace(mesh);
+  if (r.punctureFace >= mesh.faceCount()) throw std::invalid_argument("puncture face index out of range");
+  progress.report(0.05, "harmonic map to the plane");
+  Eigen::VectorXcd z = harmonicToPlane(mesh, r.punctureFace, r.orientation, options.backend);
+  balancePoles(z, mesh.F, r.punctureFace);
+  r.sphere = sphereFromNorthPlane(z);
+  if (!r.sphere.allFinite())
+    throw std::runtime_error("harmonic map failed (non-finite coordinates); the mesh is probably badly "
+                             "triangulated: repair or remesh it (hepatica-cli surface --repair)");
+  if (options.poleFix) {
+    progress.report(0.5, "fixing the distortion at the pole");
+    applyPoleFix(mesh, options, r);
+  }
+  normalizeRows(r.sphere);
+  if (options.areaNormalization) {
+    progress.report(0.85, "area normalisation");
+    normalizeAreaMobius(r.sphere, mesh);
+  }
+  r.flippedTriangles = countFlipped(r.sphere, mesh.F, r.orientation);
+  r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  progress.report(1.0, "spherical map done");
+  if (options.requireBijective && r.flippedTriangles > 0)
+    throw std::runtime_error("the spherical map folds " + std::to_string(r.flippedTriangles) +
+                             " triangles; the mesh is probably badly triangulated: remesh it "
+                             "(hepatica-cli surface --repair)");
+  return r;
+}
+
+} // namespace hepatica

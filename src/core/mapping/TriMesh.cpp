@@ -1,0 +1,196 @@
+#include "mapping/TriMesh.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <numeric>
+#include <stdexcept>
+
+#include <vtkCellArray.h>
+#include <vtkCellArrayIterator.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+
+namespace hepatica {
+
+namespace {
+
+struct RawTriangles {
+  std::vector<std::array<int, 3>> tris;
+  std::vector<int> cell;
+  size_t fanned = 0, dropped = 0;
+};
+
+RawTriangles collectTriangles(vtkPolyData* poly) {
+  RawTriangles raw;
+  vtkCellArray* polys = poly->GetPolys();
+  if (!polys) return raw;
+  auto it = vtk::TakeSmartPointer(polys->NewIterator());
+  int cellId = 0;
+  for (it->GoToFirstCell(); !it->IsDoneWithTraversal(); it->GoToNextCell(), ++cellId) {
+    vtkIdType n;
+    const vtkIdType* ids;
+    it->GetCurrentCell(n, ids);
+    if (n > 3) ++raw.fanned;
+    for (vtkIdType k = 1; k + 1 < n; ++k) {
+      std::array<int, 3> t{int(ids[0]), int(ids[k]), int(ids[k + 1])};
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+        ++raw.dropped; // a repeated vertex has no area and breaks the cotangent weights
+        continue;
+      }
+      raw.tris.push_back(t);
+      raw.cell.push_back(cellId);
+    }
+  }
+  return raw;
+}
+
+} // namespace
+
+TriMesh fromPolyData(vtkPolyData* poly, TriMeshConversion* conversion) {
+  if (!poly || !poly->GetPoints()) throw std::invalid_argument("mesh has no points");
+  RawTriangles raw = collectTriangles(poly);
+  if (raw.tris.empty()) throw std::invalid_argument("mesh has no triangles");
+  const vtkIdType nPoints = poly->GetNumberOfPoints();
+  std::vector<int> newIndex(nPoints, -1);
+  for (const auto& t : raw.tris)
+    for (int v : t) newIndex[v] = 0;
+  std::vector<int> original;
+  for (vtkIdType p = 0; p < nPoints; ++p)
+    if (newIndex[p] == 0) {
+      newIndex[p] = int(original.size());
+      original.push_back(int(p));
+    }
+  TriMesh mesh;
+  mesh.V.resize(Eigen::Index(original.size()), 3);
+  for (size_t i = 0; i < original.size(); ++i) {
+    double x[3];
+    poly->GetPoint(original[i], x);
+    mesh.V.row(Eigen::Index(i)) << x[0], x[1], x[2];
+  }
+  mesh.F.resize(Eigen::Index(raw.tris.size()), 3);
+  for (size_t f = 0; f < raw.tris.size(); ++f)
+    for (int k = 0; k < 3; ++k) mesh.F(Eigen::Index(f), k) = newIndex[raw.tris[f][k]];
+  if (conversion) {
+    conversion->changes.clear();
+    if (raw.fanned) conversion->changes.push_back("triangulated " + std::to_string(raw.fanned) + " polygons");
+    if (raw.dropped) conversion->changes.push_back("dropped " + std::to_string(raw.dropped) + " triangles with a repeated vertex");
+    if (original.size() != size_t(nPoints))
+      conversion->changes.push_back("dropped " + std::to_string(nPoints - vtkIdType(original.size())) +
+                                    " points used by no triangle");
+    if (poly->GetNumberOfCells() != poly->GetNumberOfPolys())
+      conversion->changes.push_back("ignored " + std::to_string(poly->GetNumberOfCells() - poly->GetNumberOfPolys()) +
+                                    " vertex/line/strip cells");
+    conversion->originalPoint = std::move(original);
+    conversion->originalCell = std::move(raw.cell);
+  }
+  return mesh;
+}
+
+vtkSmartPointer<vtkPolyData> toPolyData(const Matrix3Xr& V, const Faces& F) {
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(V.rows());
+  for (Eigen::Index i = 0; i < V.rows(); ++i) points->SetPoint(i, V(i, 0), V(i, 1), V(i, 2));
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  cells->AllocateExact(F.rows(), 3 * F.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const vtkIdType ids[3] = {F(f, 0), F(f, 1), F(f, 2)};
+    cells->InsertNextCell(3, ids);
+  }
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->SetPoints(points);
+  poly->SetPolys(cells);
+  return poly;
+}
+
+vtkSmartPointer<vtkPolyData> toPolyData(const TriMesh& mesh) { return toPolyData(mesh.V, mesh.F); }
+
+MeshTopology topologyOf(const TriMesh& mesh) {
+  MeshTopology t;
+  const int nf = mesh.faceCount();
+  t.faces = size_t(nf);
+  // Undirected edges as (min << 32 | max, face), sorted: runs are the faces of one edge.
+  std::vector<std::pair<std::uint64_t, int>> edges;
+  edges.reserve(size_t(3) * nf);
+  std::vector<char> used(size_t(mesh.vertexCount()), 0);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      std::uint64_t a = std::uint32_t(mesh.F(f, k)), b = std::uint32_t(mesh.F(f, (k + 1) % 3));
+      used[a] = 1;
+      edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), f);
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<int> parent(static_cast<size_t>(nf));
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j].first == edges[i].first) {
+      parent[find(edges[j].second)] = find(edges[i].second);
+      ++j;
+    }
+    ++t.edges;
+    if (j - i == 1) ++t.boundaryEdges;
+    else if (j - i > 2) ++t.nonManifoldEdges;
+    i = j;
+  }
+  t.vertices = size_t(std::count(used.begin(), used.end(), 1));
+  for (int f = 0; f < nf; ++f)
+    if (find(f) == f) ++t.components;
+  t.eulerCharacteristic = long(t.vertices) - long(t.edges) + long(t.faces);
+  return t;
+}
+
+void requireGenusZero(const TriMesh& mesh, const std::string& what) {
+  const MeshTopology t = topologyOf(mesh);
+  const std::string fix = "; repair it first (hepatica-cli surface --repair)";
+  if (t.faces == 0) throw std::invalid_argument(what + " has no triangles");
+  if (t.components > 1)
+    throw std::invalid_argument(what + " has " + std::to_string(t.components) +
+                                " components, a spherical map needs exactly one closed genus-0 surface" + fix);
+  if (t.nonManifoldEdges > 0)
+    throw std::invalid_argument(what + " is not a 2-manifold: " + std::to_string(t.nonManifoldEdges) +
+                                " edges are shared by three or more triangles" + fix);
+  if (t.boundaryEdges > 0)
+    throw std::invalid_argument(what + " is not closed: it has " + std::to_string(t.boundaryEdges) +
+                                " boundary edges (holes)" + fix);
+  if (t.genus() != 0)
+    throw std::invalid_argument(what + " has genus " + std::to_string(t.genus()) +
+                                " (Euler characteristic " + std::to_string(t.eulerCharacteristic) +
+                                "), a spherical map needs genus 0" + fix);
+  if (t.vertices != size_t(mesh.vertexCount()))
+    throw std::invalid_argument(what + " has " + std::to_string(mesh.vertexCount() - long(t.vertices)) +
+                                " vertices used by no triangle");
+}
+
+Eigen::VectorXd faceAreas(const Matrix3Xr& V, const Faces& F) {
+  Eigen::VectorXd a(F.rows());
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d p = V.row(F(f, 0)), q = V.row(F(f, 1)), r = V.row(F(f, 2));
+    a[f] = 0.5 * (q - p).cross(r - p).norm();
+  }
+  return a;
+}
+
+double meanEdgeLength(const Matrix3Xr& V, const Faces& F) {
+  if (F.rows() == 0) return 0.0;
+  double sum = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) sum += (V.row(F(f, k)) - V.row(F(f, (k + 1) % 3))).norm();
+  return sum / double(3 * F.rows()); // every interior edge counted twice, which cancels in the mean
+}
+
+double signedVolume(const Matrix3Xr& V, const Faces& F) {
+  double sum = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d p = V.row(F(f, 0)), q = V.row(F(f, 1)), r = V.row(F(f, 2));
+    sum += p.dot(q.cross(r));
+  }
+  return sum / 6.0;
+}
+
+} // namespace hepatica

@@ -1,0 +1,13 @@
+# Spherical conformal maps, FLASH landmark-aligned maps and registration
+# through the sphere (docs/mapping.md). Mapping engineer.
+target_sources(hepatica_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/TriMesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ConstrainedSystem.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MappingGeometry.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/LinearBeltramiSolver.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SphericalConformalMap.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MobiusNormalization.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MapQuality.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/FlashMap.cpp)
+# Eigen is PUBLIC: the mapping headers expose Eigen matrices.
+target_link_libraries(hepatica_core PUBLIC Eigen3::Eigen PRIVATE Hepatica::CHOLMOD)

@@ -1,0 +1,127 @@
+#include "mesh/SurfacePreparation.h"
+
+#include <chrono>
+
+#include <nlohmann/json.hpp>
+#include <vtkPolyData.h>
+
+namespace hepatica {
+
+namespace {
+
+std::string joined(const std::vector<std::string>& parts) {
+  std::string s;
+  for (const auto& p : parts) s += (s.empty() ? "" : "; ") + p;
+  return s;
+}
+
+/// Without repair the input must already be one closed, outward genus-0 piece.
+void requireClean(vtkPolyData* input, SurfacePreparationResult& r) {
+  r.defects = findSurfaceDefects(input, true);
+  const auto defects = r.defects.list();
+  if (!defects.empty())
+    throw std::invalid_argument("the surface is not a closed, outward-oriented genus-0 2-manifold: " + joined(defects) +
+                                "; repair it first");
+}
+
+} // namespace
+
+SurfacePreparationResult prepareSurface(vtkPolyData* input, const SurfacePreparationOptions& options,
+                                        Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!input || input->GetNumberOfPolys() == 0) throw std::invalid_argument("the input has no faces");
+  SurfacePreparationResult r;
+  vtkSmartPointer<vtkPolyData> mesh = input;
+  const double repairEnd = options.remesh ? 0.4 : 0.8;
+  if (options.repair) {
+    Progress sub = progress.sub(0.0, repairEnd);
+    MeshRepairResult repaired = repairMesh(input, options.repairOptions, sub);
+    mesh = repaired.mesh;
+    r.repair = repaired.report;
+    r.repaired = true;
+  } else {
+    progress.report(0.0, "checking the surface");
+    requireClean(input, r);
+  }
+  if (options.smoothingIterations > 0) {
+    Progress sub = progress.sub(repairEnd, repairEnd + 0.1);
+    SmoothingOptions s = options.smoothing;
+    s.iterations = options.smoothingIterations;
+    mesh = smoothSurface(mesh, s, &r.smoothing, sub);
+    r.smoothed = true;
+  }
+  if (options.remesh) {
+    Progress sub = progress.sub(repairEnd + 0.1, 1.0);
+    mesh = remeshIsotropic(mesh, options.remeshOptions, &r.remesh, sub);
+    r.remeshed = true;
+  }
+  r.mesh = mesh;
+  r.topology = analyzeTopology(mesh);
+  const TriangleSoup soup = soupFromPolyData(mesh);
+  r.volume = signedVolume(soup);
+  r.area = surfaceArea(soup);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.report(1.0, "surface ready");
+  return r;
+}
+
+nlohmann::json toJson(const MeshRepairReport& r) {
+  return {{"input_vertices", r.inputVertices},
+          {"input_faces", r.inputFaces},
+          {"merged_vertices", r.mergedVertices},
+          {"degenerate_faces", r.degenerateFaces},
+          {"duplicate_faces", r.duplicateFaces},
+          {"isolated_vertices", r.isolatedVertices},
+          {"reoriented_faces", r.reorientedFaces},
+          {"non_manifold_vertices", r.nonManifoldVertices},
+          {"components_before", r.componentsBefore},
+          {"components_after", r.componentsAfter},
+          {"faces_dropped_with_components", r.facesDroppedWithComponents},
+          {"area_dropped_with_components", r.areaDroppedWithComponents},
+          {"self_intersections_found", r.selfIntersectionsFound},
+          {"self_intersections_remaining", r.selfIntersectionsRemaining},
+          {"holes_found", r.holesFound},
+          {"holes_closed", r.holesClosed},
+          {"hole_faces_added", r.holeFacesAdded},
+          {"holes_fairing_failed", r.holesFairingFailed},
+          {"orientation_reversed", r.orientationReversed},
+          {"genus", r.genus},
+          {"euler_characteristic", r.eulerCharacteristic},
+          {"closed", r.closed},
+          {"fixes", r.fixes()},
+          {"notes", r.notes},
+          {"seconds", r.seconds}};
+}
+
+nlohmann::json toJson(const SurfacePreparationResult& r) {
+  nlohmann::json j = {{"repaired", r.repaired},
+                      {"smoothed", r.smoothed},
+                      {"remeshed", r.remeshed},
+                      {"vertices", r.topology.vertices},
+                      {"faces", r.topology.faces},
+                      {"components", r.topology.components},
+                      {"genus", r.topology.genus()},
+                      {"euler_characteristic", r.topology.eulerCharacteristic},
+                      {"closed", r.topology.closed()},
+                      {"volume", r.volume},
+                      {"area", r.area},
+                      {"seconds", r.seconds}};
+  if (r.repaired) j["repair"] = toJson(r.repair);
+  if (r.smoothed)
+    j["smoothing"] = {{"iterations", r.smoothing.iterations},
+                      {"volume_before", r.smoothing.volumeBefore},
+                      {"volume_after", r.smoothing.volumeAfter},
+                      {"filter_volume_change", r.smoothing.filterVolumeChange}};
+  if (r.remeshed)
+    j["remesh"] = {{"target_vertices", r.remesh.targetVertices},
+                   {"edge_length", r.remesh.edgeLength},
+                   {"vertices", r.remesh.vertices},
+                   {"attempts", r.remesh.attempts},
+                   {"within_tolerance", r.remesh.withinTolerance},
+                   {"volume_before", r.remesh.volumeBefore},
+                   {"volume_after", r.remesh.volumeAfter},
+                   {"seconds", r.remesh.seconds}};
+  return j;
+}
+
+} // namespace hepatica

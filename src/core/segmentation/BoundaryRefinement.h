@@ -1,0 +1,39 @@
+#pragma once
+// Stage 5b (our addition, not in the paper): refinement of the liver
+// boundary by a 3D graph cut in a narrow band around it, on the CT itself.
+// The main cut works on the MRL of a window-based probability, whose border
+// is only as sharp as the 9x9 window; here each voxel is judged by its own
+// (lightly smoothed) CT number against the liver's statistics measured in
+// the segmentation's interior:
+//   D_liver(p) = min((S_p - mu)^2 / (2 s^2), cap),  D_bg(p) = t^2 / 2
+//   B(p, q)    = beta exp(-(S_p - S_q)^2 / (2 (k s)^2)) / ||p - q||
+// S = in-plane Gaussian-smoothed CT, mu / s = median / MAD-sigma of S over
+// the interior. Voxels outside the band keep their label (terminal links).
+#include "segmentation/Volume.h"
+
+namespace hepatica {
+
+struct RefinementParameters {
+  bool enabled = false;
+  double bandInsideMM = 3.0;   ///< the band reaches this far into the mask
+  double bandOutsideMM = 1.5;  ///< and this far out of it
+  double smoothingMM = 1.0;    ///< in-plane Gaussian sigma of S (0 = none)
+  double outlierSigma = 2.5;   ///< t: |S - mu| > t s favours background
+  double beta = 1.0;           ///< boundary weight
+  double edgeScale = 2.0;      ///< k
+  double interiorMM = 5.0;     ///< statistics from voxels this deep (in-plane)
+};
+
+struct RefinementInfo {
+  double mean = 0, sigma = 0;  ///< liver statistics of S
+  size_t bandVoxels = 0;
+};
+
+/// In-plane Gaussian smoothing (separable, truncated at 3 sigma).
+Volume<float> smoothInPlane(const Volume<float>& v, double sigmaMM, int threads = 2);
+
+/// Refines `mask` (same grid as `ct`) in place.
+void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParameters& p, int threads = 2,
+                    RefinementInfo* info = nullptr);
+
+} // namespace hepatica

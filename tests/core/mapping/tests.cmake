@@ -1,0 +1,4 @@
+# Spherical mapping (src/core/mapping). Mapping engineer.
+hepatica_add_gtest(test_mapping SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/SphericalConformalMapTest.cpp
+  LIBS hepatica_core)
