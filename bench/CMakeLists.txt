@@ -16,3 +16,8 @@ target_link_libraries(hepatica_bench_evaluation PRIVATE hepatica_core benchmark:
 # Liver segmentation speed and accuracy (segmentation engineer; docs/segmentation.md).
 add_executable(hepatica_bench_segmentation segmentation_bench.cpp)
 target_link_libraries(hepatica_bench_segmentation PRIVATE hepatica_core benchmark::benchmark ${VTK_LIBRARIES})
+
+# Surface preparation: repair, smoothing, remeshing (surface engineer; docs/surface.md).
+add_executable(hepatica_bench_surface surface_bench.cpp)
+target_link_libraries(hepatica_bench_surface PRIVATE hepatica_core benchmark::benchmark)
+target_compile_definitions(hepatica_bench_surface PRIVATE HEPATICA_SHARED_DATA_DIR="${HEPATICA_SHARED_DATA_DIR}")

@@ -3,7 +3,8 @@ add_executable(hepatica_cli
   main.cpp CliSupport.cpp
   InfoCommand.cpp ConvertCommand.cpp PhantomCommand.cpp DemoCommand.cpp
   EvaluateCommand.cpp
-  SurfaceCommand.cpp)
+  SurfaceCommand.cpp
+  SegmentCommand.cpp)
 target_link_libraries(hepatica_cli PRIVATE hepatica_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(hepatica_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(hepatica_cli PRIVATE HEPATICA_VERSION="${PROJECT_VERSION}")

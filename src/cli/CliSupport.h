@@ -49,5 +49,6 @@ void addPhantomCommand(CLI::App& app, int& exitCode);
 void addDemoCommand(CLI::App& app, int& exitCode);
 void addEvaluateCommand(CLI::App& app, int& exitCode);
 void addSurfaceCommand(CLI::App& app, int& exitCode);
+void addSegmentCommand(CLI::App& app, int& exitCode);
 
 } // namespace hepatica::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   hepatica::cli::addDemoCommand(app, exitCode);
   hepatica::cli::addEvaluateCommand(app, exitCode);
   hepatica::cli::addSurfaceCommand(app, exitCode);
+  hepatica::cli::addSegmentCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include "mapping/TriMesh.h"
 

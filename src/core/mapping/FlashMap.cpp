@@ -10,6 +10,7 @@
 
 #include "mapping/LinearBeltramiSolver.h"
 #include "mapping/MappingGeometry.h"
+#include "mapping/MobiusFit.h"
 #include "mapping/SphericalConformalMap.h"
 
 namespace hepatica {
@@ -60,24 +61,6 @@ Eigen::Matrix3d rotationToNorth(const Eigen::Vector3d& north) {
 
 Matrix3Xr rotated(const Matrix3Xr& S, const Eigen::Matrix3d& R) { return S * R.transpose(); }
 
-// argmin_{a,b} sum g_i |a z_i + b - w_i|^2 with the spherical metric weight g.
-void similarityFit(const Eigen::VectorXcd& z, const Eigen::VectorXcd& w, Complex& a, Complex& b) {
-  Eigen::Matrix2cd N = Eigen::Matrix2cd::Zero();
-  Eigen::Vector2cd r = Eigen::Vector2cd::Zero();
-  for (Eigen::Index i = 0; i < z.size(); ++i) {
-    const double g = 1.0 / std::pow(1.0 + std::norm(z[i]), 2);
-    N(0, 0) += g * std::norm(z[i]);
-    N(0, 1) += g * std::conj(z[i]);
-    N(1, 0) += g * z[i];
-    N(1, 1) += g;
-    r[0] += g * std::conj(z[i]) * w[i];
-    r[1] += g * w[i];
-  }
-  const Eigen::Vector2cd x = N.fullPivLu().solve(r);
-  a = x[0], b = x[1];
-  if (!std::isfinite(std::abs(a)) || std::abs(a) == 0.0) a = 1.0, b = 0.0;
-}
-
 // The face whose spherical triangle contains the north pole.
 int northFace(const Matrix3Xr& S, const Faces& F, double orientation) {
   const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
@@ -92,6 +75,58 @@ int northFace(const Matrix3Xr& S, const Faces& F, double orientation) {
     if (meanZ > bestZ) bestZ = meanZ, best = int(f);
   }
   return best;
+}
+
+// Direction of the centre of the face's circumcircle on the sphere. With the
+// pole there, the face's corners project onto one circle about the origin and
+// hardly any neighbour falls outside their straight-edged planar triangle.
+Eigen::Vector3d circumcenterDirection(const Matrix3Xr& S, const Faces& F, int f) {
+  const Eigen::Vector3d a = S.row(F(f, 0)), b = S.row(F(f, 1)), c = S.row(F(f, 2));
+  Eigen::Vector3d n = (b - a).cross(c - a);
+  if (n.dot(a + b + c) < 0) n = -n;
+  return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d((a + b + c).normalized());
+}
+
+// The north triangle's corners, plus every vertex outside their planar
+// triangle (stereographic projection bends the triangle's edges, so a few
+// neighbours can stick out; pinning them keeps the planar domain valid).
+std::vector<int> pinnedVertices(const Eigen::VectorXcd& z, const Faces& F, int north) {
+  std::vector<int> pinned{F(north, 0), F(north, 1), F(north, 2)};
+  const Complex a = z[pinned[0]], b = z[pinned[1]], c = z[pinned[2]];
+  auto side = [](Complex p, Complex q, Complex x) { return (q - p).real() * (x - p).imag() - (q - p).imag() * (x - p).real(); };
+  const double s = side(a, b, c) >= 0 ? 1.0 : -1.0;
+  for (Eigen::Index v = 0; v < z.size(); ++v) {
+    if (v == pinned[0] || v == pinned[1] || v == pinned[2]) continue;
+    if (s * side(a, b, z[v]) < 0 || s * side(b, c, z[v]) < 0 || s * side(c, a, z[v]) < 0) pinned.push_back(int(v));
+  }
+  return pinned;
+}
+
+// The circumcentre direction when it lies inside the face, else the centroid's.
+Eigen::Vector3d poleDirection(const Matrix3Xr& S, const Faces& F, int f, double orientation) {
+  const Eigen::Vector3d c = circumcenterDirection(S, F, f);
+  const Eigen::Vector3d a = S.row(F(f, 0)), b = S.row(F(f, 1)), d = S.row(F(f, 2));
+  const bool inside = orientation * a.cross(b).dot(c) > 0 && orientation * b.cross(d).dot(c) > 0 && orientation * d.cross(a).dot(c) > 0;
+  return inside ? c : Eigen::Vector3d((a + b + d).normalized());
+}
+
+// The source sphere moved by the Möbius (or similarity) transform that best
+// aligns its landmarks with the targets; a Möbius that would squeeze part of
+// the sphere by more than `maxScale` is refused in favour of the similarity.
+Matrix3Xr alignLandmarks(const Matrix3Xr& S, const std::vector<int>& lm, const Matrix3Xr& targets, const FlashOptions& o,
+                         std::vector<std::string>& notes) {
+  const Eigen::VectorXcd z = projectFromNorth(S);
+  const Eigen::VectorXcd zl = gather(z, lm);
+  const MobiusTransform similarity = fitSimilarity(zl, projectFromNorth(targets));
+  if (!o.mobiusAlignment) return similarity.sphere(z);
+  const MobiusTransform mobius = fitMobius(zl, targets, similarity);
+  const auto [lo, hi] = mobius.scaleRange(z);
+  const double maxScale = 20.0;
+  if (!(hi / lo < maxScale) || !(mobiusCost(mobius, zl, targets) < mobiusCost(similarity, zl, targets))) {
+    notes.push_back("Möbius alignment refused (local scale range " + std::to_string(hi / lo) + "); similarity used");
+    return similarity.sphere(z);
+  }
+  return mobius.sphere(z);
 }
 
 Faces withoutFace(const Faces& F, int face) {
@@ -264,41 +299,43 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   const double orientation = surfaceOrientationSign(source.V, source.F);
   r.before = landmarkMismatch(sourceSphere, source.F, landmarks, targets);
 
-  // 1. north pole away from the landmarks of both spheres
+  // 1. a frame with the north pole away from the landmarks of both spheres
   Matrix3Xr both(2 * targets.rows(), 3);
   for (size_t i = 0; i < landmarks.size(); ++i) {
     both.row(Eigen::Index(i)) = targets.row(Eigen::Index(i));
     both.row(Eigen::Index(i + landmarks.size())) = sourceSphere.row(landmarks[i]);
   }
-  const Eigen::Matrix3d R = rotationToNorth(farthestDirection(both));
-  const Matrix3Xr targetsR = rotated(targets, R);
+  Eigen::Matrix3d R = rotationToNorth(farthestDirection(both));
+  Matrix3Xr targetsR = rotated(targets, R);
 
-  // 2. similarity alignment in the plane
+  // 2. least-squares Möbius (or similarity) alignment
   progress.report(0.05, "aligning landmarks");
-  Eigen::VectorXcd z = projectFromNorth(rotated(sourceSphere, R));
-  const Eigen::VectorXcd w = projectFromNorth(targetsR);
-  Complex a, b;
-  similarityFit(gather(z, landmarks), w, a, b);
-  z = (a * z.array() + b).matrix();
-  Matrix3Xr aligned = sphereFromNorthPlane(z);
+  Matrix3Xr aligned = alignLandmarks(rotated(sourceSphere, R), landmarks, targetsR, o, r.notes);
   r.afterSimilarity = landmarkMismatch(aligned, source.F, landmarks, targetsR);
+
+  // Re-centre the frame on the face that now holds the pole (see circumcenterDirection).
+  const int north = northFace(aligned, source.F, orientation);
+  const Eigen::Matrix3d R2 = rotationToNorth(poleDirection(aligned, source.F, north, orientation));
+  aligned = rotated(aligned, R2);
+  targetsR = rotated(targetsR, R2);
+  R = R2 * R;
+  const Eigen::VectorXcd z = projectFromNorth(aligned);
+  const Eigen::VectorXcd w = projectFromNorth(targetsR);
 
   // 3. landmark-constrained harmonic map with the north triangle pinned
   progress.report(0.15, "landmark-constrained harmonic map");
-  const int north = northFace(aligned, source.F, orientation);
   PlaneProblem p;
   p.domain = z;
   p.faces = withoutFace(source.F, north);
-  p.boundary = {source.F(north, 0), source.F(north, 1), source.F(north, 2)};
+  p.boundary = pinnedVertices(z, source.F, north);
   for (size_t i = 0; i < landmarks.size(); ++i) {
     if (std::find(p.boundary.begin(), p.boundary.end(), landmarks[i]) != p.boundary.end())
       throw std::runtime_error("FLASH: landmark at vertex " + std::to_string(landmarks[i]) +
-                               " lies on the pinned north triangle; choose other landmarks");
+                               " lies at the pinned north triangle; choose other landmarks");
     p.landmarks.push_back(landmarks[i]);
   }
   p.lmTargets = w;
   const Eigen::VectorXcd harmonic = harmonicWithLandmarks(p, o.gamma, o.backend);
-
   // 4-5. restore bijectivity, match landmarks exactly
   const LoopOutcome loop = bijectivityLoop(p, harmonic, o, progress);
   r.initialOverlaps = loop.initialOverlaps;

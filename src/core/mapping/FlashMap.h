@@ -4,8 +4,9 @@
 // source and landmark targets on the target's sphere (f2(q_i)):
 //  1. a rotation that puts the north pole away from every landmark (the
 //     north triangle is pinned, so no landmark may need to move through it);
-//  2. a weighted least-squares similarity z -> a z + b in the stereographic
-//     plane that roughly aligns the landmarks;
+//  2. a least-squares Möbius transform (started from the reference's weighted
+//     similarity z -> a z + b in the stereographic plane) that aligns the
+//     landmarks as well as a conformal self-map of the sphere can;
 //  3. the landmark-constrained harmonic map (L/4 + gamma I_lm) z = gamma
 //     targets with the north triangle fixed (eq. 13 linearised);
 //  4. while triangles are folded (|mu| >= 1): smooth mu, clip |mu| to 0.99,
@@ -29,6 +30,7 @@ namespace hepatica {
 
 struct FlashOptions {
   double gamma = 10.0;          // landmark weight of eq. 13 (the reference demo's lambda)
+  bool mobiusAlignment = true;  // step 2 with a full Möbius transform (else the reference's similarity)
   int maxIterations = 40;       // of the bijectivity loop
   double muBound = 0.99;        // |mu| clip in the loop
   bool exactLandmarks = true;   // step 5
@@ -40,7 +42,7 @@ struct FlashOptions {
 struct FlashResult {
   Matrix3Xr sphere;               // source vertices on the target's sphere
   LandmarkMismatch before;        // conformal map, no alignment
-  LandmarkMismatch afterSimilarity;
+  LandmarkMismatch afterSimilarity; // after the Möbius/similarity alignment (step 2)
   LandmarkMismatch after;
   int initialOverlaps = 0;        // folded triangles after the harmonic solve
   int iterations = 0;             // of the bijectivity loop

@@ -5,7 +5,7 @@
 // Planar coordinates are complex numbers z = x + iy.
 #include <complex>
 
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include "mapping/ConstrainedSystem.h"
 #include "mapping/TriMesh.h"

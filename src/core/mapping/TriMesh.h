@@ -5,7 +5,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include <Eigen/Dense>
+#include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
 #include "mesh/MeshTopology.h"

@@ -8,6 +8,10 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/SphericalConformalMap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MobiusNormalization.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MapQuality.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/FlashMap.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/MobiusFit.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/FlashMap.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MappingLandmarks.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SphereLocator.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SphericalRegistration.cpp)
 # Eigen is PUBLIC: the mapping headers expose Eigen matrices.
 target_link_libraries(hepatica_core PUBLIC Eigen3::Eigen PRIVATE Hepatica::CHOLMOD)

@@ -23,10 +23,10 @@ namespace {
 ImplicitPtr proceduralLobes(std::mt19937_64& rng) {
   auto j = [&](double s) { return s * uniform(rng, -1.0, 1.0); };
   // Right lobe: the bulk, filling the right hypochondrium up to the dome.
-  auto right = makeEllipsoid({-62 + j(3), 8 + j(3), -2 + j(3)}, {61 + j(2), 75 + j(3), 90 + j(3)},
+  auto right = makeEllipsoid({-62 + j(3), 8 + j(3), -2 + j(3)}, {63 + j(2), 78 + j(3), 92 + j(3)},
                              rotationZYX(-12 + j(4), 10 + j(3), 0));
   // Medial segment (IV) in front, bridging to the left lobe.
-  auto medial = makeEllipsoid({-18 + j(3), -30 + j(2), 14 + j(3)}, {46, 37 + j(2), 48 + j(2)},
+  auto medial = makeEllipsoid({-18 + j(3), -30 + j(2), 14 + j(3)}, {48, 38 + j(2), 50 + j(2)},
                               rotationZYX(10, 0, 0));
   // Left lobe: a wedge thinning towards the patient's left, anterior to the stomach.
   auto left = makeTaperedEllipsoid({30 + j(3), -38 + j(2), 32 + j(2)}, {62 + j(3), 31, 27}, 0.6,
@@ -80,7 +80,10 @@ LiverModel makeProceduralLiver(uint64_t seed) {
     const double body = lobes->eval(p) + coarse(p) + fine(p);
     const double dome = layout::belowDome(p, layout::kDiaphragmThickness);
     const double wall = layout::cavityDistance(p) + 1.0;
-    return std::max({body, dome, wall});
+    // Keep 3 mm off the vertebral column (drawn over the liver otherwise).
+    const double spine = std::min({ellipseDistance(p[0], p[1] - 50, 25, 19), ellipseDistance(p[0], p[1] - 77, 20, 14),
+                                   ellipseDistance(std::abs(p[0]) - 29, p[1] - 72, 16, 7)});
+    return std::max({body, dome, wall, 3.0 - spine});
   });
   m.box = tightBox(m.sdf);
   m.volumeML = latticeVolumeML(m.sdf);

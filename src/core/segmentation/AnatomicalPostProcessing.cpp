@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <cstdio>
+#include <cstdlib>
 
 #include <opencv2/imgproc.hpp>
 
@@ -133,7 +135,13 @@ double overlapWithPrevious(const cv::Mat& comp, const std::vector<cv::Point>& si
 // not hold (new tissue beyond a neck is a neighbouring organ; a lobe that
 // was liver one slice away stays liver, whatever its size).
 int sideToErase(const cv::Mat& comp, const std::array<std::vector<cv::Point>, 2>& sides, const cv::Mat* previous,
-                const PostProcessingParameters& p) {
+                const cv::Mat* protect, const PostProcessingParameters& p) {
+  // A side with a seed is liver by definition: the other one goes, or none.
+  if (protect) {
+    const bool s0 = overlapWithPrevious(comp, sides[0], *protect) > 0, s1 = overlapWithPrevious(comp, sides[1], *protect) > 0;
+    if (s0 && s1) return -1;
+    if (s0 || s1) return s0 ? 1 : 0;
+  }
   if (!previous) return std::fabs(cv::contourArea(sides[0])) < std::fabs(cv::contourArea(sides[1])) ? 0 : 1;
   const double o0 = overlapWithPrevious(comp, sides[0], *previous);
   const double o1 = overlapWithPrevious(comp, sides[1], *previous);
@@ -169,7 +177,7 @@ void eraseSide(cv::Mat& comp, const std::vector<cv::Point>& nodule, cv::Point a,
 }
 
 // One cut on one component's mask (CV_8U 0/1).
-bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p, const cv::Mat* previous) {
+bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p, const cv::Mat* previous, const cv::Mat* protect) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(comp.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   if (contours.empty()) return false;
@@ -184,18 +192,21 @@ bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p, const cv::Mat* pr
   const size_t tries = previous ? std::min<size_t>(cands.size(), 12) : std::min<size_t>(cands.size(), 1);
   for (size_t k = 0; k < tries; ++k) {
     const auto sides = chordSides(poly, cands[k].i, cands[k].j);
-    const int s = sideToErase(comp, sides, previous, p);
+    const int s = sideToErase(comp, sides, previous, protect, p);
     if (s < 0) continue;
+    if (getenv("SEGDBG")) fprintf(stderr, "cut eps %.2f side %d areas %.0f %.0f prev %d\n", cands[k].eps, s, std::fabs(cv::contourArea(sides[0])), std::fabs(cv::contourArea(sides[1])), previous != nullptr);
     eraseSide(comp, sides[size_t(s)], poly[size_t(cands[k].i)], poly[size_t(cands[k].j)], previous);
     return true;
   }
   return false;
 }
 
-int removeBottlenecksImpl(uint8_t* data, int nx, int ny, const PostProcessingParameters& p, const uint8_t* prev) {
+int removeBottlenecksImpl(uint8_t* data, int nx, int ny, const PostProcessingParameters& p, const uint8_t* prev,
+                          const uint8_t* prot) {
   cv::Mat slice(ny, nx, CV_8U, data);
-  cv::Mat previous;
+  cv::Mat previous, protect;
   if (prev) previous = cv::Mat(ny, nx, CV_8U, const_cast<uint8_t*>(prev));
+  if (prot) protect = cv::Mat(ny, nx, CV_8U, const_cast<uint8_t*>(prot));
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(slice, labels, stats, centroids, 8, CV_32S);
   int cuts = 0;
@@ -207,7 +218,7 @@ int removeBottlenecksImpl(uint8_t* data, int nx, int ny, const PostProcessingPar
     // Small components cannot have a 60-pixel neck pair: skip the search.
     const double perimeterBound = 2.0 * (stats.at<int>(l, cv::CC_STAT_WIDTH) + stats.at<int>(l, cv::CC_STAT_HEIGHT));
     for (int k = 0; k < p.maxCutsPerContour && perimeterBound >= 2 * p.minArcPixels; ++k) {
-      if (!cutOnce(comp, p, prev ? &previous : nullptr)) break;
+      if (!cutOnce(comp, p, prev ? &previous : nullptr, prot ? &protect : nullptr)) break;
       ++cuts;
     }
     result |= comp;
@@ -217,8 +228,9 @@ int removeBottlenecksImpl(uint8_t* data, int nx, int ny, const PostProcessingPar
 }
 } // namespace
 
-int removeBottlenecks(uint8_t* data, int nx, int ny, const PostProcessingParameters& p, const uint8_t* previous) {
-  return removeBottlenecksImpl(data, nx, ny, p, previous);
+int removeBottlenecks(uint8_t* data, int nx, int ny, const PostProcessingParameters& p, const uint8_t* previous,
+                      const uint8_t* protect) {
+  return removeBottlenecksImpl(data, nx, ny, p, previous, protect);
 }
 
 void fillHolesSlice(uint8_t* data, int nx, int ny, double maxHolePixels, const float* ct, double openMinPixels,
@@ -364,24 +376,51 @@ double medianInMask(const Volume<float>& ct, const Mask& mask) {
   return *mid;
 }
 
-void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads) {
-  if (!p.sliceConsistency) {
-    parallelFor(0, mask.nz, threads, [&](int z) { removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p); });
-    return;
-  }
-  int start = 0;
-  size_t best = 0;
+namespace {
+// Discs of 3 pixels around the seeds, on their slices.
+Mask seedMask(const Mask& mask, const std::vector<std::array<int, 3>>* seeds) {
+  Mask m(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
+  if (!seeds) return m;
+  for (const auto& s : *seeds)
+    for (int dy = -3; dy <= 3; ++dy)
+      for (int dx = -3; dx <= 3; ++dx)
+        if (dx * dx + dy * dy <= 9 && m.contains(s[0] + dx, s[1] + dy, s[2])) m.at(s[0] + dx, s[1] + dy, s[2]) = 1;
+  return m;
+}
+
+bool hasAny(const uint8_t* d, size_t n) { return std::any_of(d, d + n, [](uint8_t v) { return v != 0; }); }
+
+// The start of the consistent pass: the seed slice of largest area (its
+// seeds decide the sides there), else the slice of largest area.
+int consistencyStart(const Mask& mask, const Mask& seeds) {
+  int start = -1, startSeed = -1;
+  size_t best = 0, bestSeed = 0;
   for (int z = 0; z < mask.nz; ++z) {
     const size_t a = size_t(std::count(mask.slice(z), mask.slice(z) + mask.sliceSize(), uint8_t(1)));
     if (a > best) best = a, start = z;
+    if (a > bestSeed && hasAny(seeds.slice(z), seeds.sliceSize())) bestSeed = a, startSeed = z;
   }
-  if (best == 0) return;
-  removeBottlenecks(mask.slice(start), mask.nx, mask.ny, p);
+  return startSeed >= 0 ? startSeed : start;
+}
+} // namespace
+
+void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads,
+                             const std::vector<std::array<int, 3>>* seeds) {
+  const Mask protect = seedMask(mask, seeds);
+  auto prot = [&](int z) { return hasAny(protect.slice(z), protect.sliceSize()) ? protect.slice(z) : nullptr; };
+  if (!p.sliceConsistency) {
+    parallelFor(0, mask.nz, threads, [&](int z) { removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, nullptr, prot(z)); });
+    return;
+  }
+  const int start = consistencyStart(mask, protect);
+  if (start < 0) return;
+  if (getenv("SEGDBG")) fprintf(stderr, "start %d prot %d\n", start, prot(start) != nullptr);
+  removeBottlenecks(mask.slice(start), mask.nx, mask.ny, p, nullptr, prot(start));
   // The two directions are independent: one thread each.
   parallelFor(0, 2, threads, [&](int dir) {
     const int step = dir == 0 ? -1 : 1;
     for (int z = start + step; z >= 0 && z < mask.nz; z += step)
-      removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, mask.slice(z - step));
+      { if (getenv("SEGDBG")) fprintf(stderr, "z %d\n", z); removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, mask.slice(z - step), prot(z)); }
   });
 }
 
@@ -395,8 +434,9 @@ void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads,
   });
 }
 
-void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct) {
-  if (p.bottleneck) removeBottlenecksVolume(mask, p, threads);
+void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
+                              const std::vector<std::array<int, 3>>* seeds) {
+  if (p.bottleneck) removeBottlenecksVolume(mask, p, threads, seeds);
   if (p.fillHoles) fillHolesVolume(mask, p, threads, ct);
   if (p.interSlice) interSliceConstraint(mask, p);
   if (p.largestComponent) keepLargestComponent(mask);

@@ -63,8 +63,9 @@ bool findBottleneck(const Polygon& poly, const PostProcessingParameters& p, int&
 /// every nodule beyond a neck (the smaller side of the cut) is erased.
 /// Returns the number of cuts. With `previous` (the processed neighbouring
 /// slice, same size) the side to erase is chosen by overlap with it.
+/// With `protect` (same size) a side holding a protected pixel (a seed) is never erased.
 int removeBottlenecks(uint8_t* slice, int nx, int ny, const PostProcessingParameters& p,
-                      const uint8_t* previous = nullptr);
+                      const uint8_t* previous = nullptr, const uint8_t* protect = nullptr);
 
 /// Fills the holes of every 8-connected component of a binary slice (in
 /// place); with maxHolePixels > 0 only holes up to that many pixels. With
@@ -84,12 +85,15 @@ size_t keepLargestComponent(Mask& mask);
 /// The whole stage: bottlenecks and holes per slice, the inter-slice
 /// constraint, the largest component. Slices run in parallel.
 /// `ct` (same grid, may be null) is needed for openHoleMinAreaMM2.
+/// `seeds` (voxel indices on the mask's grid, may be null) are never cut off.
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads = 2,
-                              const Volume<float>* ct = nullptr);
+                              const Volume<float>* ct = nullptr,
+                              const std::vector<std::array<int, 3>>* seeds = nullptr);
 
 /// Bottleneck removal over all slices (in parallel, or outward from the
-/// largest slice with sliceConsistency).
-void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads = 2);
+/// seed slice of largest area with sliceConsistency); seeds are never cut off.
+void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads = 2,
+                             const std::vector<std::array<int, 3>>* seeds = nullptr);
 
 /// Median CT number over the mask (the liver level the hole rule compares with).
 double medianInMask(const Volume<float>& ct, const Mask& mask);

@@ -381,7 +381,7 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
 
   timer.begin("post-processing", 0.75);
   Mask liver = cut;
-  anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi);
+  anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi, &seedsVoi);
   if (p.refinement.enabled) {
     timer.begin("boundary refinement", 0.8);
     refineBoundary(ctVoi, liver, p.refinement, threads);

@@ -20,20 +20,16 @@ inline TriMesh icosphere(int n) {
                           {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
   std::vector<Eigen::Vector3d> pts;
   std::vector<std::array<int, 3>> faces;
-  // Points on shared edges are identified by their (corner, corner, step) key.
-  std::map<std::tuple<int, int, int, int>, int> index;
+  // Points shared by neighbouring base faces are identified by their rounded position.
+  std::map<std::tuple<long long, long long, long long>, int> index;
   auto point = [&](const int c[3], int i, int j) {
-    // barycentric (n - i - j, i, j) over corners c; canonical key sorts the corners with weights
-    std::array<std::pair<int, int>, 3> w{{{c[0], n - i - j}, {c[1], i}, {c[2], j}}};
-    std::sort(w.begin(), w.end());
-    auto key = std::make_tuple(w[0].second ? w[0].first : -1, w[0].second, w[1].second ? w[1].first : -1,
-                               w[1].second * 1000003 + (w[2].second ? w[2].first : -1) * 7 + w[2].second);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    const int w[3] = {n - i - j, i, j};
+    for (int k = 0; k < 3; ++k) p += double(w[k]) / n * Eigen::Vector3d(base[c[k]][0], base[c[k]][1], base[c[k]][2]);
+    p.normalize();
+    const auto key = std::make_tuple(std::llround(p.x() * 1e9), std::llround(p.y() * 1e9), std::llround(p.z() * 1e9));
     auto [it, inserted] = index.try_emplace(key, int(pts.size()));
-    if (inserted) {
-      Eigen::Vector3d p = Eigen::Vector3d::Zero();
-      for (auto& [corner, weight] : w) p += weight * Eigen::Vector3d(base[corner][0], base[corner][1], base[corner][2]);
-      pts.push_back(p.normalized());
-    }
+    if (inserted) pts.push_back(p);
     return it->second;
   };
   for (const auto& c : tri)

@@ -1,4 +1,5 @@
 # Spherical mapping (src/core/mapping). Mapping engineer.
 hepatica_add_gtest(test_mapping SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/SphericalConformalMapTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/FlashRegistrationTest.cpp
   LIBS hepatica_core)

@@ -1,0 +1,151 @@
+// FLASH landmark alignment, point location on the sphere and registration
+// through the sphere on generated shapes with known answers.
+#include <random>
+
+#include <gtest/gtest.h>
+#include <vtkDoubleArray.h>
+#include <vtkIntArray.h>
+#include <vtkPolyData.h>
+
+#include "MappingTestMeshes.h"
+#include "mapping/FlashMap.h"
+#include "mapping/MapQuality.h"
+#include "mapping/MappingGeometry.h"
+#include "mapping/MappingLandmarks.h"
+#include "mapping/SphericalConformalMap.h"
+#include "mapping/SphericalRegistration.h"
+
+using namespace hepatica;
+
+namespace {
+
+// The liver-like blob twisted about its long axis, so that its extreme points
+// are other vertices than the source's.
+TriMesh twisted(const TriMesh& m, double radiansPerMm) {
+  TriMesh t = m;
+  for (Eigen::Index i = 0; i < t.V.rows(); ++i) {
+    const double x = t.V(i, 0), y = t.V(i, 1), z = t.V(i, 2), a = radiansPerMm * x;
+    t.V.row(i) << 1.1 * x, std::cos(a) * y - std::sin(a) * z, std::sin(a) * y + std::cos(a) * z;
+  }
+  return t;
+}
+
+// Vertices extreme along a few directions (the "anatomical" landmarks of the tests).
+std::vector<int> extremeVertices(const TriMesh& m) {
+  const double dirs[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0.5, 0.5, 0.7}, {-0.3, 0.4, -0.8}};
+  std::vector<int> out;
+  for (const auto& d : dirs) {
+    Eigen::Index best;
+    (m.V * Eigen::Vector3d(d[0], d[1], d[2]).normalized()).maxCoeff(&best);
+    out.push_back(int(best));
+  }
+  return out;
+}
+
+Matrix3Xr rowsOf(const Matrix3Xr& S, const std::vector<int>& ids) {
+  Matrix3Xr out(Eigen::Index(ids.size()), 3);
+  for (size_t i = 0; i < ids.size(); ++i) out.row(Eigen::Index(i)) = S.row(ids[i]);
+  return out;
+}
+
+} // namespace
+
+TEST(FlashMapTest, BringsLandmarksTogetherWithoutFolds) {
+  const TriMesh source = test::liverLike(24);
+  const TriMesh target = twisted(source, 0.012);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  const std::vector<int> lmSource = extremeVertices(source), lmTarget = extremeVertices(target);
+  ASSERT_NE(lmSource, lmTarget) << "the test needs landmarks that are not trivially aligned";
+  const FlashResult r = flashMap(source, s1.sphere, lmSource, rowsOf(s2.sphere, lmTarget));
+  const double edge = meanEdgeLength(r.sphere, source.F);
+  EXPECT_EQ(r.flippedTriangles, 0);
+  EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
+  EXPECT_GT(r.before.mean, 5 * edge);
+  EXPECT_LT(r.after.mean, 0.01 * edge) << "before " << r.before.mean << ", after similarity " << r.afterSimilarity.mean;
+  EXPECT_LT(evaluateMap(source, r.sphere).angleDistortionMean, 5.0);
+}
+
+TEST(FlashMapTest, RefusesBadLandmarks) {
+  const TriMesh m = test::liverLike(8);
+  const auto s = sphericalConformalMap(m);
+  EXPECT_THROW(flashMap(m, s.sphere, {1, 2}, rowsOf(s.sphere, {1, 2})), std::invalid_argument);
+  EXPECT_THROW(flashMap(m, s.sphere, {1, 2, 3}, rowsOf(s.sphere, {1, 2})), std::invalid_argument);
+  EXPECT_THROW(flashMap(m, s.sphere, {1, 1, 3}, rowsOf(s.sphere, {1, 2, 3})), std::invalid_argument);
+  EXPECT_THROW(flashMap(m, s.sphere, {1, 2, 1 << 30}, rowsOf(s.sphere, {1, 2, 3})), std::invalid_argument);
+}
+
+TEST(LandmarksTest, MatchByLabelAndSubset) {
+  LabeledPoints a, b;
+  a.labels = {"1", "2", "3", "4"};
+  b.labels = {"4", "3", "2", "1"};
+  a.points = b.points = Matrix3Xr::Identity(4, 3);
+  b.points.row(0) << 9, 9, 9; // label "4"
+  LandmarkPairs p = matchLandmarks(a, b);
+  ASSERT_EQ(p.labels.size(), 4u);
+  EXPECT_EQ(p.target.row(3), Eigen::RowVector3d(9, 9, 9));
+  p = matchLandmarks(a, b, {"1", "2", "4"});
+  EXPECT_EQ(p.labels, (std::vector<std::string>{"1", "2", "4"}));
+  b.labels[0] = "X";
+  EXPECT_THROW(matchLandmarks(a, b), std::invalid_argument);
+  EXPECT_THROW(matchLandmarks(a, b, {"1", "2"}), std::invalid_argument);
+}
+
+TEST(LandmarksTest, SnapWarnsWhenFar) {
+  const TriMesh m = test::icosphere(6);
+  Matrix3Xr pts(2, 3);
+  pts.row(0) = m.V.row(5) * 1.0001;
+  pts.row(1) = m.V.row(7) * 2.0;
+  const SnappedLandmarks s = snapToVertices(m, pts, {"near", "far"});
+  EXPECT_EQ(s.vertices, (std::vector<int>{5, 7}));
+  ASSERT_EQ(s.warnings.size(), 1u);
+  EXPECT_NE(s.warnings[0].find("far"), std::string::npos);
+}
+
+TEST(SphereLocatorTest, LocatesRandomPointsExactly) {
+  const TriMesh m = test::icosphere(10);
+  SphereLocator locator(m.V, m.F, 1.0);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d p = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const SphereSample s = locator.locate(p);
+    ASSERT_TRUE(s.exact);
+    EXPECT_GE(s.bary.minCoeff(), 0.0);
+    EXPECT_NEAR(s.bary.sum(), 1.0, 1e-12);
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) q += s.bary[k] * m.V.row(m.F(s.face, k)).transpose();
+    EXPECT_LT((q.normalized() - p).norm(), 1e-9);
+  }
+}
+
+TEST(SphericalRegistrationTest, RotatedScaledCopyGivesIdentity) {
+  const TriMesh source = test::liverLike(20);
+  TriMesh target = source;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  target.V = (1.35 * source.V * R.transpose()).rowwise() + Eigen::RowVector3d(10, -20, 5);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  const std::vector<int> lm = extremeVertices(source);
+  const FlashResult f = flashMap(source, s1.sphere, lm, rowsOf(s2.sphere, lm));
+  ASSERT_EQ(f.flippedTriangles, 0);
+  const SphericalCorrespondence corr(target, s2.sphere);
+  const RegistrationResult r = registerThroughSphere(source, f.sphere, corr);
+  const double edge = meanEdgeLength(target.V, target.F);
+  const double err = (r.registered - target.V).rowwise().norm().maxCoeff();
+  EXPECT_LT(err, 0.01 * edge) << "vertex i must land on target vertex i";
+  EXPECT_EQ(r.inexact, 0);
+  EXPECT_LT(r.distanceToTarget.cwiseAbs().maxCoeff(), 1e-6 * edge * 100);
+
+  // Data transfer through the same correspondence: values follow the vertices.
+  auto values = vtkSmartPointer<vtkDoubleArray>::New();
+  auto labels = vtkSmartPointer<vtkIntArray>::New();
+  values->SetNumberOfTuples(target.vertexCount());
+  labels->SetNumberOfTuples(target.vertexCount());
+  for (int v = 0; v < target.vertexCount(); ++v) values->SetValue(v, target.V(v, 0)), labels->SetValue(v, v % 7);
+  auto tv = transferPointData(values, corr, r), tl = transferPointData(labels, corr, r);
+  for (int v = 0; v < source.vertexCount(); v += 37) {
+    EXPECT_NEAR(tv->GetComponent(v, 0), target.V(v, 0), 0.01 * edge);
+    EXPECT_EQ(tl->GetComponent(v, 0), v % 7);
+  }
+  const Matrix3Xr moved = transferPoints(rowsOf(source.V, {3, 50, 400}), source, f.sphere, corr);
+  EXPECT_LT((moved - rowsOf(target.V, {3, 50, 400})).rowwise().norm().maxCoeff(), 0.01 * edge);
+}
