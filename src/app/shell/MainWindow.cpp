@@ -36,6 +36,7 @@
 #include "scene/VolumeNode.h"
 #include "shell/Module.h"
 #include "shell/TaskRunner.h"
+#include "views/ThreeDView.h"
 #include "views/ViewLayout.h"
 
 namespace hepatica {
@@ -157,6 +158,18 @@ void MainWindow::buildMenus() {
   layoutObserver_ = scene_->AddObserver(Scene::LayoutChangedEvent, this, &MainWindow::syncLayoutActions);
   view->addSeparator();
   view->addAction(tr("Reset &views"), QKeySequence(Qt::Key_R | Qt::CTRL), this, [this] { views_->resetViews(); });
+  QMenu* camera = view->addMenu(tr("3D &camera"));
+  using Preset = ThreeDView::CameraPreset;
+  const std::vector<std::pair<QString, Preset>> presets = {
+      {tr("&Anterior"), Preset::Anterior}, {tr("&Posterior"), Preset::Posterior}, {tr("&Left"), Preset::Left},
+      {tr("&Right"), Preset::Right},       {tr("&Superior"), Preset::Superior},   {tr("&Inferior"), Preset::Inferior}};
+  for (const auto& [label, preset] : presets)
+    camera->addAction(label, this, [this, preset = preset] { views_->threeDView()->setCameraPreset(preset); });
+  camera->addSeparator();
+  camera->addAction(tr("Reset 3D camera"), this, [this] { views_->threeDView()->resetCamera(); });
+  QAction* planes = view->addAction(tr("Slice planes in 3D"));
+  planes->setCheckable(true);
+  connect(planes, &QAction::toggled, this, [this](bool on) { views_->threeDView()->setSlicePlanesVisible(on); });
 
   modulesMenu_ = menuBar()->addMenu(tr("&Modules"));
   QMenu* help = menuBar()->addMenu(tr("&Help"));
