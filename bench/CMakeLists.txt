@@ -21,3 +21,8 @@ target_link_libraries(hepatica_bench_segmentation PRIVATE hepatica_core benchmar
 add_executable(hepatica_bench_surface surface_bench.cpp)
 target_link_libraries(hepatica_bench_surface PRIVATE hepatica_core benchmark::benchmark)
 target_compile_definitions(hepatica_bench_surface PRIVATE HEPATICA_SHARED_DATA_DIR="${HEPATICA_SHARED_DATA_DIR}")
+
+# Spherical conformal map and FLASH speed/quality (mapping engineer; docs/mapping.md).
+add_executable(hepatica_bench_mapping mapping_bench.cpp)
+target_link_libraries(hepatica_bench_mapping PRIVATE hepatica_core benchmark::benchmark)
+target_include_directories(hepatica_bench_mapping PRIVATE ${CMAKE_SOURCE_DIR}/tests)

@@ -32,6 +32,7 @@
 #include "scene/SegmentationNode.h"
 #include "scene/VolumeNode.h"
 #include "segmentation/LiverSegmentationPipeline.h"
+#include "segmentation/RegionGrowingBaseline.h"
 
 using namespace hepatica;
 
@@ -136,7 +137,39 @@ namespace {
 struct Variant {
   std::string name;
   LiverSegmentationParameters p;
+  bool regionGrowing = false;  ///< the ConfidenceConnected baseline instead of the method
 };
+
+// The preset with the keys of a JSON file on top (as `hepatica-cli segment --params`).
+LiverSegmentationParameters withParams(const LiverSegmentationParameters& base, const char* file) {
+  std::ifstream f(file);
+  nlohmann::json cur = base;
+  cur.merge_patch(nlohmann::json::parse(f));
+  return cur.get<LiverSegmentationParameters>();
+}
+
+const char* paramsFile = nullptr;  // --params: an extra variant "best + FILE"
+
+struct Outcome {
+  Mask mask;
+  double seconds = 0;
+};
+
+Outcome runVariant(const Variant& v, const Phantom& ph) {
+  if (!v.regionGrowing) {
+    auto r = segmentLiver(*ph.ct, ph.seeds, v.p);
+    return {std::move(r.mask), r.totalSeconds()};
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Volume<float> ct = volumeFromNode(*ph.ct);
+  std::vector<std::array<int, 3>> seeds;
+  for (const auto& s : ph.seeds) {
+    const auto ijk = ph.ct->geometry().physicalToIndex(s);
+    seeds.push_back({int(std::lround(ijk[0])), int(std::lround(ijk[1])), int(std::lround(ijk[2]))});
+  }
+  Mask m = regionGrowingBaseline(ct, seeds);
+  return {std::move(m), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+}
 
 std::vector<Variant> variants(const char* only) {
   std::vector<Variant> v;
@@ -161,6 +194,12 @@ std::vector<Variant> variants(const char* only) {
   auto na = best;
   na.graphCut.useAnisotropy = false;
   v.push_back({"best with F = 1 (no anisotropy)", na});
+  v.push_back({"region growing (ConfidenceConnected + holes)", best, true});
+  auto first = best;
+  first.postProcessing.seedProtectionMM = -1;
+  first.voiStride = 1;
+  v.push_back({"first version (best before this round)", first});
+  if (paramsFile) v.push_back({std::string("best + ") + paramsFile, withParams(best, paramsFile)});
   if (only) {
     std::vector<Variant> o;
     for (auto& x : v)
@@ -186,7 +225,14 @@ int accuracy(bool quick, const char* only) {
         cases.push_back(c);
       }
   auto vs = variants(only);
-  if (quick && !only) vs = {vs[0], vs[1], vs[3]};
+  if (quick && !only) {
+    std::vector<Variant> q;
+    for (auto& x : vs)
+      if (x.name == "paper (2D, 8-nb)" || x.name == "best" || x.name.rfind("region growing", 0) == 0 ||
+          x.name.rfind("first version", 0) == 0 || x.name.rfind("best + ", 0) == 0)
+        q.push_back(x);
+    vs = q;
+  }
   for (auto& v : vs) v.p.computeSurface = false;
   std::printf("| variant | phantom seed | noise HU | slice mm | VOE %% | RVD %% | ASD mm | RMSD mm | MSD mm | score | time s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -196,13 +242,13 @@ int accuracy(bool quick, const char* only) {
     Phantom ph = makePhantom(c);
     const Mask ref = referenceMask(*ph.liverLabel, {c.spacing[0], c.spacing[1], c.spacing[2]});
     for (size_t k = 0; k < vs.size(); ++k) {
-      auto r = segmentLiver(*ph.ct, ph.seeds, vs[k].p);
+      const Outcome r = runVariant(vs[k], ph);
       const auto m = evaluate(r.mask, ref);
       all[k].push_back(m);
-      times[k] += r.totalSeconds();
+      times[k] += r.seconds;
       std::printf("| %s | %llu | %.0f | %.0f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f |\n", vs[k].name.c_str(),
                   (unsigned long long)c.seed, c.noise, c.sliceMM, m.voe, m.rvd, m.asd, m.rmsd, m.msd, m.scores.total,
-                  r.totalSeconds());
+                  r.seconds);
       std::fflush(stdout);
     }
   }
@@ -284,7 +330,9 @@ int totalseg(const std::string& dir) {
       }
       auto seeds = automaticSeeds(ref, ct->geometry());
       for (auto& v : variants(nullptr)) {
-        if (v.name.find("without") != std::string::npos || v.name.find("F = 1") != std::string::npos) continue;
+        if (v.name.find("without") != std::string::npos || v.name.find("F = 1") != std::string::npos ||
+            v.regionGrowing)
+          continue;
         v.p.computeSurface = false;
         try {
           auto r = segmentLiver(*ct, seeds, v.p);
@@ -406,6 +454,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[i + 1];
+    if (!std::strcmp(argv[i], "--params") && i + 1 < argc) paramsFile = argv[i + 1];
   }
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--accuracy")) return accuracy(quick, only);

@@ -18,7 +18,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 
 # Only the ITK modules the image readers need (ITK_USE_FILE would link FFTW too).
 find_package(ITK 5.2 REQUIRED COMPONENTS
-  ITKCommon ITKIOImageBase ITKIOGDCM ITKIONIFTI ITKIONRRD ITKIOMeta ITKImageIntensity)
+  ITKCommon ITKIOImageBase ITKIOGDCM ITKIONIFTI ITKIONRRD ITKIOMeta ITKImageIntensity
+  ITKRegionGrowing) # ConfidenceConnectedImageFilter: the region-growing baseline (docs/segmentation.md)
 
 # Segmentation: OpenCV for contours, libmaxflow (Boykov-Kolmogorov v3) for the graph cut.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)

@@ -50,5 +50,7 @@ void addDemoCommand(CLI::App& app, int& exitCode);
 void addEvaluateCommand(CLI::App& app, int& exitCode);
 void addSurfaceCommand(CLI::App& app, int& exitCode);
 void addSegmentCommand(CLI::App& app, int& exitCode);
+void addMapCommand(CLI::App& app, int& exitCode);
+void addRegisterCommand(CLI::App& app, int& exitCode);
 
 } // namespace hepatica::cli

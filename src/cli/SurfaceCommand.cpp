@@ -26,7 +26,7 @@ struct SurfaceArgs {
   std::string input, output, json;
   int vertices = 12000, smooth = 0, labelValue = 0;
   double edgeLength = 0;
-  bool repair = false, quiet = false;
+  bool repair = false, volumetric = false, quiet = false;
 };
 
 bool segmentHasLabel(const Segment& s, int label) {
@@ -86,6 +86,7 @@ SurfacePreparationOptions preparationOptions(const SurfaceArgs& a) {
   if (a.smooth < 0) throw BadInputError("--smooth must be >= 0");
   SurfacePreparationOptions o;
   o.repair = a.repair;
+  o.repairOptions.volumetricFallback = a.volumetric;
   o.smoothingIterations = a.smooth;
   o.remesh = a.vertices > 0 || a.edgeLength > 0;
   o.remeshOptions.targetVertices = a.vertices > 0 ? a.vertices : 12000;
@@ -152,6 +153,9 @@ void addSurfaceCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag("--repair", a->repair,
                 "Repair defects (duplicates, degenerate faces, pieces, self-intersections, holes, orientation); "
                 "without it a defective mesh is refused");
+  cmd->add_flag("--volumetric", a->volumetric,
+                "With --repair: where cutting out self-intersections would lose over 3 % of the area, rebuild the "
+                "surface from a voxelisation instead of refusing");
   cmd->add_option("--smooth", a->smooth, "Volume-keeping smoothing iterations (0 = none)")->capture_default_str();
   cmd->add_option("--label-value", a->labelValue, "Labelmap input: the label to use (0 = every nonzero voxel)")
       ->capture_default_str();

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   hepatica::cli::addEvaluateCommand(app, exitCode);
   hepatica::cli::addSurfaceCommand(app, exitCode);
   hepatica::cli::addSegmentCommand(app, exitCode);
+  hepatica::cli::addMapCommand(app, exitCode);
+  hepatica::cli::addRegisterCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -83,14 +83,20 @@ TEST_F(SegmentCli, SegmentsThePhantomAndWritesReportAndSurface) {
 }
 
 TEST_F(SegmentCli, SeedsOnTheCommandLineAndAPlainLabelmap) {
-  // The seed file's first point, given as --seed.
+  // The seed file's points (right and left lobe), given as --seed options.
   const auto j = nlohmann::json::parse(slurp(path("seeds.mrk.json")));
-  const auto& p = j.at("markups").at(0).at("controlPoints").at(0).at("position");
-  std::ostringstream s;
-  s << p[0].get<double>() << "," << p[1].get<double>() << "," << p[2].get<double>();
-  const CliRun r = cli("segment --quiet" + ct() + " --seed " + s.str() + " --output " + path("liver.nii.gz"));
+  std::string args;
+  for (const auto& cp : j.at("markups").at(0).at("controlPoints")) {
+    const auto& p = cp.at("position");
+    std::ostringstream s;
+    s.precision(10);
+    s << " --seed " << p[0].get<double>() << "," << p[1].get<double>() << "," << p[2].get<double>();
+    args += s.str();
+  }
+  const CliRun r = cli("segment --quiet" + ct() + args + " --output " + path("liver.nii.gz"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_LT(voeOf(path("liver.nii.gz")), 30.0);
+  EXPECT_TRUE(r.err.empty()) << r.err;  // --quiet
+  EXPECT_LT(voeOf(path("liver.nii.gz")), 15.0);
 }
 
 TEST_F(SegmentCli, ParameterFileAndPaperPreset) {

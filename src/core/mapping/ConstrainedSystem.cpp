@@ -71,11 +71,10 @@ struct ConstrainedSystem::Impl {
   }
 
   void configureCholmod() {
-    switch (backend) {
-    case SparseBackend::CholmodSupernodal: cholmod.setMode(Eigen::CholmodSupernodalLLt); break;
-    case SparseBackend::CholmodSimplicial: cholmod.setMode(Eigen::CholmodLDLt); break;
-    default: cholmod.setMode(Eigen::CholmodAuto); break;
-    }
+    // Auto: measured on these meshes (docs/mapping.md), simplicial LDL^T wins
+    // below ~30k unknowns, supernodal LL^T (BLAS-3) above (2x at 200k).
+    const bool supernodal = backend == SparseBackend::CholmodSupernodal || (backend == SparseBackend::Auto && nFree > 30000);
+    cholmod.setMode(supernodal ? Eigen::CholmodSupernodalLLt : Eigen::CholmodLDLt);
     // AMD only: CHOLMOD's default also tries METIS when AMD fills much, which
     // costs more in analysis than it saves on these planar-like graphs.
     cholmod.cholmod().nmethods = 1;

@@ -18,7 +18,7 @@
 namespace hepatica {
 
 enum class SparseBackend {
-  Auto,              // CHOLMOD, which chooses simplicial or supernodal itself
+  Auto,              // CHOLMOD: simplicial below 30k unknowns, supernodal above
   CholmodSupernodal, // CHOLMOD supernodal LL^T (BLAS-3 kernels)
   CholmodSimplicial, // CHOLMOD simplicial LDL^T
   EigenLDLT          // Eigen::SimplicialLDLT (no CHOLMOD), the fallback

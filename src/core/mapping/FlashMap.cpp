@@ -54,6 +54,12 @@ Eigen::Vector3d farthestDirection(const Matrix3Xr& points) {
   return best;
 }
 
+Eigen::VectorXcd gather(const Eigen::VectorXcd& z, const std::vector<int>& ids) {
+  Eigen::VectorXcd out(Eigen::Index(ids.size()));
+  for (size_t i = 0; i < ids.size(); ++i) out[Eigen::Index(i)] = z[ids[i]];
+  return out;
+}
+
 // Rows times R^T: the rotation taking `north` to (0, 0, 1).
 Eigen::Matrix3d rotationToNorth(const Eigen::Vector3d& north) {
   return Eigen::Quaterniond::FromTwoVectors(north, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -87,18 +93,33 @@ Eigen::Vector3d circumcenterDirection(const Matrix3Xr& S, const Faces& F, int f)
   return n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d((a + b + c).normalized());
 }
 
-// The north triangle's corners, plus every vertex outside their planar
-// triangle (stereographic projection bends the triangle's edges, so a few
-// neighbours can stick out; pinning them keeps the planar domain valid).
-std::vector<int> pinnedVertices(const Eigen::VectorXcd& z, const Faces& F, int north) {
-  std::vector<int> pinned{F(north, 0), F(north, 1), F(north, 2)};
-  const Complex a = z[pinned[0]], b = z[pinned[1]], c = z[pinned[2]];
-  auto side = [](Complex p, Complex q, Complex x) { return (q - p).real() * (x - p).imag() - (q - p).imag() * (x - p).real(); };
-  const double s = side(a, b, c) >= 0 ? 1.0 : -1.0;
-  for (Eigen::Index v = 0; v < z.size(); ++v) {
-    if (v == pinned[0] || v == pinned[1] || v == pinned[2]) continue;
-    if (s * side(a, b, z[v]) < 0 || s * side(b, c, z[v]) < 0 || s * side(c, a, z[v]) < 0) pinned.push_back(int(v));
-  }
+// Vertices held in place in the plane: the north triangle's corners, a cap
+// around the pole, and the corners of any face the projection turns over.
+// Stereographic projection bends edges into arcs; near the pole, where the
+// faces are large in the plane, a face's straight-edged image can overlap
+// its neighbours. Free vertices keep only correctly oriented faces around
+// them, which the harmonic and Beltrami solves need.
+std::vector<int> pinnedVertices(const Matrix3Xr& S, const Eigen::VectorXcd& z, const Faces& F, int north) {
+  const Eigen::Vector3d pole = Eigen::Vector3d::UnitZ();
+  double edge = 0.0;
+  for (int k = 0; k < 3; ++k) edge += (S.row(F(north, k)) - S.row(F(north, (k + 1) % 3))).norm() / 3.0;
+  std::vector<char> pin(size_t(z.size()), 0);
+  for (Eigen::Index v = 0; v < S.rows(); ++v)
+    if ((S.row(v).transpose() - pole).norm() < 3.0 * edge) pin[size_t(v)] = 1;
+  for (int k = 0; k < 3; ++k) pin[size_t(F(north, k))] = 1;
+  auto side = [&](Eigen::Index f) {
+    const Complex a = z[F(f, 0)], b = z[F(f, 1)], c = z[F(f, 2)];
+    return (b - a).real() * (c - a).imag() - (b - a).imag() * (c - a).real();
+  };
+  int positive = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) positive += f != north && side(f) > 0;
+  const double expected = 2 * positive > int(F.rows()) - 1 ? 1.0 : -1.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (f != north && !(expected * side(f) > 0))
+      for (int k = 0; k < 3; ++k) pin[size_t(F(f, k))] = 1;
+  std::vector<int> pinned;
+  for (Eigen::Index v = 0; v < z.size(); ++v)
+    if (pin[size_t(v)]) pinned.push_back(int(v));
   return pinned;
 }
 
@@ -151,12 +172,6 @@ void clip(Eigen::VectorXcd& mu, double bound) {
   }
 }
 
-Eigen::VectorXcd gather(const Eigen::VectorXcd& z, const std::vector<int>& ids) {
-  Eigen::VectorXcd out(Eigen::Index(ids.size()));
-  for (size_t i = 0; i < ids.size(); ++i) out[Eigen::Index(i)] = z[ids[i]];
-  return out;
-}
-
 // The state of steps 3 to 5 in the stereographic plane.
 struct PlaneProblem {
   Eigen::VectorXcd domain;      // the aligned conformal map, projected
@@ -188,35 +203,55 @@ Eigen::VectorXcd harmonicWithLandmarks(const PlaneProblem& p, double gamma, Spar
   return z;
 }
 
-// Smooths a face coefficient: to vertices, (I + (alpha I + beta K / 8) / tau) s = v, back to faces.
+// Smooths a face coefficient: to vertices, approximately solve
+// (I + (alpha I + beta K / 8) / tau) s = v, back to faces. A few Jacobi sweeps
+// stand in for the exact solve: the smoothing only has to damp the
+// coefficient's oscillations, and a sparse factorisation per iteration (tau
+// changes every time) would cost as much as the Beltrami solves themselves.
 class MuSmoother {
 public:
-  MuSmoother(const PlaneProblem& p, SparseBackend backend)
-      : p_(p), system_(int(p.domain.size()), p.faces, {}, backend), k_(cotangentElements(p.domain, p.faces)) {}
-  Eigen::VectorXcd smooth(const Eigen::VectorXcd& mu, double tau) {
-    const int n = int(p_.domain.size());
-    const double alpha = 1.0, beta = 1.0;
-    if (!system_.factorize(k_ * (beta / (8.0 * tau)), Eigen::VectorXd::Constant(n, 1.0 + alpha / tau))) return mu;
-    const Eigen::VectorXcd v = faceToVertex(p_.faces, n, mu);
-    Eigen::MatrixXd rhs(n, 2);
-    rhs.col(0) = v.real();
-    rhs.col(1) = v.imag();
-    const Eigen::MatrixXd s = system_.solve(Eigen::MatrixXd(0, 2), rhs);
-    Eigen::VectorXcd sv(n);
-    for (int i = 0; i < n; ++i) sv[i] = Complex(s(i, 0), s(i, 1));
-    return vertexToFace(p_.faces, sv);
+  MuSmoother(const PlaneProblem& p, SparseBackend) : p_(p), n_(int(p.domain.size())) {
+    const ElementMatrices k = cotangentElements(p.domain, p.faces);
+    // Off-diagonal weights w_ij = -K_ij (as triplets) and the diagonal K_ii.
+    diagonal_ = Eigen::VectorXd::Zero(n_);
+    const int row[3] = {1, 2, 2}, col[3] = {0, 1, 0};
+    for (Eigen::Index f = 0; f < p.faces.rows(); ++f) {
+      for (int c = 0; c < 3; ++c) diagonal_[p.faces(f, c)] += k(f, c);
+      for (int e = 0; e < 3; ++e) {
+        edges_.push_back({p.faces(f, row[e]), p.faces(f, col[e]), -k(f, 3 + e)});
+      }
+    }
+  }
+  Eigen::VectorXcd smooth(const Eigen::VectorXcd& mu, double tau) const {
+    const double alpha = 1.0, beta = 1.0, c = 1.0 + alpha / tau, d = beta / (8.0 * tau);
+    const Eigen::VectorXcd v = faceToVertex(p_.faces, n_, mu);
+    Eigen::VectorXcd s = v, neighbours(n_);
+    for (int sweep = 0; sweep < 8; ++sweep) {
+      neighbours.setZero();
+      for (const Edge& e : edges_) {
+        neighbours[e.a] += e.w * s[e.b];
+        neighbours[e.b] += e.w * s[e.a];
+      }
+      for (int i = 0; i < n_; ++i) s[i] = (v[i] + d * neighbours[i]) / (c + d * diagonal_[i]);
+    }
+    return vertexToFace(p_.faces, s);
   }
 
 private:
+  struct Edge {
+    int a, b;
+    double w;
+  };
   const PlaneProblem& p_;
-  ConstrainedSystem system_;
-  ElementMatrices k_;
+  int n_;
+  Eigen::VectorXd diagonal_;
+  std::vector<Edge> edges_;
 };
 
 struct LoopOutcome {
   Eigen::VectorXcd map;
   int initialOverlaps = 0, iterations = 0, overlaps = 0;
-  bool exact = false;
+  bool exact = false, continuation = false;
 };
 
 LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const FlashOptions& o, Progress& progress) {
@@ -232,17 +267,40 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   out.initialOverlaps = out.overlaps = countOverlaps(mu);
   double tau = 0.01;
   const double blend = std::exp(-std::sqrt(o.gamma) / 4.0); // 1 at gamma = 0, 0 as gamma grows
-  // Exact landmarks from a coefficient, if that folds nothing.
-  auto tryExact = [&](Eigen::VectorXcd m) {
+  // Exact landmarks by continuation: move the landmarks towards their targets
+  // in steps, each a hard-constrained Beltrami solve with the coefficient of
+  // the current map, halving the step whenever it would fold a triangle.
+  auto tryExact = [&](Eigen::VectorXcd current, int budget) {
     if (!o.exactLandmarks) return false;
-    clip(m, o.muBound);
-    const Eigen::VectorXcd z = hard.map(m, hardTargets);
-    if (z.size() == 0 || countOverlaps(beltramiCoefficient(p.domain, p.faces, z)) > 0) return false;
-    out.map = z;
+    const Eigen::VectorXcd from = gather(current, p.landmarks);
+    Eigen::VectorXcd targets = hardTargets;
+    double reached = 0.0, step = 1.0;
+    for (int solves = 0; reached < 1.0 && solves < budget && step > 1.0 / 128; ++solves) {
+      const double next = std::min(1.0, reached + step);
+      Eigen::VectorXcd m = beltramiCoefficient(p.domain, p.faces, current);
+      clip(m, o.muBound);
+      targets.tail(from.size()) = from + next * (p.lmTargets - from);
+      const Eigen::VectorXcd z = hard.map(m, targets);
+      if (z.size() > 0 && countOverlaps(beltramiCoefficient(p.domain, p.faces, z)) == 0) {
+        current = z, reached = next, step = std::min(1.0, 2.0 * step);
+      } else {
+        step /= 2.0;
+      }
+    }
+    if (reached < 1.0) return false;
+    out.map = current;
     out.exact = true;
     out.overlaps = 0;
     return true;
   };
+  // Shortcut before the loop: continuation from the aligned conformal map
+  // (bijective, mu = 0) to the hard landmarks, the gamma -> infinity limit
+  // of eq. 13; usually a handful of solves instead of the loop's two per
+  // iteration. The loop remains the fallback.
+  if (out.overlaps > 0 && o.exactLandmarks && tryExact(p.domain, 6)) {
+    out.continuation = true;
+    return out;
+  }
   while (out.overlaps > 0 && out.iterations < o.maxIterations) {
     progress.report(0.4 + 0.4 * out.iterations / o.maxIterations, "restoring bijectivity");
     tau += 0.5;
@@ -265,7 +323,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
     out.overlaps = countOverlaps(mu);
   }
   out.map = map;
-  if (out.overlaps == 0) tryExact(mu);
+  if (out.overlaps == 0) tryExact(map, 24);
   return out;
 }
 
@@ -283,6 +341,11 @@ bool northPoleFix(const TriMesh& mesh, Matrix3Xr& S, const std::vector<int>& lan
   if (fixedSphere.rows() == 0 || !fixedSphere.allFinite()) return false;
   normalizeRows(fixedSphere);
   if (countFlipped(fixedSphere, mesh.F, orientation) > 0) return false;
+  // Kept only where it clearly helps: when steps 3-5 left the north nearly
+  // conformal already, the fix would only move vertices by discretisation
+  // noise (and break exact correspondences such as a copy onto itself).
+  const double before = evaluateMap(mesh, S).angleDistortionMean, after = evaluateMap(mesh, fixedSphere).angleDistortionMean;
+  if (!(after < 0.99 * before)) return false;
   S = std::move(fixedSphere);
   return true;
 }
@@ -327,7 +390,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   PlaneProblem p;
   p.domain = z;
   p.faces = withoutFace(source.F, north);
-  p.boundary = pinnedVertices(z, source.F, north);
+  p.boundary = pinnedVertices(aligned, z, source.F, north);
   for (size_t i = 0; i < landmarks.size(); ++i) {
     if (std::find(p.boundary.begin(), p.boundary.end(), landmarks[i]) != p.boundary.end())
       throw std::runtime_error("FLASH: landmark at vertex " + std::to_string(landmarks[i]) +
@@ -341,6 +404,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   r.initialOverlaps = loop.initialOverlaps;
   r.iterations = loop.iterations;
   r.exactLandmarks = loop.exact;
+  if (loop.continuation) r.notes.push_back("landmarks reached by continuation from the aligned conformal map");
   if (loop.overlaps > 0)
     r.notes.push_back("bijectivity loop stopped after " + std::to_string(loop.iterations) + " iterations with " +
                       std::to_string(loop.overlaps) + " folded triangles");
@@ -351,7 +415,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   if (o.poleFix) {
     progress.report(0.85, "north pole fix");
     r.poleFixApplied = northPoleFix(source, S, landmarks, orientation, o.backend);
-    if (!r.poleFixApplied) r.notes.push_back("north pole fix not applied (it would fold triangles or degenerated)");
+    if (!r.poleFixApplied) r.notes.push_back("north pole fix not applied (no gain in angle distortion, or it would fold)");
   }
   r.sphere = S * R; // back to the target sphere's frame
   r.flippedTriangles = countFlipped(r.sphere, source.F, orientation);

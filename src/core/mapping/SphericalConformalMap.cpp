@@ -13,17 +13,19 @@
 namespace hepatica {
 
 int mostRegularFace(const TriMesh& mesh) {
-  int best = 0;
-  double bestScore = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd score = Eigen::VectorXd::Constant(mesh.faceCount(), std::numeric_limits<double>::infinity());
   for (int f = 0; f < mesh.faceCount(); ++f) {
     double e[3];
     for (int k = 0; k < 3; ++k) e[k] = (mesh.V.row(mesh.F(f, (k + 1) % 3)) - mesh.V.row(mesh.F(f, (k + 2) % 3))).norm();
     const double sum = e[0] + e[1] + e[2];
-    if (!(sum > 0)) continue;
-    const double score = std::abs(e[0] / sum - 1.0 / 3) + std::abs(e[1] / sum - 1.0 / 3) + std::abs(e[2] / sum - 1.0 / 3);
-    if (score < bestScore) bestScore = score, best = f;
+    if (sum > 0) score[f] = std::abs(e[0] / sum - 1.0 / 3) + std::abs(e[1] / sum - 1.0 / 3) + std::abs(e[2] / sum - 1.0 / 3);
   }
-  return best;
+  // The first face within rounding of the best: a rotated or scaled copy of
+  // a mesh (many near-ties on regular meshes) gets the same puncture.
+  const double best = score.minCoeff();
+  for (int f = 0; f < mesh.faceCount(); ++f)
+    if (score[f] <= best + 1e-9 * (1.0 + best)) return f;
+  return 0;
 }
 
 namespace {
@@ -147,29 +149,41 @@ void applyPoleFix(const TriMesh& mesh, const SphericalConformalOptions& options,
 SphericalConformalResult sphericalConformalMap(const TriMesh& mesh, const SphericalConformalOptions& options,
                                                Progress& progress) {
   const auto start = Clock::now();
+  SphericalConformalResult r;
+  auto last = start;
+  auto stage = [&](const char* name) {
+    const auto now = Clock::now();
+    r.stageSeconds.emplace_back(name, std::chrono::duration<double>(now - last).count());
+    last = now;
+  };
   requireGenusZero(mesh);
   requireSaneGeometry(mesh);
-  SphericalConformalResult r;
+  stage("checks");
   r.orientation = surfaceOrientationSign(mesh.V, mesh.F);
   r.punctureFace = options.punctureFace >= 0 ? options.punctureFace : mostRegularFace(mesh);
   if (r.punctureFace >= mesh.faceCount()) throw std::invalid_argument("puncture face index out of range");
   progress.report(0.05, "harmonic map to the plane");
   Eigen::VectorXcd z = harmonicToPlane(mesh, r.punctureFace, r.orientation, options.backend);
+  stage("harmonic");
   balancePoles(z, mesh.F, r.punctureFace);
   r.sphere = sphereFromNorthPlane(z);
   if (!r.sphere.allFinite())
     throw std::runtime_error("harmonic map failed (non-finite coordinates); the mesh is probably badly "
                              "triangulated: repair or remesh it (hepatica-cli surface --repair)");
+  stage("projection");
   if (options.poleFix) {
     progress.report(0.5, "fixing the distortion at the pole");
     applyPoleFix(mesh, options, r);
+    stage("pole fix");
   }
   normalizeRows(r.sphere);
   if (options.areaNormalization) {
     progress.report(0.85, "area normalisation");
     normalizeAreaMobius(r.sphere, mesh);
+    stage("area normalisation");
   }
   r.flippedTriangles = countFlipped(r.sphere, mesh.F, r.orientation);
+  stage("flip check");
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   progress.report(1.0, "spherical map done");
   if (options.requireBijective && r.flippedTriangles > 0)

@@ -31,6 +31,7 @@ struct SphericalConformalResult {
   double orientation = 1.0;         // +1 outward-oriented input, -1 inward
   std::vector<std::string> notes;   // what fell back or was reverted, for the user
   double seconds = 0.0;
+  std::vector<std::pair<std::string, double>> stageSeconds; // for the benchmark and docs
 };
 
 /// Throws std::invalid_argument when the mesh is not one closed genus-0

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 
 #include <vtkCellArray.h>
 #include <vtkCellArrayIterator.h>
@@ -45,12 +46,98 @@ RawTriangles collectTriangles(vtkPolyData* poly) {
   return raw;
 }
 
+// Points with identical coordinates (OBJ exports split vertices at texture
+// seams) -> the first of them, in input order; identity when none repeat.
+std::vector<int> weldExactDuplicates(vtkPolyData* poly, size_t& merged) {
+  const vtkIdType n = poly->GetNumberOfPoints();
+  std::vector<std::array<double, 3>> x(static_cast<size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i) poly->GetPoint(i, x[size_t(i)].data());
+  std::vector<int> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return x[size_t(a)] < x[size_t(b)]; });
+  std::vector<int> rep(static_cast<size_t>(n));
+  std::iota(rep.begin(), rep.end(), 0);
+  merged = 0;
+  for (size_t k = 1; k < order.size(); ++k)
+    if (x[size_t(order[k])] == x[size_t(order[k - 1])]) {
+      rep[size_t(order[k])] = rep[size_t(order[k - 1])];
+      ++merged;
+    }
+  return rep;
+}
+
+// Makes neighbouring faces traverse their shared edge in opposite directions
+// (breadth-first over manifold edges), flipping the smaller part of each
+// component. Returns the number of faces flipped.
+size_t orientConsistently(Faces& F) {
+  const int nf = int(F.rows());
+  std::vector<std::tuple<std::uint64_t, int, bool>> edges; // key, face, forward (min -> max)
+  edges.reserve(size_t(3) * nf);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t a = std::uint32_t(F(f, k)), b = std::uint32_t(F(f, (k + 1) % 3));
+      edges.emplace_back(std::min(a, b) << 32 | std::max(a, b), f, a < b);
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::vector<std::pair<int, bool>>> next(static_cast<size_t>(nf)); // neighbour, same direction
+  for (size_t i = 0; i + 1 < edges.size(); ++i) {
+    if (std::get<0>(edges[i]) != std::get<0>(edges[i + 1])) continue;
+    if (i + 2 < edges.size() && std::get<0>(edges[i + 2]) == std::get<0>(edges[i])) continue; // non-manifold
+    if (i > 0 && std::get<0>(edges[i - 1]) == std::get<0>(edges[i])) continue;
+    const int f = std::get<1>(edges[i]), g = std::get<1>(edges[i + 1]);
+    const bool same = std::get<2>(edges[i]) == std::get<2>(edges[i + 1]);
+    next[size_t(f)].emplace_back(g, same);
+    next[size_t(g)].emplace_back(f, same);
+  }
+  std::vector<signed char> flip(static_cast<size_t>(nf), -1);
+  size_t flipped = 0;
+  for (int seed = 0; seed < nf; ++seed) {
+    if (flip[size_t(seed)] >= 0) continue;
+    std::vector<int> component{seed};
+    flip[size_t(seed)] = 0;
+    for (size_t head = 0; head < component.size(); ++head) {
+      const int f = component[head];
+      for (auto [g, same] : next[size_t(f)])
+        if (flip[size_t(g)] < 0) {
+          flip[size_t(g)] = static_cast<signed char>(same ? !flip[size_t(f)] : flip[size_t(f)]);
+          component.push_back(g);
+        }
+    }
+    size_t count = 0;
+    for (int f : component) count += flip[size_t(f)];
+    const bool invert = 2 * count > component.size();
+    for (int f : component)
+      if ((flip[size_t(f)] != 0) != invert) {
+        std::swap(F(f, 1), F(f, 2));
+        ++flipped;
+      }
+  }
+  return flipped;
+}
+
 } // namespace
 
 TriMesh fromPolyData(vtkPolyData* poly, TriMeshConversion* conversion) {
   if (!poly || !poly->GetPoints()) throw std::invalid_argument("mesh has no points");
   RawTriangles raw = collectTriangles(poly);
   if (raw.tris.empty()) throw std::invalid_argument("mesh has no triangles");
+  size_t merged = 0, collapsed = 0;
+  const std::vector<int> rep = weldExactDuplicates(poly, merged);
+  if (merged > 0) {
+    std::vector<std::array<int, 3>> kept;
+    std::vector<int> keptCell;
+    for (size_t f = 0; f < raw.tris.size(); ++f) {
+      std::array<int, 3> t{rep[size_t(raw.tris[f][0])], rep[size_t(raw.tris[f][1])], rep[size_t(raw.tris[f][2])]};
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+        ++collapsed;
+        continue;
+      }
+      kept.push_back(t);
+      keptCell.push_back(raw.cell[f]);
+    }
+    raw.tris.swap(kept);
+    raw.cell.swap(keptCell);
+  }
   const vtkIdType nPoints = poly->GetNumberOfPoints();
   std::vector<int> newIndex(nPoints, -1);
   for (const auto& t : raw.tris)
@@ -71,13 +158,16 @@ TriMesh fromPolyData(vtkPolyData* poly, TriMeshConversion* conversion) {
   mesh.F.resize(Eigen::Index(raw.tris.size()), 3);
   for (size_t f = 0; f < raw.tris.size(); ++f)
     for (int k = 0; k < 3; ++k) mesh.F(Eigen::Index(f), k) = newIndex[raw.tris[f][k]];
+  const size_t reoriented = orientConsistently(mesh.F);
   if (conversion) {
     conversion->changes.clear();
+    if (reoriented) conversion->changes.push_back("reoriented " + std::to_string(reoriented) + " triangles consistently");
     if (raw.fanned) conversion->changes.push_back("triangulated " + std::to_string(raw.fanned) + " polygons");
+    if (merged) conversion->changes.push_back("merged " + std::to_string(merged) + " duplicate points");
+    if (collapsed) conversion->changes.push_back("dropped " + std::to_string(collapsed) + " triangles collapsed by merging");
     if (raw.dropped) conversion->changes.push_back("dropped " + std::to_string(raw.dropped) + " triangles with a repeated vertex");
-    if (original.size() != size_t(nPoints))
-      conversion->changes.push_back("dropped " + std::to_string(nPoints - vtkIdType(original.size())) +
-                                    " points used by no triangle");
+    const vtkIdType unused = nPoints - vtkIdType(original.size()) - vtkIdType(merged);
+    if (unused > 0) conversion->changes.push_back("dropped " + std::to_string(unused) + " points used by no triangle");
     if (poly->GetNumberOfCells() != poly->GetNumberOfPolys())
       conversion->changes.push_back("ignored " + std::to_string(poly->GetNumberOfCells() - poly->GetNumberOfPolys()) +
                                     " vertex/line/strip cells");

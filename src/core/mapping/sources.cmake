@@ -11,6 +11,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/MobiusFit.cpp
   ${CMAKE_CURRENT_LIST_DIR}/FlashMap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MappingLandmarks.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MappingPipeline.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SphereLocator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SphericalRegistration.cpp)
 # Eigen is PUBLIC: the mapping headers expose Eigen matrices.

@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include <vtkCellArray.h>
@@ -16,8 +18,11 @@
 #include <vtkPolyData.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/boost/graph/Euler_operations.h>
+#include <CGAL/boost/graph/iterator.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
@@ -26,9 +31,9 @@
 #include <CGAL/Polygon_mesh_processing/remesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
-#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
+#include <CGAL/Polygon_mesh_processing/stitch_borders.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
 
@@ -227,19 +232,6 @@ size_t countSelfIntersections(const Mesh& mesh) {
   return pairs.size();
 }
 
-/// CGAL 5.5's experimental remove_self_intersections: removes the faces
-/// around each intersection and refills the region (smoothing or hole
-/// filling), keeping the genus.
-void removeSelfIntersections(Mesh& mesh, RepairCounts& c) {
-  try {
-    if (!PMP::experimental::remove_self_intersections(mesh))
-      c.notes.push_back("CGAL could not remove every self-intersection");
-  } catch (const std::exception& e) {
-    c.notes.push_back(std::string("self-intersection removal failed: ") + e.what());
-  }
-  mesh.collect_garbage();
-}
-
 /// Fills one hole; returns false when CGAL found no triangulation for it.
 bool fillHole(Mesh& mesh, Halfedge border, bool fair, RepairCounts& c) {
   std::vector<Face> faces;
@@ -271,6 +263,134 @@ void fillHoles(Mesh& mesh, bool fair, RepairCounts& c) {
   }
 }
 
+using FaceSet = std::set<Face>;
+
+FaceSet selfIntersectingFaces(const Mesh& mesh) {
+  std::vector<std::pair<Face, Face>> pairs;
+  PMP::self_intersections(mesh, std::back_inserter(pairs));
+  FaceSet faces;
+  for (const auto& [a, b] : pairs) faces.insert({a, b});
+  return faces;
+}
+
+/// Distinct vertices at one position (pinches split by the soup repair):
+/// the surface touches itself there, so their faces are cut out too.
+FaceSet facesAtCoincidentVertices(const Mesh& mesh) {
+  std::map<Point, Mesh::Vertex_index> seen;
+  std::set<Mesh::Vertex_index> pinched;
+  for (auto v : mesh.vertices()) {
+    auto [it, inserted] = seen.emplace(mesh.point(v), v);
+    if (!inserted) pinched.insert({v, it->second});
+  }
+  FaceSet faces;
+  for (Face f : mesh.faces())
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+      if (pinched.count(v)) faces.insert(f);
+  return faces;
+}
+
+void growByOneRing(const Mesh& mesh, FaceSet& faces) {
+  FaceSet grown = faces;
+  for (Face f : faces)
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+      for (Face g : CGAL::faces_around_target(mesh.halfedge(v), mesh))
+        if (g != Mesh::null_face()) grown.insert(g);
+  faces.swap(grown);
+}
+
+size_t removeFaces(Mesh& mesh, const FaceSet& faces) {
+  size_t removed = 0;
+  for (Face f : faces)
+    if (!mesh.is_removed(f)) {
+      CGAL::Euler::remove_face(mesh.halfedge(f), mesh);
+      ++removed;
+    }
+  return removed;
+}
+
+/// Removing faces can leave vertices joining two fans; duplicating them would
+/// make new pinches, so their faces go as well (until none are left).
+size_t removeNonManifoldFans(Mesh& mesh) {
+  size_t removed = 0;
+  for (int pass = 0; pass < 10; ++pass) {
+    std::set<Mesh::Vertex_index> bad;
+    for (auto v : mesh.vertices())
+      if (PMP::is_non_manifold_vertex(v, mesh)) bad.insert(v);
+    if (bad.empty()) break;
+    FaceSet faces;
+    for (Face f : mesh.faces())
+      for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+        if (bad.count(v)) faces.insert(f);
+    removed += removeFaces(mesh, faces);
+  }
+  return removed;
+}
+
+/// MeshFix's loop (Attene 2010): cut out the faces of every self-intersection
+/// and pinch with a ring around them, drop the pieces that come loose, refill
+/// the holes with faired patches; repeat, with wider rings while it does not
+/// converge. (CGAL 5.5's experimental::remove_self_intersections made the
+/// 3D-IRCADb exports worse: docs/surface.md.)
+void cutAndRefill(Mesh& mesh, const RepairSettings& settings, RepairCounts& c, Progress& progress) {
+  size_t previous = std::numeric_limits<size_t>::max();
+  int rings = 1;
+  for (int round = 0; round < settings.maxCleanupRounds; ++round) {
+    progress.check();
+    FaceSet bad = selfIntersectingFaces(mesh);
+    const FaceSet pinched = facesAtCoincidentVertices(mesh);
+    bad.insert(pinched.begin(), pinched.end());
+    if (bad.empty()) break;
+    if (bad.size() >= previous) ++rings; // not converging: cut wider
+    previous = bad.size();
+    for (int r = 0; r < rings; ++r) growByOneRing(mesh, bad);
+    c.facesRemovedAroundDefects += removeFaces(mesh, bad);
+    c.facesRemovedAroundDefects += removeNonManifoldFans(mesh);
+    mesh.collect_garbage();
+    if (mesh.number_of_faces() == 0) throw std::invalid_argument("nothing left after removing the self-intersections");
+    RepairCounts pieces;
+    keepLargestComponent(mesh, true, pieces);
+    c.facesRemovedAroundDefects += pieces.facesDroppedWithComponents;
+    // The refilled cut-outs are not the input's holes: count only their faces.
+    RepairCounts refill;
+    if (settings.fillHoles) fillHoles(mesh, settings.fairHoles, refill);
+    c.holeFacesAdded += refill.holeFacesAdded;
+    c.holesFairingFailed += refill.holesFairingFailed;
+    c.notes.insert(c.notes.end(), refill.notes.begin(), refill.notes.end());
+    c.cleanupRounds = round + 1;
+  }
+}
+
+/// Crossing sheets (thin parts folded through each other by decimation)
+/// are best resolved by autorefinement: split the faces along their
+/// intersections and keep the outer surface. Only accepted when the result
+/// is a closed mesh free of intersections.
+bool autorefineOuterSurface(Mesh& mesh, RepairCounts& c) {
+  if (!CGAL::is_closed(mesh) || !facesAtCoincidentVertices(mesh).empty()) return false;
+  Mesh copy = mesh;
+  try {
+    PMP::orient_to_bound_a_volume(copy);
+    if (!PMP::experimental::autorefine_and_remove_self_intersections(copy)) return false;
+  } catch (const std::exception& e) {
+    c.notes.push_back(std::string("autorefinement failed: ") + e.what());
+    return false;
+  }
+  copy.collect_garbage();
+  if (!copy.is_valid(false) || !CGAL::is_closed(copy) || countSelfIntersections(copy) != 0) return false;
+  // The outer surface of crossing sheets can gain handles: keep the topology.
+  auto euler = [](const Mesh& m) {
+    return long(m.number_of_vertices()) - long(m.number_of_edges()) + long(m.number_of_faces());
+  };
+  if (euler(copy) != euler(mesh)) return false;
+  mesh = std::move(copy);
+  c.notes.push_back("self-intersections resolved by autorefinement (the outer surface is kept)");
+  return true;
+}
+
+void removeSelfIntersections(Mesh& mesh, const RepairSettings& settings, RepairCounts& c, Progress& progress) {
+  if (countSelfIntersections(mesh) > 0 && autorefineOuterSurface(mesh, c)) return;
+  cutAndRefill(mesh, settings, c, progress);
+}
+
 void orientOutward(Mesh& mesh, RepairCounts& c) {
   if (!CGAL::is_closed(mesh)) {
     c.notes.push_back("not closed: orientation made consistent but not checked outward");
@@ -299,21 +419,22 @@ RepairCounts repair(TriangleSoup& soup, const RepairSettings& settings, Progress
   repairSoup(points, polygons, c);
   Mesh mesh;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  // The soup orientation splits more points than needed: sew back the
+  // border edges and vertices that can be joined without a pinch.
+  c.stitchedEdges = PMP::stitch_borders(mesh);
   progress.report(0.15, "removing degenerate faces");
   c.degenerateFaces += removeZeroAreaFaces(mesh, c);
   progress.report(0.25, "connected components");
   keepLargestComponent(mesh, settings.keepLargestComponent, c);
   c.nonManifoldVertices += PMP::duplicate_non_manifold_vertices(mesh);
-  progress.report(0.35, "self-intersections");
+  progress.report(0.35, "closing holes");
   c.selfIntersectionsFound = c.selfIntersectionsRemaining = countSelfIntersections(mesh);
-  // Two rounds: hole patches can cut through the surface, and removing
-  // intersections can leave holes.
-  for (int round = 0; round < 2; ++round) {
-    if (settings.removeSelfIntersections && c.selfIntersectionsRemaining > 0) removeSelfIntersections(mesh, c);
-    progress.report(0.55 + 0.15 * round, "closing holes");
-    if (settings.fillHoles && borderEdges(mesh) > 0) fillHoles(mesh, settings.fairHoles, c);
+  if (settings.fillHoles && borderEdges(mesh) > 0) fillHoles(mesh, settings.fairHoles, c);
+  progress.report(0.45, "self-intersections");
+  if (settings.removeSelfIntersections) {
+    Progress sub = progress.sub(0.45, 0.9);
+    removeSelfIntersections(mesh, settings, c, sub);
     c.selfIntersectionsRemaining = countSelfIntersections(mesh);
-    if (c.selfIntersectionsRemaining == 0 || !settings.removeSelfIntersections) break;
   }
   progress.report(0.9, "orienting outward");
   orientOutward(mesh, c);
@@ -338,6 +459,9 @@ GeometryCheck checkGeometry(const TriangleSoup& soup, bool selfIntersections) {
 TriangleSoup isotropicRemesh(const TriangleSoup& soup, double edgeLength, int iterations) {
   Mesh mesh;
   if (!toMesh(soup, mesh)) throw std::invalid_argument("remeshing needs a manifold, consistently oriented mesh");
+  // Coincident distinct vertices (pinches) crash CGAL 5.5's tangential relaxation.
+  if (!facesAtCoincidentVertices(mesh).empty())
+    throw std::invalid_argument("remeshing needs a surface without pinched (coincident) vertices: repair it first");
   PMP::isotropic_remeshing(faces(mesh), edgeLength, mesh, PMP::parameters::number_of_iterations(iterations));
   return fromMesh(mesh);
 }

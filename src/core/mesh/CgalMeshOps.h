@@ -36,6 +36,8 @@ struct RepairSettings {
   bool removeSelfIntersections = true;
   bool fillHoles = true;
   bool fairHoles = true;
+  /// Remove-and-refill rounds for self-intersections (MeshFix's loop).
+  int maxCleanupRounds = 10;
 };
 
 /// What each step of cgal::repair changed (filled into MeshRepairReport).
@@ -46,11 +48,14 @@ struct RepairCounts {
   size_t isolatedVertices = 0;     // points used by no face
   size_t reorientedFaces = 0;      // faces flipped to agree with their neighbours
   size_t nonManifoldVertices = 0;  // vertices duplicated to make the surface manifold
+  size_t stitchedEdges = 0;        // border edge pairs sewn back together
   size_t componentsBefore = 0, componentsAfter = 0;
   size_t facesDroppedWithComponents = 0;
   double areaDroppedWithComponents = 0;
   size_t selfIntersectionsFound = 0;     // intersecting face pairs in the input
   size_t selfIntersectionsRemaining = 0; // after repair
+  size_t facesRemovedAroundDefects = 0;  // cut out around intersections and pinches, then refilled
+  int cleanupRounds = 0;                 // remove-and-refill rounds that were needed
   size_t holesFound = 0, holesClosed = 0, holesFairingFailed = 0;
   size_t holeFacesAdded = 0;
   bool orientationReversed = false; // the whole surface faced inward

@@ -1,5 +1,6 @@
 #include "mesh/IsotropicRemeshing.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -36,17 +37,26 @@ struct Attempt {
 };
 
 /// Remeshes with the area-based edge length, then corrects it from the
-/// achieved count (V ~ 1/L^2) until within tolerance; keeps the best try.
+/// achieved count until within tolerance; keeps the best try. V ~ L^-k with
+/// k = 2 in theory; from the second try on, k is fitted to the last two
+/// tries (splits and collapses make the count respond less than that).
 Attempt remeshToCount(const TriangleSoup& soup, const RemeshOptions& o, int& attempts, Progress& progress) {
   double length = edgeLengthForVertexCount(surfaceArea(soup), o.targetVertices);
+  double previousLength = 0, previousCount = 0;
   Attempt best;
   for (attempts = 1; attempts <= o.maxAttempts; ++attempts) {
     progress.report(double(attempts - 1) / o.maxAttempts, "remeshing (edge length " + std::to_string(length) + ")");
     TriangleSoup out = cgal::isotropicRemesh(soup, length, o.iterations);
-    const double ratio = double(out.points.size()) / o.targetVertices;
+    const double count = double(out.points.size());
+    const double ratio = count / o.targetVertices;
     if (std::abs(ratio - 1) < best.deviation) best = {std::move(out), length, std::abs(ratio - 1)};
     if (best.deviation <= o.tolerance) break;
-    length *= std::sqrt(ratio);
+    double k = 2;
+    if (previousCount > 0 && count != previousCount && length != previousLength)
+      k = std::clamp(-std::log(count / previousCount) / std::log(length / previousLength), 0.5, 4.0);
+    previousLength = length;
+    previousCount = count;
+    length *= std::pow(ratio, 1.0 / k);
   }
   attempts = std::min(attempts, o.maxAttempts);
   return best;

@@ -27,6 +27,15 @@ struct MeshRepairOptions {
   bool fairHoles = true;
   /// Refuse (std::invalid_argument) a result that is not one closed genus-0 surface.
   bool requireGenusZero = true;
+  /// Cutting out the self-intersections may lose at most maxAreaLoss of the
+  /// area; beyond it (sheets folded through each other, as decimation leaves
+  /// them) the surface is refused, or with volumetricFallback rebuilt from a
+  /// winding-number voxelisation of the uncut surface (off by default: it
+  /// keeps the union of the folds, often with new handles; docs/surface.md).
+  bool volumetricFallback = false;
+  double maxAreaLoss = 0.03;
+  /// Voxels along the longest side of the bounding box for that rebuild.
+  int voxelResolution = 256;
 };
 
 /// What repair did (the counts of cgal::RepairCounts) and what came out.
@@ -38,6 +47,10 @@ struct MeshRepairReport : cgal::RepairCounts {
   long genus = -1;              // after; -1 when not closed
   bool closed = false;          // after
   double volume = 0, area = 0;  // after (signed volume: > 0 = outward)
+  /// Area lost by cutting out self-intersections (fraction of the area before).
+  double areaLossOfCut = 0;
+  bool volumetricRebuild = false; // rebuilt from a voxelisation (see options)
+  double voxelSize = 0;
   double seconds = 0;
   /// Did any step change the mesh?
   bool changed() const;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <cstdio>
-#include <cstdlib>
 
 #include <opencv2/imgproc.hpp>
 
@@ -136,17 +134,17 @@ double overlapWithPrevious(const cv::Mat& comp, const std::vector<cv::Point>& si
 // was liver one slice away stays liver, whatever its size).
 int sideToErase(const cv::Mat& comp, const std::array<std::vector<cv::Point>, 2>& sides, const cv::Mat* previous,
                 const cv::Mat* protect, const PostProcessingParameters& p) {
-  // A side with a seed is liver by definition: the other one goes, or none.
-  if (protect) {
-    const bool s0 = overlapWithPrevious(comp, sides[0], *protect) > 0, s1 = overlapWithPrevious(comp, sides[1], *protect) > 0;
-    if (s0 && s1) return -1;
-    if (s0 || s1) return s0 ? 1 : 0;
+  int s = std::fabs(cv::contourArea(sides[0])) < std::fabs(cv::contourArea(sides[1])) ? 0 : 1;
+  if (previous) {
+    const double o0 = overlapWithPrevious(comp, sides[0], *previous);
+    const double o1 = overlapWithPrevious(comp, sides[1], *previous);
+    s = o0 < o1 ? 0 : 1;
+    if (std::min(o0, o1) >= p.consistencyOverlap) return -1;
   }
-  if (!previous) return std::fabs(cv::contourArea(sides[0])) < std::fabs(cv::contourArea(sides[1])) ? 0 : 1;
-  const double o0 = overlapWithPrevious(comp, sides[0], *previous);
-  const double o1 = overlapWithPrevious(comp, sides[1], *previous);
-  const int s = o0 < o1 ? 0 : 1;
-  return std::min(o0, o1) < p.consistencyOverlap ? s : -1;
+  // A side with a seed is liver: it vetoes the cut (it never flips the side,
+  // so a seed in a small lobe cannot make the main part go).
+  if (protect && overlapWithPrevious(comp, sides[size_t(s)], *protect) > 0) return -1;
+  return s;
 }
 
 // Erase the nodule polygon and the neck line, then keep the main part (the
@@ -194,7 +192,6 @@ bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p, const cv::Mat* pr
     const auto sides = chordSides(poly, cands[k].i, cands[k].j);
     const int s = sideToErase(comp, sides, previous, protect, p);
     if (s < 0) continue;
-    if (getenv("SEGDBG")) fprintf(stderr, "cut eps %.2f side %d areas %.0f %.0f prev %d\n", cands[k].eps, s, std::fabs(cv::contourArea(sides[0])), std::fabs(cv::contourArea(sides[1])), previous != nullptr);
     eraseSide(comp, sides[size_t(s)], poly[size_t(cands[k].i)], poly[size_t(cands[k].j)], previous);
     return true;
   }
@@ -377,14 +374,19 @@ double medianInMask(const Volume<float>& ct, const Mask& mask) {
 }
 
 namespace {
-// Discs of 3 pixels around the seeds, on their slices.
-Mask seedMask(const Mask& mask, const std::vector<std::array<int, 3>>* seeds) {
+// Discs of 3 pixels around the seeds, on their slices and on the slices
+// within seedProtectionMM (where the mask holds the disc's centre).
+Mask seedMask(const Mask& mask, const std::vector<std::array<int, 3>>* seeds, double protectMM) {
   Mask m(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
-  if (!seeds) return m;
+  if (!seeds || protectMM < 0) return m;
+  const int rz = std::max(0, int(std::floor(protectMM / mask.spacing[2])));
   for (const auto& s : *seeds)
-    for (int dy = -3; dy <= 3; ++dy)
-      for (int dx = -3; dx <= 3; ++dx)
-        if (dx * dx + dy * dy <= 9 && m.contains(s[0] + dx, s[1] + dy, s[2])) m.at(s[0] + dx, s[1] + dy, s[2]) = 1;
+    for (int z = std::max(0, s[2] - rz); z <= std::min(mask.nz - 1, s[2] + rz); ++z) {
+      if (z != s[2] && !mask.at(s[0], s[1], z)) continue;
+      for (int dy = -3; dy <= 3; ++dy)
+        for (int dx = -3; dx <= 3; ++dx)
+          if (dx * dx + dy * dy <= 9 && m.contains(s[0] + dx, s[1] + dy, z)) m.at(s[0] + dx, s[1] + dy, z) = 1;
+    }
   return m;
 }
 
@@ -406,7 +408,7 @@ int consistencyStart(const Mask& mask, const Mask& seeds) {
 
 void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads,
                              const std::vector<std::array<int, 3>>* seeds) {
-  const Mask protect = seedMask(mask, seeds);
+  const Mask protect = seedMask(mask, seeds, p.seedProtectionMM);
   auto prot = [&](int z) { return hasAny(protect.slice(z), protect.sliceSize()) ? protect.slice(z) : nullptr; };
   if (!p.sliceConsistency) {
     parallelFor(0, mask.nz, threads, [&](int z) { removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, nullptr, prot(z)); });
@@ -414,14 +416,49 @@ void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int 
   }
   const int start = consistencyStart(mask, protect);
   if (start < 0) return;
-  if (getenv("SEGDBG")) fprintf(stderr, "start %d prot %d\n", start, prot(start) != nullptr);
   removeBottlenecks(mask.slice(start), mask.nx, mask.ny, p, nullptr, prot(start));
   // The two directions are independent: one thread each.
   parallelFor(0, 2, threads, [&](int dir) {
     const int step = dir == 0 ? -1 : 1;
     for (int z = start + step; z >= 0 && z < mask.nz; z += step)
-      { if (getenv("SEGDBG")) fprintf(stderr, "z %d\n", z); removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, mask.slice(z - step), prot(z)); }
+      removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, mask.slice(z - step), prot(z));
   });
+}
+
+namespace {
+// Restores, on slice z, the erased pieces that a neighbouring slice's liver
+// covers by more than `t` of their area. Returns whether anything changed.
+bool restoreSlice(Mask& mask, const Mask& erased, int z, double t) {
+  cv::Mat piece(mask.ny, mask.nx, CV_8U, const_cast<uint8_t*>(erased.slice(z)));
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(piece, labels, stats, centroids, 8, CV_32S);
+  if (n <= 1) return false;
+  std::vector<int> covered(size_t(n), 0);
+  const int* l = labels.ptr<int>();
+  uint8_t* m = mask.slice(z);
+  for (size_t i = 0; i < mask.sliceSize(); ++i) {
+    if (!l[i] || m[i]) continue;
+    const bool below = z > 0 && mask.slice(z - 1)[i], above = z + 1 < mask.nz && mask.slice(z + 1)[i];
+    covered[size_t(l[i])] += below || above;
+  }
+  bool changed = false;
+  for (size_t i = 0; i < mask.sliceSize(); ++i)
+    if (l[i] && !m[i] && covered[size_t(l[i])] > t * stats.at<int>(l[i], cv::CC_STAT_AREA)) m[i] = 1, changed = true;
+  return changed;
+}
+} // namespace
+
+void restoreConsistentPieces(Mask& mask, const Mask& before, double t) {
+  Mask erased = before;
+  for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = before.data[i] && !mask.data[i];
+  // Sweeps up and down until stable: a lobe cut off on many slices comes back
+  // slice by slice from the first slice that kept it.
+  for (int pass = 0; pass < 2 * mask.nz; ++pass) {
+    bool changed = false;
+    for (int z = 0; z < mask.nz; ++z) changed |= restoreSlice(mask, erased, z, t);
+    for (int z = mask.nz - 1; z >= 0; --z) changed |= restoreSlice(mask, erased, z, t);
+    if (!changed) break;
+  }
 }
 
 void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct) {
@@ -436,7 +473,11 @@ void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads,
 
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
                               const std::vector<std::array<int, 3>>* seeds) {
-  if (p.bottleneck) removeBottlenecksVolume(mask, p, threads, seeds);
+  if (p.bottleneck) {
+    const Mask before = p.restoreOverlap > 0 ? mask : Mask();
+    removeBottlenecksVolume(mask, p, threads, seeds);
+    if (p.restoreOverlap > 0) restoreConsistentPieces(mask, before, p.restoreOverlap);
+  }
   if (p.fillHoles) fillHolesVolume(mask, p, threads, ct);
   if (p.interSlice) interSliceConstraint(mask, p);
   if (p.largestComponent) keepLargestComponent(mask);

@@ -48,6 +48,17 @@ struct PostProcessingParameters {
   /// no nodule (a lobe). The start slice uses the paper's rule.
   bool sliceConsistency = false;
   double consistencyOverlap = 0.3;
+  /// Our addition: after the per-slice cuts, a piece cut off on slice z comes
+  /// back when the liver of slice z-1 or z+1 covers more than this fraction
+  /// of it (repeated until stable): a lobe cut off on a run of slices returns
+  /// from the first slice that kept it, while a neighbouring organ, cut off
+  /// on every slice it touches, does not. 0 = off.
+  double restoreOverlap = 0;
+  /// A side of a neck that holds a seed is never cut off; this extends the
+  /// seed to the slices within this distance (mm) where the mask holds the
+  /// seed's (x, y): a seed clicked inside a lobe keeps that lobe nearby too.
+  /// 0 = the seed's slice only; < 0 = seeds do not protect (the paper).
+  double seedProtectionMM = -1;
 };
 
 /// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
@@ -94,6 +105,9 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
 /// seed slice of largest area with sliceConsistency); seeds are never cut off.
 void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads = 2,
                              const std::vector<std::array<int, 3>>* seeds = nullptr);
+
+/// The restoration of restoreOverlap: `before` is the mask before the cuts.
+void restoreConsistentPieces(Mask& mask, const Mask& before, double overlap);
 
 /// Median CT number over the mask (the liver level the hole rule compares with).
 double medianInMask(const Volume<float>& ct, const Mask& mask);

@@ -27,6 +27,7 @@ LiverSegmentationParameters LiverSegmentationParameters::paper() {
   p.postProcessing.concavityMarginDeg = -1;  // the paper's eq. 12 and T_c only
   p.postProcessing.maxNoduleFraction = 0.5;
   p.postProcessing.maxHoleAreaMM2 = 0;
+  p.postProcessing.seedProtectionMM = -1;
   return p;
 }
 
@@ -37,6 +38,7 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   p.postProcessing.bottleneckRatio = 0.4;
   p.postProcessing.maxNoduleFraction = 0.15;
   p.postProcessing.maxHoleAreaMM2 = 0;  // 250 measured: VOE equal, ASD worse (docs)
+  p.postProcessing.seedProtectionMM = 20;  // docs: seed protection
   return p;
 }
 
@@ -106,13 +108,14 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"fillHoles", q.fillHoles}, {"maxHoleAreaMM2", q.maxHoleAreaMM2},
         {"openHoleMinAreaMM2", q.openHoleMinAreaMM2}, {"openHoleContrastHU", q.openHoleContrastHU},
         {"largestComponent", q.largestComponent}, {"sliceConsistency", q.sliceConsistency},
-        {"consistencyOverlap", q.consistencyOverlap}}},
+        {"consistencyOverlap", q.consistencyOverlap}, {"restoreOverlap", q.restoreOverlap},
+        {"seedProtectionMM", q.seedProtectionMM}}},
       {"refinement",
        {{"enabled", p.refinement.enabled}, {"bandInsideMM", p.refinement.bandInsideMM},
         {"bandOutsideMM", p.refinement.bandOutsideMM}, {"smoothingMM", p.refinement.smoothingMM},
         {"outlierSigma", p.refinement.outlierSigma}, {"beta", p.refinement.beta},
         {"edgeScale", p.refinement.edgeScale}, {"interiorMM", p.refinement.interiorMM}}},
-      {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}}},
+      {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}, {"stride", p.voiStride}}},
       {"seedCheck", {{"minHU", p.minSeedHU}, {"maxHU", p.maxSeedHU}}},
       {"compensateWindow", p.compensateWindow},
       {"threads", p.threads},
@@ -171,6 +174,8 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("openHoleContrastHU", q.openHoleContrastHU);
     r("sliceConsistency", q.sliceConsistency);
     r("consistencyOverlap", q.consistencyOverlap);
+    r("restoreOverlap", q.restoreOverlap);
+    r("seedProtectionMM", q.seedProtectionMM);
   });
   readSection(j, "refinement", [&](Reader& r) {
     auto& q = p.refinement;
@@ -186,6 +191,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
   readSection(j, "voi", [&](Reader& r) {
     r("threshold", p.voiThreshold);
     r("marginMM", p.voiMarginMM);
+    r("stride", p.voiStride);
   });
   readSection(j, "seedCheck", [&](Reader& r) {
     r("minHU", p.minSeedHU);
@@ -299,48 +305,102 @@ std::vector<std::array<int, 3>> seedVoxels(const Volume<float>& ct, const ImageG
 }
 } // namespace
 
-/// Bounding box (+ margin) of the region of prob > t 26-connected to a seed,
-/// found on a 2x2x1 max-pooled grid for speed.
-Box volumeOfInterest(const Volume<float>& prob, const std::vector<std::array<int, 3>>& seeds, double t,
-                     double marginMM) {
-  const int cx = (prob.nx + 1) / 2, cy = (prob.ny + 1) / 2, cz = prob.nz;
-  Mask coarse(cx, cy, cz, prob.spacing, 0);
-  for (int z = 0; z < prob.nz; ++z)
-    for (int y = 0; y < prob.ny; ++y)
-      for (int x = 0; x < prob.nx; ++x)
-        if (prob.at(x, y, z) > t) coarse.at(x / 2, y / 2, z) = 1;
+namespace {
+// Bounding box [lo, hi] (inclusive, grid indices) of the voxels of `m` == 1
+// 26-connected to the seeds (the seeds' own voxels always count).
+std::array<std::array<int, 3>, 2> seedConnectedBox(Mask& m, const std::vector<std::array<int, 3>>& seeds) {
   std::vector<size_t> stack;
   for (const auto& s : seeds) {
-    const size_t i = coarse.index(s[0] / 2, s[1] / 2, s[2]);
-    coarse.data[i] = 2;  // the seed's own window always counts
+    const size_t i = m.index(s[0], s[1], s[2]);
+    m.data[i] = 2;
     stack.push_back(i);
   }
-  std::array<int, 3> lo{cx, cy, cz}, hi{-1, -1, -1};
+  std::array<int, 3> lo{m.nx, m.ny, m.nz}, hi{-1, -1, -1};
   while (!stack.empty()) {
     const size_t i = stack.back();
     stack.pop_back();
-    const int x = int(i % cx), y = int((i / cx) % cy), z = int(i / (size_t(cx) * cy));
+    const int x = int(i % m.nx), y = int((i / m.nx) % m.ny), z = int(i / m.sliceSize());
     lo = {std::min(lo[0], x), std::min(lo[1], y), std::min(lo[2], z)};
     hi = {std::max(hi[0], x), std::max(hi[1], y), std::max(hi[2], z)};
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          if (!coarse.contains(x + dx, y + dy, z + dz)) continue;
-          uint8_t& c = coarse.at(x + dx, y + dy, z + dz);
+          if (!m.contains(x + dx, y + dy, z + dz)) continue;
+          uint8_t& c = m.at(x + dx, y + dy, z + dz);
           if (c == 1) {
             c = 2;
-            stack.push_back(coarse.index(x + dx, y + dy, z + dz));
+            stack.push_back(m.index(x + dx, y + dy, z + dz));
           }
         }
   }
-  const int m[3] = {int(std::ceil(marginMM / prob.spacing[0])), int(std::ceil(marginMM / prob.spacing[1])),
-                    int(std::ceil(marginMM / prob.spacing[2]))};
+  return {lo, hi};
+}
+
+// A box of cells of size (sx, sy, sz) on the fine grid, grown by the margin and clipped.
+// `slack` voxels more on each side: a strided sample stands for the voxels
+// up to stride - 1 away on both sides.
+Box fineBox(const std::array<std::array<int, 3>, 2>& cells, const std::array<int, 3>& cell,
+            const std::array<int, 3>& dims, const std::array<double, 3>& spacing, double marginMM, int slack) {
   Box b;
-  b.lo = {std::max(0, 2 * lo[0] - m[0]), std::max(0, 2 * lo[1] - m[1]), std::max(0, lo[2] - m[2])};
-  b.hi = {std::min(prob.nx, 2 * hi[0] + 2 + m[0]), std::min(prob.ny, 2 * hi[1] + 2 + m[1]),
-          std::min(prob.nz, hi[2] + 1 + m[2])};
+  for (int a = 0; a < 3; ++a) {
+    const int m = int(std::ceil(marginMM / spacing[a])) + slack;
+    b.lo[a] = std::max(0, cells[0][a] * cell[a] - m);
+    b.hi[a] = std::min(dims[a], (cells[1][a] + 1) * cell[a] + m);
+  }
   return b;
 }
+} // namespace
+
+/// Bounding box (+ margin) of the region of prob > t 26-connected to a seed,
+/// found on a 2x2x1 max-pooled grid for speed.
+Box volumeOfInterest(const Volume<float>& prob, const std::vector<std::array<int, 3>>& seeds, double t,
+                     double marginMM) {
+  Mask coarse((prob.nx + 1) / 2, (prob.ny + 1) / 2, prob.nz, prob.spacing, 0);
+  for (int z = 0; z < prob.nz; ++z)
+    for (int y = 0; y < prob.ny; ++y)
+      for (int x = 0; x < prob.nx; ++x)
+        if (prob.at(x, y, z) > t) coarse.at(x / 2, y / 2, z) = 1;
+  std::vector<std::array<int, 3>> cs;
+  for (const auto& s : seeds) cs.push_back({s[0] / 2, s[1] / 2, s[2]});
+  return fineBox(seedConnectedBox(coarse, cs), {2, 2, 1}, {prob.nx, prob.ny, prob.nz}, prob.spacing, marginMM, 0);
+}
+
+Box volumeOfInterestStrided(const Volume<float>& coarse, int stride, const std::array<int, 3>& dims,
+                            const std::array<double, 3>& spacing, const std::vector<std::array<int, 3>>& seeds,
+                            double t, double marginMM) {
+  Mask m(coarse.nx, coarse.ny, coarse.nz, coarse.spacing, 0);
+  for (size_t i = 0; i < m.size(); ++i) m.data[i] = coarse.data[i] > t;
+  std::vector<std::array<int, 3>> cs;
+  for (const auto& s : seeds) cs.push_back({s[0] / stride, s[1] / stride, s[2] / stride});
+  // A sample stands for the stride^3 cell that starts at it.
+  return fineBox(seedConnectedBox(m, cs), {stride, stride, stride}, dims, spacing, marginMM, stride - 1);
+}
+
+namespace {
+// The seed probability on the volume of interest, and the VOI: either from
+// the full-resolution map (voiStride 1, the first version) or from a strided
+// map, then at full resolution only inside the VOI.
+Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
+                               const LiverSegmentationParameters& p, int threads, Box& voi, StageTimer& timer) {
+  if (p.voiStride <= 1) {
+    timer.begin("seed probability", 0.02);
+    Volume<float> prob = seedProbability(ct, seeds, p.seedModel, threads);
+    timer.begin("volume of interest", 0.15);
+    voi = volumeOfInterest(prob, seeds, p.voiThreshold, p.voiMarginMM);
+    return crop(prob, voi);
+  }
+  timer.begin("volume of interest", 0.02);
+  const Volume<float> coarse = seedProbabilityStrided(ct, seeds, p.seedModel, p.voiStride, threads);
+  voi = volumeOfInterestStrided(coarse, p.voiStride, {ct.nx, ct.ny, ct.nz}, ct.spacing, seeds, p.voiThreshold,
+                                p.voiMarginMM);
+  timer.begin("seed probability", 0.1);
+  // On the cropped CT: the seed patches lie >= voiMarginMM inside the VOI,
+  // so the models are those of the full CT.
+  std::vector<std::array<int, 3>> local;
+  for (const auto& s : seeds) local.push_back({s[0] - voi.lo[0], s[1] - voi.lo[1], s[2] - voi.lo[2]});
+  return seedProbability(crop(ct, voi), local, p.seedModel, threads);
+}
+} // namespace
 
 LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometry& geometry,
                                      const std::vector<Vec3>& seedsLPS, const LiverSegmentationParameters& p,
@@ -352,15 +412,9 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
   checkIsCT(ct);
   const auto seeds = seedVoxels(ct, geometry, seedsLPS, p);
 
-  timer.begin("seed probability", 0.02);
-  Volume<float> prob = seedProbability(ct, seeds, p.seedModel, threads);
-
-  timer.begin("volume of interest", 0.15);
-  r.voi = volumeOfInterest(prob, seeds, p.voiThreshold, p.voiMarginMM);
+  Volume<float> probVoi = probabilityOnVoi(ct, seeds, p, threads, r.voi, timer);
   const Box& voi = r.voi;
   Volume<float> ctVoi = crop(ct, voi);
-  Volume<float> probVoi = crop(prob, voi);
-  prob = {};
   std::vector<std::array<int, 3>> seedsVoi;
   for (const auto& s : seeds) seedsVoi.push_back({s[0] - voi.lo[0], s[1] - voi.lo[1], s[2] - voi.lo[2]});
 

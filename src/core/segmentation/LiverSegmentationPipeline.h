@@ -44,6 +44,10 @@ struct LiverSegmentationParameters {
   // seed probability exceeds voiThreshold, grown by voiMarginMM.
   double voiThreshold = 0.1;
   double voiMarginMM = 15.0;
+  /// The VOI is searched on a map sampled every voiStride voxels (x, y, z);
+  /// the full-resolution probability is then computed only inside it.
+  /// 1 = the full map (the first version).
+  int voiStride = 2;
   // Input checks: the mean CT number around each seed must lie in this range.
   double minSeedHU = -100.0, maxSeedHU = 300.0;
 
@@ -102,6 +106,12 @@ LiverSegmentationResult segmentLiver(const VolumeNode& ct, const MarkupsNode& se
 /// max-pooled grid for speed).
 Box volumeOfInterest(const Volume<float>& prob, const std::vector<std::array<int, 3>>& seeds, double threshold,
                      double marginMM);
+
+/// The same from a map sampled every `stride` voxels (seedProbabilityStrided);
+/// `dims`, `spacing` and `seeds` are those of the full grid.
+Box volumeOfInterestStrided(const Volume<float>& coarse, int stride, const std::array<int, 3>& dims,
+                            const std::array<double, 3>& spacing, const std::vector<std::array<int, 3>>& seeds,
+                            double threshold, double marginMM);
 
 /// A float map on the volume of interest expanded to the CT grid (0 outside).
 Volume<float> expandToGrid(const Volume<float>& voiMap, const Box& voi, int nx, int ny, int nz);

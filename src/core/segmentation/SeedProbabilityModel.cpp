@@ -118,10 +118,9 @@ LocalStatistics seedPatchStatistics(const Volume<float>& ct, const std::array<in
   localStatisticsSlice(ct.slice(seed[2]), ct.nx, ct.ny, window, s.mean.data.data(), s.stddev.data.data());
   return s;
 }
-} // namespace
 
-Volume<float> seedProbability(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
-                              const SeedModelParameters& params, int threads, const Box* box) {
+std::vector<SeedGaussian> seedModels(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
+                                     const SeedModelParameters& params) {
   if (seeds.empty()) throw std::invalid_argument("no seeds");
   std::vector<SeedGaussian> models;
   for (const auto& s : seeds) {
@@ -129,6 +128,38 @@ Volume<float> seedProbability(const Volume<float>& ct, const std::vector<std::ar
     auto st = seedPatchStatistics(ct, s, params.window);
     models.push_back(fitSeedGaussian(st, {s[0], s[1], 0}, params));
   }
+  return models;
+}
+
+float maxDensity(const std::vector<SeedGaussian>& models, double mu, double sigma) {
+  double best = 0;
+  for (const auto& m : models) best = std::max(best, m.normalisedDensity(mu, sigma));
+  return float(best);
+}
+} // namespace
+
+Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
+                                     const SeedModelParameters& params, int stride, int threads) {
+  const auto models = seedModels(ct, seeds, params);
+  stride = std::max(1, stride);
+  const int cx = (ct.nx + stride - 1) / stride, cy = (ct.ny + stride - 1) / stride, cz = (ct.nz + stride - 1) / stride;
+  Volume<float> out(cx, cy, cz, {ct.spacing[0] * stride, ct.spacing[1] * stride, ct.spacing[2] * stride}, 0.f);
+  parallelFor(0, cz, threads, [&](int k) {
+    std::vector<float> mean(ct.sliceSize()), sd(ct.sliceSize());
+    localStatisticsSlice(ct.slice(k * stride), ct.nx, ct.ny, params.window, mean.data(), sd.data());
+    float* o = out.slice(k);
+    for (int j = 0; j < cy; ++j)
+      for (int i = 0; i < cx; ++i) {
+        const size_t q = size_t(j * stride) * ct.nx + size_t(i * stride);
+        o[size_t(j) * cx + i] = maxDensity(models, mean[q], sd[q]);
+      }
+  });
+  return out;
+}
+
+Volume<float> seedProbability(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
+                              const SeedModelParameters& params, int threads, const Box* box) {
+  const auto models = seedModels(ct, seeds, params);
   const Box b = box ? *box : Box::whole(ct);
   Volume<float> out(ct.nx, ct.ny, ct.nz, ct.spacing, 0.f);
   parallelFor(b.lo[2], b.hi[2], threads, [&](int z) {
@@ -138,9 +169,7 @@ Volume<float> seedProbability(const Volume<float>& ct, const std::vector<std::ar
     for (int y = b.lo[1]; y < b.hi[1]; ++y)
       for (int x = b.lo[0]; x < b.hi[0]; ++x) {
         const size_t i = size_t(y) * ct.nx + x;
-        double best = 0;
-        for (const auto& m : models) best = std::max(best, m.normalisedDensity(mean[i], sd[i]));
-        o[i] = float(best);
+        o[i] = maxDensity(models, mean[i], sd[i]);
       }
   });
   return out;

@@ -61,6 +61,13 @@ Volume<float> seedProbability(const Volume<float>& ct, const std::vector<std::ar
                               const SeedModelParameters& params, int threads = 2,
                               const Box* box = nullptr);
 
+/// The seed probability at every `stride`-th voxel along x, y and z (voxel
+/// (i, j, k) of the result = CT voxel (stride i, stride j, stride k)), from
+/// the full-resolution local statistics: the same values as seedProbability
+/// there, at ~1/stride^2 the cost. Used to find the volume of interest.
+Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
+                                     const SeedModelParameters& params, int stride, int threads = 2);
+
 /// In-plane grey dilation (max over a (2r+1) x (2r+1) square), in place.
 /// With r = N/2 it undoes the erosion the N x N window causes: a voxel whose
 /// window straddles the liver border gets a foreign mean and ~0 probability,

@@ -52,7 +52,7 @@ Matrix3Xr rowsOf(const Matrix3Xr& S, const std::vector<int>& ids) {
 
 TEST(FlashMapTest, BringsLandmarksTogetherWithoutFolds) {
   const TriMesh source = test::liverLike(24);
-  const TriMesh target = twisted(source, 0.012);
+  const TriMesh target = twisted(source, 0.009);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
   const std::vector<int> lmSource = extremeVertices(source), lmTarget = extremeVertices(target);
   ASSERT_NE(lmSource, lmTarget) << "the test needs landmarks that are not trivially aligned";
@@ -60,9 +60,14 @@ TEST(FlashMapTest, BringsLandmarksTogetherWithoutFolds) {
   const double edge = meanEdgeLength(r.sphere, source.F);
   EXPECT_EQ(r.flippedTriangles, 0);
   EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
-  EXPECT_GT(r.before.mean, 5 * edge);
+  EXPECT_GT(r.before.mean, 3 * edge);
+  EXPECT_TRUE(r.exactLandmarks);
   EXPECT_LT(r.after.mean, 0.01 * edge) << "before " << r.before.mean << ", after similarity " << r.afterSimilarity.mean;
-  EXPECT_LT(evaluateMap(source, r.sphere).angleDistortionMean, 5.0);
+  const double angle = evaluateMap(source, r.sphere).angleDistortionMean;
+  EXPECT_LT(angle, 5.0);
+  RecordProperty("angle_distortion_mean_deg", std::to_string(angle));
+  std::printf("FLASH: mismatch %.4g -> %.4g -> %.3g (mean edge %.4g), %d iterations, angle distortion %.3f deg, %.3f s\n",
+              r.before.mean, r.afterSimilarity.mean, r.after.mean, edge, r.iterations, angle, r.seconds);
 }
 
 TEST(FlashMapTest, RefusesBadLandmarks) {

@@ -182,10 +182,38 @@ TEST(MeshRepair, SelfIntersectionsAreFoundAndReported) {
   auto input = fromSoup(s);
   const SurfaceDefects before = findSurfaceDefects(input);
   ASSERT_GT(before.selfIntersections, 0);
-  MeshRepairResult r = repairMesh(input);
+  MeshRepairOptions options;
+  options.maxAreaLoss = 1; // the cut-out cap is refilled flat: allowed here
+  MeshRepairResult r = repairMesh(input, options);
   expectClosedGenusZero(r);
   EXPECT_EQ(r.report.selfIntersectionsFound, size_t(before.selfIntersections));
   EXPECT_LE(r.report.selfIntersectionsRemaining, r.report.selfIntersectionsFound);
+}
+
+TEST(MeshRepair, LargeFoldIsRefusedOrRebuiltVolumetrically) {
+  // Push a whole cap through the opposite side: cutting it out loses far more than 3 %.
+  TriangleSoup s = soupFromPolyData(sphere());
+  for (auto& p : s.points)
+    if (p[2] > 5.0) p[2] -= 16.0;
+  auto input = fromSoup(s);
+  try {
+    repairMesh(input);
+    FAIL() << "a large fold was cut out silently";
+  } catch (const MeshRepairRefused& e) {
+    EXPECT_NE(std::string(e.what()).find("of the area"), std::string::npos) << e.what();
+    EXPECT_GT(e.report.areaLossOfCut, 0.03);
+  }
+  // The voxel rebuild keeps the union of the folds: closed and free of
+  // intersections, though the fold may leave a tunnel (genus not required here).
+  MeshRepairOptions volumetric;
+  volumetric.volumetricFallback = true;
+  volumetric.requireGenusZero = false;
+  volumetric.voxelResolution = 64;
+  MeshRepairResult r = repairMesh(input, volumetric);
+  EXPECT_TRUE(r.report.volumetricRebuild);
+  EXPECT_TRUE(r.report.closed);
+  EXPECT_EQ(r.report.selfIntersectionsRemaining, 0u);
+  EXPECT_GT(r.report.volume, 0);
 }
 
 TEST(MeshRepair, EmptyMeshIsRejected) {

@@ -7,4 +7,5 @@ hepatica_add_gtest(test_segmentation SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/AnatomicalPostProcessingTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LiverSegmentationPipelineTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/PhantomAccuracyTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SegmentationImprovementsTest.cpp
   LIBS hepatica_core ${OpenCV_LIBS})

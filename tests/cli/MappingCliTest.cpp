@@ -1,0 +1,165 @@
+// hepatica-cli map and register through the real executable: reports,
+// outputs, landmark alignment, refusal of bad meshes and landmark sets.
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <vtkPolyData.h>
+
+#include "TestData.h"
+#include "core/mapping/MappingTestMeshes.h"
+#include "io/MarkupsIO.h"
+#include "io/ModelIO.h"
+#include "mapping/MappingPipeline.h"
+#include "scene/MarkupsNode.h"
+#include "scene/ModelNode.h"
+
+namespace fs = std::filesystem;
+using namespace hepatica;
+
+namespace {
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CliRun cli(const std::string& args) {
+  static int counter = 0;
+  const fs::path dir = fs::temp_directory_path() / ("hepatica-mapping-cli-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path out = dir / ("out" + std::to_string(counter) + ".txt"), err = dir / ("err" + std::to_string(counter++) + ".txt");
+  const std::string cmd = std::string(HEPATICA_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::string writeMesh(const TriMesh& m, const fs::path& path) {
+  auto node = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
+  node->setPolyData(toPolyData(m));
+  io::writeModel(*node, path.string());
+  return path.string();
+}
+
+// Landmarks at the extreme vertices of a mesh along fixed directions, labelled 1..6.
+std::string writeLandmarks(const TriMesh& m, const fs::path& path, const std::vector<std::string>& labels) {
+  const double dirs[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0.5, 0.5, 0.7}, {-0.3, 0.4, -0.8}};
+  std::vector<std::string> names;
+  Matrix3Xr pts(Eigen::Index(labels.size()), 3);
+  for (size_t i = 0; i < labels.size(); ++i) {
+    Eigen::Index best;
+    (m.V * Eigen::Vector3d(dirs[i][0], dirs[i][1], dirs[i][2]).normalized()).maxCoeff(&best);
+    pts.row(Eigen::Index(i)) = m.V.row(best);
+  }
+  writeLandmarkFile(path.string(), "landmarks", labels, pts);
+  return path.string();
+}
+
+TriMesh twisted(const TriMesh& m) {
+  TriMesh t = m;
+  for (Eigen::Index i = 0; i < t.V.rows(); ++i) {
+    const double x = t.V(i, 0), y = t.V(i, 1), z = t.V(i, 2), a = 0.008 * x;
+    t.V.row(i) << 1.1 * x, std::cos(a) * y - std::sin(a) * z, std::sin(a) * y + std::cos(a) * z;
+  }
+  return t;
+}
+} // namespace
+
+TEST(MappingCliTest, MapWritesSphereAndReport) {
+  const fs::path dir = test::tempDir("map-cli");
+  const TriMesh liver = test::liverLike(16);
+  const std::string mesh = writeMesh(liver, dir / "liver.vtp");
+  const std::string lm = writeLandmarks(liver, dir / "liver.mrk.json", {"1", "2", "3", "4", "5"});
+  const CliRun r = cli("map --mesh " + mesh + " --landmarks " + lm + " --output " + (dir / "sphere.vtp").string() +
+                       " --json " + (dir / "report.json").string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(slurp(dir / "report.json"));
+  for (const char* key : {"vertices", "angle_distortion_mean_deg", "angle_distortion_sd_deg", "area_distortion_mean",
+                          "flipped_triangles", "landmark_mismatch_before", "landmark_mismatch_after", "seconds"})
+    EXPECT_TRUE(report.contains(key)) << key;
+  EXPECT_EQ(report["vertices"], liver.vertexCount());
+  EXPECT_EQ(report["flipped_triangles"], 0);
+  EXPECT_LT(report["angle_distortion_mean_deg"].get<double>(), 3.0);
+  auto sphere = io::readModel((dir / "sphere.vtp").string());
+  ASSERT_EQ(sphere->polyData()->GetNumberOfPoints(), liver.vertexCount());
+  double x[3];
+  sphere->polyData()->GetPoint(17, x);
+  EXPECT_NEAR(std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), 1.0, 1e-9);
+  EXPECT_TRUE(fs::exists(dir / "sphere.landmarks.mrk.json"));
+  EXPECT_EQ(io::readMarkups((dir / "sphere.landmarks.mrk.json").string()).at(0)->pointCount(), 5);
+}
+
+TEST(MappingCliTest, MapAlignsToTargetLandmarksOnTheSphere) {
+  const fs::path dir = test::tempDir("map-cli-target");
+  const TriMesh source = test::liverLike(16), target = twisted(source);
+  const std::string labels[] = {"1", "2", "3", "4", "5", "6"};
+  const std::vector<std::string> l(std::begin(labels), std::end(labels));
+  ASSERT_EQ(cli("map --mesh " + writeMesh(target, dir / "t.vtp") + " --landmarks " + writeLandmarks(target, dir / "t.mrk.json", l) +
+                " --output " + (dir / "ts.vtp").string() + " --quiet").code, 0);
+  const CliRun r = cli("map --mesh " + writeMesh(source, dir / "s.vtp") + " --landmarks " + writeLandmarks(source, dir / "s.mrk.json", l) +
+                       " --target-landmarks " + (dir / "ts.landmarks.mrk.json").string() + " --output " + (dir / "ss.vtp").string() +
+                       " --json - --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["flipped_triangles"], 0);
+  EXPECT_LT(report["landmark_mismatch_after"].get<double>(), 0.01 * report["landmark_mismatch_before"].get<double>());
+}
+
+TEST(MappingCliTest, MapRefusesTorusAndOpenMesh) {
+  const fs::path dir = test::tempDir("map-cli-bad");
+  CliRun r = cli("map --mesh " + writeMesh(test::torus(24, 12), dir / "torus.vtp") + " --output " + (dir / "o.vtp").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("genus 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("surface --repair"), std::string::npos) << r.err;
+  r = cli("map --mesh " + writeMesh(test::openSphere(6), dir / "open.vtp") + " --output " + (dir / "o.vtp").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("boundary edges"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o.vtp"));
+}
+
+TEST(MappingCliTest, RegisterWritesOutputsAndAlignsLandmarks) {
+  const fs::path dir = test::tempDir("register-cli");
+  const TriMesh source = test::liverLike(16), target = twisted(source);
+  const std::vector<std::string> labels{"1", "2", "3", "4", "5", "6"};
+  const std::string args = "register --source " + writeMesh(source, dir / "s.vtp") + " --source-landmarks " +
+                           writeLandmarks(source, dir / "s.mrk.json", labels) + " --target " + writeMesh(target, dir / "t.vtp") +
+                           " --target-landmarks " + writeLandmarks(target, dir / "t.mrk.json", labels) + " --quiet";
+  const CliRun r = cli(args + " --output-dir " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"source_sphere.vtp", "target_sphere.vtp", "registered_source.vtp", "report.json"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  const auto report = nlohmann::json::parse(slurp(dir / "out" / "report.json"));
+  EXPECT_EQ(report["flipped_triangles"], 0);
+  EXPECT_LT(report["landmark_mismatch_after"].get<double>(), 0.01 * report["sphere_mean_edge_length"].get<double>());
+  EXPECT_LT(report["registration"]["distance_to_target_max"].get<double>(), 1e-6);
+  auto registered = io::readModel((dir / "out" / "registered_source.vtp").string());
+  EXPECT_EQ(registered->polyData()->GetNumberOfPoints(), source.vertexCount());
+
+  const CliRun subset = cli(args + " --output-dir " + (dir / "out2").string() + " --landmark-subset 1,2,3,4 --gamma 5 --json -");
+  ASSERT_EQ(subset.code, 0) << subset.err;
+  EXPECT_EQ(nlohmann::json::parse(subset.out)["landmarks"].size(), 4u);
+}
+
+TEST(MappingCliTest, RegisterRefusesBadLandmarkSets) {
+  const fs::path dir = test::tempDir("register-cli-bad");
+  const TriMesh source = test::liverLike(8);
+  const std::string base = "register --source " + writeMesh(source, dir / "s.vtp") + " --target " +
+                           writeMesh(source, dir / "t.vtp") + " --output-dir " + (dir / "out").string();
+  const std::string a = writeLandmarks(source, dir / "a.mrk.json", {"1", "2", "3", "4"});
+  const std::string b = writeLandmarks(source, dir / "b.mrk.json", {"1", "2", "3", "X"});
+  CliRun r = cli(base + " --source-landmarks " + a + " --target-landmarks " + b);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("mismatched landmark sets"), std::string::npos) << r.err;
+  r = cli(base + " --source-landmarks " + a + " --target-landmarks " + a + " --landmark-subset 1,2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("at least 3"), std::string::npos) << r.err;
+}
