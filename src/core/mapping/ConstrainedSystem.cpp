@@ -70,7 +70,7 @@ struct ConstrainedSystem::Impl {
     for (int i = 0; i < nFree; ++i) diagonalSlot[i] = findSlot(i, i);
   }
 
-  void configureCholmod() {
+  void configureCholmod(bool manyFactorizations) {
     // Auto: measured on these meshes (docs/mapping.md), simplicial LDL^T wins
     // below ~30k unknowns, supernodal LL^T (BLAS-3) above (2x at 200k).
     const bool supernodal = backend == SparseBackend::CholmodSupernodal || (backend == SparseBackend::Auto && nFree > 30000);
@@ -78,13 +78,13 @@ struct ConstrainedSystem::Impl {
     // AMD only: CHOLMOD's default also tries METIS when AMD fills much, which
     // costs more in analysis than it saves on these planar-like graphs.
     cholmod.cholmod().nmethods = 1;
-    cholmod.cholmod().method[0].ordering = CHOLMOD_AMD;
+    cholmod.cholmod().method[0].ordering = manyFactorizations && nFree > 20000 ? CHOLMOD_METIS : CHOLMOD_AMD;
     cholmod.cholmod().postorder = 1;
   }
 };
 
 ConstrainedSystem::ConstrainedSystem(int vertexCount, const Faces& faces, std::vector<int> constrained,
-                                     SparseBackend backend)
+                                     SparseBackend backend, bool manyFactorizations)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.n = vertexCount;
@@ -104,7 +104,7 @@ ConstrainedSystem::ConstrainedSystem(int vertexCount, const Faces& faces, std::v
   for (int v = 0; v < vertexCount; ++v)
     if (m.freeIndex[v] >= 0) m.freeIndex[v] = m.nFree++;
   m.buildPattern();
-  if (backend != SparseBackend::EigenLDLT) m.configureCholmod();
+  if (backend != SparseBackend::EigenLDLT) m.configureCholmod(manyFactorizations);
 }
 
 ConstrainedSystem::~ConstrainedSystem() = default;

@@ -34,8 +34,11 @@ public:
   /// `constrained`: vertices whose values are given at solve time (need not
   /// be sorted; duplicates are ignored). Vertices in no face of `faces` must
   /// be constrained, or the matrix is singular.
+  /// `manyFactorizations`: the system will be refactorised often (FLASH
+  /// iterations), which pays for a nested-dissection (METIS) ordering on
+  /// large systems: a third fewer flops per factorisation, a slower analysis.
   ConstrainedSystem(int vertexCount, const Faces& faces, std::vector<int> constrained,
-                    SparseBackend backend = SparseBackend::Auto);
+                    SparseBackend backend = SparseBackend::Auto, bool manyFactorizations = false);
   ~ConstrainedSystem();
   ConstrainedSystem(const ConstrainedSystem&) = delete;
   ConstrainedSystem& operator=(const ConstrainedSystem&) = delete;

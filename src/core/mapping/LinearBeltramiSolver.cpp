@@ -6,9 +6,9 @@
 namespace hepatica {
 
 LinearBeltramiSolver::LinearBeltramiSolver(Eigen::VectorXcd domain, const Faces& faces, std::vector<int> constrained,
-                                           SparseBackend backend)
+                                           SparseBackend backend, bool manyFactorizations)
     : domain_(std::move(domain)), faces_(faces), constrained_(std::move(constrained)),
-      system_(int(domain_.size()), faces_, constrained_, backend) {
+      system_(int(domain_.size()), faces_, constrained_, backend, manyFactorizations) {
   const std::vector<int>& sorted = system_.constrained();
   sortedRow_.resize(constrained_.size());
   for (size_t i = 0; i < constrained_.size(); ++i)

@@ -15,8 +15,9 @@ class LinearBeltramiSolver {
 public:
   /// `domain`: planar vertex positions; `faces` the triangles the operator is
   /// built on; `constrained` the vertices whose image is prescribed.
+  /// `manyFactorizations`: see ConstrainedSystem.
   LinearBeltramiSolver(Eigen::VectorXcd domain, const Faces& faces, std::vector<int> constrained,
-                       SparseBackend backend = SparseBackend::Auto);
+                       SparseBackend backend = SparseBackend::Auto, bool manyFactorizations = false);
 
   /// False when the system is not positive definite (it "degenerates").
   bool factorize(const Eigen::VectorXcd& mu);

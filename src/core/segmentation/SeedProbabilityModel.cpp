@@ -145,14 +145,24 @@ Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<
   const int cx = (ct.nx + stride - 1) / stride, cy = (ct.ny + stride - 1) / stride, cz = (ct.nz + stride - 1) / stride;
   Volume<float> out(cx, cy, cz, {ct.spacing[0] * stride, ct.spacing[1] * stride, ct.spacing[2] * stride}, 0.f);
   parallelFor(0, cz, threads, [&](int k) {
-    std::vector<float> mean(ct.sliceSize()), sd(ct.sliceSize());
-    localStatisticsSlice(ct.slice(k * stride), ct.nx, ct.ny, params.window, mean.data(), sd.data());
+    // The integral images cost O(slice); the statistics are evaluated only
+    // at the samples (same arithmetic as localStatisticsSlice).
+    const float* in = ct.slice(k * stride);
+    const double offset = in[0];
+    Integral I;
+    I.build(in, ct.nx, ct.ny, offset);
+    const int r = params.window / 2;
     float* o = out.slice(k);
-    for (int j = 0; j < cy; ++j)
+    for (int j = 0; j < cy; ++j) {
+      const int y = j * stride, y0 = std::max(0, y - r), y1 = std::min(ct.ny, y + r + 1);
       for (int i = 0; i < cx; ++i) {
-        const size_t q = size_t(j * stride) * ct.nx + size_t(i * stride);
-        o[size_t(j) * cx + i] = maxDensity(models, mean[q], sd[q]);
+        const int x = i * stride, x0 = std::max(0, x - r), x1 = std::min(ct.nx, x + r + 1);
+        const double n = double(x1 - x0) * (y1 - y0);
+        const double m = I.box(I.s, x0, y0, x1, y1) / n;
+        const double var = std::max(0.0, I.box(I.s2, x0, y0, x1, y1) / n - m * m);
+        o[size_t(j) * cx + i] = maxDensity(models, float(m + offset), float(std::sqrt(var)));
       }
+    }
   });
   return out;
 }
