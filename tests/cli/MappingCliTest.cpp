@@ -16,33 +16,16 @@
 #include "mapping/MappingPipeline.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
+#include "cli/CliRunner.h"
 
 namespace fs = std::filesystem;
 using namespace hepatica;
 
+using hepatica::test::CliRun;
+using hepatica::test::cli;
+using hepatica::test::slurp;
+
 namespace {
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliRun cli(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() / ("hepatica-mapping-cli-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path out = dir / ("out" + std::to_string(counter) + ".txt"), err = dir / ("err" + std::to_string(counter++) + ".txt");
-  const std::string cmd = std::string(HEPATICA_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
-
 std::string writeMesh(const TriMesh& m, const fs::path& path) {
   auto node = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
   node->setPolyData(toPolyData(m));

@@ -10,35 +10,19 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "cli/CliRunner.h"
 
 namespace fs = std::filesystem;
 
+using hepatica::test::CliRun;
+using hepatica::test::cli;
+using hepatica::test::slurp;
+
 namespace {
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 fs::path workDir() {
   static const fs::path dir = fs::temp_directory_path() / ("hepatica-segment-cli-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir;
-}
-
-CliRun cli(const std::string& args) {
-  static int counter = 0;
-  const fs::path out = workDir() / ("out" + std::to_string(counter) + ".txt");
-  const fs::path err = workDir() / ("err" + std::to_string(counter++) + ".txt");
-  const std::string cmd = std::string(HEPATICA_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
 
 std::string path(const std::string& name) { return (workDir() / name).string(); }

@@ -19,34 +19,16 @@
 #include "scene/ModelNode.h"
 #include "scene/SegmentationNode.h"
 #include "scene/VolumeNode.h"
+#include "cli/CliRunner.h"
 
 namespace fs = std::filesystem;
 using namespace hepatica;
 
+using hepatica::test::CliRun;
+using hepatica::test::cli;
+using hepatica::test::slurp;
+
 namespace {
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliRun cli(const std::string& args) {
-  static int counter = 0;
-  fs::path dir = fs::temp_directory_path() / ("hepatica-surface-cli-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  fs::path out = dir / ("out" + std::to_string(counter) + ".txt");
-  fs::path err = dir / ("err" + std::to_string(counter++) + ".txt");
-  std::string cmd = std::string(HEPATICA_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
-
 std::string writeMesh(vtkPolyData* mesh, const fs::path& path) {
   vtkNew<ModelNode> model;
   model->setPolyData(mesh);
