@@ -21,8 +21,8 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKCommon ITKIOImageBase ITKIOGDCM ITKIONIFTI ITKIONRRD ITKIOMeta ITKImageIntensity
   ITKRegionGrowing) # ConfidenceConnectedImageFilter: the region-growing baseline (docs/segmentation.md)
 
-# Segmentation: OpenCV for contours, libmaxflow (Boykov-Kolmogorov v3) for the graph cut.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
+# Segmentation: OpenCV for contours (plots: PNG encoding), libmaxflow (Boykov-Kolmogorov v3) for the graph cut.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
 
 # Surface preparation (src/core/mesh/CgalMeshOps.cpp only): CGAL 5.5's

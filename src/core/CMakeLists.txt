@@ -22,6 +22,7 @@ include(mesh/sources.cmake)
 include(segmentation/sources.cmake OPTIONAL)
 include(evaluation/sources.cmake OPTIONAL)
 include(mapping/sources.cmake OPTIONAL)
+include(plot/sources.cmake OPTIONAL)
 
 # Opening any file as scene nodes (over the format readers in io/).
 target_sources(hepatica_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io/DataLoader.cpp
