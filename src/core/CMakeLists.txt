@@ -21,7 +21,10 @@ include(image/sources.cmake OPTIONAL)
 include(mesh/sources.cmake)
 include(segmentation/sources.cmake OPTIONAL)
 include(evaluation/sources.cmake OPTIONAL)
+include(editing/sources.cmake OPTIONAL)
 include(mapping/sources.cmake OPTIONAL)
+include(landmarks/sources.cmake OPTIONAL)
+include(resection/sources.cmake OPTIONAL)
 include(plot/sources.cmake OPTIONAL)
 
 # Opening any file as scene nodes (over the format readers in io/).

@@ -1,1 +1,2 @@
 hepatica_add_gtest(test_evaluation SOURCES ${CMAKE_CURRENT_LIST_DIR}/SegmentationMetricsTest.cpp LIBS hepatica_core)
+hepatica_add_gtest(test_surface_distance SOURCES ${CMAKE_CURRENT_LIST_DIR}/SurfaceDistanceMapTest.cpp LIBS hepatica_core)

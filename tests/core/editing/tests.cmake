@@ -1,0 +1,3 @@
+hepatica_add_gtest(test_editing
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/SegmentEditingTest.cpp
+  LIBS hepatica_core)
