@@ -154,3 +154,72 @@ TEST_F(ThreeDFixture, ActiveScalarsUseTheColourMap) {
   EXPECT_GT(qRed(right), qBlue(right) + 60) << std::hex << right;
   EXPECT_GT(qBlue(left), qRed(left) + 60) << std::hex << left;
 }
+
+TEST_F(ThreeDFixture, LargeLabelMapIsMeshedInTheBackground) {
+  // 160 x 160 x 100 voxels: above the size meshed on the GUI thread.
+  ImageGeometry g;
+  g.origin = {-40, -40, -25};
+  g.spacing = {0.5, 0.5, 0.5};
+  const int dims[3] = {160, 160, 100};
+  auto seg = vtkSmartPointer<SegmentationNode>::New();
+  seg->setGrid(dims, g);
+  scene->addNode(seg);
+  seg->ensureDisplayNode();
+  const std::string id = seg->addSegment("ball", {0, 1, 0});
+  auto mask = vtkSmartPointer<vtkImageData>::New();
+  mask->SetDimensions(dims);
+  mask->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* m = static_cast<unsigned char*>(mask->GetScalarPointer());
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i) {
+        const Vec3 p = g.indexToPhysical({double(i), double(j), double(k)});
+        *m++ = p[0] * p[0] + p[1] * p[1] + p[2] * p[2] <= 15 * 15;
+      }
+  seg->setSegmentMask(id, mask);
+  view.waitForSegmentSurfaces();
+  view.resetCamera();
+  const QRgb c = grabAs(view, "threed_background_surface").pixel(200, 200);
+  EXPECT_GT(qGreen(c), 120) << std::hex << c;
+  EXPECT_LT(qRed(c), 80) << std::hex << c;
+  // Removing the node while nothing is pending leaves an empty view.
+  scene->removeNode(seg);
+  EXPECT_LT(qGreen(grab(view).pixel(200, 200)), 120);
+}
+
+TEST_F(ThreeDFixture, ScalarBarShowsTheColourMap) {
+  ModelNode* model = addSphere({0, 0, 0}, 20, {1, 1, 1});
+  vtkPolyData* mesh = model->polyData();
+  vtkNew<vtkDoubleArray> x;
+  x->SetName("SignedDistance");
+  for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i) x->InsertNextValue(mesh->GetPoint(i)[0] / 5);
+  mesh->GetPointData()->AddArray(x);
+  auto* d = ModelDisplayNode::SafeDownCast(model->displayNode());
+  d->setColorMap("diverging");
+  d->setActiveScalars("SignedDistance");
+  d->setScalarRange(-4, 4);
+  view.setCameraPreset(ThreeDView::CameraPreset::Anterior);
+  auto barPixels = [](const QImage& img) {
+    // The bar sits at the right edge (x > 88 % of the width).
+    int blue = 0, red = 0;
+    for (int y = 40; y < 360; ++y)
+      for (int xpx = 352; xpx < 400; ++xpx) {
+        const QRgb c = img.pixel(xpx, y);
+        blue += qBlue(c) > 150 && qRed(c) < 110;
+        red += qRed(c) > 150 && qBlue(c) < 80 && qGreen(c) < 80;
+      }
+    return std::make_pair(blue, red);
+  };
+  auto [blueOff, redOff] = barPixels(grab(view));
+  EXPECT_EQ(redOff, 0);
+  d->setScalarBarVisible(true);
+  d->setScalarBarTitle("mm");
+  auto [blue, red] = barPixels(grabAs(view, "threed_scalar_bar"));
+  EXPECT_GT(blue, 20);
+  EXPECT_GT(red, 20);
+  // Diverging map on the model: patient left (+x) red, right blue.
+  const QImage img = grab(view);
+  const QRgb right = img.pixel(270, 200), left = img.pixel(130, 200);
+  EXPECT_GT(qRed(right), qBlue(right) + 40) << std::hex << right;
+  EXPECT_GT(qBlue(left), qRed(left) + 40) << std::hex << left;
+}

@@ -1,87 +1,90 @@
 #include "views/ThreeDDisplayableManagers.h"
 
+#include <sstream>
+
+#include <QCoreApplication>
+#include <QFutureWatcher>
+#include <QTimer>
+#include <QtConcurrent/QtConcurrentRun>
+
 #include <vtkActor.h>
 #include <vtkActor2D.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
-#include <vtkDiscreteFlyingEdges3D.h>
 #include <vtkGlyph3DMapper.h>
 #include <vtkImageData.h>
 #include <vtkLabeledDataMapper.h>
 #include <vtkLookupTable.h>
 #include <vtkMatrix4x4.h>
-#include <vtkMatrixToLinearTransform.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
-#include <vtkPolyDataNormals.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextProperty.h>
 #include <vtkSphereSource.h>
 #include <vtkStringArray.h>
 #include <vtkTextProperty.h>
 #include <vtkTransformPolyDataFilter.h>
 #include <vtkTubeFilter.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkInformationVector.h>
-#include <vtkObjectFactory.h>
-#include <vtkWindowedSincPolyDataFilter.h>
 
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/SegmentationNode.h"
+#include "editing/LabelRegion.h"
+#include "mesh/LabelSurface.h"
 #include "views/ViewUtils.h"
 
 namespace hepatica {
 
 namespace {
 constexpr const char* kView = "3d";
-
-// Windowed-sinc smoothing that passes an empty surface through silently
-// (a new, still empty segment is normal, not an error).
-class EmptySafeSmoother : public vtkWindowedSincPolyDataFilter {
-public:
-  static EmptySafeSmoother* New();
-  vtkTypeMacro(EmptySafeSmoother, vtkWindowedSincPolyDataFilter);
-
-protected:
-  int RequestData(vtkInformation* request, vtkInformationVector** in, vtkInformationVector* out) override {
-    vtkPolyData* input = vtkPolyData::GetData(in[0]);
-    if (!input || input->GetNumberOfPoints() == 0) {
-      vtkPolyData::GetData(out)->Initialize();
-      return 1;
-    }
-    return Superclass::RequestData(request, in, out);
-  }
-};
-vtkStandardNewMacro(EmptySafeSmoother);
 } // namespace
 
 // --- models -------------------------------------------------------------------
 
 ModelDisplayableManager::~ModelDisplayableManager() {
-  for (auto& [n, a] : actors_) renderer_->RemoveViewProp(a);
+  for (auto& [n, e] : actors_) {
+    renderer_->RemoveViewProp(e.actor);
+    renderer_->RemoveViewProp(e.scalarBar);
+  }
 }
 
 bool ModelDisplayableManager::handles(Node* node) const { return ModelNode::SafeDownCast(node); }
 
 void ModelDisplayableManager::addNode(Node* node) {
-  auto actor = vtkSmartPointer<vtkActor>::New();
+  Entry& e = actors_[node];
+  e.actor = vtkSmartPointer<vtkActor>::New();
   vtkNew<vtkPolyDataMapper> mapper;
-  actor->SetMapper(mapper);
+  e.actor->SetMapper(mapper);
   vtkNew<vtkMatrix4x4> m;
-  actor->SetUserMatrix(m);
-  actors_[node] = actor;
-  renderer_->AddViewProp(actor);
+  e.actor->SetUserMatrix(m);
+  renderer_->AddViewProp(e.actor);
+  e.scalarBar = vtkSmartPointer<vtkScalarBarActor>::New();
+  e.scalarBar->SetNumberOfLabels(5);
+  e.scalarBar->SetMaximumWidthInPixels(90);
+  e.scalarBar->SetPosition(0.88, 0.1);
+  e.scalarBar->SetWidth(0.1);
+  e.scalarBar->SetHeight(0.8);
+  e.scalarBar->SetLabelFormat("%.1f");
+  e.scalarBar->UnconstrainedFontSizeOn();
+  e.scalarBar->GetLabelTextProperty()->SetFontSize(12);
+  e.scalarBar->GetTitleTextProperty()->SetFontSize(13);
+  e.scalarBar->VisibilityOff();
+  e.scalarBar->PickableOff();
+  renderer_->AddViewProp(e.scalarBar);
   updateNode(node);
 }
 
 void ModelDisplayableManager::removeNode(Node* node) {
   auto it = actors_.find(node);
   if (it == actors_.end()) return;
-  renderer_->RemoveViewProp(it->second);
+  renderer_->RemoveViewProp(it->second.actor);
+  renderer_->RemoveViewProp(it->second.scalarBar);
   actors_.erase(it);
 }
 
@@ -113,7 +116,9 @@ void applyScalars(vtkPolyDataMapper* mapper, vtkPolyData* mesh, const ModelDispl
 
 void ModelDisplayableManager::updateNode(Node* node) {
   auto* model = ModelNode::SafeDownCast(node);
-  vtkActor* actor = actors_.at(node);
+  Entry& entry = actors_.at(node);
+  vtkActor* actor = entry.actor;
+  entry.scalarBar->SetVisibility(false);
   auto* d = model->modelDisplay();
   vtkPolyData* mesh = model->polyData();
   const bool visible = d && d->visibleIn(kView) && mesh && mesh->GetNumberOfPoints() > 0;
@@ -131,57 +136,63 @@ void ModelDisplayableManager::updateNode(Node* node) {
   p->SetEdgeVisibility(d->edgesVisible());
   p->SetEdgeColor(0.2, 0.2, 0.2);
   applyScalars(mapper, mesh, d);
+  if (d->scalarBarVisible() && mapper->GetScalarVisibility()) {
+    entry.scalarBar->SetLookupTable(mapper->GetLookupTable());
+    entry.scalarBar->SetTitle(d->scalarBarTitle().c_str());
+    entry.scalarBar->SetVisibility(true);
+  }
 }
 
 // --- segmentations --------------------------------------------------------------
 
-struct SegmentationSurfaceDisplayableManager::Surface {
-  vtkNew<vtkDiscreteFlyingEdges3D> contour;
-  vtkNew<vtkTransformPolyDataFilter> toWorld;
-  vtkNew<vtkMatrixToLinearTransform> transform;
-  vtkNew<vtkMatrix4x4> matrix;
-  vtkNew<EmptySafeSmoother> smooth;
-  vtkNew<vtkPolyDataNormals> normals;
-  vtkNew<vtkPolyDataMapper> mapper;
-  vtkNew<vtkLookupTable> lut;
-  vtkNew<vtkActor> actor;
-  std::vector<int> labels;
-
-  Surface() {
-    contour->ComputeScalarsOn();
-    contour->ComputeNormalsOff();
-    contour->ComputeGradientsOff();
-    transform->SetInput(matrix);
-    toWorld->SetTransform(transform);
-    toWorld->SetInputConnection(contour->GetOutputPort());
-    // Smoothing in mm (after the IJK->LPS transform) treats anisotropic
-    // voxels correctly.
-    smooth->SetInputConnection(toWorld->GetOutputPort());
-    smooth->SetNumberOfIterations(15);
-    smooth->SetPassBand(0.1);
-    smooth->NormalizeCoordinatesOn();
-    smooth->BoundarySmoothingOff();
-    smooth->NonManifoldSmoothingOn();
-    normals->SetInputConnection(smooth->GetOutputPort());
-    normals->SplittingOff();
-    normals->ConsistencyOn();
-    mapper->SetInputConnection(normals->GetOutputPort());
-    lut->SetNumberOfTableValues(256);
-    lut->SetTableRange(0, 255);
-    mapper->SetLookupTable(lut);
-    mapper->SetColorModeToMapScalars(); // label scalars are uchar: not colours
-    mapper->UseLookupTableScalarRangeOn();
-    mapper->SetScalarModeToUsePointData();
-    mapper->InterpolateScalarsBeforeMappingOff();
-    actor->SetMapper(mapper);
-  }
+// What the surfaces are built from, copied on the GUI thread so that the
+// worker never reads layers the user is painting into.
+struct SegmentationSurfaceDisplayableManager::Snapshot {
+  std::vector<vtkSmartPointer<vtkImageData>> layers;
+  std::vector<Segment> segments;
+  ImageGeometry geometry;
 };
 
-SegmentationSurfaceDisplayableManager::SegmentationSurfaceDisplayableManager(vtkRenderer* renderer) : renderer_(renderer) {}
+struct SegmentationSurfaceDisplayableManager::Entry {
+  std::map<std::string, vtkSmartPointer<vtkActor>> actors; // by segment ID
+  std::string builtFrom;     // content key of the shown (or building) surfaces
+  bool hasSurfaces = false;  // something was shown once
+  QTimer* timer = nullptr;
+  QFutureWatcher<Surfaces>* watcher = nullptr;
+  std::shared_ptr<Progress> progress; // cancels the running build
+  bool again = false;        // content changed while building
+};
+
+namespace {
+// Changes to the voxels, the segment list or the grid need new surfaces;
+// colour, opacity and visibility changes do not.
+std::string contentKey(const SegmentationNode& seg) {
+  std::ostringstream key;
+  for (int i = 0; i < seg.layerCount(); ++i) key << seg.layer(i) << ':' << seg.layer(i)->GetMTime() << ';';
+  for (const Segment& s : seg.segments()) key << s.id << '@' << s.layer << '/' << s.labelValue << ';';
+  const ImageGeometry& g = seg.geometry();
+  for (int a = 0; a < 3; ++a) key << g.origin[a] << ',' << g.spacing[a] << ',' << g.direction[a][0] << ','
+                                  << g.direction[a][1] << ',' << g.direction[a][2] << ';';
+  return key.str();
+}
+
+size_t gridVoxels(const SegmentationNode& seg) {
+  int d[3];
+  seg.dimensions(d);
+  return size_t(d[0]) * size_t(d[1]) * size_t(d[2]);
+}
+} // namespace
+
+SegmentationSurfaceDisplayableManager::SegmentationSurfaceDisplayableManager(vtkRenderer* renderer,
+                                                                             std::function<void(bool)> arrived)
+    : renderer_(renderer), arrived_(std::move(arrived)), guard_(std::make_unique<QObject>()) {}
 
 SegmentationSurfaceDisplayableManager::~SegmentationSurfaceDisplayableManager() {
-  for (auto& [n, list] : surfaces_)
-    for (auto& s : list) renderer_->RemoveViewProp(s->actor);
+  for (auto& [n, e] : entries_) {
+    if (e->progress) e->progress->cancel();
+    if (e->watcher) e->watcher->waitForFinished();
+    for (auto& [id, actor] : e->actors) renderer_->RemoveViewProp(actor);
+  }
 }
 
 bool SegmentationSurfaceDisplayableManager::handles(Node* node) const {
@@ -189,56 +200,184 @@ bool SegmentationSurfaceDisplayableManager::handles(Node* node) const {
 }
 
 void SegmentationSurfaceDisplayableManager::addNode(Node* node) {
-  surfaces_[node];
+  auto e = std::make_unique<Entry>();
+  e->timer = new QTimer(guard_.get());
+  e->timer->setSingleShot(true);
+  e->timer->setInterval(kDebounceMs);
+  QObject::connect(e->timer, &QTimer::timeout, guard_.get(), [this, node] {
+    auto it = entries_.find(node);
+    if (it != entries_.end()) launch(node, *it->second);
+  });
+  entries_[node] = std::move(e);
   updateNode(node);
 }
 
 void SegmentationSurfaceDisplayableManager::removeNode(Node* node) {
-  auto it = surfaces_.find(node);
-  if (it == surfaces_.end()) return;
-  for (auto& s : it->second) renderer_->RemoveViewProp(s->actor);
-  surfaces_.erase(it);
+  auto it = entries_.find(node);
+  if (it == entries_.end()) return;
+  Entry& e = *it->second;
+  for (auto& [id, actor] : e.actors) renderer_->RemoveViewProp(actor);
+  delete e.timer;
+  if (e.watcher) {
+    // Let a running build finish on its own; its result is dropped.
+    if (e.progress) e.progress->cancel();
+    QObject::disconnect(e.watcher, nullptr, guard_.get(), nullptr);
+    QObject::connect(e.watcher, &QFutureWatcherBase::finished, e.watcher, &QObject::deleteLater);
+    if (e.watcher->isFinished()) e.watcher->deleteLater();
+  }
+  entries_.erase(it);
 }
 
 void SegmentationSurfaceDisplayableManager::updateNode(Node* node) {
   auto* seg = SegmentationNode::SafeDownCast(node);
-  auto& list = surfaces_[node];
+  Entry& e = *entries_.at(node);
   auto* d = SegmentationDisplayNode::SafeDownCast(seg->displayNode());
   const bool visible = d && d->visibleIn(kView) && d->visible3D() && seg->hasGrid();
-  const int count = visible ? seg->layerCount() : 0;
-  while (static_cast<int>(list.size()) > count) {
-    renderer_->RemoveViewProp(list.back()->actor);
-    list.pop_back();
-  }
-  while (static_cast<int>(list.size()) < count) {
-    list.push_back(std::make_unique<Surface>());
-    renderer_->AddViewProp(list.back()->actor);
-  }
-  auto toWorld = ijkToWorld(seg, seg->geometry());
-  for (int i = 0; i < count; ++i) {
-    Surface& s = *list[i];
-    if (s.contour->GetInput() != seg->layer(i)) s.contour->SetInputData(seg->layer(i));
-    std::vector<int> labels;
-    for (int v = 0; v < 256; ++v) s.lut->SetTableValue(v, 0.5, 0.5, 0.5, 1);
-    for (const Segment& sg : seg->segments()) {
-      if (sg.layer != i || sg.labelValue <= 0 || sg.labelValue > 255) continue;
-      labels.push_back(sg.labelValue);
-      s.lut->SetTableValue(sg.labelValue, sg.color[0], sg.color[1], sg.color[2], 1);
+  if (visible) {
+    const std::string key = contentKey(*seg);
+    if (key != e.builtFrom) {
+      e.builtFrom = key;
+      schedule(node, e);
     }
-    s.lut->Modified();
-    // Touch the contour values only when the labels changed, so a colour
-    // edit does not re-extract the surfaces.
-    if (labels != s.labels) {
-      s.labels = labels;
-      s.contour->SetNumberOfContours(static_cast<int>(labels.size()));
-      for (size_t k = 0; k < labels.size(); ++k) s.contour->SetValue(static_cast<int>(k), labels[k]);
-    }
-    bool same = true;
-    for (int k = 0; k < 16; ++k) same &= s.matrix->GetData()[k] == toWorld->GetData()[k];
-    if (!same) s.matrix->DeepCopy(toWorld);
-    s.actor->SetVisibility(!labels.empty());
-    s.actor->GetProperty()->SetOpacity(d->opacity());
   }
+  updateActors(node, e);
+}
+
+void SegmentationSurfaceDisplayableManager::updateActors(Node* node, Entry& e) {
+  auto* seg = SegmentationNode::SafeDownCast(node);
+  auto* d = SegmentationDisplayNode::SafeDownCast(seg->displayNode());
+  const bool visible = d && d->visibleIn(kView) && d->visible3D() && seg->hasGrid();
+  vtkNew<vtkMatrix4x4> toWorld;
+  nodeToWorld(seg, toWorld);
+  for (auto it = e.actors.begin(); it != e.actors.end();) {
+    const Segment* s = seg->segment(it->first);
+    if (!s) {
+      renderer_->RemoveViewProp(it->second);
+      it = e.actors.erase(it);
+      continue;
+    }
+    vtkActor* actor = it->second;
+    vtkPolyData* mesh = vtkPolyData::SafeDownCast(actor->GetMapper()->GetInput());
+    actor->SetVisibility(visible && mesh && mesh->GetNumberOfPoints() > 0);
+    actor->GetProperty()->SetColor(s->color[0], s->color[1], s->color[2]);
+    if (d) actor->GetProperty()->SetOpacity(d->opacity());
+    actor->GetUserMatrix()->DeepCopy(toWorld);
+    ++it;
+  }
+}
+
+SegmentationSurfaceDisplayableManager::Surfaces
+SegmentationSurfaceDisplayableManager::build(const Snapshot& snapshot, Progress& progress) {
+  Surfaces out;
+  const size_t n = snapshot.segments.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Segment& s = snapshot.segments[i];
+    Progress part = progress.sub(double(i) / n, double(i + 1) / n);
+    vtkSmartPointer<vtkPolyData> surface;
+    if (s.layer >= 0 && s.layer < int(snapshot.layers.size())) {
+      // Three voxels of margin: room for the mask smoothing's kernel.
+      CroppedMask crop = cropLabel(snapshot.layers[s.layer], snapshot.geometry, s.labelValue, 3);
+      if (crop.mask) surface = surfaceFromMask(crop.mask, crop.geometry, LabelSurfaceOptions{}, part);
+    }
+    out.emplace_back(s.id, surface);
+  }
+  return out;
+}
+
+void SegmentationSurfaceDisplayableManager::schedule(Node* node, Entry& e) {
+  auto* seg = SegmentationNode::SafeDownCast(node);
+  const size_t voxels = gridVoxels(*seg);
+  if (voxels <= kInstantVoxels || (voxels <= kBackgroundVoxels && !e.hasSurfaces)) {
+    // Small label maps (and the first surfaces of medium ones): at once, no copies.
+    if (e.progress) e.progress->cancel();
+    Snapshot snap;
+    for (int i = 0; i < seg->layerCount(); ++i) snap.layers.emplace_back(seg->layer(i));
+    snap.segments = seg->segments();
+    snap.geometry = seg->geometry();
+    show(node, e, build(snap, noProgress()));
+    return;
+  }
+  if (e.progress) e.progress->cancel(); // stale: the content changed again
+  e.timer->start();
+}
+
+void SegmentationSurfaceDisplayableManager::launch(Node* node, Entry& e) {
+  if (e.watcher && e.watcher->isRunning()) {
+    e.again = true; // the running build was cancelled; start anew when it returns
+    return;
+  }
+  auto* seg = SegmentationNode::SafeDownCast(node);
+  auto snap = std::make_shared<Snapshot>();
+  for (int i = 0; i < seg->layerCount(); ++i) {
+    auto copy = vtkSmartPointer<vtkImageData>::New();
+    copy->DeepCopy(seg->layer(i));
+    snap->layers.push_back(copy);
+  }
+  snap->segments = seg->segments();
+  snap->geometry = seg->geometry();
+  e.progress = std::make_shared<Progress>();
+  e.again = false;
+  if (!e.watcher) {
+    e.watcher = new QFutureWatcher<Surfaces>(guard_.get());
+    QObject::connect(e.watcher, &QFutureWatcherBase::finished, guard_.get(),
+                     [this, node] { onBuilt(node); });
+  }
+  auto progress = e.progress;
+  e.watcher->setFuture(QtConcurrent::run([snap, progress]() -> Surfaces {
+    try {
+      return build(*snap, *progress);
+    } catch (const std::exception&) {
+      return {}; // cancelled (or failed): nothing to show, a newer build follows
+    }
+  }));
+}
+
+void SegmentationSurfaceDisplayableManager::onBuilt(Node* node) {
+  auto it = entries_.find(node);
+  if (it == entries_.end()) return;
+  Entry& e = *it->second;
+  // A cancelled build is stale: the content changed since it started.
+  const bool cancelled = e.progress && e.progress->isCancelled();
+  if (!cancelled) {
+    const bool first = !e.hasSurfaces;
+    show(node, e, e.watcher->result());
+    if (arrived_) arrived_(first);
+  }
+  if (e.again || (cancelled && !e.timer->isActive())) launch(node, e);
+}
+
+void SegmentationSurfaceDisplayableManager::show(Node* node, Entry& e, const Surfaces& surfaces) {
+  for (const auto& [id, mesh] : surfaces) {
+    vtkSmartPointer<vtkActor>& actor = e.actors[id];
+    if (!actor) {
+      actor = vtkSmartPointer<vtkActor>::New();
+      vtkNew<vtkPolyDataMapper> mapper;
+      mapper->ScalarVisibilityOff();
+      actor->SetMapper(mapper);
+      vtkNew<vtkMatrix4x4> m;
+      actor->SetUserMatrix(m);
+      renderer_->AddViewProp(actor);
+    }
+    vtkSmartPointer<vtkPolyData> shown = mesh ? mesh : vtkSmartPointer<vtkPolyData>::New();
+    vtkPolyDataMapper::SafeDownCast(actor->GetMapper())->SetInputData(shown);
+    e.hasSurfaces |= shown->GetNumberOfPoints() > 0;
+  }
+  updateActors(node, e);
+}
+
+void SegmentationSurfaceDisplayableManager::waitForSurfaces() {
+  for (bool busy = true; busy;) {
+    busy = false;
+    for (auto& [n, e] : entries_) {
+      if (e->timer->isActive()) {
+        e->timer->stop();
+        launch(n, *e);
+      }
+      if (e->watcher && e->watcher->isRunning()) busy = true;
+    }
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+  }
+  QCoreApplication::processEvents();
 }
 
 // --- markups ------------------------------------------------------------------

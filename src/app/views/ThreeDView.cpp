@@ -22,7 +22,13 @@ ThreeDView::ThreeDView(QWidget* parent) : VtkOpenGLWidget(parent) {
   ren->SetBackground2(0.45, 0.50, 0.65); // top
   managers_ = std::make_unique<DisplayableManagerGroup>([this] { requestRender(); });
   managers_->addManager(std::make_unique<ModelDisplayableManager>(ren));
-  managers_->addManager(std::make_unique<SegmentationSurfaceDisplayableManager>(ren));
+  // Surfaces meshed in the background frame the camera when they first appear.
+  auto surfaces = std::make_unique<SegmentationSurfaceDisplayableManager>(ren, [this](bool firstTime) {
+    if (firstTime) renderer()->ResetCamera();
+    requestRender();
+  });
+  segmentSurfaces_ = surfaces.get();
+  managers_->addManager(std::move(surfaces));
   managers_->addManager(std::make_unique<MarkupsDisplayableManager>(ren));
   setCameraPreset(CameraPreset::Anterior);
 }
@@ -42,6 +48,11 @@ void ThreeDView::setScene(Scene* scene) {
 }
 
 Scene* ThreeDView::scene() const { return managers_->scene(); }
+
+void ThreeDView::waitForSegmentSurfaces() {
+  segmentSurfaces_->waitForSurfaces();
+  requestRender();
+}
 
 void ThreeDView::resetCamera() {
   renderer()->ResetCamera();

@@ -46,6 +46,9 @@ public:
   /// Surface point (models, segment surfaces) under a widget position.
   bool pickSurface(const QPointF& pos, Vec3& lps);
 
+  /// Blocks until segment surfaces being meshed in the background are shown (tests).
+  void waitForSegmentSurfaces();
+
   /// Shows a slice view's resliced background as a textured plane.
   void addSliceView(SliceView* view);
   void setSlicePlanesVisible(bool on);
@@ -70,6 +73,7 @@ private:
 
   std::string viewName_ = "3d";
   std::unique_ptr<DisplayableManagerGroup> managers_;
+  class SegmentationSurfaceDisplayableManager* segmentSurfaces_ = nullptr;
   std::vector<SlicePlane> planes_;
   bool slicePlanesVisible_ = false;
   bool placementMode_ = false;

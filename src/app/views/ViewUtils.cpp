@@ -62,9 +62,13 @@ const Stops& stopsFor(const std::string& name) {
   static const Stops rainbow{{0, 0, 1}, {0, 1, 1}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}};
   static const Stops viridis{{0.267, 0.005, 0.329}, {0.229, 0.322, 0.545}, {0.128, 0.567, 0.551},
                              {0.369, 0.789, 0.383}, {0.993, 0.906, 0.144}};
+  // Blue (negative) - white (zero) - red (positive): signed distances.
+  static const Stops diverging{{0.23, 0.30, 0.75}, {0.55, 0.69, 0.99}, {0.87, 0.87, 0.87}, {0.96, 0.60, 0.48},
+                               {0.71, 0.02, 0.15}};
   if (name == "hot") return hot;
   if (name == "rainbow") return rainbow;
   if (name == "viridis") return viridis;
+  if (name == "diverging") return diverging;
   return grey;
 }
 } // namespace

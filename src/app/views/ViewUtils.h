@@ -34,7 +34,7 @@ double spacingAlongAxis(const vtkMatrix4x4* ijkToWorld, const Vec3& axis);
 int axisMostAligned(const vtkMatrix4x4* ijkToWorld, const Vec3& axis);
 Vec3 transformPoint(const vtkMatrix4x4* m, const Vec3& p);
 
-/// A 256-entry colour map ("grey", "hot", "rainbow", "viridis") over [lo, hi].
+/// A 256-entry colour map ("grey", "hot", "rainbow", "viridis", "diverging") over [lo, hi].
 vtkSmartPointer<vtkLookupTable> makeColorMap(const std::string& name, double lo, double hi);
 
 } // namespace hepatica

@@ -94,6 +94,8 @@ void ModelDisplayNode::copyFrom(const Node& other) {
     scalarRange_ = o->scalarRange_;
     edges_ = o->edges_;
     sliceIntersection_ = o->sliceIntersection_;
+    scalarBar_ = o->scalarBar_;
+    scalarBarTitle_ = o->scalarBarTitle_;
   }
 }
 void ModelDisplayNode::setActiveScalars(const std::string& n) { assign(this, activeScalars_, n); }
@@ -103,6 +105,8 @@ void ModelDisplayNode::setScalarRange(double lo, double hi) {
 }
 void ModelDisplayNode::setEdgesVisible(bool on) { assign(this, edges_, on); }
 void ModelDisplayNode::setSliceIntersectionVisible(bool on) { assign(this, sliceIntersection_, on); }
+void ModelDisplayNode::setScalarBarVisible(bool on) { assign(this, scalarBar_, on); }
+void ModelDisplayNode::setScalarBarTitle(const std::string& t) { assign(this, scalarBarTitle_, t); }
 void ModelDisplayNode::writeProperties(nlohmann::json& out) const {
   DisplayNode::writeProperties(out);
   out["activeScalars"] = activeScalars_;
@@ -110,6 +114,8 @@ void ModelDisplayNode::writeProperties(nlohmann::json& out) const {
   out["scalarRange"] = scalarRange_;
   out["edgesVisible"] = edges_;
   out["sliceIntersectionVisible"] = sliceIntersection_;
+  out["scalarBarVisible"] = scalarBar_;
+  out["scalarBarTitle"] = scalarBarTitle_;
 }
 void ModelDisplayNode::readProperties(const nlohmann::json& in) {
   ModifyScope batch(this);
@@ -119,6 +125,8 @@ void ModelDisplayNode::readProperties(const nlohmann::json& in) {
   scalarRange_ = in.value("scalarRange", scalarRange_);
   edges_ = in.value("edgesVisible", edges_);
   sliceIntersection_ = in.value("sliceIntersectionVisible", sliceIntersection_);
+  scalarBar_ = in.value("scalarBarVisible", scalarBar_);
+  scalarBarTitle_ = in.value("scalarBarTitle", scalarBarTitle_);
 }
 
 // --- SegmentationDisplayNode ---------------------------------------------

@@ -82,8 +82,15 @@ class ModelDisplayNode : public DisplayNode {
   /// Whether the model's intersection with the slice planes is drawn.
   bool sliceIntersectionVisible() const { return sliceIntersection_; }
   void setSliceIntersectionVisible(bool on);
+  /// A colour bar of the active scalars in the 3D view, titled (e.g. "mm").
+  bool scalarBarVisible() const { return scalarBar_; }
+  void setScalarBarVisible(bool on);
+  const std::string& scalarBarTitle() const { return scalarBarTitle_; }
+  void setScalarBarTitle(const std::string& title);
 
 private:
+  bool scalarBar_ = false;
+  std::string scalarBarTitle_;
   std::string activeScalars_;
   std::string colorMap_ = "rainbow";
   std::array<double, 2> scalarRange_{1.0, 0.0};
