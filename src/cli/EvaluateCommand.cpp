@@ -14,10 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "CliSupport.h"
+#include "evaluation/EvaluationReport.h"
 #include "evaluation/SegmentationMetrics.h"
 #include "io/IOCommon.h"
 #include "io/SegmentationIO.h"
 #include "io/VolumeIO.h"
+#include "plot/PngWriter.h"
+#include "plot/SvgWriter.h"
 #include "scene/SegmentationNode.h"
 #include "scene/VolumeNode.h"
 
@@ -30,7 +33,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct EvaluateArgs {
-  std::string reference, segmentation, batch, table, json;
+  std::string reference, segmentation, batch, table, json, plots, html;
   int referenceLabel = 0, segmentationLabel = 0, threads = 0;
   bool quiet = false;
 };
@@ -114,11 +117,8 @@ nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 
 const char* const kKeys[] = {"VOE", "RVD", "ASD", "RMSD", "MSD"};
 
-std::array<double, 5> errorsOf(const SegmentationMetrics& m) { return {m.voe, m.rvd, m.asd, m.rmsd, m.msd}; }
-std::array<double, 6> scoresOf(const SegmentationMetrics& m) {
-  const SliverScores& s = m.scores;
-  return {s.voe, s.rvd, s.asd, s.rmsd, s.msd, s.total};
-}
+std::array<double, 5> errorsOf(const SegmentationMetrics& m) { return metricErrors(m); }
+std::array<double, 6> scoresOf(const SegmentationMetrics& m) { return metricScores(m); }
 
 nlohmann::json metricsJson(const std::array<double, 5>& errors, const std::array<double, 6>& scores) {
   nlohmann::json j;
@@ -238,38 +238,38 @@ struct CaseResult {
   std::string error;
 };
 
-/// Mean and sample standard deviation (n - 1; 0 for one value) of each metric and score.
-struct Summary {
-  std::array<double, 5> meanErrors{}, sdErrors{};
-  std::array<double, 6> meanScores{}, sdScores{};
-  int count = 0;
-};
+using Summary = EvaluationSummary;
 
-template <size_t N>
-void meanSd(const std::vector<std::array<double, N>>& rows, std::array<double, N>& mean, std::array<double, N>& sd) {
-  const double n = double(rows.size());
-  for (size_t k = 0; k < N; ++k) {
-    double sum = 0, sq = 0;
-    for (const auto& r : rows) sum += r[k];
-    mean[k] = rows.empty() ? std::nan("") : sum / n;
-    for (const auto& r : rows) sq += (r[k] - mean[k]) * (r[k] - mean[k]);
-    sd[k] = rows.size() < 2 ? (rows.empty() ? std::nan("") : 0.0) : std::sqrt(sq / (n - 1));
-  }
+std::vector<EvaluatedCase> evaluatedCases(const std::vector<CaseResult>& results) {
+  std::vector<EvaluatedCase> out;
+  for (const auto& r : results) out.push_back({r.c.name, r.c.reference, r.c.segmentation, r.ok, r.metrics, r.error});
+  return out;
 }
 
-Summary summarize(const std::vector<CaseResult>& results) {
-  std::vector<std::array<double, 5>> errors;
-  std::vector<std::array<double, 6>> scores;
-  for (const auto& r : results)
-    if (r.ok) {
-      errors.push_back(errorsOf(r.metrics));
-      scores.push_back(scoresOf(r.metrics));
-    }
-  Summary s;
-  s.count = int(errors.size());
-  meanSd(errors, s.meanErrors, s.sdErrors);
-  meanSd(scores, s.meanScores, s.sdScores);
-  return s;
+Summary summarize(const std::vector<CaseResult>& results) { return summarizeCases(evaluatedCases(results)); }
+
+/// DIR/metrics.png and DIR/metrics.svg (the folder is created).
+void writePlots(const std::vector<CaseResult>& results, const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw io::IOError(dir, "cannot create the plot folder");
+  const plot::Figure figure = metricsFigure(evaluatedCases(results));
+  plot::writePng(figure, (fs::path(dir) / "metrics.png").string());
+  plot::writeSvg(figure, (fs::path(dir) / "metrics.svg").string());
+}
+
+void writeHtml(const std::vector<CaseResult>& results, const std::string& title, const std::string& path,
+               const std::vector<std::string>& inputs) {
+  const std::string text = evaluationReportHtml(evaluatedCases(results), title);
+  io::WriteOptions options;
+  options.protectedInputs = inputs;
+  io::detail::AtomicWrite write(path, options);
+  {
+    std::ofstream out(write.tempPath(), std::ios::binary);
+    out << text;
+    if (!out) throw io::IOError(path, "could not write");
+  }
+  write.commit();
 }
 
 std::string csvField(const std::string& s) {
@@ -355,6 +355,9 @@ void printBatch(std::ostream& out, const std::vector<CaseResult>& results, const
   out << "mean ± sd over " << s.count << " case(s):";
   for (int i = 0; i < 5; ++i) out << " " << kKeys[i] << " " << pm(s.meanErrors[i], s.sdErrors[i], 2);
   out << " score " << pm(s.meanScores[5], s.sdScores[5], 1) << "\n";
+  if (s.worst >= 0)
+    out << "worst case: " << results[size_t(s.worst)].c.name << " (score "
+        << formatNumber(results[size_t(s.worst)].metrics.scores.total, 1) << ")\n";
 }
 
 int runBatch(const EvaluateArgs& a, StderrProgress& progress) {
@@ -378,6 +381,9 @@ int runBatch(const EvaluateArgs& a, StderrProgress& progress) {
   const Summary summary = summarize(results);
   if (!a.table.empty()) writeTable(results, &summary, a.table, {a.batch});
   if (!a.json.empty()) writeJson(batchJson(results, summary), a.json);
+  if (!a.plots.empty() && summary.count > 0) writePlots(results, a.plots);
+  if (!a.plots.empty() && summary.count == 0) std::cerr << "hepatica-cli evaluate: no case succeeded, no plots written\n";
+  if (!a.html.empty()) writeHtml(results, "Segmentation evaluation: " + fs::path(a.batch).filename().string(), a.html, {a.batch});
   if (a.json != "-") printBatch(std::cout, results, summary);
   const int failed = int(results.size()) - summary.count;
   if (failed == 0) return Success;
@@ -399,6 +405,8 @@ int runEvaluate(const EvaluateArgs& a) {
   if (a.batch.empty() && (a.reference.empty() || a.segmentation.empty()))
     throw BadInputError("give --reference and --segmentation, or --batch CASES.csv");
   if (!a.batch.empty() && single) throw BadInputError("--batch cannot be combined with --reference/--segmentation");
+  if (a.batch.empty() && (!a.plots.empty() || !a.html.empty()))
+    throw BadInputError("--plots and --html show distributions over cases: they need --batch CASES.csv");
   if (a.referenceLabel < 0 || a.segmentationLabel < 0) throw BadInputError("label values must be >= 0");
   StderrProgress progress("evaluate", a.quiet);
   return a.batch.empty() ? runSingle(a, progress) : runBatch(a, progress);
@@ -419,6 +427,9 @@ void addEvaluateCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--batch", a->batch, "CSV of cases: reference,segmentation[,name] (relative to the CSV's folder)");
   cmd->add_option("--table", a->table, "Write a CSV table of the metrics (batch: plus mean and sd rows)");
   cmd->add_option("--json", a->json, "Write the metrics as JSON ('-' = stdout)");
+  cmd->add_option("--plots", a->plots, "Batch: write DIR/metrics.png and DIR/metrics.svg (distribution of each metric "
+                                       "and the total score over the cases)");
+  cmd->add_option("--html", a->html, "Batch: write a self-contained HTML report (summary, figure, per-case table)");
   cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &exitCode] { exitCode = runGuarded("evaluate", [&] { return runEvaluate(*a); }); });

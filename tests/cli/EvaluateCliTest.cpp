@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <regex>
 #include <sys/wait.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -234,4 +238,110 @@ TEST(EvaluateCli, BatchKeepsGoingPastABadCase) {
   const auto t = lines(slurp(dir / "t.csv"));
   ASSERT_EQ(t.size(), 5u);
   EXPECT_NE(t[2].find("not found"), std::string::npos) << t[2];
+}
+
+namespace {
+/// Count of `needle` in `text`.
+size_t occurrences(const std::string& text, const std::string& needle) {
+  size_t n = 0;
+  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+/// Cases shifted by 0..3 voxels (the last is the worst) and one that fails.
+fs::path writeShiftedBatch(const std::string& name) {
+  fs::path dir = test::tempDir(name);
+  Labelmap().box({2, 2, 2}, {10, 10, 10}, 1).write(dir / "ref.nii.gz");
+  std::ofstream csv(dir / "cases.csv");
+  for (int k = 0; k <= 3; ++k) {
+    Labelmap().box({2 + k, 2, 2}, {10, 10, 10}, 1).write(dir / ("shift" + std::to_string(k) + ".nii.gz"));
+    csv << "ref.nii.gz,shift" << k << ".nii.gz,shift" << k << "\n";
+  }
+  csv << "ref.nii.gz,missing.nii.gz,broken\n";
+  return dir;
+}
+} // namespace
+
+TEST(EvaluateCli, BatchPlotsShowEveryCaseInEveryPanel) {
+  const fs::path dir = writeShiftedBatch("evaluate-plots");
+  CliRun r = cli("evaluate --quiet --batch " + (dir / "cases.csv").string() + " --plots " + (dir / "plots").string() +
+                 " --json " + (dir / "b.json").string());
+  EXPECT_EQ(r.code, 2) << r.err; // the broken case; plots are still written
+  EXPECT_NE(r.out.find("worst case: shift3"), std::string::npos) << r.out;
+  const std::string svg = slurp(dir / "plots" / "metrics.svg");
+  ASSERT_FALSE(svg.empty());
+  EXPECT_EQ(occurrences(svg, "<g class=\"panel\""), 6u);
+  EXPECT_EQ(occurrences(svg, "class=\"point\""), 6u * 4u); // 4 successful cases per panel
+  EXPECT_EQ(occurrences(svg, "class=\"box\""), 6u);
+  for (const char* title : {"(a) VOE", "(b) RVD", "(c) ASD", "(d) RMSD", "(e) MSD", "(f) Total score"})
+    EXPECT_NE(svg.find(std::string(">") + title + "<"), std::string::npos) << title;
+  EXPECT_EQ(occurrences(svg, "<title>shift3: "), 6u);
+  EXPECT_EQ(occurrences(svg, "broken"), 0u);
+  // The VOE panel's points are the cases' VOE values; the mean ± sd is under the box.
+  const auto j = readJson(dir / "b.json");
+  const std::string voePanel = svg.substr(svg.find("data-index=\"0\""), svg.find("data-index=\"1\"") - svg.find("data-index=\"0\""));
+  for (int k = 0; k < 4; ++k) {
+    char value[64];
+    std::snprintf(value, sizeof value, "data-value=\"%.10g\"", j["cases"][k]["VOE"].get<double>());
+    EXPECT_NE(voePanel.find(value), std::string::npos) << value;
+  }
+  char mean[64];
+  std::snprintf(mean, sizeof mean, "mean %.2f ± %.2f", j["summary"]["mean"]["VOE"].get<double>(),
+                j["summary"]["sd"]["VOE"].get<double>());
+  EXPECT_NE(voePanel.find(mean), std::string::npos) << mean;
+
+  const std::smatch size = [&] {
+    std::smatch m;
+    std::regex_search(svg, m, std::regex("<svg [^>]*width=\"(\\d+)\" height=\"(\\d+)\""));
+    return m;
+  }();
+  ASSERT_EQ(size.size(), 3u);
+  const cv::Mat png = cv::imread((dir / "plots" / "metrics.png").string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(png.empty());
+  EXPECT_EQ(png.cols, 2 * std::stoi(size[1]));
+  EXPECT_EQ(png.rows, 2 * std::stoi(size[2]));
+  cv::Mat gray, ink;
+  cv::cvtColor(png, gray, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(gray < 200), png.total() / 100); // axes, boxes, points, text
+}
+
+TEST(EvaluateCli, HtmlReportIsSelfContainedAndNamesTheWorstCase) {
+  const fs::path dir = writeShiftedBatch("evaluate-html");
+  const fs::path html = dir / "report.html";
+  CliRun r = cli("evaluate --quiet --batch " + (dir / "cases.csv").string() + " --html " + html.string() + " --json " +
+                 (dir / "b.json").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  const std::string page = slurp(html);
+  ASSERT_FALSE(page.empty());
+  EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_EQ(occurrences(page, "<svg "), 1u);
+  EXPECT_EQ(occurrences(page, "<link"), 0u);
+  EXPECT_EQ(occurrences(page, "<script"), 0u);
+  EXPECT_EQ(occurrences(page, " src="), 0u);
+  EXPECT_NE(page.find("4 of 5 case(s) evaluated, 1 failed"), std::string::npos);
+  EXPECT_NE(page.find("Worst case: <b>shift3</b>"), std::string::npos);
+  EXPECT_EQ(occurrences(page, "<tr class=\"worst\">"), 1u);
+  EXPECT_NE(page.find("<tr class=\"worst\"><td class=\"name\" title=\"" + (dir / "shift3.nii.gz").string() + "\">shift3</td>"),
+            std::string::npos);
+  EXPECT_EQ(occurrences(page, "<tr class=\"case\">"), 3u);
+  EXPECT_EQ(occurrences(page, "<tr class=\"failed\">"), 1u);
+  EXPECT_NE(page.find("missing.nii.gz"), std::string::npos);
+  const auto j = readJson(dir / "b.json");
+  char row[96];
+  std::snprintf(row, sizeof row, "<td>%.2f ± %.2f</td>", j["summary"]["mean"]["ASD"].get<double>(),
+                j["summary"]["sd"]["ASD"].get<double>());
+  EXPECT_NE(page.find(row), std::string::npos) << row;
+  std::snprintf(row, sizeof row, "<td class=\"extreme\">%.2f</td>", j["cases"][3]["MSD"].get<double>());
+  EXPECT_NE(page.find(row), std::string::npos) << row; // shift3 has the largest MSD
+}
+
+TEST(EvaluateCli, PlotsAndHtmlNeedABatch) {
+  fs::path dir = test::tempDir("evaluate-plots-single");
+  const std::string ref = Labelmap().box({2, 2, 2}, {10, 10, 10}, 1).write(dir / "ref.nii.gz");
+  CliRun r = cli("evaluate --quiet --reference " + ref + " --segmentation " + ref + " --plots " + (dir / "p").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--batch"), std::string::npos) << r.err;
+  r = cli("evaluate --quiet --reference " + ref + " --segmentation " + ref + " --html " + (dir / "r.html").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(dir / "r.html"));
 }

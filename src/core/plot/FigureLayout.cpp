@@ -123,7 +123,7 @@ public:
     double labelW = 0;
     for (double v : yTicks_.values) labelW = std::max(labelW, textWidth(formatTick(v, yTicks_.decimals), tickFont));
     const double left = 8 + (p.yLabel.empty() ? 0 : 1.4 * font_) + labelW + 6;
-    const double top = 8 + (p.title.empty() ? 0 : 1.6 * font_);
+    const double top = 12 + (p.title.empty() ? 0 : 1.6 * font_);
     const double bottom = 6 + 1.3 * tickFont + (p.xLabel.empty() ? 0 : 1.5 * font_) + 6;
     cell_ = {x0, y0, double(f.panelWidth), double(f.panelHeight)};
     plotL_ = x0 + left;
