@@ -18,3 +18,9 @@ add_dependencies(test_modules_gui
   hepatica_module_data hepatica_module_volumes hepatica_module_models hepatica_module_markups)
 find_package(Qt6 REQUIRED COMPONENTS Test)
 target_link_libraries(test_modules_gui PRIVATE Qt6::Test)
+
+# Module folders with their own tests.
+include(${CMAKE_CURRENT_LIST_DIR}/segmenteditor/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_LIST_DIR}/review/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_LIST_DIR}/seeds/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_LIST_DIR}/liversegmentation/tests.cmake OPTIONAL)

@@ -1,0 +1,174 @@
+// The Segment Editor's logic on a scene: strokes as undo steps, scissors,
+// islands and the paper's IVC workflow (erase, re-apply the constraints).
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+
+#include "SegmentEditorLogic.h"
+#include "scene/Scene.h"
+#include "scene/SegmentationNode.h"
+#include "scene/UndoStack.h"
+#include "scene/VolumeNode.h"
+
+using namespace hepatica;
+
+namespace {
+
+struct EditorLogic : ::testing::Test {
+  vtkNew<Scene> scene;
+  SegmentEditorLogic logic{scene};
+  VolumeNode* ct = nullptr;
+  SegmentationNode* seg = nullptr;
+
+  void SetUp() override {
+    vtkNew<vtkImageData> img;
+    img->SetDimensions(80, 80, 40);
+    img->AllocateScalars(VTK_SHORT, 1);
+    ImageGeometry g;
+    g.spacing = {1, 1, 2};
+    ct = scene->addNew<VolumeNode>("CT");
+    ct->setImageData(img, g);
+    seg = logic.createSegmentation(ct, "Liver");
+  }
+  unsigned char& voxel(int i, int j, int k) {
+    return *static_cast<unsigned char*>(seg->layer(0)->GetScalarPointer(i, j, k));
+  }
+  size_t count() const { return seg->voxelCount(logic.segmentId()); }
+};
+
+} // namespace
+
+TEST_F(EditorLogic, CreatesASegmentationOnTheVolumeGridAsOneUndoStep) {
+  ASSERT_NE(seg, nullptr);
+  EXPECT_TRUE(logic.hasTarget());
+  EXPECT_EQ(logic.segmentation(), seg);
+  EXPECT_EQ(seg->referenceID(role::SegmentationOf), ct->id());
+  int d[3];
+  seg->dimensions(d);
+  EXPECT_EQ(d[0] * d[1] * d[2], 80 * 80 * 40);
+  EXPECT_EQ(scene->undoStack().size(), 1u);
+  scene->undoStack().undo();
+  EXPECT_TRUE(scene->nodesOfType<SegmentationNode>().empty());
+  EXPECT_FALSE(logic.hasTarget());
+}
+
+TEST_F(EditorLogic, AStrokeIsOneUndoStepAndEmptyClicksLeaveNone) {
+  const size_t steps = scene->undoStack().size();
+  logic.setBrushDiameterMM(6);
+  // Erasing an empty segment changes nothing: no step.
+  logic.beginStroke(EditAction::Erase, {20, 20, 20}, {0, 0, 1});
+  EXPECT_EQ(logic.endStroke(), 0u);
+  EXPECT_EQ(scene->undoStack().size(), steps);
+  // A drag of several dabs: one step.
+  logic.beginStroke(EditAction::Paint, {20, 20, 20}, {0, 0, 1});
+  for (int x = 21; x <= 40; ++x) logic.continueStroke({double(x), 20, 20});
+  const size_t changed = logic.endStroke();
+  EXPECT_GT(changed, 100u);
+  EXPECT_EQ(count(), changed);
+  EXPECT_EQ(scene->undoStack().size(), steps + 1);
+  EXPECT_EQ(scene->undoStack().undoLabel(), "Paint");
+  // The 2D brush stays on its slice (z = 20 mm is slice 10).
+  EXPECT_EQ(voxel(30, 20, 10), seg->segment(logic.segmentId())->labelValue);
+  EXPECT_EQ(voxel(30, 20, 11), 0);
+  scene->undoStack().undo();
+  EXPECT_EQ(count(), 0u);
+  scene->undoStack().redo();
+  EXPECT_EQ(count(), changed);
+  // The sphere brush reaches neighbouring slices.
+  logic.setBrushShape(BrushShape::Sphere);
+  logic.beginStroke(EditAction::Paint, {60, 60, 40}, {0, 0, 1});
+  logic.endStroke();
+  EXPECT_NE(voxel(60, 60, 21), 0);
+  EXPECT_NE(voxel(60, 60, 19), 0);
+}
+
+TEST_F(EditorLogic, ScissorsAndIslandsAreUndoable) {
+  logic.setBrushShape(BrushShape::Sphere);
+  logic.setBrushDiameterMM(16);
+  logic.beginStroke(EditAction::Paint, {20, 40, 40}, {0, 0, 1});
+  logic.endStroke();
+  logic.setBrushDiameterMM(8);
+  logic.beginStroke(EditAction::Paint, {60, 40, 40}, {0, 0, 1});
+  logic.endStroke();
+  const size_t both = count();
+  const size_t steps = scene->undoStack().size();
+  // Cut the left ball through all slices with a rectangle around it.
+  const std::vector<Vec3> rect{{5, 25, 40}, {35, 25, 40}, {35, 55, 40}, {5, 55, 40}};
+  const size_t cut = logic.cut(rect, {0, 0, 1}, PolygonRegion::Inside, PolygonExtent::AllSlices, EditAction::Erase);
+  EXPECT_GT(cut, 1000u);
+  EXPECT_EQ(count(), both - cut);
+  EXPECT_EQ(scene->undoStack().size(), steps + 1);
+  // Cutting again where nothing is left: no step.
+  EXPECT_EQ(logic.cut(rect, {0, 0, 1}, PolygonRegion::Inside, PolygonExtent::AllSlices, EditAction::Erase), 0u);
+  EXPECT_EQ(scene->undoStack().size(), steps + 1);
+  scene->undoStack().undo();
+  EXPECT_EQ(count(), both);
+  // Click the small ball away; then keep the largest of what is left.
+  EXPECT_EQ(logic.removeIslandAt({0, 0, 0}), 0u); // nothing there
+  const size_t small = logic.removeIslandAt({60, 40, 40});
+  EXPECT_GT(small, 50u);
+  EXPECT_EQ(count(), both - small);
+  EXPECT_EQ(logic.keepLargestIsland(), 0u); // one island
+  scene->undoStack().undo();
+  EXPECT_EQ(logic.keepLargestIsland(), small);
+}
+
+TEST_F(EditorLogic, ErasedIvcOnAFewSlicesIsRemovedByTheConstraints) {
+  // Liver: discs of radius 22 on slices 5-29; a vessel hole of radius 3 in
+  // it on slices 10-20. "IVC": a disc of radius 5 touching the liver's edge
+  // and running through all 40 slices (also above and below the liver).
+  const int label = seg->segment(logic.segmentId())->labelValue;
+  auto inDisc = [](int i, int j, double ci, double cj, double r) {
+    return (i - ci) * (i - ci) + (j - cj) * (j - cj) <= r * r;
+  };
+  size_t liver = 0;
+  for (int k = 0; k < 40; ++k)
+    for (int j = 0; j < 80; ++j)
+      for (int i = 0; i < 80; ++i) {
+        const bool isLiver = k >= 5 && k < 30 && inDisc(i, j, 35, 40, 22) && !(k >= 10 && k <= 20 && inDisc(i, j, 35, 40, 3));
+        const bool isIvc = inDisc(i, j, 61, 40, 5);
+        if (isLiver || isIvc) voxel(i, j, k) = label;
+        liver += k >= 5 && k < 30 && inDisc(i, j, 35, 40, 22) && !isIvc;
+      }
+  seg->layer(0)->Modified();
+  seg->Modified();
+  // The user erases the IVC on the top slices of the liver (27-29 and the one above).
+  logic.setBrushShape(BrushShape::Disc);
+  logic.setBrushDiameterMM(14);
+  for (int k = 27; k <= 30; ++k) {
+    logic.beginStroke(EditAction::Erase, {61, 40, 2.0 * k}, {0, 0, 1});
+    logic.endStroke();
+  }
+  const size_t steps = scene->undoStack().size();
+  const size_t changed = logic.reapplyAnatomicalConstraints(ct);
+  EXPECT_GT(changed, 0u);
+  EXPECT_EQ(scene->undoStack().size(), steps + 1);
+  EXPECT_EQ(scene->undoStack().undoLabel(), "Re-apply anatomical constraints");
+  // The IVC above the cut (slices 31-39) is gone: it no longer overlaps kept slices.
+  for (int k = 31; k < 40; ++k) EXPECT_EQ(voxel(61, 40, k), 0) << "slice " << k;
+  // The vessel hole is filled; the liver is kept.
+  EXPECT_EQ(voxel(35, 40, 15), label);
+  size_t kept = 0;
+  for (int k = 5; k < 30; ++k)
+    for (int j = 0; j < 80; ++j)
+      for (int i = 0; i < 80; ++i) kept += inDisc(i, j, 35, 40, 22) && !inDisc(i, j, 61, 40, 5) && voxel(i, j, k) == label;
+  EXPECT_GE(double(kept), 0.99 * double(liver));
+  // One undo brings the state after the erasing back.
+  scene->undoStack().undo();
+  EXPECT_EQ(voxel(61, 40, 35), label);
+}
+
+TEST_F(EditorLogic, ConstraintResultIsRefusedAfterConcurrentEdits) {
+  logic.beginStroke(EditAction::Paint, {40, 40, 40}, {0, 0, 1});
+  logic.endStroke();
+  const auto job = logic.prepareConstraints(ct, SegmentEditorLogic::defaultConstraints());
+  EXPECT_EQ(job.ct.size(), size_t(80 * 80 * 40)); // same grid: the CT is used
+  const Mask result = SegmentEditorLogic::computeConstraints(job);
+  logic.beginStroke(EditAction::Paint, {10, 10, 40}, {0, 0, 1});
+  logic.endStroke();
+  EXPECT_THROW(logic.applyConstraints(job, result), std::invalid_argument);
+  logic.setTarget(nullptr, {});
+  EXPECT_THROW(logic.prepareConstraints(ct, SegmentEditorLogic::defaultConstraints()), std::invalid_argument);
+}
