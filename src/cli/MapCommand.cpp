@@ -12,8 +12,10 @@
 #include "CliSupport.h"
 #include "io/ModelIO.h"
 #include "mapping/FlashMap.h"
+#include "mapping/MapQualityPlot.h"
 #include "mapping/MappingPipeline.h"
 #include "mapping/SphericalConformalMap.h"
+#include "plot/FigureFile.h"
 #include "scene/ModelNode.h"
 
 namespace hepatica::cli {
@@ -21,7 +23,7 @@ namespace hepatica::cli {
 namespace {
 
 struct MapArgs {
-  std::string mesh, output, landmarks, targetLandmarks, outputLandmarks, subset, json;
+  std::string mesh, output, landmarks, targetLandmarks, outputLandmarks, subset, json, distortionPlot;
   double gamma = 10.0;
   bool areaNormalization = false, quiet = false;
 };
@@ -104,6 +106,10 @@ int runMap(const MapArgs& a, Progress& progress) {
   }
   const MapQuality q = evaluateMap(m.mesh, sphere);
   writeSphere(m, sphere, q, a.output, {a.mesh, a.landmarks, a.targetLandmarks});
+  if (!a.distortionPlot.empty()) {
+    plot::writeFigure(angleDistortionFigure({{std::filesystem::path(a.mesh).filename().string(), q}}), a.distortionPlot);
+    report["distortion_plot"] = a.distortionPlot;
+  }
   report.update(qualityJson(m.mesh, q));
   report["puncture_face"] = conformal.punctureFace;
   report["output"] = a.output;
@@ -133,6 +139,8 @@ void addMapCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--gamma", a->gamma, "Landmark weight of the aligned map (eq. 13)")->capture_default_str();
   cmd->add_flag("--area-normalization", a->areaNormalization, "Möbius normalisation towards relative surface areas (without landmarks)");
   cmd->add_option("--json", a->json, "Write a JSON report here ('-' for stdout)");
+  cmd->add_option("--distortion-plot", a->distortionPlot,
+                  "Write the angle-distortion histogram here (.png or .svg, by the extension)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &exitCode] {
     exitCode = runGuarded("map", [&] {

@@ -11,9 +11,11 @@
 #include "CliSupport.h"
 #include "io/ModelIO.h"
 #include "mapping/FlashMap.h"
+#include "mapping/MapQualityPlot.h"
 #include "mapping/MappingPipeline.h"
 #include "mapping/SphericalConformalMap.h"
 #include "mapping/SphericalRegistration.h"
+#include "plot/FigureFile.h"
 #include "scene/ModelNode.h"
 
 namespace hepatica::cli {
@@ -25,7 +27,7 @@ namespace fs = std::filesystem;
 struct RegisterArgs {
   std::string source, sourceLandmarks, target, targetLandmarks, outputDir, subset, json;
   double gamma = 10.0;
-  bool quiet = false;
+  bool quiet = false, plots = false;
 };
 
 std::vector<std::string> splitSubset(const std::string& text) {
@@ -108,6 +110,13 @@ int runRegister(const RegisterArgs& a, Progress& progress) {
   report["registration"] = registrationJson(reg);
   report["warnings"] = warnings;
   report["outputs"] = {"source_sphere.vtp", "target_sphere.vtp", "registered_source.vtp", "report.json"};
+  if (a.plots) {
+    const plot::Figure figure = angleDistortionFigure({{"source (aligned)", q1}, {"target", q2}});
+    for (const char* name : {"angle_distortion.png", "angle_distortion.svg"}) {
+      plot::writeFigure(figure, (fs::path(a.outputDir) / name).string());
+      report["outputs"].push_back(name);
+    }
+  }
   report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   writeJson(report, (fs::path(a.outputDir) / "report.json").string());
   if (!a.json.empty()) writeJson(report, a.json);
@@ -132,6 +141,7 @@ void addRegisterCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--landmark-subset", a->subset, "Comma-separated labels (or 1-based positions), e.g. 1,2,3,4,10");
   cmd->add_option("--gamma", a->gamma, "Landmark weight of the aligned map (eq. 13)")->capture_default_str();
   cmd->add_option("--json", a->json, "Also write the report here ('-' for stdout)");
+  cmd->add_flag("--plots", a->plots, "Also write angle_distortion.png and .svg (histograms of both maps) into DIR");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &exitCode] {
     exitCode = runGuarded("register", [&] {

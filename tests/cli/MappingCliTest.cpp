@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
 #include <sys/wait.h>
 #include <vtkPolyData.h>
 
@@ -145,4 +147,65 @@ TEST(MappingCliTest, RegisterRefusesBadLandmarkSets) {
   r = cli(base + " --source-landmarks " + a + " --target-landmarks " + a + " --landmark-subset 1,2");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("at least 3"), std::string::npos) << r.err;
+}
+
+namespace {
+/// Sum of the data-count attributes of the histogram bins in `svg`.
+double binCountSum(const std::string& svg, int& bins) {
+  const std::regex bin("class=\"bin\" data-count=\"([0-9.e+-]+)\"");
+  double sum = 0;
+  bins = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), bin); it != std::sregex_iterator(); ++it, ++bins)
+    sum += std::stod((*it)[1]);
+  return sum;
+}
+} // namespace
+
+TEST(MappingCliTest, MapWritesTheAngleDistortionHistogram) {
+  const fs::path dir = test::tempDir("map-cli-plot");
+  const TriMesh liver = test::liverLike(12);
+  const std::string mesh = writeMesh(liver, dir / "liver.vtp");
+  CliRun r = cli("map --quiet --mesh " + mesh + " --output " + (dir / "s.vtp").string() + " --distortion-plot " +
+                 (dir / "angles.svg").string() + " --json " + (dir / "report.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(slurp(dir / "report.json"));
+  const std::string svg = slurp(dir / "angles.svg");
+  int bins = 0;
+  // Every corner is counted once (differences beyond ±30° in the end bins).
+  EXPECT_DOUBLE_EQ(binCountSum(svg, bins), 3.0 * liver.faceCount());
+  EXPECT_EQ(bins, int(report["angle_histogram"]["counts"].size()));
+  EXPECT_NE(svg.find("liver.vtp: mean"), std::string::npos);
+  for (const char* tick : {">-30<", ">0<", ">30<"}) EXPECT_NE(svg.find(tick), std::string::npos) << tick;
+
+  r = cli("map --quiet --mesh " + mesh + " --output " + (dir / "s2.vtp").string() + " --distortion-plot " +
+          (dir / "angles.png").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const cv::Mat png = cv::imread((dir / "angles.png").string());
+  ASSERT_FALSE(png.empty());
+  EXPECT_EQ(png.cols, 2 * 460);
+
+  r = cli("map --quiet --mesh " + mesh + " --output " + (dir / "s3.vtp").string() + " --distortion-plot " +
+          (dir / "angles.pdf").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("angles.pdf: unknown plot format"), std::string::npos) << r.err;
+}
+
+TEST(MappingCliTest, RegisterPlotsBothMaps) {
+  const fs::path dir = test::tempDir("register-cli-plot");
+  const TriMesh source = test::liverLike(16), target = twisted(source);
+  const std::vector<std::string> labels{"1", "2", "3", "4", "5", "6"};
+  const CliRun r = cli("register --quiet --plots --source " + writeMesh(source, dir / "s.vtp") + " --source-landmarks " +
+                       writeLandmarks(source, dir / "s.mrk.json", labels) + " --target " + writeMesh(target, dir / "t.vtp") +
+                       " --target-landmarks " + writeLandmarks(target, dir / "t.mrk.json", labels) + " --output-dir " +
+                       (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string svg = slurp(dir / "out" / "angle_distortion.svg");
+  int bins = 0;
+  EXPECT_DOUBLE_EQ(binCountSum(svg, bins), 2 * 3.0 * source.faceCount());
+  EXPECT_NE(svg.find("source (aligned): mean"), std::string::npos);
+  EXPECT_NE(svg.find("target: mean"), std::string::npos);
+  EXPECT_FALSE(cv::imread((dir / "out" / "angle_distortion.png").string()).empty());
+  const auto report = nlohmann::json::parse(slurp(dir / "out" / "report.json"));
+  EXPECT_NE(std::find(report["outputs"].begin(), report["outputs"].end(), "angle_distortion.png"),
+            report["outputs"].end());
 }

@@ -8,6 +8,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/SphericalConformalMap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MobiusNormalization.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MapQuality.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MapQualityPlot.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MobiusFit.cpp
   ${CMAKE_CURRENT_LIST_DIR}/FlashMap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MappingLandmarks.cpp

@@ -122,7 +122,7 @@ public:
     yTicks_ = axisTicks(yData(p), p.yMin, p.yMax, 6);
     double labelW = 0;
     for (double v : yTicks_.values) labelW = std::max(labelW, textWidth(formatTick(v, yTicks_.decimals), tickFont));
-    const double left = 8 + (p.yLabel.empty() ? 0 : 1.4 * font_) + labelW + 6;
+    const double left = 10 + (p.yLabel.empty() ? 0 : 1.4 * font_) + 1.2 * labelW + 8; // raster digits run wider
     const double top = 12 + (p.title.empty() ? 0 : 1.6 * font_);
     const double bottom = 6 + 1.3 * tickFont + (p.xLabel.empty() ? 0 : 1.5 * font_) + 6;
     cell_ = {x0, y0, double(f.panelWidth), double(f.panelHeight)};
