@@ -52,5 +52,6 @@ void addSurfaceCommand(CLI::App& app, int& exitCode);
 void addSegmentCommand(CLI::App& app, int& exitCode);
 void addMapCommand(CLI::App& app, int& exitCode);
 void addRegisterCommand(CLI::App& app, int& exitCode);
+void addResectionCommand(CLI::App& app, int& exitCode);
 
 } // namespace hepatica::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   hepatica::cli::addSegmentCommand(app, exitCode);
   hepatica::cli::addMapCommand(app, exitCode);
   hepatica::cli::addRegisterCommand(app, exitCode);
+  hepatica::cli::addResectionCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,9 @@
+# Hepatectomy planning (docs/resection.md): vessel skeletons and branches,
+# functional segments, resection paths, virtual resection, surface curves.
+target_sources(hepatica_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/LiverGrid.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/VesselSkeleton.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/VesselAnatomy.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/FunctionalSegments.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ResectionPaths.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/HepatectomyPlan.cpp)
