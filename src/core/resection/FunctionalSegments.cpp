@@ -97,6 +97,33 @@ std::vector<double> angleProfile(const HepaticVeins& h, int vein, double z0, dou
   return angle;
 }
 
+/// The stem of the LPV or RPV: from the bifurcation along the heaviest child
+/// until the branch divides (the second child holds a quarter of the
+/// volume) or `maxLength` mm.
+std::vector<Vec3> portalStem(const PortalBranches& portal, PortalPart part, double maxLength) {
+  const VesselSkeleton& s = portal.skeleton;
+  const auto summary = subtreeSummaries(s);
+  const auto children = s.children();
+  int v = -1;
+  for (int c : children[portal.bifurcation])
+    if (portal.part[c] == part && (v < 0 || summary[c].mass > summary[v].mass)) v = c;
+  std::vector<Vec3> out;
+  double length = 0;
+  while (v >= 0 && length <= maxLength) {
+    out.push_back(s.points[v]);
+    const Vec3 d = sub(s.points[v], s.points[s.parent[v]]);
+    length += std::sqrt(dot(d, d));
+    std::vector<int> c = children[v];
+    if (c.empty()) break;
+    std::sort(c.begin(), c.end(), [&](int a, int b) { return summary[a].mass > summary[b].mass; });
+    double total = 0;
+    for (int w : c) total += summary[w].mass;
+    if (c.size() >= 2 && summary[c[1]].mass >= 0.25 * total) break;
+    v = c[0];
+  }
+  return out;
+}
+
 } // namespace
 
 CouinaudFrame couinaudFrame(const PortalBranches& portal, const HepaticVeins& hepatic, const SegmentOptions& options) {
@@ -141,19 +168,8 @@ CouinaudFrame couinaudFrame(const PortalBranches& portal, const HepaticVeins& he
     f.veinAngle[LHV][b] = std::max(f.veinAngle[LHV][b], f.veinAngle[MHV][b] + 0.05);
   }
   // Transverse plane: through the bifurcation, containing the line from the RPV to the LPV, as horizontal as that allows.
-  std::vector<double> along(portal.skeleton.size(), 0.0);
-  std::vector<Vec3> left, right;
-  for (int v : portal.skeleton.topologicalOrder()) {
-    const int p = portal.skeleton.parent[v];
-    if (p >= 0) along[v] = along[p] + std::sqrt(dot(sub(portal.skeleton.points[v], portal.skeleton.points[p]),
-                                                     sub(portal.skeleton.points[v], portal.skeleton.points[p])));
-  }
-  const double base = along[portal.bifurcation];
-  for (int v = 0; v < portal.skeleton.size(); ++v) {
-    if (along[v] - base > options.portalBranchLengthMM) continue;
-    if (portal.part[v] == PortalPart::Left) left.push_back(portal.skeleton.points[v]);
-    if (portal.part[v] == PortalPart::Right) right.push_back(portal.skeleton.points[v]);
-  }
+  const std::vector<Vec3> left = portalStem(portal, PortalPart::Left, options.portalBranchLengthMM);
+  const std::vector<Vec3> right = portalStem(portal, PortalPart::Right, options.portalBranchLengthMM);
   if (left.empty() || right.empty()) throw std::invalid_argument("portal vein: the left or right portal vein is missing");
   const Vec3 d = normalized(sub(meanOf(left), meanOf(right)));
   Vec3 n = {-d[2] * d[0], -d[2] * d[1], 1.0 - d[2] * d[2]};
@@ -306,8 +322,20 @@ FunctionalSegments computeFunctionalSegments(const PlacedMask& liver, const Port
     Mask reached(m.nx, m.ny, m.nz, m.spacing, 0);
     using Item = std::pair<float, size_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    // A sector whose two segments are not both fed keeps the planar split there
+    // (one branch would otherwise flood the whole sector).
+    std::array<int, 9> fed{};
+    for (int f : feeds) ++fed[f];
+    auto usable = [&](int segment) {
+      switch (segment) {
+      case 5: case 8: return fed[5] > 0 && fed[8] > 0;
+      case 6: case 7: return fed[6] > 0 && fed[7] > 0;
+      case 2: case 3: return fed[2] > 0 && fed[3] > 0;
+      default: return true;
+      }
+    };
     for (int v = 0; v < portal.skeleton.size(); ++v) {
-      if (!feeds[v]) continue;
+      if (!feeds[v] || !usable(feeds[v])) continue;
       const Vec3 ijk = in.geometry.physicalToIndex(portal.skeleton.points[v]);
       const int i = int(std::lround(ijk[0])), j = int(std::lround(ijk[1])), k = int(std::lround(ijk[2]));
       if (!m.contains(i, j, k)) continue;

@@ -11,7 +11,9 @@
 //    hepatic vein (at every height, the half-plane from the IVC axis through
 //    the vein); inside a sector every voxel belongs to the segment of the
 //    nearest portal branch supplying that sector (shortest path inside the
-//    liver and the sector, from the skeleton of the labelled branches).
+//    liver and the sector, from the skeleton of the labelled branches); a
+//    sector where one of its two segments has no feeding branch keeps the
+//    planar split.
 #include <array>
 #include <vector>
 

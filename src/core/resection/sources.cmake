@@ -6,4 +6,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/VesselAnatomy.cpp
   ${CMAKE_CURRENT_LIST_DIR}/FunctionalSegments.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ResectionPaths.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/HepatectomyPlan.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/HepatectomyPlan.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/VirtualResection.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SurfaceGeodesic.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/EdgeLabelCurves.cpp)

@@ -1,0 +1,64 @@
+#pragma once
+// Virtual resection: the liver split into the resected part and the
+// remnant by a segment selection ("remove II and III"), a plane, or a
+// smooth surface through drawn resection curves; volumes in ml and the
+// future liver remnant volume (FLRV), with tumour voxels excluded from the
+// functional volumes.
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "resection/FunctionalSegments.h"
+#include "resection/LiverGrid.h"
+
+namespace hepatica {
+
+struct ResectionVolumes {
+  double liverML = 0;       ///< the whole liver mask
+  double tumourML = 0;      ///< tumour voxels inside the liver
+  double resectedML = 0;    ///< liver voxels removed (tumour included)
+  double remnantML = 0;     ///< liver voxels kept (tumour included)
+  double flrvML = 0;        ///< remnant without tumour
+  double flrvPercent = 0;   ///< FLRV / (liver - tumour) * 100
+};
+
+struct VirtualResection {
+  PlacedMask parts;         ///< 0 outside the liver, 1 remnant, 2 resected
+  ResectionVolumes volumes;
+};
+
+/// A smooth resection surface: a thin-plate spline height field over the
+/// best-fit plane of the curve points (interpolating them, up to
+/// `smoothing`), or the plane itself for three points or fewer than six.
+class ResectionSurface {
+public:
+  static ResectionSurface fromPlane(const Plane& plane);
+  /// Throws std::invalid_argument for fewer than three points or points on a line.
+  static ResectionSurface fromPoints(const std::vector<Vec3>& points, double smoothing = 1.0, int maxPoints = 400);
+  /// Signed height above the surface along the fitted plane's normal (mm).
+  double height(const Vec3& p) const;
+  const Plane& plane() const { return plane_; }
+
+private:
+  Plane plane_;
+  Vec3 u_{}, v_{};
+  Eigen::MatrixX2d centres_;
+  Eigen::VectorXd weights_;
+  Eigen::Vector3d affine_ = Eigen::Vector3d::Zero();
+};
+
+enum class ResectedSide { Smaller, Positive, Negative };
+
+/// Segment numbers (1-8) from Roman or Arabic names: "II,III" or "2,3".
+std::vector<int> parseSegmentList(const std::string& text);
+
+/// `tumour` may be null or an empty mask; it must be on the liver's grid.
+/// Throws std::invalid_argument when the resection does not split the
+/// liver (one part empty) or the selection names no segment present.
+VirtualResection resectSegments(const PlacedMask& liver, const PlacedMask& segments, const std::vector<int>& removed,
+                                const Mask* tumour = nullptr);
+VirtualResection resectBySurface(const PlacedMask& liver, const ResectionSurface& surface, ResectedSide side,
+                                 const Mask* tumour = nullptr);
+
+} // namespace hepatica

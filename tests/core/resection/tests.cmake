@@ -1,0 +1,7 @@
+# Hepatectomy planning (src/core/resection).
+hepatica_add_gtest(test_resection SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/FunctionalSegmentsTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SurfaceCurvesTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/VirtualResectionTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/PatientResectionTest.cpp
+  LIBS hepatica_core)
