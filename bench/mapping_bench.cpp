@@ -81,7 +81,8 @@ BENCHMARK(conformal)
                    {int(SparseBackend::Auto), int(SparseBackend::CholmodSupernodal), int(SparseBackend::CholmodSimplicial),
                     int(SparseBackend::EigenLDLT)}})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime() // CPU of every thread (CHOLMOD's OpenMP workers included)
     ->UseRealTime();
-BENCHMARK(flash)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(flash)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(3);
 
 BENCHMARK_MAIN();

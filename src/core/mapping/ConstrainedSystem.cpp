@@ -1,10 +1,14 @@
 #include "mapping/ConstrainedSystem.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace hepatica {
 
@@ -20,6 +24,27 @@ const char* toString(SparseBackend backend) {
 
 namespace {
 using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+/// CHOLMOD runs OpenMP regions inside every supernode (zeroing, scatter),
+/// thousands per factorisation; their fork/join and spin-waiting cost more
+/// than they save on meshes (docs/mapping.md: at 50k, 0.79 s process CPU
+/// with two threads, 0.49 s serial). Serial for the duration of a call,
+/// unless the user chose a thread count with OMP_NUM_THREADS.
+class SerialOpenMP {
+public:
+#ifdef _OPENMP
+  SerialOpenMP() : saved_(omp_get_max_threads()), active_(std::getenv("OMP_NUM_THREADS") == nullptr) {
+    if (active_) omp_set_num_threads(1);
+  }
+  ~SerialOpenMP() {
+    if (active_) omp_set_num_threads(saved_);
+  }
+
+private:
+  int saved_;
+  bool active_;
+#endif
+};
+
 // Local (row, col) of the six stored element entries.
 constexpr int kRow[6] = {0, 1, 2, 1, 2, 2};
 constexpr int kCol[6] = {0, 1, 2, 0, 1, 0};
@@ -125,6 +150,7 @@ bool ConstrainedSystem::factorize(const ElementMatrices& elements, const Eigen::
       if (m.freeIndex[v] >= 0) values[m.diagonalSlot[m.freeIndex[v]]] += diagonal[v];
   m.factorised = false;
   if (m.nFree == 0) return m.factorised = true;
+  const SerialOpenMP serial;
   if (m.backend == SparseBackend::EigenLDLT) {
     if (!m.analysed) m.ldlt.analyzePattern(m.A);
     m.ldlt.factorize(m.A);
@@ -158,6 +184,7 @@ Eigen::MatrixXd ConstrainedSystem::solve(const Eigen::MatrixXd& constrainedValue
         b.row(m.freeIndex[vc]) -= a * constrainedValues.row(m.conIndex[vr]);
     }
   Eigen::MatrixXd xf;
+  const SerialOpenMP serial;
   if (m.nFree > 0) xf = m.backend == SparseBackend::EigenLDLT ? Eigen::MatrixXd(m.ldlt.solve(b)) : Eigen::MatrixXd(m.cholmod.solve(b));
   Eigen::MatrixXd x(m.n, k);
   for (int v = 0; v < m.n; ++v)
