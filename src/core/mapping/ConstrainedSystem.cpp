@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 #include <Eigen/CholmodSupport>
@@ -9,6 +11,7 @@
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+#include <sys/mman.h>
 
 namespace hepatica {
 
@@ -44,6 +47,42 @@ private:
   bool active_;
 #endif
 };
+
+/// Large CHOLMOD blocks (factor, supernodal workspace) on 2 MiB-aligned
+/// memory with a transparent-huge-page hint: on this kind of virtual machine
+/// first-touch faults of 4 KiB pages are a large share of a one-shot
+/// factorisation (as in evaluation/DistanceTransform.cpp). The memory is
+/// ordinary malloc memory, so free/realloc of blocks from either allocator
+/// stay valid (other SuiteSparse users in the process are unaffected).
+constexpr size_t kHugeThreshold = size_t(4) << 20, kHugeAlign = size_t(2) << 20;
+
+void* hugeMalloc(size_t bytes) {
+  if (bytes < kHugeThreshold) return std::malloc(bytes);
+  const size_t rounded = (bytes + kHugeAlign - 1) / kHugeAlign * kHugeAlign;
+  void* p = nullptr;
+  if (posix_memalign(&p, kHugeAlign, rounded) != 0) return nullptr;
+#ifdef MADV_HUGEPAGE
+  madvise(p, rounded, MADV_HUGEPAGE); // a hint; failure just means 4 KiB pages
+#endif
+  return p;
+}
+
+void* hugeCalloc(size_t count, size_t size) {
+  if (size != 0 && count > SIZE_MAX / size) return nullptr;
+  const size_t bytes = count * size;
+  if (bytes < kHugeThreshold) return std::calloc(count, size);
+  void* p = hugeMalloc(bytes);
+  if (p) std::memset(p, 0, bytes);
+  return p;
+}
+
+void useHugePagesForCholmod() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    SuiteSparse_config.malloc_func = hugeMalloc;
+    SuiteSparse_config.calloc_func = hugeCalloc;
+  });
+}
 
 // Local (row, col) of the six stored element entries.
 constexpr int kRow[6] = {0, 1, 2, 1, 2, 2};
@@ -128,6 +167,7 @@ ConstrainedSystem::ConstrainedSystem(int vertexCount, const Faces& faces, std::v
   }
   for (int v = 0; v < vertexCount; ++v)
     if (m.freeIndex[v] >= 0) m.freeIndex[v] = m.nFree++;
+  if (backend != SparseBackend::EigenLDLT) useHugePagesForCholmod();
   m.buildPattern();
   if (backend != SparseBackend::EigenLDLT) m.configureCholmod(manyFactorizations);
 }
