@@ -26,3 +26,11 @@ target_compile_definitions(hepatica_bench_surface PRIVATE HEPATICA_SHARED_DATA_D
 add_executable(hepatica_bench_mapping mapping_bench.cpp)
 target_link_libraries(hepatica_bench_mapping PRIVATE hepatica_core benchmark::benchmark)
 target_include_directories(hepatica_bench_mapping PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+
+# Segment editing and the review distance map (segment editor engineer; docs/editing.md).
+add_executable(hepatica_bench_editing editing_bench.cpp)
+target_link_libraries(hepatica_bench_editing PRIVATE hepatica_core benchmark::benchmark)
+if(TARGET hepatica_gui AND TARGET hepatica_segmenteditor_logic)
+  add_executable(segment_paint_bench segment_paint_bench.cpp)
+  target_link_libraries(segment_paint_bench PRIVATE hepatica_gui hepatica_segmenteditor_logic)
+endif()
