@@ -7,4 +7,5 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/AnatomicalPostProcessing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/BoundaryRefinement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/RegionGrowingBaseline.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/LiverSegmentationPipeline.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/LiverSegmentationPipeline.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SeedCheck.cpp)

@@ -2,6 +2,8 @@
 // A combo box of the scene's nodes of one class (VolumeNode, ModelNode, ...)
 // that follows the scene: nodes added, removed and renamed. Header-only and
 // moc-free; use QComboBox::currentIndexChanged and currentNode().
+#include <functional>
+
 #include <QComboBox>
 #include <QSignalBlocker>
 
@@ -28,6 +30,12 @@ public:
     int i = node ? findData(QString::fromStdString(node->id())) : -1;
     if (i >= 0) setCurrentIndex(i);
   }
+  /// Lists only the nodes `accept` returns true for (re-checked when a node
+  /// changes, e.g. its attributes); an empty function lists all.
+  void setFilter(std::function<bool(const T*)> accept) {
+    filter_ = std::move(accept);
+    refill();
+  }
 
 private:
   void onSceneEvent(unsigned long event, Node* node) {
@@ -36,6 +44,7 @@ private:
     if (batch_) return;
     bool relevant = !node || T::SafeDownCast(node);
     if (!relevant) return;
+    if (event == Scene::NodeModifiedEvent && filter_) return refill();
     if (event == Scene::NodeModifiedEvent) {
       int i = findData(QString::fromStdString(node->id()));
       if (i >= 0) setItemText(i, QString::fromStdString(node->name()));
@@ -54,7 +63,7 @@ private:
       clear();
       if (scene_)
         for (T* n : scene_->nodesOfType<T>())
-          if (n != removing) addItem(QString::fromStdString(n->name()), QString::fromStdString(n->id()));
+          if (n != removing && (!filter_ || filter_(n))) addItem(QString::fromStdString(n->name()), QString::fromStdString(n->id()));
       int i = findData(current);
       setCurrentIndex(i >= 0 ? i : (count() > 0 ? count() - 1 : -1));
     }
@@ -64,6 +73,7 @@ private:
   Scene* scene_;
   SceneObserver observer_;
   bool batch_ = false;
+  std::function<bool(const T*)> filter_;
 };
 
 } // namespace hepatica
