@@ -112,18 +112,43 @@ struct ConstrainedSystem::Impl {
     return int(it - A.innerIndexPtr());
   }
 
+  /// Lower-triangle CSC pattern straight from the faces: per column the
+  /// diagonal and the free neighbours below it, counted, filled, then sorted
+  /// and de-duplicated in place (a vertex has few neighbours), without a
+  /// triplet list or a sorting pass over the whole matrix.
   void buildPattern() {
-    std::vector<Eigen::Triplet<double, int>> triplets;
-    triplets.reserve(size_t(faces.rows()) * 6 + size_t(nFree));
-    for (int i = 0; i < nFree; ++i) triplets.emplace_back(i, i, 1.0);
+    std::vector<int> count(size_t(nFree) + 1, 1); // the diagonal
     for (Eigen::Index f = 0; f < faces.rows(); ++f)
-      for (int e = 0; e < 6; ++e) {
+      for (int e = 3; e < 6; ++e) {
         const int r = freeIndex[faces(f, kRow[e])], c = freeIndex[faces(f, kCol[e])];
-        if (r >= 0 && c >= 0) triplets.emplace_back(std::max(r, c), std::min(r, c), 1.0);
+        if (r >= 0 && c >= 0) ++count[size_t(std::min(r, c))];
       }
+    std::vector<int> start(size_t(nFree) + 1, 0);
+    for (int c = 0; c < nFree; ++c) start[size_t(c) + 1] = start[size_t(c)] + count[size_t(c)];
+    std::vector<int> rows(size_t(start[size_t(nFree)])), fill(start.begin(), start.end() - 1);
+    for (int c = 0; c < nFree; ++c) rows[size_t(fill[size_t(c)]++)] = c;
+    for (Eigen::Index f = 0; f < faces.rows(); ++f)
+      for (int e = 3; e < 6; ++e) {
+        const int r = freeIndex[faces(f, kRow[e])], c = freeIndex[faces(f, kCol[e])];
+        if (r >= 0 && c >= 0) rows[size_t(fill[size_t(std::min(r, c))]++)] = std::max(r, c);
+      }
+    // Each interior edge came once per adjacent face: sort and compact each column.
+    std::vector<int> outer(size_t(nFree) + 1, 0);
+    int nnz = 0;
+    for (int c = 0; c < nFree; ++c) {
+      int* begin = rows.data() + start[size_t(c)];
+      int* end = rows.data() + start[size_t(c) + 1];
+      std::sort(begin, end);
+      end = std::unique(begin, end);
+      outer[size_t(c)] = nnz;
+      for (const int* it = begin; it != end; ++it) rows[size_t(nnz++)] = *it;
+    }
+    outer[size_t(nFree)] = nnz;
     A.resize(nFree, nFree);
-    A.setFromTriplets(triplets.begin(), triplets.end());
-    A.makeCompressed();
+    A.resizeNonZeros(nnz);
+    std::copy(outer.begin(), outer.end(), A.outerIndexPtr());
+    std::copy(rows.begin(), rows.begin() + nnz, A.innerIndexPtr());
+    std::fill(A.valuePtr(), A.valuePtr() + nnz, 0.0);
     slot.assign(size_t(faces.rows()) * 6, -1);
     for (Eigen::Index f = 0; f < faces.rows(); ++f)
       for (int e = 0; e < 6; ++e) {
@@ -131,7 +156,7 @@ struct ConstrainedSystem::Impl {
         if (r >= 0 && c >= 0) slot[size_t(f) * 6 + e] = findSlot(r, c);
       }
     diagonalSlot.resize(size_t(nFree));
-    for (int i = 0; i < nFree; ++i) diagonalSlot[i] = findSlot(i, i);
+    for (int i = 0; i < nFree; ++i) diagonalSlot[size_t(i)] = outer[size_t(i)]; // the smallest row of column i
   }
 
   void configureCholmod(bool manyFactorizations) {
