@@ -1,6 +1,7 @@
 // The Segment Editor in the main window: the demo case, a brush stroke sent
 // as mouse events to the axial view, Ctrl+Z (runs under xvfb-run).
 #include <algorithm>
+#include <cstdlib>
 #include <numeric>
 
 #include <QApplication>
@@ -86,6 +87,11 @@ TEST(SegmentEditorGui, StrokeOnTheAxialViewChangesVoxelsAndCtrlZRestoresThem) {
     QApplication::processEvents(); // lets the views render between dabs, as a user's drag would
   }
   sendMouse(axial, QEvent::MouseButtonRelease, start + QPointF(30, 10), Qt::LeftButton, Qt::NoButton);
+  if (const char* dir = std::getenv("HEPATICA_SAVE_IMAGES")) {
+    sendMouse(axial, QEvent::MouseMove, start + QPointF(60, 10), Qt::NoButton, Qt::NoButton); // brush outline
+    QApplication::processEvents();
+    window.grab().save(QString("%1/segmenteditor_window.png").arg(dir));
+  }
   const size_t after = liver->voxelCount(id);
   EXPECT_LT(after, before);
   // A 2D brush: only the seed's slice changed.
