@@ -254,6 +254,13 @@ struct LoopOutcome {
   bool exact = false, continuation = false;
 };
 
+/// Whether `solves` more continuation steps could reach 1 from `reached`
+/// even if every one succeeds (each success doubles the step, up to 1).
+bool canStillArrive(double reached, double step, int solves) {
+  for (int i = 0; i < solves && reached < 1.0; ++i, step = std::min(1.0, 2.0 * step)) reached += step;
+  return reached >= 1.0;
+}
+
 LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const FlashOptions& o, Progress& progress) {
   LoopOutcome out;
   std::vector<int> hardIds = p.boundary;
@@ -276,6 +283,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
     Eigen::VectorXcd targets = hardTargets;
     double reached = 0.0, step = 1.0;
     for (int solves = 0; reached < 1.0 && solves < budget && step > 1.0 / 128; ++solves) {
+      if (!canStillArrive(reached, step, budget - solves)) break; // each solve is a factorisation
       const double next = std::min(1.0, reached + step);
       Eigen::VectorXcd m = beltramiCoefficient(p.domain, p.faces, current);
       clip(m, o.muBound);
