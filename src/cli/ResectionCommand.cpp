@@ -16,6 +16,7 @@
 #include "io/ModelIO.h"
 #include "io/SegmentationIO.h"
 #include "resection/HepatectomyPlan.h"
+#include "resection/VirtualResection.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/SegmentationNode.h"
@@ -25,7 +26,7 @@ namespace hepatica::cli {
 namespace {
 
 struct ResectionArgs {
-  std::string liver, portal, hepatic, outputDir, json, method = "territory", portalRoot, hepaticRoot;
+  std::string liver, portal, hepatic, outputDir, json, method = "territory", portalRoot, hepaticRoot, tumours, remove;
   double spacing = 1.0, pointSpacing = 2.0;
   bool quiet = false;
 };
@@ -122,6 +123,7 @@ int runResection(const ResectionArgs& a) {
   if (!a.portalRoot.empty()) options.rules.portalRoot = parseTriple<double>(a.portalRoot, "--portal-root");
   if (!a.hepaticRoot.empty()) options.rules.hepaticRoot = parseTriple<double>(a.hepaticRoot, "--hepatic-root");
   options.pathPointSpacingMM = a.pointSpacing;
+  if (!a.remove.empty()) parseSegmentList(a.remove); // refuse a bad list before the work
   const auto start = std::chrono::steady_clock::now();
   StderrProgress progress("resection", a.quiet);
   progress.progress().report(0.0, "reading inputs");
@@ -133,15 +135,30 @@ int runResection(const ResectionArgs& a) {
   in.liverSurface = liver.mesh;
   Progress sub = progress.progress().sub(0.05, 0.95);
   const HepatectomyPlan plan = planHepatectomy(in, options, sub);
+  nlohmann::json report = reportOf(plan, a);
+  if (!a.remove.empty()) {
+    Mask tumour;
+    if (!a.tumours.empty()) tumour = onGrid(readInput(a.tumours), in.liver);
+    const std::vector<int> removed = parseSegmentList(a.remove);
+    const VirtualResection r = resectSegments(in.liver, plan.segments.labels, removed, a.tumours.empty() ? nullptr : &tumour);
+    nlohmann::json names = nlohmann::json::array();
+    for (int s : removed) names.push_back(segmentName(s));
+    report["virtual_resection"] = {{"removed_segments", names},      {"resected_ml", r.volumes.resectedML},
+                                   {"remnant_ml", r.volumes.remnantML}, {"tumour_ml", r.volumes.tumourML},
+                                   {"flrv_ml", r.volumes.flrvML},       {"flrv_percent", r.volumes.flrvPercent}};
+    if (a.json != "-")
+      std::cout << "virtual resection of " << a.remove << ": resected " << r.volumes.resectedML << " ml, FLRV "
+                << r.volumes.flrvML << " ml (" << r.volumes.flrvPercent << " % of the functional liver)\n";
+  }
   std::filesystem::create_directories(a.outputDir);
   io::WriteOptions write;
   write.protectedInputs = {a.liver, a.portal, a.hepatic};
+  if (!a.tumours.empty()) write.protectedInputs.push_back(a.tumours);
   for (const SurfaceCurve& c : plan.paths)
     io::writeMarkups(std::vector<vtkSmartPointer<MarkupsNode>>{curveToMarkups(c)},
                      (std::filesystem::path(a.outputDir) / (c.name + ".mrk.json")).string(), write);
   io::writeSegmentation(*segmentsToNode(plan.segments), (std::filesystem::path(a.outputDir) / "segments.seg.nrrd").string(),
                         write);
-  nlohmann::json report = reportOf(plan, a);
   report["seconds"]["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.json.empty()) writeJson(report, a.json);
   for (const std::string& w : plan.warnings) std::cerr << "resection: warning: " << w << "\n";
@@ -179,6 +196,8 @@ void addResectionCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--portal-root", a->portalRoot, "x,y,z (LPS mm) near the free end of the portal trunk (overrides the "
                                                   "automatic choice)");
   cmd->add_option("--hepatic-root", a->hepaticRoot, "x,y,z (LPS mm) near the hepatic veins' confluence with the IVC");
+  cmd->add_option("--remove-segments", a->remove, "Virtual resection: segments to remove, e.g. II,III (reports the FLRV)");
+  cmd->add_option("--tumours", a->tumours, "Tumours (labelmap or mesh), left out of the FLRV")->needs("--remove-segments");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &exitCode] { exitCode = runGuarded("resection", [&] { return runResection(*a); }); });
 }

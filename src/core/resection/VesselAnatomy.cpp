@@ -150,7 +150,7 @@ IvcFit fitIvc(const VesselSkeleton& s, int thickest, const VesselRules& rules) {
   // Thick nodes near the thickest one (the IVC's skeleton radius dips where veins join, so no connectivity test).
   std::vector<int> thick;
   for (int v = 0; v < s.size(); ++v)
-    if (s.radius[v] >= 0.5 * rMax && distance(s.points[v], s.points[thickest]) <= 8.0 * rMax) thick.push_back(v);
+    if (s.radius[v] >= 0.65 * rMax && distance(s.points[v], s.points[thickest]) <= 8.0 * rMax) thick.push_back(v);
   if (thick.size() < 3) return fit;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int v : thick) mean += Eigen::Vector3d(s.points[v][0], s.points[v][1], s.points[v][2]);
@@ -186,7 +186,8 @@ bool inIvc(const IvcFit& f, const Vec3& p) {
 
 /// Pieces of the tree left when the core (IVC and/or a ball around the
 /// confluence) is removed, the lightest merged into their angular neighbours until three remain.
-std::vector<VeinCandidate> veinsOutside(const HepaticVeins& h, const std::vector<uint8_t>& core, double minFraction) {
+std::vector<VeinCandidate> veinsOutside(const HepaticVeins& h, const std::vector<uint8_t>& core, double minFraction,
+                                        double minOffset) {
   const VesselSkeleton& s = h.skeleton;
   std::vector<double> mass(s.points.size(), 0.0);
   double total = 0;
@@ -212,7 +213,9 @@ std::vector<VeinCandidate> veinsOutside(const HepaticVeins& h, const std::vector
     }
     if (c.mass < minFraction * total || c.mass <= 0) continue;
     for (int a = 0; a < 3; ++a) c.centroid[a] /= c.mass;
-    c.angle = angleAroundAxis(c.centroid, h.axisAt(c.centroid[2]));
+    const Vec3 axis = h.axisAt(c.centroid[2]);
+    if (std::hypot(c.centroid[0] - axis[0], c.centroid[1] - axis[1]) < minOffset) continue; // a piece of the IVC
+    c.angle = angleAroundAxis(c.centroid, axis);
     out.push_back(c);
   }
   auto byAngle = [](auto& a, auto& b) { return a.angle < b.angle; };
@@ -266,7 +269,7 @@ HepaticVeins identifyHepaticVeins(VesselSkeleton skeleton, const VesselRules& ru
   for (double radius : radii) {
     for (int v = 0; v < s.size(); ++v)
       core[v] = v == root || distance(s.points[v], out.confluencePoint) < radius || (ivc.found && inIvc(ivc, s.points[v]));
-    veins = veinsOutside(out, core, rules.minVeinFraction);
+    veins = veinsOutside(out, core, rules.minVeinFraction, ivc.found ? ivc.radius + 5.0 : 5.0);
     out.radiusUsedMM = radius;
     if (veins.size() == 3) break;
   }
