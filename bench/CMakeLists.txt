@@ -34,3 +34,8 @@ if(TARGET hepatica_gui AND TARGET hepatica_segmenteditor_logic)
   add_executable(segment_paint_bench segment_paint_bench.cpp)
   target_link_libraries(segment_paint_bench PRIVATE hepatica_gui hepatica_segmenteditor_logic)
 endif()
+
+# Automatic landmark proposal accuracy on phantom livers (landmarks engineer; docs/landmarks.md).
+add_executable(landmark_proposal_bench landmark_proposal_bench.cpp)
+target_link_libraries(landmark_proposal_bench PRIVATE hepatica_core)
+target_include_directories(landmark_proposal_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)

@@ -94,6 +94,10 @@ vtkSmartPointer<MarkupsNode> readMarkup(const json& m, const std::string& path, 
   }
   node->setLocked(m.value("locked", false));
   if (m.contains("display") && m["display"].is_object()) node->setAttribute(kDisplayAttribute, m["display"].dump());
+  // Node attributes (e.g. landmark surface bindings); Slicer ignores the key.
+  if (m.contains("attributes") && m["attributes"].is_object())
+    for (const auto& [key, value] : m["attributes"].items())
+      if (value.is_string()) node->setAttribute(key, value.get<std::string>());
   return node;
 }
 
@@ -246,6 +250,10 @@ json markupJson(const MarkupsNode& node) {
   m["measurements"] = json::array();
   const json d = displayJson(node);
   if (!d.empty()) m["display"] = d;
+  json attributes = json::object();
+  for (const auto& [key, value] : node.attributes())
+    if (key != kDisplayAttribute) attributes[key] = value;
+  if (!attributes.empty()) m["attributes"] = attributes;
   return m;
 }
 

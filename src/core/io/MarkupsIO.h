@@ -8,6 +8,8 @@
 // text, in the node attribute kDisplayAttribute; applyStoredDisplay() copies
 // it onto a display node once the node is in a scene. writeMarkups() writes
 // the node's display node when it has one, else that attribute.
+// The node's other attributes go into an "attributes" object of string
+// values beside "display" (an extension; Slicer ignores unknown keys).
 #include <string>
 #include <vector>
 

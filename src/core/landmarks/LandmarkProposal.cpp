@@ -1,0 +1,224 @@
+#include "landmarks/LandmarkProposal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+
+#include <vtkIdList.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkStaticPointLocator.h>
+
+#include "scene/MarkupsNode.h"
+
+namespace hepatica {
+
+using nlohmann::json;
+
+namespace {
+
+Eigen::Vector3d pointOf(vtkPolyData* s, vtkIdType i) {
+  double p[3];
+  s->GetPoint(i, p);
+  return {p[0], p[1], p[2]};
+}
+
+// Area-weighted vertex normals, flipped as a whole when the surface faces inward.
+Eigen::MatrixX3d vertexNormals(vtkPolyData* s) {
+  const vtkIdType n = s->GetNumberOfPoints();
+  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(n, 3);
+  double volume = 0;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < s->GetNumberOfCells(); ++c) {
+    s->GetCellPoints(c, ids);
+    if (ids->GetNumberOfIds() != 3) continue;
+    const Eigen::Vector3d a = pointOf(s, ids->GetId(0)), b = pointOf(s, ids->GetId(1)), d = pointOf(s, ids->GetId(2));
+    const Eigen::Vector3d area2 = (b - a).cross(d - a);
+    volume += a.dot(b.cross(d));
+    for (int k = 0; k < 3; ++k) N.row(ids->GetId(k)) += area2.transpose();
+  }
+  if (volume < 0) N = -N;
+  for (vtkIdType i = 0; i < n; ++i) {
+    const double len = N.row(i).norm();
+    if (len > 0) N.row(i) /= len;
+  }
+  return N;
+}
+
+Eigen::Vector3d vec3(const json& v) { return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()}; }
+
+} // namespace
+
+SurfaceFrame surfaceFrame(vtkPolyData* surface, bool principalAxes) {
+  const vtkIdType n = surface->GetNumberOfPoints();
+  if (n < 4) throw std::invalid_argument("surface has fewer than 4 points");
+  SurfaceFrame f;
+  f.centre.setZero();
+  for (vtkIdType i = 0; i < n; ++i) f.centre += pointOf(surface, i);
+  f.centre /= double(n);
+  f.axes.setIdentity();
+  if (principalAxes) {
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (vtkIdType i = 0; i < n; ++i) {
+      const Eigen::Vector3d d = pointOf(surface, i) - f.centre;
+      cov += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    // Greedy matching: the LPS axis an eigenvector is most aligned with gets it.
+    std::vector<bool> usedAxis(3, false), usedVec(3, false);
+    for (int round = 0; round < 3; ++round) {
+      int bestA = -1, bestV = -1;
+      double best = -1;
+      for (int a = 0; a < 3; ++a)
+        for (int v = 0; v < 3; ++v)
+          if (!usedAxis[a] && !usedVec[v] && std::abs(eig.eigenvectors()(a, v)) > best)
+            best = std::abs(eig.eigenvectors()(a, v)), bestA = a, bestV = v;
+      usedAxis[bestA] = usedVec[bestV] = true;
+      Eigen::Vector3d e = eig.eigenvectors().col(bestV);
+      if (e[bestA] < 0) e = -e;
+      f.axes.col(bestA) = e;
+    }
+  }
+  f.lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
+  f.hi = -f.lo;
+  for (vtkIdType i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = f.axes.transpose() * (pointOf(surface, i) - f.centre);
+    f.lo = f.lo.cwiseMin(q), f.hi = f.hi.cwiseMax(q);
+  }
+  return f;
+}
+
+Eigen::VectorXd surfaceConcavity(vtkPolyData* surface, double radius) {
+  const vtkIdType n = surface->GetNumberOfPoints();
+  const Eigen::MatrixX3d N = vertexNormals(surface);
+  vtkNew<vtkStaticPointLocator> locator;
+  locator->SetDataSet(surface);
+  locator->BuildLocator();
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(n);
+  vtkNew<vtkIdList> near;
+  for (vtkIdType i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = pointOf(surface, i);
+    locator->FindPointsWithinRadius(radius, p.data(), near);
+    double sum = 0;
+    for (vtkIdType k = 0; k < near->GetNumberOfIds(); ++k) sum += (pointOf(surface, near->GetId(k)) - p).dot(N.row(i));
+    if (near->GetNumberOfIds() > 1) c[i] = sum / double(near->GetNumberOfIds() - 1) / radius;
+  }
+  return c;
+}
+
+std::vector<LandmarkProposal> proposeLandmarks(vtkPolyData* surface, const LandmarkTemplate& t,
+                                               const ProposalOptions& options, Progress& progress) {
+  const SurfaceLocator locator(surface); // validates the surface
+  const SurfaceFrame frame = surfaceFrame(surface, options.principalAxes);
+  const vtkIdType n = surface->GetNumberOfPoints();
+  progress.report(0.1, "normals and concavity");
+  const Eigen::MatrixX3d N = vertexNormals(surface);
+  const double radius =
+      options.curvatureRadius > 0 ? options.curvatureRadius : 0.05 * (frame.hi - frame.lo).norm();
+  Eigen::VectorXd concavity;
+  const bool needConcavity = std::any_of(t.landmarks.begin(), t.landmarks.end(), [](const LandmarkDefinition& d) {
+    const std::string text = d.proposal.dump(); // nested "near" rules included
+    return text.find("\"concave\"") != std::string::npos || text.find("\"convex\"") != std::string::npos;
+  });
+  if (needConcavity) concavity = surfaceConcavity(surface, radius);
+  progress.report(0.8, "landmark rules");
+
+  Eigen::MatrixX3d Q(n, 3), U(n, 3); // frame mm, frame [0, 1]
+  for (vtkIdType i = 0; i < n; ++i) {
+    Q.row(i) = (frame.axes.transpose() * (pointOf(surface, i) - frame.centre)).transpose();
+    U.row(i) = (Q.row(i) - frame.lo.transpose()).cwiseQuotient((frame.hi - frame.lo).transpose());
+  }
+  static const char* axisNames[3] = {"L", "P", "S"};
+
+  std::map<std::string, int> placedSoFar; // label -> vertex, for "near" rules
+  // The best vertex for a rule (-1 when it names no objective); `note` says how it was relaxed.
+  std::function<int(const json&, std::string&)> solve = [&](const json& rule, std::string& note) -> int {
+    const std::string objective = rule.value("objective", "");
+    if (objective.empty()) return -1;
+    const json near = rule.value("near", json::object());
+    int nearVertex = -1;
+    if (near.contains("rule")) {
+      std::string inner;
+      nearVertex = solve(near["rule"], inner);
+    } else if (near.contains("label")) {
+      auto it = placedSoFar.find(near["label"].get<std::string>());
+      if (it != placedSoFar.end()) nearVertex = it->second;
+      else note += "rule refers to landmark '" + near["label"].get<std::string>() + "', which has no proposal before this one; ignored. ";
+    }
+    const double nearRadius = near.value("radius", 0.0);
+    const json region = rule.value("region", json::object());
+    const bool withNormal = rule.contains("normal");
+    const Eigen::Vector3d normal = withNormal ? Eigen::Vector3d(frame.axes * vec3(rule["normal"]).normalized())
+                                              : Eigen::Vector3d::Zero();
+    const double minNormal = rule.value("minNormal", 0.0);
+    auto inRegion = [&](int i) {
+      if (nearVertex >= 0 && (pointOf(surface, i) - pointOf(surface, nearVertex)).norm() > nearRadius) return false;
+      for (int a = 0; a < 3; ++a)
+        if (region.contains(axisNames[a]) &&
+            (U(i, a) < region[axisNames[a]][0].get<double>() || U(i, a) > region[axisNames[a]][1].get<double>()))
+          return false;
+      return true;
+    };
+    std::vector<int> candidates;
+    for (int pass = 0; pass < 3 && candidates.empty(); ++pass) {
+      for (int i = 0; i < int(n); ++i)
+        if ((pass == 2 || inRegion(i)) && (pass >= 1 || !withNormal || N.row(i).dot(normal) >= minNormal))
+          candidates.push_back(i);
+      if (pass == 1 && withNormal && !candidates.empty()) note += "no vertex with the rule's normal in the region; normal ignored. ";
+      if (pass == 2) note += "no vertex in the rule's region; whole surface used. ";
+    }
+    std::function<double(int)> score; // higher is better
+    if (objective == "extreme") {
+      const Eigen::Vector3d dir = vec3(rule["direction"]).normalized();
+      score = [&Q, dir](int i) { return Q.row(i).dot(dir); };
+    } else if (objective == "nearest") {
+      const Eigen::Vector3d anchor = vec3(rule["anchor"]);
+      score = [&U, anchor](int i) { return -(U.row(i).transpose() - anchor).squaredNorm(); };
+    } else {
+      const double sign = objective == "concave" ? 1.0 : -1.0;
+      score = [&concavity, sign](int i) { return sign * concavity[i]; };
+    }
+    if (rule.contains("bias")) {
+      // A gentle preference (e.g. "the lower one") added to any objective, in u units.
+      const Eigen::Vector3d dir = vec3(rule["bias"]["direction"]);
+      const double w = rule["bias"].value("weight", 0.0);
+      score = [&U, dir, w, base = score](int i) { return base(i) + w * U.row(i).dot(dir); };
+    }
+    return *std::max_element(candidates.begin(), candidates.end(), [&](int a, int b) { return score(a) < score(b); });
+  };
+
+  std::vector<LandmarkProposal> out;
+  for (const LandmarkDefinition& d : t.landmarks) {
+    LandmarkProposal p;
+    p.label = d.label, p.name = d.name;
+    p.vertex = solve(d.proposal, p.note);
+    if (p.vertex < 0) {
+      p.note = "the template has no proposal rule for this landmark";
+    } else {
+      const Eigen::Vector3d v = pointOf(surface, p.vertex);
+      p.point = locator.closest({v[0], v[1], v[2]});
+      placedSoFar[p.label] = p.vertex;
+    }
+    if (!p.note.empty() && p.note.back() == ' ') p.note.pop_back();
+    out.push_back(p);
+  }
+  progress.report(1.0, "proposed");
+  return out;
+}
+
+std::vector<ProposalDistance> proposalDistances(const std::vector<LandmarkProposal>& proposals, const MarkupsNode& placed) {
+  std::vector<ProposalDistance> out;
+  for (const auto& p : proposals) {
+    const int i = placed.pointIndexByLabel(p.label);
+    if (!p.valid() || i < 0 || placed.point(i).status != PositionStatus::Defined) continue;
+    const Vec3& q = placed.point(i).position;
+    const double d = std::sqrt(std::pow(q[0] - p.point.position[0], 2) + std::pow(q[1] - p.point.position[1], 2) +
+                               std::pow(q[2] - p.point.position[2], 2));
+    out.push_back({p.label, d});
+  }
+  return out;
+}
+
+} // namespace hepatica

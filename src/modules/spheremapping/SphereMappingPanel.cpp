@@ -1,0 +1,188 @@
+#include "SphereMappingPanel.h"
+
+#include <memory>
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPointer>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include "HistogramWidget.h"
+#include "SphereMappingLogic.h"
+#include "common/NodeComboBox.h"
+#include "scene/MarkupsNode.h"
+#include "scene/ModelNode.h"
+#include "shell/ModuleContext.h"
+#include "shell/TaskRunner.h"
+
+namespace hepatica {
+
+struct SphereMappingPanel::Histograms {
+  std::vector<double> sourceEdges, targetEdges;
+  std::vector<int> source, target;
+};
+
+SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext* context, QWidget* parent)
+    : QWidget(parent), logic_(logic), context_(context), histograms_(new Histograms) {
+  Scene* scene = context->scene();
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  sourceModel_ = new NodeComboBox<ModelNode>(scene, this);
+  targetModel_ = new NodeComboBox<ModelNode>(scene, this);
+  sourceLandmarks_ = new NodeComboBox<MarkupsNode>(scene, this);
+  targetLandmarks_ = new NodeComboBox<MarkupsNode>(scene, this);
+  sourceModel_->setObjectName("sourceModelCombo");
+  targetModel_->setObjectName("targetModelCombo");
+  sourceLandmarks_->setObjectName("sourceLandmarksCombo");
+  targetLandmarks_->setObjectName("targetLandmarksCombo");
+  // Spheres and registered results are outputs, not inputs.
+  const auto notResult = [](const ModelNode* m) {
+    return !m->hasAttribute("mapping.sphereOf") && !m->hasAttribute("mapping.registeredOnto");
+  };
+  sourceModel_->setFilter(notResult);
+  targetModel_->setFilter(notResult);
+  const auto pointList = [](const MarkupsNode* n) { return n->type() == MarkupsNode::Type::PointList; };
+  sourceLandmarks_->setFilter(pointList);
+  targetLandmarks_->setFilter(pointList);
+  subset_ = new QLineEdit(this);
+  subset_->setObjectName("subsetEdit");
+  subset_->setPlaceholderText(tr("all shared labels, or e.g. 1,2,3,4,10"));
+  gamma_ = new QDoubleSpinBox(this);
+  gamma_->setObjectName("gammaSpin");
+  gamma_->setRange(0.01, 1e4);
+  gamma_->setDecimals(2);
+  gamma_->setValue(10.0);
+  beside_ = new QCheckBox(tr("Show the spheres beside the livers"), this);
+  beside_->setObjectName("besideCheck");
+  beside_->setChecked(true);
+  form->addRow(tr("Source model:"), sourceModel_);
+  form->addRow(tr("Source landmarks:"), sourceLandmarks_);
+  form->addRow(tr("Target model:"), targetModel_);
+  form->addRow(tr("Target landmarks:"), targetLandmarks_);
+  form->addRow(tr("Landmark subset:"), subset_);
+  form->addRow(tr("γ (landmark weight):"), gamma_);
+  form->addRow(beside_);
+  layout->addLayout(form);
+
+  auto* buttons = new QHBoxLayout;
+  run_ = new QPushButton(tr("Run"), this);
+  run_->setObjectName("runButton");
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setObjectName("cancelButton");
+  cancel_->setEnabled(false);
+  buttons->addWidget(run_);
+  buttons->addWidget(cancel_);
+  layout->addLayout(buttons);
+
+  histogramOf_ = new QComboBox(this);
+  histogramOf_->addItems({tr("Source map"), tr("Target map")});
+  histogram_ = new HistogramWidget(this);
+  histogram_->setObjectName("histogramWidget");
+  layout->addWidget(histogramOf_);
+  layout->addWidget(histogram_);
+  report_ = new QTableWidget(0, 2, this);
+  report_->setObjectName("reportTable");
+  report_->setHorizontalHeaderLabels({tr("Quantity"), tr("Value")});
+  report_->horizontalHeader()->setStretchLastSection(true);
+  report_->verticalHeader()->hide();
+  report_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  layout->addWidget(report_, 1);
+  notes_ = new QLabel(this);
+  notes_->setObjectName("notesLabel");
+  notes_->setWordWrap(true);
+  layout->addWidget(notes_);
+
+  connect(run_, &QPushButton::clicked, this, &SphereMappingPanel::run);
+  connect(cancel_, &QPushButton::clicked, context->tasks(), &TaskRunner::cancel);
+  connect(histogramOf_, &QComboBox::currentIndexChanged, this, &SphereMappingPanel::showHistogram);
+  connect(sourceModel_, &QComboBox::currentIndexChanged, this,
+          [this] { pickLandmarksOf(sourceModel_, sourceLandmarks_); });
+  connect(targetModel_, &QComboBox::currentIndexChanged, this,
+          [this] { pickLandmarksOf(targetModel_, targetLandmarks_); });
+  connect(context->tasks(), &TaskRunner::finished, this, [this] {
+    run_->setEnabled(true);
+    cancel_->setEnabled(false);
+  });
+  if (targetModel_->count() > 1) targetModel_->setCurrentIndex(1);
+  pickLandmarksOf(sourceModel_, sourceLandmarks_);
+  pickLandmarksOf(targetModel_, targetLandmarks_);
+}
+
+SphereMappingPanel::~SphereMappingPanel() { delete histograms_; }
+
+void SphereMappingPanel::pickLandmarksOf(NodeComboBox<ModelNode>* model, NodeComboBox<MarkupsNode>* landmarks) {
+  ModelNode* m = model->currentNode();
+  if (!m) return;
+  for (auto* n : context_->scene()->nodesOfType<MarkupsNode>())
+    if (n->referenceID(role::LandmarksOf) == m->id()) return landmarks->setCurrentNode(n);
+}
+
+void SphereMappingPanel::run() {
+  SphereMappingParameters p;
+  auto id = [](auto* combo) { return combo->currentNode() ? combo->currentNode()->id() : std::string(); };
+  p.sourceModelID = id(sourceModel_);
+  p.targetModelID = id(targetModel_);
+  p.sourceLandmarksID = id(sourceLandmarks_);
+  p.targetLandmarksID = id(targetLandmarks_);
+  p.subset = subset_->text().toStdString();
+  p.gamma = gamma_->value();
+  p.placeBeside = beside_->isChecked();
+  std::shared_ptr<const SphereMappingInput> in;
+  try {
+    in = std::make_shared<const SphereMappingInput>(logic_->gather(p));
+  } catch (const std::exception& e) {
+    context_->showError(tr("Spherical mapping"), QString::fromStdString(e.what()));
+    return;
+  }
+  QPointer<SphereMappingPanel> self(this);
+  SphereMappingLogic* logic = logic_;
+  const bool started = context_->tasks()->run(tr("Spherical mapping"), [in, self, logic](Progress& progress) {
+    auto r = std::make_shared<const SphereMappingResult>(SphereMappingLogic::compute(*in, progress));
+    return TaskRunner::Apply([in, r, self, logic] {
+      logic->apply(*in, *r);
+      if (self) self->showResult(*r);
+    });
+  });
+  if (!started) {
+    context_->showError(tr("Spherical mapping"), tr("Another operation is running; wait for it or cancel it."));
+    return;
+  }
+  run_->setEnabled(false);
+  cancel_->setEnabled(true);
+}
+
+void SphereMappingPanel::showResult(const SphereMappingResult& r) {
+  const auto rows = SphereMappingLogic::reportRows(r);
+  report_->setRowCount(int(rows.size()));
+  for (size_t i = 0; i < rows.size(); ++i) {
+    report_->setItem(int(i), 0, new QTableWidgetItem(QString::fromStdString(rows[i].first)));
+    report_->setItem(int(i), 1, new QTableWidgetItem(QString::fromStdString(rows[i].second)));
+  }
+  histograms_->sourceEdges = r.sourceQuality.histogramEdges;
+  histograms_->source = r.sourceQuality.histogramCounts;
+  histograms_->targetEdges = r.targetQuality.histogramEdges;
+  histograms_->target = r.targetQuality.histogramCounts;
+  showHistogram();
+  QStringList notes;
+  for (const auto& w : r.warnings) notes << tr("warning: ") + QString::fromStdString(w);
+  for (const auto& n : r.notes) notes << QString::fromStdString(n);
+  notes_->setText(notes.join("\n"));
+  context_->showStatus(tr("Spherical mapping done in %1 s").arg(r.seconds, 0, 'f', 2));
+}
+
+void SphereMappingPanel::showHistogram() {
+  const bool source = histogramOf_->currentIndex() == 0;
+  histogram_->setHistogram(source ? histograms_->sourceEdges : histograms_->targetEdges,
+                           source ? histograms_->source : histograms_->target,
+                           source ? tr("Angle distortion, source") : tr("Angle distortion, target"));
+}
+
+} // namespace hepatica

@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+#include <vtkPolyData.h>
+
+#include "DemoLivers.h"
+#include "LandmarksLogic.h"
+#include "TestData.h"
+#include "io/IOCommon.h"
+#include "scene/MarkupsNode.h"
+#include "scene/ModelNode.h"
+#include "scene/Scene.h"
+#include "scene/UndoStack.h"
+
+namespace hepatica {
+namespace {
+
+struct LandmarksLogicTest : ::testing::Test {
+  vtkNew<Scene> scene;
+  LandmarksLogic logic{scene};
+  ModelNode* liver = nullptr;
+  void SetUp() override {
+    liver = scene->addNew<ModelNode>("Liver");
+    auto copy = vtkSmartPointer<vtkPolyData>::New();
+    copy->DeepCopy(test::demoLiver().surface);
+    liver->setPolyData(copy);
+  }
+  MarkupsNode* create(const std::string& id = "shape-model-11") {
+    return logic.createLandmarks(liver, *logic.findTemplate(id));
+  }
+};
+
+TEST_F(LandmarksLogicTest, CreatesOneUnplacedPointPerTemplateLandmarkForTheModel) {
+  MarkupsNode* node = create();
+  ASSERT_TRUE(node);
+  EXPECT_EQ(node->pointCount(), 11);
+  EXPECT_EQ(logic.modelOf(node), liver);
+  EXPECT_EQ(logic.landmarksOf(liver), std::vector<MarkupsNode*>{node});
+  EXPECT_EQ(logic.templateOf(node)->id, "shape-model-11");
+  EXPECT_EQ(nextUnplaced(*node), 0);
+  EXPECT_FALSE(logic.createLandmarks(nullptr, *logic.findTemplate("shape-model-11")));
+}
+
+TEST_F(LandmarksLogicTest, PlaceNextSnapsToTheSurfaceAndIsUndoable) {
+  MarkupsNode* node = create();
+  double b[6];
+  liver->polyData()->GetBounds(b);
+  const Vec3 outside{b[1] + 20, 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
+  EXPECT_EQ(logic.placeNext(node, outside), 0);
+  const auto bound = surfaceBinding(*node, 0);
+  ASSERT_TRUE(bound);
+  EXPECT_LT(logic.surfaceOf(liver)->closest(node->point(0).position).distance, 1e-6);
+  EXPECT_LT(bindingResidual(*node, liver->polyData()), 1e-9);
+  EXPECT_EQ(logic.placeNext(node, outside), 1);
+  EXPECT_EQ(landmarkState(*node, 1), LandmarkState::Placed);
+  ASSERT_TRUE(scene->undoStack().undo());
+  EXPECT_EQ(landmarkState(*node, 1), LandmarkState::Unplaced);
+  EXPECT_EQ(landmarkState(*node, 0), LandmarkState::Placed);
+}
+
+TEST_F(LandmarksLogicTest, SkipClearDeleteAndRename) {
+  MarkupsNode* node = create();
+  EXPECT_TRUE(logic.skip(node, 0));
+  EXPECT_FALSE(logic.skip(node, 0)); // already skipped: no step
+  EXPECT_EQ(nextUnplaced(*node), 1);
+  EXPECT_TRUE(logic.unplace(node, 0));
+  EXPECT_EQ(nextUnplaced(*node), 0);
+  EXPECT_FALSE(logic.rename(node, 0, "2")) << "labels stay unique";
+  EXPECT_FALSE(logic.rename(node, 0, ""));
+  EXPECT_TRUE(logic.rename(node, 0, "ridge"));
+  EXPECT_EQ(node->point(0).label, "ridge");
+  EXPECT_TRUE(logic.remove(node, 10));
+  EXPECT_EQ(node->pointCount(), 10);
+  node->setLocked(true);
+  EXPECT_FALSE(logic.skip(node, 1));
+  EXPECT_FALSE(logic.place(node, 1, {0, 0, 0}));
+}
+
+TEST_F(LandmarksLogicTest, ProposeFillsUnplacedLandmarksForConfirmation) {
+  MarkupsNode* node = create("hepatectomy-11");
+  EXPECT_TRUE(logic.skip(node, 4));
+  double b[6];
+  liver->polyData()->GetBounds(b);
+  EXPECT_EQ(logic.placeNext(node, {b[0], b[2], b[4]}), 0);
+  EXPECT_EQ(logic.propose(node), 9); // not the placed one, not the skipped one
+  EXPECT_EQ(landmarkState(*node, 1), LandmarkState::Proposed);
+  EXPECT_EQ(landmarkState(*node, 4), LandmarkState::Skipped);
+  EXPECT_TRUE(logic.confirm(node, 1));
+  EXPECT_EQ(logic.confirmAll(node), 8);
+  EXPECT_EQ(nextUnplaced(*node), -1);
+  const auto d = logic.proposalDistances(node);
+  ASSERT_EQ(d.size(), 10u); // every placed one; the first was placed by hand
+  for (size_t i = 1; i < d.size(); ++i) EXPECT_LT(d[i].distance, 1e-6) << d[i].label;
+}
+
+TEST_F(LandmarksLogicTest, SaveAndLoadRebindToTheModel) {
+  MarkupsNode* node = create();
+  logic.propose(node);
+  logic.confirmAll(node);
+  const auto dir = test::tempDir("landmarks-logic");
+  const std::string file = (dir / "lm.mrk.json").string();
+  LandmarksLogic::save(node, file);
+  MarkupsNode* back = logic.load(file, liver);
+  ASSERT_TRUE(back);
+  EXPECT_NE(back, node);
+  EXPECT_EQ(back->pointCount(), 11);
+  EXPECT_EQ(logic.modelOf(back), liver);
+  EXPECT_EQ(logic.templateOf(back)->id, "shape-model-11");
+  for (int i = 0; i < 11; ++i) EXPECT_EQ(surfaceBinding(*back, i)->cell, surfaceBinding(*node, i)->cell);
+  EXPECT_LT(bindingResidual(*back, liver->polyData()), 1e-9);
+  EXPECT_THROW(logic.load((dir / "missing.mrk.json").string(), liver), io::IOError);
+}
+
+} // namespace
+} // namespace hepatica
