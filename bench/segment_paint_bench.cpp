@@ -71,16 +71,19 @@ int main(int argc, char** argv) {
   axial.renderNow();
   threeD.renderNow();
 
-  std::vector<double> edit, render, strokeStart;
+  std::vector<double> edit, render, strokeStart, prepared;
   logic.setBrushShape(BrushShape::Disc);
   logic.setBrushDiameterMM(10);
   for (int stroke = 0; stroke < 8; ++stroke) {
     const EditAction action = stroke % 2 ? EditAction::Paint : EditAction::Erase;
     Vec3 at{c[0] + 80 * std::cos(0.3 * stroke), c[1] + 80 * std::sin(0.3 * stroke), c[2]};
+    // Odd strokes: the panel's idle-time snapshot is ready (as in the
+    // application); even strokes: the undo step copies the node at once.
+    if (stroke % 2) logic.prepareSnapshot();
     const auto s0 = Clock::now();
     logic.beginStroke(action, at, {0, 0, 1});
     const auto s1 = Clock::now();
-    strokeStart.push_back(ms(s0, s1)); // includes the undo snapshot of the node
+    (stroke % 2 ? prepared : strokeStart).push_back(ms(s0, s1));
     for (int dab = 0; dab < 40; ++dab) {
       at = {at[0] - 0.8, at[1] + 0.5, at[2]};
       const auto t0 = Clock::now();
@@ -97,7 +100,8 @@ int main(int argc, char** argv) {
   std::printf("512x512x300 segmentation, 10 mm 2D brush, %zu dabs:\n", edit.size());
   std::printf("  edit + scene update per dab: median %.2f ms\n", median(edit));
   std::printf("  axial render after a dab:    median %.2f ms\n", median(render));
-  std::printf("  stroke start (undo snapshot of the 78.6 MB layer): median %.1f ms\n", median(strokeStart));
+  std::printf("  stroke start, undo snapshot copied then (78.6 MB layer): median %.1f ms\n", median(strokeStart));
+  std::printf("  stroke start, snapshot prepared while idle:          median %.2f ms\n", median(prepared));
   std::printf("  dab total (edit + render):   median %.2f ms\n", median([&] {
                 std::vector<double> t(edit.size());
                 for (size_t i = 0; i < t.size(); ++i) t[i] = edit[i] + render[i];

@@ -31,6 +31,14 @@ void UndoStack::saveState(Node* node, const std::string& label) {
   if (own) endStep();
 }
 
+void UndoStack::saveState(Node* node, vtkSmartPointer<Node> snapshot, const std::string& label) {
+  if (!node || restoring_) return;
+  bool own = depth_ == 0;
+  if (own) beginStep(label);
+  record(node, scene_->contains(node), snapshot);
+  if (own) endStep();
+}
+
 void UndoStack::recordAdd(Node* node) {
   if (depth_ > 0 && !restoring_) record(node, false);
 }
@@ -39,13 +47,13 @@ void UndoStack::recordRemove(Node* node) {
   if (depth_ > 0 && !restoring_) record(node, true);
 }
 
-void UndoStack::record(Node* node, bool existed) {
+void UndoStack::record(Node* node, bool existed, vtkSmartPointer<Node> snapshot) {
   // The first snapshot in a step is the state before the step: keep it.
   const std::string& id = node->id();
   bool known = std::any_of(open_.entries.begin(), open_.entries.end(),
                            [&](const Entry& e) { return !id.empty() && e.id == id; });
   if (known) return;
-  open_.entries.push_back({id, existed ? node->clone() : nullptr});
+  open_.entries.push_back({id, existed ? (snapshot ? snapshot : node->clone()) : nullptr});
 }
 
 UndoStack::Step UndoStack::apply(const Step& step) {

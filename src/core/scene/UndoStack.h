@@ -26,6 +26,10 @@ public:
   /// Snapshot of `node` as it is now, unless already saved in the open step.
   /// Outside a step, opens and closes a step of its own.
   void saveState(Node* node, const std::string& label = "Edit");
+  /// The same with a snapshot made earlier by `node->clone()` while the node
+  /// was as it is now (the caller guarantees it), so that copying a large
+  /// node can happen while the user is idle rather than when an edit starts.
+  void saveState(Node* node, vtkSmartPointer<Node> snapshot, const std::string& label = "Edit");
 
   bool canUndo() const { return !undo_.empty(); }
   bool canRedo() const { return !redo_.empty(); }
@@ -51,7 +55,7 @@ private:
     std::vector<Entry> entries;
   };
 
-  void record(Node* node, bool existed);
+  void record(Node* node, bool existed, vtkSmartPointer<Node> snapshot = nullptr);
   Step apply(const Step& step);
   void notify();
 

@@ -80,11 +80,33 @@ void SegmentEditorLogic::continueStroke(const Vec3& lps) {
       return;
     }
     scene_->undoStack().beginStep(action_ == EditAction::Paint ? "Paint" : "Erase");
-    scene_->undoStack().saveState(node);
+    if (spare_ && spareKey_ == stateKey(*node) && spare_->id() == node->id())
+      scene_->undoStack().saveState(node, spare_);
+    else
+      scene_->undoStack().saveState(node);
+    spare_ = nullptr;
     stepOpen_ = true;
   }
   strokeChanged_ += dab(last_, lps, false).changed;
   last_ = lps;
+}
+
+std::string SegmentEditorLogic::stateKey(const SegmentationNode& node) {
+  std::string key = node.id() + ':' + std::to_string(const_cast<SegmentationNode&>(node).GetMTime());
+  for (int i = 0; i < node.layerCount(); ++i) key += ':' + std::to_string(node.layer(i)->GetMTime());
+  return key;
+}
+
+void SegmentEditorLogic::prepareSnapshot() {
+  SegmentationNode* node = segmentation();
+  if (!node || stroking_ || snapshotReady()) return;
+  spare_ = node->clone();
+  spareKey_ = stateKey(*node);
+}
+
+bool SegmentEditorLogic::snapshotReady() const {
+  SegmentationNode* node = segmentation();
+  return node && spare_ && spareKey_ == stateKey(*node);
 }
 
 size_t SegmentEditorLogic::endStroke() {

@@ -10,7 +10,10 @@
 #include <string>
 #include <vector>
 
+#include <vtkSmartPointer.h>
+
 #include "editing/SegmentEditing.h"
+#include "scene/Node.h"
 #include "scene/ImageGeometry.h"
 #include "segmentation/AnatomicalPostProcessing.h"
 #include "segmentation/Volume.h"
@@ -52,6 +55,12 @@ public:
   /// Ends the stroke; returns the voxels it changed.
   size_t endStroke();
   bool inStroke() const { return stroking_; }
+  /// Copies the target now for the undo step of the next stroke (a large
+  /// segmentation takes a noticeable time to copy): call when the user is
+  /// idle. A snapshot made stale by any later change is not used.
+  void prepareSnapshot();
+  bool snapshotReady() const;
+  void dropSnapshot() { spare_ = nullptr; }
 
   // --- one-shot tools ----------------------------------------------------------
   /// Scissors; returns the voxels changed (0: nothing, no undo step).
@@ -84,6 +93,8 @@ public:
 
 private:
   EditResult dab(const Vec3& from, const Vec3& to, bool dryRun);
+  /// Changes whenever the node or any of its layers changes.
+  static std::string stateKey(const SegmentationNode& node);
 
   Scene* scene_;
   std::string nodeID_, segmentId_;
@@ -94,6 +105,8 @@ private:
   EditAction action_ = EditAction::Paint;
   Vec3 last_{0, 0, 0}, normal_{0, 0, 1};
   size_t strokeChanged_ = 0;
+  vtkSmartPointer<Node> spare_; // prepared undo snapshot
+  std::string spareKey_;
 };
 
 } // namespace hepatica

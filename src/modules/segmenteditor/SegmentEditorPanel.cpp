@@ -49,6 +49,12 @@ SegmentEditorPanel::SegmentEditorPanel(SegmentEditorLogic* logic, ModuleContext*
   summaryTimer_->setSingleShot(true);
   summaryTimer_->setInterval(300); // counting voxels scans the grid: not at every dab
   connect(summaryTimer_, &QTimer::timeout, this, &SegmentEditorPanel::refreshSummary);
+  snapshotTimer_ = new QTimer(this);
+  snapshotTimer_->setSingleShot(true);
+  snapshotTimer_->setInterval(150);
+  connect(snapshotTimer_, &QTimer::timeout, this, [this] {
+    if (active_ && !logic_->inStroke()) logic_->prepareSnapshot();
+  });
 
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(buildTargetBox());
@@ -72,6 +78,7 @@ SegmentEditorPanel::SegmentEditorPanel(SegmentEditorLogic* logic, ModuleContext*
   connect(interactor_, &SliceEditInteractor::message, this, [this](const QString& m) { context_->showStatus(m); });
   connect(interactor_, &SliceEditInteractor::edited, this, [this](qulonglong n) {
     if (n) summaryTimer_->start();
+    prepareSnapshotSoon();
   });
   observer_ = std::make_unique<SceneObserver>(logic_->scene(), [this](unsigned long e, Node* n) { onSceneEvent(e, n); });
   undoTag_ = logic_->scene()->AddObserver(Scene::UndoStackChangedEvent, this, &SegmentEditorPanel::refreshUndo);
@@ -188,10 +195,20 @@ QWidget* SegmentEditorPanel::buildConstraintsBox() {
 }
 
 void SegmentEditorPanel::activate() {
+  active_ = true;
   if (ViewLayout* views = context_->views()) interactor_->attach(views->sliceViews());
+  prepareSnapshotSoon();
 }
 
-void SegmentEditorPanel::deactivate() { interactor_->detach(); }
+void SegmentEditorPanel::deactivate() {
+  active_ = false;
+  interactor_->detach();
+  logic_->dropSnapshot(); // a copy of the segmentation: no need to keep it elsewhere
+}
+
+void SegmentEditorPanel::prepareSnapshotSoon() {
+  if (active_) snapshotTimer_->start();
+}
 
 void SegmentEditorPanel::onSegmentationChanged() {
   SegmentationNode* seg = segmentation_->currentNode();
@@ -229,6 +246,7 @@ void SegmentEditorPanel::onSegmentChanged() {
   reapply_->setEnabled(ok);
   hint_->setText(ok ? QString() : tr("Load or create a segmentation to edit."));
   refreshSummary();
+  prepareSnapshotSoon();
 }
 
 void SegmentEditorPanel::onToolClicked(QToolButton* button) {
@@ -280,7 +298,10 @@ void SegmentEditorPanel::onSceneEvent(unsigned long event, Node* node) {
       same = segment_->itemData(i).toString().toStdString() == seg->segments()[i].id &&
              segment_->itemText(i).toStdString() == seg->segments()[i].name;
     if (!same) refillSegments();
-    if (!logic_->inStroke()) summaryTimer_->start();
+    if (!logic_->inStroke()) {
+      summaryTimer_->start();
+      prepareSnapshotSoon(); // undo/redo or another module changed it
+    }
   }
 }
 

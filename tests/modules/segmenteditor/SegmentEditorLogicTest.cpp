@@ -172,3 +172,29 @@ TEST_F(EditorLogic, ConstraintResultIsRefusedAfterConcurrentEdits) {
   logic.setTarget(nullptr, {});
   EXPECT_THROW(logic.prepareConstraints(ct, SegmentEditorLogic::defaultConstraints()), std::invalid_argument);
 }
+
+TEST_F(EditorLogic, PreparedSnapshotIsUsedOnlyWhileCurrent) {
+  logic.setBrushDiameterMM(8);
+  logic.prepareSnapshot();
+  EXPECT_TRUE(logic.snapshotReady());
+  logic.beginStroke(EditAction::Paint, {20, 20, 20}, {0, 0, 1});
+  const size_t first = logic.endStroke();
+  EXPECT_FALSE(logic.snapshotReady()); // used up by the stroke
+  scene->undoStack().undo();
+  EXPECT_EQ(count(), 0u);
+  scene->undoStack().redo();
+  EXPECT_EQ(count(), first);
+
+  // A snapshot made stale by a later edit is not used: undo goes back to
+  // the state just before the stroke, not to the stale copy.
+  logic.prepareSnapshot();
+  logic.cut({{30, 30, 20}, {50, 30, 20}, {50, 50, 20}, {30, 50, 20}}, {0, 0, 1}, PolygonRegion::Inside,
+            PolygonExtent::Slice, EditAction::Paint);
+  EXPECT_FALSE(logic.snapshotReady());
+  const size_t beforeStroke = count();
+  logic.beginStroke(EditAction::Paint, {60, 60, 20}, {0, 0, 1});
+  logic.endStroke();
+  EXPECT_GT(count(), beforeStroke);
+  scene->undoStack().undo();
+  EXPECT_EQ(count(), beforeStroke);
+}
