@@ -39,3 +39,9 @@ endif()
 add_executable(landmark_proposal_bench landmark_proposal_bench.cpp)
 target_link_libraries(landmark_proposal_bench PRIVATE hepatica_core)
 target_include_directories(landmark_proposal_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+
+# Hepatectomy planning: segments, skeletons, surface paths (resection engineer; docs/resection.md).
+add_executable(hepatica_bench_resection resection_bench.cpp)
+target_link_libraries(hepatica_bench_resection PRIVATE hepatica_core benchmark::benchmark)
+target_include_directories(hepatica_bench_resection PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(hepatica_bench_resection PRIVATE HEPATICA_SHARED_DATA_DIR="${HEPATICA_SHARED_DATA_DIR}")

@@ -320,8 +320,14 @@ FunctionalSegments computeFunctionalSegments(const PlacedMask& liver, const Port
     const std::vector<int> feeds = portalFeeds(portal, f, options.coherentSubtreeFraction);
     std::vector<float> dist(m.size(), std::numeric_limits<float>::infinity());
     Mask reached(m.nx, m.ny, m.nz, m.spacing, 0);
-    using Item = std::pair<float, size_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+    // Dial's bucket queue (bucket width = the shortest step): settles voxels in
+    // distance order up to one step, several times faster than a binary heap.
+    const float width = float(std::min({m.spacing[0], m.spacing[1], m.spacing[2]}));
+    const size_t nb = size_t(std::ceil(std::sqrt(m.spacing[0] * m.spacing[0] + m.spacing[1] * m.spacing[1] +
+                                                 m.spacing[2] * m.spacing[2]) / width)) + 2;
+    std::vector<std::vector<size_t>> buckets(nb);
+    size_t queued = 0;
+    auto push = [&](float d, size_t w) { buckets[size_t(d / width) % nb].push_back(w), ++queued; };
     // A sector whose two segments are not both fed keeps the planar split there
     // (one branch would otherwise flood the whole sector).
     std::array<int, 9> fed{};
@@ -341,7 +347,7 @@ FunctionalSegments computeFunctionalSegments(const PlacedMask& liver, const Port
       if (!m.contains(i, j, k)) continue;
       const size_t w = m.index(i, j, k);
       if (!m.data[w] || sector[w] != uint8_t(sectorOfSegment(feeds[v]))) continue;
-      if (dist[w] > 0) dist[w] = 0, label.data[w] = uint8_t(feeds[v]), queue.push({0.f, w});
+      if (dist[w] > 0) dist[w] = 0, label.data[w] = uint8_t(feeds[v]), push(0.f, w);
     }
     struct Step { long off; int dx, dy, dz; float len; };
     std::vector<Step> steps;
@@ -352,11 +358,18 @@ FunctionalSegments computeFunctionalSegments(const PlacedMask& liver, const Port
             steps.push_back({(long(dz) * m.ny + dy) * m.nx + dx, dx, dy, dz,
                              float(std::sqrt(std::pow(dx * m.spacing[0], 2) + std::pow(dy * m.spacing[1], 2) +
                                              std::pow(dz * m.spacing[2], 2)))});
-    size_t settled = 0;
-    while (!queue.empty()) {
-      auto [d, v] = queue.top();
-      queue.pop();
-      if (reached.data[v] || d > dist[v]) continue;
+    size_t settled = 0, current = 0;
+    while (queued > 0) {
+      std::vector<size_t>& bucket = buckets[current % nb];
+      if (bucket.empty()) {
+        ++current;
+        continue;
+      }
+      const size_t v = bucket.back();
+      bucket.pop_back();
+      --queued;
+      const float d = dist[v];
+      if (reached.data[v]) continue;
       reached.data[v] = 1;
       if (++settled % 262144 == 0) progress.report(0.3 + 0.6 * double(settled) / double(m.size()));
       const int x = int(v % m.nx), y = int((v / m.nx) % m.ny), z = int(v / m.sliceSize());
@@ -365,7 +378,7 @@ FunctionalSegments computeFunctionalSegments(const PlacedMask& liver, const Port
         const size_t w = size_t(long(v) + s.off);
         if (!m.data[w] || reached.data[w] || sector[w] != sector[v]) continue;
         const float nd = d + s.len;
-        if (nd < dist[w]) dist[w] = nd, label.data[w] = label.data[v], queue.push({nd, w});
+        if (nd < dist[w]) dist[w] = nd, label.data[w] = label.data[v], push(nd, w);
       }
     }
     for (size_t v = 0; v < m.size(); ++v)

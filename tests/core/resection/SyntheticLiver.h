@@ -56,9 +56,10 @@ inline Vec3 atAngle(const Vec3& axis, double phi, double r, double z) {
   return {axis[0] - std::sin(phi) * r, axis[1] + std::cos(phi) * r, z};
 }
 
-inline SyntheticLiver makeSyntheticLiver(double spacing = 2.0) {
+/// The synthetic liver on any grid covering x in [-100, 100], y in [-70, 70], z in [-90, 70] mm.
+inline SyntheticLiver makeSyntheticLiverOn(const PlacedMask& grid) {
   SyntheticLiver s;
-  s.liver = gridCovering({-100, 100, -70, 70, -90, 70}, spacing, 2 * spacing);
+  s.liver = grid;
   for (int k = 0; k < s.liver.mask.nz; ++k)
     for (int j = 0; j < s.liver.mask.ny; ++j)
       for (int i = 0; i < s.liver.mask.nx; ++i) {
@@ -87,6 +88,10 @@ inline SyntheticLiver makeSyntheticLiver(double spacing = 2.0) {
   s.portalTubes.push_back({left, atAngle(c, 5.0, 55, -35), 2.5});           // III
   rasterise(s.portalTubes, s.liver, s.portal);
   return s;
+}
+
+inline SyntheticLiver makeSyntheticLiver(double spacing = 2.0) {
+  return makeSyntheticLiverOn(gridCovering({-100, 100, -70, 70, -90, 70}, spacing, 2 * spacing));
 }
 
 } // namespace hepatica::test
