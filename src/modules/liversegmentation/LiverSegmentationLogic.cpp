@@ -275,59 +275,68 @@ SegmentationOutputs LiverSegmentationLogic::applyStep(VolumeNode* ct, const Segm
                                                       const LiverSegmentationResult& r, const std::string& visibleMap) {
   SegmentationOutputs out;
   UndoStep step(scene_, kStepLabel);
-  bool created = false;
-
-  out.segmentation = reuseOrAdd<SegmentationNode>(in.ctID, kSegmentation, "Liver segmentation", step, created);
-  // The surface model stands for the segment in 3D (set before the content
-  // so that the 3D view does not extract a surface of its own first).
-  auto* segDisplay = SegmentationDisplayNode::SafeDownCast(out.segmentation->displayNode());
-  if (segDisplay && segDisplay->visible3D() != !r.surface) {
-    step.save(segDisplay);
-    segDisplay->setVisible3D(!r.surface);
-  }
-  {
-    vtkSmartPointer<SegmentationNode> fresh = liverSegmentationNode(*ct, r.mask, "Liver");
-    ModifyScope batch(out.segmentation);
-    out.segmentation->setContent({fresh->layer(0)}, fresh->segments(), ct->geometry());
-    out.segmentation->setReference(role::SegmentationOf, in.ctID);
-    out.segmentation->setAttribute("LiverSegmentation.Seeds", in.seedsID);
-  }
-
-  if (r.surface) {
-    out.surface = reuseOrAdd<ModelNode>(in.ctID, kSurface, "Liver surface", step, created);
-    out.surface->setPolyData(r.surface);
-    out.surface->setReference(role::ReferenceVolume, in.ctID);
-    if (created)
-      if (auto* d = out.surface->modelDisplay()) {
-        d->setColor(Color{0.86, 0.46, 0.2});
-        d->setSliceIntersectionVisible(false); // the segmentation outlines it already
-      }
-  } else {
-    removeResult(in.ctID, kSurface);
-  }
-
-  const bool maps = in.params.keepIntermediateMaps;
-  static const Volume<float> none;
-  out.probability = putMap(*ct, maps ? r.probability : none, r.voi, kProbability, "Liver seed probability", "hot", step);
-  out.mrl = putMap(*ct, maps ? r.mrl : none, r.voi, kMRL, "Liver MRL", "viridis", step);
-  out.anisotropy = putMap(*ct, maps ? r.anisotropy : none, r.voi, kAnisotropy, "Liver anisotropy g", "rainbow", step);
-  if (maps && r.graphCut.size()) {
-    out.graphCut = reuseOrAdd<SegmentationNode>(in.ctID, kGraphCut, "Liver graph cut", step, created);
-    if (created)
-      if (auto* d = SegmentationDisplayNode::SafeDownCast(out.graphCut->displayNode())) {
-        ModifyScope batch(d);
-        d->setFill2D(false); // outlines over the final result's fill
-        d->setVisible3D(false);
-        d->setVisible(false);
-      }
-    ModifyScope batch(out.graphCut);
-    setMaskContent(*out.graphCut, r.graphCut, voiGeometry(*ct, r.voi), "Graph cut", Color{0.1, 0.8, 0.9});
-    out.graphCut->setReference(role::SegmentationOf, in.ctID);
-  } else {
-    removeResult(in.ctID, kGraphCut);
-  }
+  // Maps first: slice views draw translucent layers in the order the nodes
+  // were added, and a map added after the segmentation would hide under its fill.
+  putMaps(*ct, in.params.keepIntermediateMaps, r, out, step);
+  putSegmentation(*ct, in, r, out, step);
+  putSurface(*ct, r, out, step);
   showMap(in.ctID, visibleMap);
   return out;
+}
+
+void LiverSegmentationLogic::putSegmentation(const VolumeNode& ct, const SegmentationInputs& in,
+                                             const LiverSegmentationResult& r, SegmentationOutputs& out,
+                                             UndoStep& step) {
+  bool created = false;
+  out.segmentation = reuseOrAdd<SegmentationNode>(ct.id(), kSegmentation, "Liver segmentation", step, created);
+  // The surface model stands for the segment in 3D (set before the content
+  // so that the 3D view does not extract a surface of its own first).
+  auto* d = SegmentationDisplayNode::SafeDownCast(out.segmentation->displayNode());
+  if (d && d->visible3D() != !r.surface) {
+    step.save(d);
+    d->setVisible3D(!r.surface);
+  }
+  vtkSmartPointer<SegmentationNode> fresh = liverSegmentationNode(ct, r.mask, "Liver");
+  ModifyScope batch(out.segmentation);
+  out.segmentation->setContent({fresh->layer(0)}, fresh->segments(), ct.geometry());
+  out.segmentation->setReference(role::SegmentationOf, ct.id());
+  out.segmentation->setAttribute("LiverSegmentation.Seeds", in.seedsID);
+}
+
+void LiverSegmentationLogic::putSurface(const VolumeNode& ct, const LiverSegmentationResult& r,
+                                        SegmentationOutputs& out, UndoStep& step) {
+  if (!r.surface) return removeResult(ct.id(), kSurface);
+  bool created = false;
+  out.surface = reuseOrAdd<ModelNode>(ct.id(), kSurface, "Liver surface", step, created);
+  if (created)
+    if (auto* d = out.surface->modelDisplay()) {
+      ModifyScope batch(d);
+      d->setColor(Color{0.86, 0.46, 0.2});
+      d->setSliceIntersectionVisible(false); // the segmentation outlines it already
+    }
+  out.surface->setPolyData(r.surface);
+  out.surface->setReference(role::ReferenceVolume, ct.id());
+}
+
+void LiverSegmentationLogic::putMaps(const VolumeNode& ct, bool keep, const LiverSegmentationResult& r,
+                                     SegmentationOutputs& out, UndoStep& step) {
+  static const Volume<float> none;
+  out.probability = putMap(ct, keep ? r.probability : none, r.voi, kProbability, "Liver seed probability", "hot", step);
+  out.mrl = putMap(ct, keep ? r.mrl : none, r.voi, kMRL, "Liver MRL", "viridis", step);
+  out.anisotropy = putMap(ct, keep ? r.anisotropy : none, r.voi, kAnisotropy, "Liver anisotropy g", "rainbow", step);
+  if (!keep || r.graphCut.size() == 0) return removeResult(ct.id(), kGraphCut);
+  bool created = false;
+  out.graphCut = reuseOrAdd<SegmentationNode>(ct.id(), kGraphCut, "Liver graph cut", step, created);
+  if (created)
+    if (auto* d = SegmentationDisplayNode::SafeDownCast(out.graphCut->displayNode())) {
+      ModifyScope batch(d);
+      d->setFill2D(false); // outlines over the final result's fill
+      d->setVisible3D(false);
+      d->setVisible(false);
+    }
+  ModifyScope batch(out.graphCut);
+  setMaskContent(*out.graphCut, r.graphCut, voiGeometry(ct, r.voi), "Graph cut", Color{0.1, 0.8, 0.9});
+  out.graphCut->setReference(role::SegmentationOf, ct.id());
 }
 
 bool LiverSegmentationLogic::showMap(const std::string& ctID, const std::string& kind) {

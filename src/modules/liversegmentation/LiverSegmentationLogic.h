@@ -117,6 +117,11 @@ private:
                                 const std::string& visibleMap);
   template <class T> T* reuseOrAdd(const std::string& ctID, const std::string& kind, const std::string& name,
                                   UndoStep& step, bool& created);
+  void putSegmentation(const VolumeNode& ct, const SegmentationInputs& in, const LiverSegmentationResult& r,
+                       SegmentationOutputs& out, UndoStep& step);
+  void putSurface(const VolumeNode& ct, const LiverSegmentationResult& r, SegmentationOutputs& out, UndoStep& step);
+  void putMaps(const VolumeNode& ct, bool keep, const LiverSegmentationResult& r, SegmentationOutputs& out,
+               UndoStep& step);
   void removeResult(const std::string& ctID, const std::string& kind);
   VolumeNode* putMap(const VolumeNode& ct, const Volume<float>& map, const Box& voi, const std::string& kind,
                      const std::string& name, const std::string& colorMap, UndoStep& step);

@@ -5,7 +5,10 @@
 #include <iostream>
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
+#include <QCursor>
+#include <QImage>
 #include <QLabel>
 #include <QPushButton>
 #include <QTableWidget>
@@ -16,6 +19,7 @@
 #include "LiverSegmentationLogic.h"
 #include "SeedsLogic.h"
 #include "evaluation/SegmentationMetrics.h"
+#include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
@@ -110,6 +114,21 @@ TEST(LiverSegmentationGui, ClickTwoSeedsRunAndGetTheLiverAndItsSurface) {
   scene->undoStack().undo();
   EXPECT_EQ(seeds->point(1).position, before);
 
+  // Delete over a seed in the view removes it (a third seed, then gone).
+  const QPoint spare = axial->lpsToWidget(seeds->point(1).position).toPoint() + QPoint(12, 0);
+  QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, spare);
+  ASSERT_EQ(seeds->pointCount(), 3);
+  QCursor::setPos(axial->mapToGlobal(spare));
+  QCoreApplication::processEvents();
+  if (axial->mapFromGlobal(QCursor::pos()) == spare) { // the X server moved the pointer
+    QTest::keyClick(axial, Qt::Key_Delete);
+    EXPECT_EQ(seeds->pointCount(), 2);
+  } else {
+    std::cout << "pointer could not be moved: Delete-key step skipped\n";
+    seeds->removePoint(2);
+  }
+  EXPECT_EQ(seeds->point(1).position, before);
+
   // Liver Segmentation: the new list is chosen; Run.
   window.selectModule("Liver Segmentation");
   QCoreApplication::processEvents();
@@ -117,6 +136,9 @@ TEST(LiverSegmentationGui, ClickTwoSeedsRunAndGetTheLiverAndItsSurface) {
   EXPECT_FALSE(place->isChecked()); // leaving Seeds ends place mode
   EXPECT_EQ(child<QComboBox>(window, "seedsCombo")->currentText().toStdString(), seeds->name());
   EXPECT_EQ(child<QComboBox>(window, "presetCombo")->currentText(), "best");
+  child<QCheckBox>(window, "keepMapsCheck")->setChecked(true);
+  auto* overlay = child<QComboBox>(window, "overlayCombo");
+  EXPECT_EQ(overlay->currentData().toString(), LiverSegmentationLogic::kMRL);
   const auto t0 = std::chrono::steady_clock::now();
   child<QPushButton>(window, "runButton")->click();
   ASSERT_TRUE(window.tasks()->busy());
@@ -143,6 +165,34 @@ TEST(LiverSegmentationGui, ClickTwoSeedsRunAndGetTheLiverAndItsSurface) {
   std::cout << "demo phantom in the GUI: Run -> result " << seconds << " s (panel: "
             << child<QLabel>(window, "resultSummary")->text().toStdString() << "), VOE " << voe << " %\n";
   RecordProperty("RunToResultSeconds", std::to_string(seconds));
+
+  // The chosen map is drawn over the CT; "None" takes it away.
+  auto* mrl = VolumeNode::SafeDownCast(result(scene, LiverSegmentationLogic::kMRL));
+  ASSERT_NE(mrl, nullptr);
+  EXPECT_TRUE(mrl->displayNode()->visible());
+  for (const char* kind : {LiverSegmentationLogic::kProbability, LiverSegmentationLogic::kAnisotropy,
+                           LiverSegmentationLogic::kGraphCut})
+    EXPECT_FALSE(DisplayableNode::SafeDownCast(result(scene, kind))->displayNode()->visible()) << kind;
+  // (The ground truth, added before the map, would cover it: hidden here.)
+  truth->displayNode()->setVisible(false);
+  axial->jumpTo(seeds->point(0).position);
+  axial->renderNow();
+  const QImage withMap = axial->grabFramebuffer();
+  overlay->setCurrentIndex(overlay->findData(QString()));
+  EXPECT_FALSE(mrl->displayNode()->visible());
+  axial->renderNow();
+  const QImage without = axial->grabFramebuffer();
+  if (!qEnvironmentVariableIsEmpty("HEPATICA_SAVE_IMAGES")) {
+    withMap.save(qEnvironmentVariable("HEPATICA_SAVE_IMAGES") + "/liverseg-mrl.png");
+    without.save(qEnvironmentVariable("HEPATICA_SAVE_IMAGES") + "/liverseg-none.png");
+  }
+  // Beside the seed (its glyph is drawn the same either way), in the liver.
+  const QPoint in = (axial->lpsToWidget(seeds->point(0).position).toPoint() + QPoint(-20, 0)) *
+                    withMap.devicePixelRatio();
+  double mrlAtSeed = -1;
+  mrl->valueAt(seeds->point(0).position, mrlAtSeed);
+  EXPECT_NE(withMap.pixel(in), without.pixel(in)) << "the MRL overlay changes nothing in the liver; MRL there "
+                                                  << mrlAtSeed;
 
   // Cancel right after Run: the scene stays as it was.
   const size_t nodes = scene->nodeCount(), steps = scene->undoStack().size();
