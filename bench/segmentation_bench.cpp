@@ -3,7 +3,9 @@
 // Speed (Google Benchmark; a 512x512x200 phantom at 0.7x0.7x1.5 mm, 2 threads):
 //   build-seg/bin/hepatica_bench_segmentation --benchmark_filter=BM_
 // Accuracy on phantoms (paper preset vs best, 2D vs 3D cut) as a markdown table:
-//   build-seg/bin/hepatica_bench_segmentation --accuracy [--quick]
+//   build-seg/bin/hepatica_bench_segmentation --accuracy [--quick] [--explain]
+// (--explain: after each row, its false positives / negatives by phantom organ
+//  and the slice runs that hold them)
 // Real CT (TotalSegmentator examples; liver = label 5; seeds placed automatically
 // at the two deepest points of the reference liver):
 //   build-seg/bin/hepatica_bench_segmentation --totalseg ../shared/data/totalseg-ct
@@ -46,13 +48,15 @@ struct Case {
   Vec3 spacing{0.75, 0.75, 2.0};
 };
 
+bool explainErrors = false;  // --explain: per-organ false positives / negatives of every run
+
 Phantom makePhantom(const Case& c) {
   PhantomOptions o;
   o.seed = c.seed;
   o.noiseSigma = c.noise;
   o.size = c.size;
   o.spacing = c.spacing;
-  o.organMap = false;
+  o.organMap = explainErrors;  // only an extra output: the CT and label are the same
   return generatePhantom(o);
 }
 
@@ -201,13 +205,64 @@ std::vector<Variant> variants(const char* only) {
   v.push_back({"first version (best before this round)", first});
   if (paramsFile) v.push_back({std::string("best + ") + paramsFile, withParams(best, paramsFile)});
   if (only) {
+    // An exact name selects that variant alone ("best"), else every name containing it.
     std::vector<Variant> o;
     for (auto& x : v)
-      if (x.name.find(only) != std::string::npos) o.push_back(x);
+      if (x.name == only) o.push_back(x);
+    if (o.empty())
+      for (auto& x : v)
+        if (x.name.find(only) != std::string::npos) o.push_back(x);
     return o;
   }
   for (auto& x : v) x.p.computeSurface = false;
   return v;
+}
+
+// False positives / negatives of `seg` against `ref` attributed to the
+// phantom's organ map, largest first ("FP 42k: stomach 11k, ...").
+std::string organBreakdown(const Mask& seg, const Mask& ref, const uint8_t* organ) {
+  std::map<int, size_t> fp, fn;
+  size_t nfp = 0, nfn = 0;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    if (seg.data[i] && !ref.data[i]) ++fp[organ[i]], ++nfp;
+    if (!seg.data[i] && ref.data[i]) ++fn[organ[i]], ++nfn;
+  }
+  auto list = [](const std::map<int, size_t>& m) {
+    std::vector<std::pair<size_t, int>> v;
+    for (const auto& [k, n] : m) v.push_back({n, k});
+    std::sort(v.rbegin(), v.rend());
+    std::string s;
+    for (const auto& [n, k] : v)
+      if (n >= 100) s += " " + std::string(phantom::organName(phantom::Organ(k))) + " " + std::to_string(n);
+    return s;
+  };
+  return "FP " + std::to_string(nfp) + ":" + list(fp) + "; FN " + std::to_string(nfn) + ":" + list(fn);
+}
+
+// The same for the slices: runs of consecutive slices with > 500 FN or FP
+// voxels ("FN z 67-84 (65k)"), which shows per-slice cuts at a glance.
+std::string sliceRuns(const Mask& seg, const Mask& ref) {
+  std::string out;
+  for (int kind = 0; kind < 2; ++kind) {
+    int start = -1;
+    size_t sum = 0;
+    for (int z = 0; z <= ref.nz; ++z) {
+      size_t n = 0;
+      if (z < ref.nz)
+        for (size_t i = z * ref.sliceSize(); i < (z + 1) * ref.sliceSize(); ++i)
+          n += kind == 0 ? (seg.data[i] && !ref.data[i]) : (!seg.data[i] && ref.data[i]);
+      if (n > 500) {
+        if (start < 0) start = z, sum = 0;
+        sum += n;
+      } else if (start >= 0) {
+        if (sum > 5000)
+          out += std::string(kind == 0 ? " FP" : " FN") + " z " + std::to_string(start) + "-" + std::to_string(z - 1) +
+                 " (" + std::to_string(sum / 1000) + "k)";
+        start = -1;
+      }
+    }
+  }
+  return out;
 }
 
 int accuracy(bool quick, const char* only) {
@@ -249,6 +304,10 @@ int accuracy(bool quick, const char* only) {
       std::printf("| %s | %llu | %.0f | %.0f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f |\n", vs[k].name.c_str(),
                   (unsigned long long)c.seed, c.noise, c.sliceMM, m.voe, m.rvd, m.asd, m.rmsd, m.msd, m.scores.total,
                   r.seconds);
+      if (explainErrors && ph.organs)
+        std::printf("    explain: %s;%s\n",
+                    organBreakdown(r.mask, ref, static_cast<const uint8_t*>(ph.organs->layer(0)->GetScalarPointer())).c_str(),
+                    sliceRuns(r.mask, ref).c_str());
       std::fflush(stdout);
     }
   }
@@ -453,6 +512,7 @@ int main(int argc, char** argv) {
   const char* only = nullptr;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--quick")) quick = true;
+    if (!std::strcmp(argv[i], "--explain")) explainErrors = true;
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[i + 1];
     if (!std::strcmp(argv[i], "--params") && i + 1 < argc) paramsFile = argv[i + 1];
   }

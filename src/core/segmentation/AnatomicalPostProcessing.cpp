@@ -132,6 +132,39 @@ double overlapWithPrevious(const cv::Mat& comp, const std::vector<cv::Point>& si
 // the smaller side (the paper). With one: the side the previous slice does
 // not hold (new tissue beyond a neck is a neighbouring organ; a lobe that
 // was liver one slice away stays liver, whatever its size).
+// Median CT number of the object pixels of `side` within `disc` (NaN when
+// fewer than 20 pixels).
+double sideMedian(const cv::Mat& comp, const std::vector<cv::Point>& side, const cv::Mat& disc, const cv::Mat& ct) {
+  cv::Mat m = cv::Mat::zeros(comp.size(), CV_8U);
+  cv::fillPoly(m, std::vector<std::vector<cv::Point>>{side}, cv::Scalar(1));
+  m &= comp;
+  m &= disc;
+  std::vector<float> v;
+  for (int y = 0; y < m.rows; ++y) {
+    const uint8_t* r = m.ptr<uint8_t>(y);
+    const float* c = ct.ptr<float>(y);
+    for (int x = 0; x < m.cols; ++x)
+      if (r[x]) v.push_back(c[x]);
+  }
+  if (v.size() < 20) return std::nan("");
+  auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// Our addition: the two sides of a neck are the same tissue when their
+// median CT numbers near the neck (a disc of sameTissueRadiusMM around the
+// chord's middle) differ by less than sameTissueHU: a lobe, not a
+// neighbouring organ of another CT number (spleen, IVC, stomach wall).
+bool sameTissue(const cv::Mat& comp, const std::array<std::vector<cv::Point>, 2>& sides, cv::Point a, cv::Point b,
+                const cv::Mat& ct, const PostProcessingParameters& p, double pixelMM) {
+  cv::Mat disc = cv::Mat::zeros(comp.size(), CV_8U);
+  const int r = std::max(3, int(std::lround(p.sameTissueRadiusMM / pixelMM)));
+  cv::circle(disc, (a + b) / 2, r, cv::Scalar(1), cv::FILLED);
+  const double m0 = sideMedian(comp, sides[0], disc, ct), m1 = sideMedian(comp, sides[1], disc, ct);
+  return std::isfinite(m0) && std::isfinite(m1) && std::fabs(m0 - m1) < p.sameTissueHU;
+}
+
 int sideToErase(const cv::Mat& comp, const std::array<std::vector<cv::Point>, 2>& sides, const cv::Mat* previous,
                 const cv::Mat* protect, const PostProcessingParameters& p) {
   int s = std::fabs(cv::contourArea(sides[0])) < std::fabs(cv::contourArea(sides[1])) ? 0 : 1;
@@ -143,7 +176,17 @@ int sideToErase(const cv::Mat& comp, const std::array<std::vector<cv::Point>, 2>
   }
   // A side with a seed is liver: it vetoes the cut (it never flips the side,
   // so a seed in a small lobe cannot make the main part go).
-  if (protect && overlapWithPrevious(comp, sides[size_t(s)], *protect) > 0) return -1;
+  if (protect) {
+    // 1 = a seed: any pixel vetoes; 2 = the seeds' 3D region (organ
+    // separation): vetoes when it holds most of the side.
+    cv::Mat m = cv::Mat::zeros(comp.size(), CV_8U);
+    cv::fillPoly(m, std::vector<std::vector<cv::Point>>{sides[size_t(s)]}, cv::Scalar(1));
+    m &= comp;
+    const int area = cv::countNonZero(m);
+    const int seed = cv::countNonZero(m & (*protect == 1));
+    const int region = cv::countNonZero(m & (*protect != 0));
+    if (seed > 0 || (area > 0 && region > p.regionProtectFraction * area)) return -1;
+  }
   return s;
 }
 
@@ -175,7 +218,8 @@ void eraseSide(cv::Mat& comp, const std::vector<cv::Point>& nodule, cv::Point a,
 }
 
 // One cut on one component's mask (CV_8U 0/1).
-bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p, const cv::Mat* previous, const cv::Mat* protect) {
+bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p, const cv::Mat* previous, const cv::Mat* protect,
+             const cv::Mat* ct, double pixelMM) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(comp.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   if (contours.empty()) return false;
@@ -192,6 +236,9 @@ bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p, const cv::Mat* pr
     const auto sides = chordSides(poly, cands[k].i, cands[k].j);
     const int s = sideToErase(comp, sides, previous, protect, p);
     if (s < 0) continue;
+    if (ct && p.sameTissueHU > 0 &&
+        sameTissue(comp, sides, poly[size_t(cands[k].i)], poly[size_t(cands[k].j)], *ct, p, pixelMM))
+      continue;
     eraseSide(comp, sides[size_t(s)], poly[size_t(cands[k].i)], poly[size_t(cands[k].j)], previous);
     return true;
   }
@@ -199,9 +246,10 @@ bool cutOnce(cv::Mat& comp, const PostProcessingParameters& p, const cv::Mat* pr
 }
 
 int removeBottlenecksImpl(uint8_t* data, int nx, int ny, const PostProcessingParameters& p, const uint8_t* prev,
-                          const uint8_t* prot) {
+                          const uint8_t* prot, const float* ctSlice, double pixelMM) {
   cv::Mat slice(ny, nx, CV_8U, data);
-  cv::Mat previous, protect;
+  cv::Mat previous, protect, ct;
+  if (ctSlice) ct = cv::Mat(ny, nx, CV_32F, const_cast<float*>(ctSlice));
   if (prev) previous = cv::Mat(ny, nx, CV_8U, const_cast<uint8_t*>(prev));
   if (prot) protect = cv::Mat(ny, nx, CV_8U, const_cast<uint8_t*>(prot));
   cv::Mat labels, stats, centroids;
@@ -215,7 +263,8 @@ int removeBottlenecksImpl(uint8_t* data, int nx, int ny, const PostProcessingPar
     // Small components cannot have a 60-pixel neck pair: skip the search.
     const double perimeterBound = 2.0 * (stats.at<int>(l, cv::CC_STAT_WIDTH) + stats.at<int>(l, cv::CC_STAT_HEIGHT));
     for (int k = 0; k < p.maxCutsPerContour && perimeterBound >= 2 * p.minArcPixels; ++k) {
-      if (!cutOnce(comp, p, prev ? &previous : nullptr, prot ? &protect : nullptr)) break;
+      if (!cutOnce(comp, p, prev ? &previous : nullptr, prot ? &protect : nullptr, ctSlice ? &ct : nullptr, pixelMM))
+        break;
       ++cuts;
     }
     result |= comp;
@@ -226,8 +275,8 @@ int removeBottlenecksImpl(uint8_t* data, int nx, int ny, const PostProcessingPar
 } // namespace
 
 int removeBottlenecks(uint8_t* data, int nx, int ny, const PostProcessingParameters& p, const uint8_t* previous,
-                      const uint8_t* protect) {
-  return removeBottlenecksImpl(data, nx, ny, p, previous, protect);
+                      const uint8_t* protect, const float* ct, double pixelMM) {
+  return removeBottlenecksImpl(data, nx, ny, p, previous, protect, ct, pixelMM);
 }
 
 void fillHolesSlice(uint8_t* data, int nx, int ny, double maxHolePixels, const float* ct, double openMinPixels,
@@ -407,21 +456,29 @@ int consistencyStart(const Mask& mask, const Mask& seeds) {
 } // namespace
 
 void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads,
-                             const std::vector<std::array<int, 3>>* seeds) {
-  const Mask protect = seedMask(mask, seeds, p.seedProtectionMM);
+                             const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion,
+                             const Volume<float>* ct) {
+  const bool useCt = ct && ct->sameGrid(mask) && p.sameTissueHU > 0;
+  auto cts = [&](int z) { return useCt ? ct->slice(z) : nullptr; };
+  const double px = mask.spacing[0];
+  Mask protect = seedMask(mask, seeds, p.seedProtectionMM);
+  if (liverRegion && liverRegion->sameGrid(mask))
+    for (size_t i = 0; i < protect.size(); ++i)
+      if (!protect.data[i] && liverRegion->data[i]) protect.data[i] = 2;
   auto prot = [&](int z) { return hasAny(protect.slice(z), protect.sliceSize()) ? protect.slice(z) : nullptr; };
   if (!p.sliceConsistency) {
-    parallelFor(0, mask.nz, threads, [&](int z) { removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, nullptr, prot(z)); });
+    parallelFor(0, mask.nz, threads,
+                [&](int z) { removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, nullptr, prot(z), cts(z), px); });
     return;
   }
   const int start = consistencyStart(mask, protect);
   if (start < 0) return;
-  removeBottlenecks(mask.slice(start), mask.nx, mask.ny, p, nullptr, prot(start));
+  removeBottlenecks(mask.slice(start), mask.nx, mask.ny, p, nullptr, prot(start), cts(start), px);
   // The two directions are independent: one thread each.
   parallelFor(0, 2, threads, [&](int dir) {
     const int step = dir == 0 ? -1 : 1;
     for (int z = start + step; z >= 0 && z < mask.nz; z += step)
-      removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, mask.slice(z - step), prot(z));
+      removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, mask.slice(z - step), prot(z), cts(z), px);
   });
 }
 
@@ -472,10 +529,10 @@ void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads,
 }
 
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
-                              const std::vector<std::array<int, 3>>* seeds) {
+                              const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion) {
   if (p.bottleneck) {
     const Mask before = p.restoreOverlap > 0 ? mask : Mask();
-    removeBottlenecksVolume(mask, p, threads, seeds);
+    removeBottlenecksVolume(mask, p, threads, seeds, liverRegion, ct);
     if (p.restoreOverlap > 0) restoreConsistentPieces(mask, before, p.restoreOverlap);
   }
   if (p.fillHoles) fillHolesVolume(mask, p, threads, ct);

@@ -59,6 +59,16 @@ struct PostProcessingParameters {
   /// seed's (x, y): a seed clicked inside a lobe keeps that lobe nearby too.
   /// 0 = the seed's slice only; < 0 = seeds do not protect (the paper).
   double seedProtectionMM = -1;
+  /// With the seeds' 3D region of the organ separation (liverRegion below):
+  /// a cut is vetoed when more than this fraction of the side it would
+  /// erase lies in that region (our addition; > 1 = the region never vetoes).
+  double regionProtectFraction = 0.5;
+  /// Our addition: a cut is vetoed when the median CT numbers of its two
+  /// sides near the neck (within sameTissueRadiusMM of the chord's middle)
+  /// differ by less than this (HU): the same tissue on both sides is a lobe,
+  /// not a neighbouring organ. 0 = off (the paper). Needs the CT.
+  double sameTissueHU = 0;
+  double sameTissueRadiusMM = 20;
 };
 
 /// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
@@ -75,8 +85,11 @@ bool findBottleneck(const Polygon& poly, const PostProcessingParameters& p, int&
 /// Returns the number of cuts. With `previous` (the processed neighbouring
 /// slice, same size) the side to erase is chosen by overlap with it.
 /// With `protect` (same size) a side holding a protected pixel (a seed) is never erased.
+/// With `ct` (the slice's CT, same size; pixelMM its in-plane spacing) the
+/// sameTissueHU rule applies.
 int removeBottlenecks(uint8_t* slice, int nx, int ny, const PostProcessingParameters& p,
-                      const uint8_t* previous = nullptr, const uint8_t* protect = nullptr);
+                      const uint8_t* previous = nullptr, const uint8_t* protect = nullptr,
+                      const float* ct = nullptr, double pixelMM = 1.0);
 
 /// Fills the holes of every 8-connected component of a binary slice (in
 /// place); with maxHolePixels > 0 only holes up to that many pixels. With
@@ -97,14 +110,18 @@ size_t keepLargestComponent(Mask& mask);
 /// constraint, the largest component. Slices run in parallel.
 /// `ct` (same grid, may be null) is needed for openHoleMinAreaMM2.
 /// `seeds` (voxel indices on the mask's grid, may be null) are never cut off.
+/// `liverRegion` (same grid, may be null): the seeds' 3D region of the organ
+/// separation; cuts that would erase mostly that region are vetoed.
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads = 2,
                               const Volume<float>* ct = nullptr,
-                              const std::vector<std::array<int, 3>>* seeds = nullptr);
+                              const std::vector<std::array<int, 3>>* seeds = nullptr,
+                              const Mask* liverRegion = nullptr);
 
 /// Bottleneck removal over all slices (in parallel, or outward from the
 /// seed slice of largest area with sliceConsistency); seeds are never cut off.
 void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads = 2,
-                             const std::vector<std::array<int, 3>>* seeds = nullptr);
+                             const std::vector<std::array<int, 3>>* seeds = nullptr,
+                             const Mask* liverRegion = nullptr, const Volume<float>* ct = nullptr);
 
 /// The restoration of restoreOverlap: `before` is the mask before the cuts.
 void restoreConsistentPieces(Mask& mask, const Mask& before, double overlap);

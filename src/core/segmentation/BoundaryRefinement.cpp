@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <maxflow/graph.h>
 
@@ -76,6 +77,34 @@ void interiorStatistics(const Volume<float>& s, const Mask& mask, int r, double&
   std::nth_element(v.begin(), mid, v.end());
   sigma = std::max(1.0, 1.4826 * double(*mid));
 }
+// Per-slice box means (in-plane radius r) of S over the voxels with w != 0;
+// NaN where fewer than minCount such voxels lie in the box.
+Volume<float> boxMeanWhere(const Volume<float>& s, const Mask& w, int r, int minCount, int threads) {
+  Volume<float> out(s.nx, s.ny, s.nz, s.spacing, 0.f);
+  const int nx = s.nx, ny = s.ny;
+  parallelFor(0, s.nz, threads, [&](int z) {
+    std::vector<double> sum(size_t(nx + 1) * (ny + 1), 0.0);
+    std::vector<int> cnt(size_t(nx + 1) * (ny + 1), 0);
+    auto at = [&](int x, int y) { return size_t(y) * (nx + 1) + x; };
+    const float* sv = s.slice(z);
+    const uint8_t* wv = w.slice(z);
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const size_t i = size_t(y) * nx + x;
+        sum[at(x + 1, y + 1)] = sum[at(x, y + 1)] + sum[at(x + 1, y)] - sum[at(x, y)] + (wv[i] ? sv[i] : 0.0);
+        cnt[at(x + 1, y + 1)] = cnt[at(x, y + 1)] + cnt[at(x + 1, y)] - cnt[at(x, y)] + (wv[i] ? 1 : 0);
+      }
+    float* o = out.slice(z);
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const int x0 = std::max(0, x - r), x1 = std::min(nx, x + r + 1), y0 = std::max(0, y - r), y1 = std::min(ny, y + r + 1);
+        const int c = cnt[at(x1, y1)] - cnt[at(x0, y1)] - cnt[at(x1, y0)] + cnt[at(x0, y0)];
+        const double v = sum[at(x1, y1)] - sum[at(x0, y1)] - sum[at(x1, y0)] + sum[at(x0, y0)];
+        o[size_t(y) * nx + x] = c >= minCount ? float(v / c) : std::numeric_limits<float>::quiet_NaN();
+      }
+  });
+  return out;
+}
 } // namespace
 
 Volume<float> smoothInPlane(const Volume<float>& v, double sigmaMM, int threads) {
@@ -109,6 +138,21 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
     if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i]) node[i] = count++;
   if (info) *info = {mu, sigma, size_t(count)};
   if (count == 0) return;
+  // Local liver and foreign levels of the two-sided model.
+  Volume<float> liverLevel, foreignLevel;
+  if (p.twoSided) {
+    Mask liverLike(mask.nx, mask.ny, mask.nz, mask.spacing, 0), foreign = liverLike;
+    const float t = float(p.outlierSigma * sigma);
+    for (size_t i = 0; i < mask.size(); ++i) {
+      const bool outlier = std::fabs(s.data[i] - float(mu)) > t;
+      liverLike.data[i] = mask.data[i] && !outlier;
+      foreign.data[i] = outlier;
+    }
+    const int rl = std::max(1, int(std::lround(p.localRadiusMM / ct.spacing[0])));
+    const int minCount = std::max(4, rl);
+    liverLevel = boxMeanWhere(s, liverLike, rl, minCount, threads);
+    foreignLevel = boxMeanWhere(s, foreign, rl, minCount, threads);
+  }
   FlowGraph graph(count, count * 3);
   graph.add_node(count);
   const double cap = 0.5 * 9.0 * p.outlierSigma * p.outlierSigma;  // a voxel far off the liver costs at most 9 t^2/2
@@ -122,9 +166,18 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
         const size_t i = ct.index(x, y, z);
         const int id = node[i];
         if (id < 0) continue;
-        const double d = (s.data[i] - mu) / sigma;
+        double level = mu;
+        float bg = dBg;
+        if (p.twoSided) {
+          if (std::isfinite(liverLevel.data[i])) level = liverLevel.data[i];
+          if (std::isfinite(foreignLevel.data[i])) {
+            const double e = (s.data[i] - foreignLevel.data[i]) / sigma;
+            bg = float(std::min(cap, 0.5 * e * e));
+          }
+        }
+        const double d = (s.data[i] - level) / sigma;
         // Source = liver: the source capacity is paid when the voxel is background.
-        float src = dBg, snk = float(std::min(cap, 0.5 * d * d));
+        float src = bg, snk = float(std::min(cap, 0.5 * d * d));
         for (int k = 0; k < 3; ++k)
           for (int sgn = -1; sgn <= 1; sgn += 2) {
             const int qx = x + sgn * off[k][0], qy = y + sgn * off[k][1], qz = z + sgn * off[k][2];

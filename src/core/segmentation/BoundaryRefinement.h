@@ -6,6 +6,7 @@
 // (lightly smoothed) CT number against the liver's statistics measured in
 // the segmentation's interior:
 //   D_liver(p) = min((S_p - mu)^2 / (2 s^2), cap),  D_bg(p) = t^2 / 2
+// (or the two-sided local model of RefinementParameters::twoSided)
 //   B(p, q)    = beta exp(-(S_p - S_q)^2 / (2 (k s)^2)) / ||p - q||
 // S = in-plane Gaussian-smoothed CT, mu / s = median / MAD-sigma of S over
 // the interior. Voxels outside the band keep their label (terminal links).
@@ -22,6 +23,15 @@ struct RefinementParameters {
   double beta = 1.0;           ///< boundary weight
   double edgeScale = 2.0;      ///< k
   double interiorMM = 5.0;     ///< statistics from voxels this deep (in-plane)
+  /// Two-sided model (our addition, second session): a band voxel is
+  /// compared with the *local* liver level L (mean S of the liver-like mask
+  /// voxels, |S - mu| <= t s, within localRadiusMM in-plane) and the local
+  /// foreign level O (mean S of the voxels with |S - mu| > t s within the
+  /// same box): D_liver = (S - L)^2 / 2s^2, D_bg = (S - O)^2 / 2s^2, so a
+  /// partial-volume voxel goes to the level it is nearer to, whatever the
+  /// neighbour's CT number. Without foreign voxels nearby, D_bg = t^2 / 2.
+  bool twoSided = false;
+  double localRadiusMM = 5.0;
 };
 
 struct RefinementInfo {

@@ -109,12 +109,17 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"openHoleMinAreaMM2", q.openHoleMinAreaMM2}, {"openHoleContrastHU", q.openHoleContrastHU},
         {"largestComponent", q.largestComponent}, {"sliceConsistency", q.sliceConsistency},
         {"consistencyOverlap", q.consistencyOverlap}, {"restoreOverlap", q.restoreOverlap},
-        {"seedProtectionMM", q.seedProtectionMM}}},
+        {"seedProtectionMM", q.seedProtectionMM}, {"regionProtectFraction", q.regionProtectFraction},
+        {"sameTissueHU", q.sameTissueHU}, {"sameTissueRadiusMM", q.sameTissueRadiusMM}}},
+      {"separation",
+       {{"enabled", p.separation.enabled}, {"coreRadiusMM", p.separation.coreRadiusMM},
+        {"mergeRatio", p.separation.mergeRatio}, {"removeRegions", p.separation.removeRegions}}},
       {"refinement",
        {{"enabled", p.refinement.enabled}, {"bandInsideMM", p.refinement.bandInsideMM},
         {"bandOutsideMM", p.refinement.bandOutsideMM}, {"smoothingMM", p.refinement.smoothingMM},
         {"outlierSigma", p.refinement.outlierSigma}, {"beta", p.refinement.beta},
-        {"edgeScale", p.refinement.edgeScale}, {"interiorMM", p.refinement.interiorMM}}},
+        {"edgeScale", p.refinement.edgeScale}, {"interiorMM", p.refinement.interiorMM},
+        {"twoSided", p.refinement.twoSided}, {"localRadiusMM", p.refinement.localRadiusMM}}},
       {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}, {"stride", p.voiStride}}},
       {"seedCheck", {{"minHU", p.minSeedHU}, {"maxHU", p.maxSeedHU}}},
       {"compensateWindow", p.compensateWindow},
@@ -176,6 +181,15 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("consistencyOverlap", q.consistencyOverlap);
     r("restoreOverlap", q.restoreOverlap);
     r("seedProtectionMM", q.seedProtectionMM);
+    r("regionProtectFraction", q.regionProtectFraction);
+    r("sameTissueHU", q.sameTissueHU);
+    r("sameTissueRadiusMM", q.sameTissueRadiusMM);
+  });
+  readSection(j, "separation", [&](Reader& r) {
+    r("enabled", p.separation.enabled);
+    r("coreRadiusMM", p.separation.coreRadiusMM);
+    r("mergeRatio", p.separation.mergeRatio);
+    r("removeRegions", p.separation.removeRegions);
   });
   readSection(j, "refinement", [&](Reader& r) {
     auto& q = p.refinement;
@@ -187,6 +201,8 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("beta", q.beta);
     r("edgeScale", q.edgeScale);
     r("interiorMM", q.interiorMM);
+    r("twoSided", q.twoSided);
+    r("localRadiusMM", q.localRadiusMM);
   });
   readSection(j, "voi", [&](Reader& r) {
     r("threshold", p.voiThreshold);
@@ -203,7 +219,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("passBand", p.surface.passBand);
     r("targetVertices", p.surface.targetVertices);
   });
-  Reader top{j, "", {"seedModel", "mrl", "anisotropy", "graphCut", "postProcessing", "refinement", "voi", "seedCheck", "surface"}};
+  Reader top{j, "", {"seedModel", "mrl", "anisotropy", "graphCut", "separation", "postProcessing", "refinement", "voi", "seedCheck", "surface"}};
   top("compensateWindow", p.compensateWindow);
   top("threads", p.threads);
   top("keepIntermediateMaps", p.keepIntermediateMaps);
@@ -435,7 +451,21 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
 
   timer.begin("post-processing", 0.75);
   Mask liver = cut;
-  anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi, &seedsVoi);
+  Mask liverRegion;
+  if (p.separation.enabled) {
+    timer.begin("organ separation", 0.7);
+    // Vessel holes would make the liver look thin: fill them first.
+    if (p.postProcessing.fillHoles) fillHolesVolume(liver, p.postProcessing, threads, &ctVoi);
+    liverRegion = seedRegions(liver, seedsVoi, p.separation, threads);
+    const bool any = std::find(liverRegion.data.begin(), liverRegion.data.end(), uint8_t(1)) != liverRegion.data.end();
+    for (size_t i = 0; i < liver.size(); ++i) {
+      if (any && p.separation.removeRegions && liverRegion.data[i] == 2) liver.data[i] = 0;
+      liverRegion.data[i] = liverRegion.data[i] == 1;
+    }
+    timer.begin("post-processing", 0.75);
+  }
+  anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi, &seedsVoi,
+                           liverRegion.size() ? &liverRegion : nullptr);
   if (p.refinement.enabled) {
     timer.begin("boundary refinement", 0.8);
     refineBoundary(ctVoi, liver, p.refinement, threads);

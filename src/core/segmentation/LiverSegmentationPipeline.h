@@ -18,6 +18,7 @@
 #include "segmentation/LocalAnisotropy.h"
 #include "segmentation/MultiSliceRelaxationLabeling.h"
 #include "segmentation/SeedProbabilityModel.h"
+#include "segmentation/TouchingOrganSeparation.h"
 #include "segmentation/Volume.h"
 #include "util/Progress.h"
 
@@ -35,6 +36,9 @@ struct LiverSegmentationParameters {
   MRLParameters mrl;
   AnisotropyParameters anisotropy;
   GraphCutParameters graphCut;
+  /// 3D separation of organs touching the liver by their neck, before the
+  /// post-processing (not in the paper).
+  OrganSeparationParameters separation;
   PostProcessingParameters postProcessing;
   /// Narrow-band 3D cut on the CT after the post-processing, then holes and
   /// the largest component again (not in the paper).

@@ -5,6 +5,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/LocalAnisotropy.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LiverGraphCut.cpp
   ${CMAKE_CURRENT_LIST_DIR}/AnatomicalPostProcessing.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/TouchingOrganSeparation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/BoundaryRefinement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/RegionGrowingBaseline.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LiverSegmentationPipeline.cpp

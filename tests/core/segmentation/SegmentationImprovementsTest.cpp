@@ -183,3 +183,66 @@ TEST(Improvements, RegionGrowingBaselineFindsABrightBall) {
   EXPECT_THROW(regionGrowingBaseline(ct, {}), std::invalid_argument);
   EXPECT_THROW(regionGrowingBaseline(ct, {{99, 0, 0}}), std::invalid_argument);
 }
+
+namespace {
+// Liver ball (100 HU, radius 14) in fat (-100 HU) with partial volume from
+// 4x4x4 sub-samples per voxel.
+Volume<float> liverInFat() {
+  Volume<float> ct(60, 60, 24, {1, 1, 1});
+  for (int z = 0; z < ct.nz; ++z)
+    for (int y = 0; y < ct.ny; ++y)
+      for (int x = 0; x < ct.nx; ++x) {
+        int in = 0;
+        for (int k = 0; k < 64; ++k) {
+          const double px = x - 0.375 + 0.25 * (k % 4), py = y - 0.375 + 0.25 * (k / 4 % 4),
+                       pz = z - 0.375 + 0.25 * (k / 16);
+          in += (px - 30) * (px - 30) + (py - 30) * (py - 30) + (pz - 12) * (pz - 12) <= 14 * 14;
+        }
+        ct.at(x, y, z) = float(-100.0 + 200.0 * in / 64);
+      }
+  addNoise(ct, 8.0);
+  return ct;
+}
+} // namespace
+
+TEST(Improvements, TwoSidedRefinementKeepsThePartialVolumeBorderTheOneSidedErodes) {
+  const auto ct = liverInFat();
+  const Mask truth = maskOf(60, 60, 24, [](int x, int y, int z) { return inBall(x, y, z, 30, 30, 12, 14); });
+  RefinementParameters p;
+  p.enabled = true;
+  p.smoothingMM = 1.0;
+  Mask one = truth, two = truth;
+  refineBoundary(ct, one, p, 2);
+  p.twoSided = true;
+  p.localRadiusMM = 2.5;
+  refineBoundary(ct, two, p, 2);
+  // The smoothed border voxels are far from the liver's level (one-sided:
+  // eroded) but nearer to it than to the fat's (two-sided: kept).
+  std::cout << "one-sided VOE " << voe(one, truth) << " %, two-sided " << voe(two, truth) << " %\n";
+  EXPECT_GT(voe(one, truth), 20.0);
+  EXPECT_LT(voe(two, truth), 10.0);
+}
+
+TEST(Improvements, SameTissueOnBothSidesOfANeckVetoesTheCut) {
+  const cv::Mat shape = neckSlice();
+  auto run = [&](float noduleHU) {
+    cv::Mat s = shape.clone();
+    std::vector<float> ct(size_t(s.total()));
+    for (int y = 0; y < s.rows; ++y)
+      for (int x = 0; x < s.cols; ++x)
+        ct[size_t(y) * s.cols + x] = !s.at<uint8_t>(y, x) ? -100.f : x > 150 ? noduleHU : 100.f;  // neck and nodule
+    PostProcessingParameters p;  // cuts this nodule (Improvements.ASeedKeepsItsSideOfANeck)
+    p.sameTissueHU = 10;
+    p.sameTissueRadiusMM = 20;
+    const int cuts = removeBottlenecks(s.data, s.cols, s.rows, p, nullptr, nullptr, ct.data(), 1.0);
+    return std::make_pair(cuts, s.at<uint8_t>(100, 200));
+  };
+  // A nodule of the liver's CT number is a lobe: kept.
+  const auto same = run(100.f);
+  EXPECT_EQ(same.first, 0);
+  EXPECT_EQ(same.second, 1);
+  // 60 HU brighter (an IVC or a kidney): cut off as without the rule.
+  const auto other = run(160.f);
+  EXPECT_GE(other.first, 1);
+  EXPECT_EQ(other.second, 0);
+}

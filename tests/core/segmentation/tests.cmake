@@ -8,4 +8,5 @@ hepatica_add_gtest(test_segmentation SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/LiverSegmentationPipelineTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/PhantomAccuracyTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SegmentationImprovementsTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/TouchingOrganSeparationTest.cpp
   LIBS hepatica_core ${OpenCV_LIBS})
