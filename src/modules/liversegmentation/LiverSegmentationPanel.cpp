@@ -336,9 +336,12 @@ bool LiverSegmentationPanel::startRun() {
   running_ = tasks->run(kTaskTitle, [in, self, logic, overlay](Progress& progress) {
     auto r = std::make_shared<LiverSegmentationResult>(LiverSegmentationLogic::compute(*in, progress));
     return TaskRunner::Apply([in, r, self, logic, overlay] {
+      const auto t0 = std::chrono::steady_clock::now();
       logic->apply(*in, *r, overlay);
-      if (self)
-        self->showResult(*r, std::chrono::duration<double>(std::chrono::steady_clock::now() - self->runStart_).count());
+      if (!self) return;
+      const auto t1 = std::chrono::steady_clock::now();
+      self->showResult(*r, std::chrono::duration<double>(t1 - self->runStart_).count(),
+                       std::chrono::duration<double>(t1 - t0).count());
     });
   });
   if (!running_) return false;
@@ -364,7 +367,7 @@ void LiverSegmentationPanel::onFinished(bool ok, const QString& message) {
   }
 }
 
-void LiverSegmentationPanel::showResult(const LiverSegmentationResult& r, double wallSeconds) {
+void LiverSegmentationPanel::showResult(const LiverSegmentationResult& r, double wallSeconds, double applySeconds) {
   progress_->setValue(1000);
   stage_->setText(tr("done"));
   timings_->setRowCount(int(r.timings.size()) + 1);
@@ -376,9 +379,11 @@ void LiverSegmentationPanel::showResult(const LiverSegmentationResult& r, double
   timings_->setItem(row, 0, new QTableWidgetItem(tr("total (pipeline)")));
   timings_->setItem(row, 1, new QTableWidgetItem(QString::number(r.totalSeconds(), 'f', 3)));
   const double ml = double(countNonZero(r.mask)) * r.mask.spacing[0] * r.mask.spacing[1] * r.mask.spacing[2] / 1000.0;
-  summary_->setText(tr("Liver %1 mL; Run → result %2 s; noise δ %3 HU; volume of interest %4 × %5 × %6 voxels.")
+  summary_->setText(tr("Liver %1 mL; Run → result %2 s (adding the nodes %3 s); noise δ %4 HU; "
+                       "volume of interest %5 × %6 × %7 voxels.")
                         .arg(ml, 0, 'f', 1)
                         .arg(wallSeconds, 0, 'f', 2)
+                        .arg(applySeconds, 0, 'f', 2)
                         .arg(r.noiseSigma, 0, 'f', 1)
                         .arg(r.voi.size(0))
                         .arg(r.voi.size(1))

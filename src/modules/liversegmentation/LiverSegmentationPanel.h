@@ -57,7 +57,7 @@ private:
   void markChanged();
   void onSceneEvent(unsigned long event, Node* node);
   void onFinished(bool ok, const QString& message);
-  void showResult(const LiverSegmentationResult& r, double wallSeconds);
+  void showResult(const LiverSegmentationResult& r, double wallSeconds, double applySeconds);
   void loadParameters();
   void saveParameters();
   std::string overlayKind() const;
