@@ -181,17 +181,27 @@ SphereMappingNodes SphereMappingLogic::apply(const SphereMappingInput& in, const
     d->setScalarRange(lo, hi);
     return m;
   };
+  auto placeBy = [&](Node* node, const std::string& name, double scale, const double offset[3]) {
+    auto* t = scene_->addNew<TransformNode>(scene_->uniqueName(name));
+    vtkNew<vtkMatrix4x4> mat;
+    for (int a = 0; a < 3; ++a) mat->SetElement(a, a, scale), mat->SetElement(a, 3, offset[a]);
+    t->setMatrixToParent(mat);
+    node->setReference(role::Transform, t->id());
+  };
+  std::vector<Placement> placed;
   auto addSphere = [&](const std::string& liverName, vtkPolyData* sphere, vtkPolyData* liver, const Matrix3Xr& landmarks,
                        std::string& modelID, std::string& landmarksID) {
     ModelNode* m = addModel(liverName + " sphere", sphere, "AngleDistortionVertex", 0.0, 10.0, {0.8, 0.8, 0.8});
     Placement place{{0, 0, 0}, 1.0};
     if (in.parameters.placeBeside) {
       place = besideLiver(liver);
-      auto* t = scene_->addNew<TransformNode>(scene_->uniqueName(liverName + " sphere placement"));
-      vtkNew<vtkMatrix4x4> mat;
-      for (int a = 0; a < 3; ++a) mat->SetElement(a, a, place.radius), mat->SetElement(a, 3, place.centre[a]);
-      t->setMatrixToParent(mat);
-      m->setReference(role::Transform, t->id());
+      // Livers that overlap would put their spheres on top of each other.
+      for (const Placement& other : placed)
+        if (std::hypot(place.centre[0] - other.centre[0], place.centre[1] - other.centre[1],
+                       place.centre[2] - other.centre[2]) < 1.1 * (place.radius + other.radius))
+          place.centre[0] = other.centre[0] + 1.2 * (place.radius + other.radius);
+      placed.push_back(place);
+      placeBy(m, liverName + " sphere placement", place.radius, place.centre);
     }
     m->setAttribute("mapping.sphereOf", liverName);
     modelID = m->id();
@@ -214,6 +224,14 @@ SphereMappingNodes SphereMappingLogic::apply(const SphereMappingInput& in, const
   ModelNode* reg = addModel(in.sourceName + " registered", r.registered, "DistanceToTarget", -range, range, {0.9, 0.6, 0.4});
   ModelDisplayNode::SafeDownCast(reg->displayNode())->setColorMap("diverging");
   reg->setAttribute("mapping.registeredOnto", in.targetName);
+  if (in.parameters.placeBeside) {
+    // It lies on the target liver: shown to the patient's right of it instead,
+    // so its error colours are not hidden in the target's surface.
+    double b[6];
+    in.target.input->GetBounds(b);
+    const double offset[3] = {-(b[1] - b[0]) - 20.0, 0.0, 0.0};
+    placeBy(reg, in.sourceName + " registered placement", 1.0, offset);
+  }
   ids.registeredID = reg->id();
   return ids;
 }

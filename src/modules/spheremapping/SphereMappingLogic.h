@@ -30,7 +30,7 @@ struct SphereMappingParameters {
   std::string sourceModelID, targetModelID, sourceLandmarksID, targetLandmarksID;
   std::string subset;     // "1,2,3,4,10": labels (or 1-based positions); empty = all labels
   double gamma = 10.0;    // landmark weight of eq. 13
-  bool placeBeside = true; // show the spheres next to their livers (else unit spheres at the origin)
+  bool placeBeside = true; // spheres beside their livers, the registered source beside the target (transforms)
 };
 
 struct SphereMappingInput {

@@ -60,7 +60,7 @@ SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext*
   gamma_->setRange(0.01, 1e4);
   gamma_->setDecimals(2);
   gamma_->setValue(10.0);
-  beside_ = new QCheckBox(tr("Show the spheres beside the livers"), this);
+  beside_ = new QCheckBox(tr("Show the results side by side"), this);
   beside_->setObjectName("besideCheck");
   beside_->setChecked(true);
   form->addRow(tr("Source model:"), sourceModel_);
@@ -166,6 +166,7 @@ void SphereMappingPanel::showResult(const SphereMappingResult& r) {
     report_->setItem(int(i), 0, new QTableWidgetItem(QString::fromStdString(rows[i].first)));
     report_->setItem(int(i), 1, new QTableWidgetItem(QString::fromStdString(rows[i].second)));
   }
+  report_->resizeColumnToContents(0);
   histograms_->sourceEdges = r.sourceQuality.histogramEdges;
   histograms_->source = r.sourceQuality.histogramCounts;
   histograms_->targetEdges = r.targetQuality.histogramEdges;

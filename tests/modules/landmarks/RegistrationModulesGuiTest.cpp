@@ -157,6 +157,11 @@ TEST(RegistrationModulesGui, PlaceLandmarksOnTwoLiversAndMapThemThroughTheMainWi
   }
   EXPECT_EQ(spheres, 2);
   EXPECT_EQ(registered, 1);
+  if (!qEnvironmentVariableIsEmpty("HEPATICA_SCREENSHOT_DIR")) { // for looking at the result, not a check
+    window.views()->resetViews();
+    QCoreApplication::processEvents();
+    window.grab().save(qEnvironmentVariable("HEPATICA_SCREENSHOT_DIR") + "/spherical-mapping.png");
+  }
   auto* report = shown<QTableWidget>(&window, "reportTable");
   ASSERT_TRUE(report);
   bool flippedRow = false;
