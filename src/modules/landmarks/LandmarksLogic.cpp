@@ -30,8 +30,9 @@ const LandmarkTemplate* LandmarksLogic::findTemplate(const std::string& id) cons
 }
 
 const LandmarkTemplate& LandmarksLogic::loadTemplate(const std::string& path) {
-  addTemplate(loadLandmarkTemplate(path));
-  return *findTemplate(loadLandmarkTemplate(path).id);
+  const LandmarkTemplate t = loadLandmarkTemplate(path);
+  addTemplate(t);
+  return *findTemplate(t.id);
 }
 
 void LandmarksLogic::addTemplate(const LandmarkTemplate& t) {

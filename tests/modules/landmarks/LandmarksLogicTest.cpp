@@ -109,5 +109,22 @@ TEST_F(LandmarksLogicTest, SaveAndLoadRebindToTheModel) {
   EXPECT_THROW(logic.load((dir / "missing.mrk.json").string(), liver), io::IOError);
 }
 
+TEST_F(LandmarksLogicTest, UserTemplatesAreLoadedBesideTheBuiltInOnes) {
+  LandmarkTemplate mine = *logic.findTemplate("shape-model-11");
+  mine.id = "my-5";
+  mine.name = "Five";
+  mine.landmarks.resize(5);
+  const auto dir = test::tempDir("landmarks-templates");
+  saveLandmarkTemplate(mine, (dir / "my.json").string());
+  EXPECT_EQ(logic.loadTemplate((dir / "my.json").string()).id, "my-5");
+  EXPECT_EQ(logic.templates().size(), builtInLandmarkTemplates().size() + 1);
+  logic.loadTemplate((dir / "my.json").string()); // same id: replaced, not added
+  EXPECT_EQ(logic.templates().size(), builtInLandmarkTemplates().size() + 1);
+  MarkupsNode* node = create("my-5");
+  EXPECT_EQ(node->pointCount(), 5);
+  EXPECT_EQ(logic.templateOf(node)->name, "Five");
+  EXPECT_THROW(logic.loadTemplate((dir / "none.json").string()), io::IOError);
+}
+
 } // namespace
 } // namespace hepatica
