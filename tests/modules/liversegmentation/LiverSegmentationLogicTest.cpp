@@ -45,7 +45,7 @@ const ParameterField& fieldAt(const std::vector<ParameterField>& fields, const s
 }
 
 // A small phantom (160 x 160 x 40, 0.8 x 0.8 x 3 mm) in a scene, generated once.
-struct PhantomCase : ::testing::Test {
+struct LiverSegmentationOnPhantom : ::testing::Test {
   static Phantom* phantom;
   static void SetUpTestSuite() {
     PhantomOptions o;
@@ -82,7 +82,7 @@ struct PhantomCase : ::testing::Test {
     return p;
   }
 };
-Phantom* PhantomCase::phantom = nullptr;
+Phantom* LiverSegmentationOnPhantom::phantom = nullptr;
 
 } // namespace
 
@@ -164,7 +164,7 @@ TEST(LiverSegmentationParameters, ParameterFilesAreTheCliFormat) {
   EXPECT_THROW(Logic::readParameterFile((dir / "missing.json").string(), Logic::preset("best")), std::runtime_error);
 }
 
-TEST_F(PhantomCase, RunCreatesTheLiverAndItsSurface) {
+TEST_F(LiverSegmentationOnPhantom, RunCreatesTheLiverAndItsSurface) {
   LiverSegmentationResult r;
   SegmentationOutputs out = logic.run(ct, seeds, fast(), noProgress(), &r);
   ASSERT_NE(out.segmentation, nullptr);
@@ -190,7 +190,7 @@ TEST_F(PhantomCase, RunCreatesTheLiverAndItsSurface) {
   EXPECT_EQ(scene->nodesOfType<SegmentationNode>().size(), 1u); // the ground truth
 }
 
-TEST_F(PhantomCase, RerunReplacesTheResultUndoablyAndShowsMaps) {
+TEST_F(LiverSegmentationOnPhantom, RerunReplacesTheResultUndoablyAndShowsMaps) {
   SegmentationOutputs first = logic.run(ct, seeds, fast());
   const size_t nodes = scene->nodeCount();
   const size_t voxels = first.segmentation->voxelCount(first.segmentation->segments()[0].id);
@@ -232,7 +232,7 @@ TEST_F(PhantomCase, RerunReplacesTheResultUndoablyAndShowsMaps) {
   EXPECT_EQ(logic.resultNode(ct->id(), Logic::kGraphCut), nullptr);
 }
 
-TEST_F(PhantomCase, CancelLeavesTheSceneUnchanged) {
+TEST_F(LiverSegmentationOnPhantom, CancelLeavesTheSceneUnchanged) {
   const size_t nodes = scene->nodeCount();
   const SegmentationInputs in = logic.prepare(ct, seeds, fast());
   std::atomic<bool> sawGraphCut{false};
@@ -261,7 +261,7 @@ TEST_F(PhantomCase, CancelLeavesTheSceneUnchanged) {
   EXPECT_EQ(logic.resultNode(ct->id(), Logic::kSegmentation), nullptr);
 }
 
-TEST_F(PhantomCase, ACTRemovedDuringTheRunGetsNoResult) {
+TEST_F(LiverSegmentationOnPhantom, ACTRemovedDuringTheRunGetsNoResult) {
   const SegmentationInputs in = logic.prepare(ct, seeds, fast());
   LiverSegmentationResult r; // as if computed: the CT is gone when it arrives
   int dims[3];
@@ -274,7 +274,7 @@ TEST_F(PhantomCase, ACTRemovedDuringTheRunGetsNoResult) {
   EXPECT_EQ(scene->undoStack().size(), steps);
 }
 
-TEST_F(PhantomCase, BadInputIsAClearErrorBeforeAnyWork) {
+TEST_F(LiverSegmentationOnPhantom, BadInputIsAClearErrorBeforeAnyWork) {
   auto p = fast();
   SeedsLogic seedsLogic(scene);
   MarkupsNode* empty = seedsLogic.createSeedList(ct);

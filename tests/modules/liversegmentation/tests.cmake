@@ -6,7 +6,7 @@ hepatica_add_gtest(test_liversegmentation_logic
 # The whole path through the main window and the plugins (xvfb-run).
 find_package(Qt6 REQUIRED COMPONENTS Test)
 hepatica_add_gtest(test_liversegmentation_gui
-  SOURCES ${CMAKE_SOURCE_DIR}/tests/app/shell/QtTestMain.cpp ${CMAKE_CURRENT_LIST_DIR}/LiverSegmentationGuiTest.cpp
+  SOURCES ${CMAKE_SOURCE_DIR}/tests/app/GuiTestMain.cpp ${CMAKE_CURRENT_LIST_DIR}/LiverSegmentationGuiTest.cpp
   LIBS hepatica_gui hepatica_liversegmentation_logic Qt6::Test
   GUI)
 # The plugins it drives and the foundation ones whose panels follow the
