@@ -53,5 +53,6 @@ void addSegmentCommand(CLI::App& app, int& exitCode);
 void addMapCommand(CLI::App& app, int& exitCode);
 void addRegisterCommand(CLI::App& app, int& exitCode);
 void addResectionCommand(CLI::App& app, int& exitCode);
+void addProjectCommand(CLI::App& app, int& exitCode);
 
 } // namespace hepatica::cli

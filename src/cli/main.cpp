@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   hepatica::cli::addMapCommand(app, exitCode);
   hepatica::cli::addRegisterCommand(app, exitCode);
   hepatica::cli::addResectionCommand(app, exitCode);
+  hepatica::cli::addProjectCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,99 @@
+// hepatica-cli project: curves of a rotated, moved copy of a surface
+// projected back land on the original's curves; names kept; bad input exit 2.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "CliRunner.h"
+#include "TestData.h"
+#include "core/mapping/MappingTestMeshes.h"
+#include "io/MarkupsIO.h"
+#include "io/ModelIO.h"
+#include "resection/SurfaceGeodesic.h"
+#include "scene/MarkupsNode.h"
+#include "scene/ModelNode.h"
+
+using namespace hepatica;
+using hepatica::test::cli;
+namespace fs = std::filesystem;
+using Nodes = std::vector<vtkSmartPointer<MarkupsNode>>;
+
+namespace {
+
+void writeMesh(const TriMesh& m, const fs::path& p) {
+  auto node = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
+  node->setPolyData(toPolyData(m));
+  io::writeModel(*node, p.string());
+}
+
+vtkSmartPointer<MarkupsNode> markups(const std::string& name, MarkupsNode::Type type, const std::vector<Vec3>& pts,
+                                     const std::vector<std::string>& labels = {}) {
+  auto n = vtkSmartPointer<MarkupsNode>::Take(MarkupsNode::New());
+  n->setName(name);
+  n->setType(type);
+  for (size_t i = 0; i < pts.size(); ++i) n->addPoint(pts[i], labels.empty() ? std::string() : labels[i]);
+  return n;
+}
+
+} // namespace
+
+TEST(ProjectCli, CurvesOfARotatedCopyLandOnTheOriginal) {
+  const fs::path dir = test::tempDir("cli-project");
+  const TriMesh source = test::ellipsoid(12, 80, 60, 45);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  TriMesh target = source;
+  for (Eigen::Index i = 0; i < target.V.rows(); ++i) target.V.row(i) = (R * source.V.row(i).transpose()).transpose();
+  writeMesh(source, dir / "source.vtk");
+  writeMesh(target, dir / "target.vtk");
+  std::vector<int> lm;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Index lo, hi;
+    source.V.col(a).minCoeff(&lo);
+    source.V.col(a).maxCoeff(&hi);
+    lm.push_back(int(lo)), lm.push_back(int(hi));
+  }
+  auto at = [](const TriMesh& m, int v) { return Vec3{m.V(v, 0), m.V(v, 1), m.V(v, 2)}; };
+  std::vector<Vec3> ls, lt;
+  std::vector<std::string> labels;
+  for (size_t i = 0; i < lm.size(); ++i) ls.push_back(at(source, lm[i])), lt.push_back(at(target, lm[i])), labels.push_back(std::to_string(i + 1));
+  io::writeMarkups(Nodes{markups("L", MarkupsNode::Type::PointList, ls, labels)}, (dir / "sl.mrk.json").string());
+  io::writeMarkups(Nodes{markups("L", MarkupsNode::Type::PointList, lt, labels)}, (dir / "tl.mrk.json").string());
+  const SurfaceGraph gs(source), gt(target);
+  const auto lhvT = gt.shortestPath(at(target, lm[0]), at(target, lm[4])), rhvT = gt.shortestPath(at(target, lm[1]), at(target, lm[3]));
+  const auto lhvS = gs.shortestPath(at(source, lm[0]), at(source, lm[4])), rhvS = gs.shortestPath(at(source, lm[1]), at(source, lm[3]));
+  io::writeMarkups(Nodes{markups("LHV", MarkupsNode::Type::OpenCurve, lhvT), markups("RHV", MarkupsNode::Type::OpenCurve, rhvT)},
+                   (dir / "tc.mrk.json").string());
+  io::writeMarkups(Nodes{markups("LHV", MarkupsNode::Type::OpenCurve, lhvS), markups("RHV", MarkupsNode::Type::OpenCurve, rhvS)},
+                   (dir / "sc.mrk.json").string());
+  const std::string base = "project --source " + (dir / "source.vtk").string() + " --source-landmarks " +
+                           (dir / "sl.mrk.json").string() + " --target " + (dir / "target.vtk").string() +
+                           " --target-landmarks " + (dir / "tl.mrk.json").string() + " --target-curves " +
+                           (dir / "tc.mrk.json").string() + " --output " + (dir / "pc.mrk.json").string();
+  const auto r = cli(base + " --source-curves " + (dir / "sc.mrk.json").string() + " --json " + (dir / "r.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(dir / "r.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* name : {"LHV", "RHV"}) {
+    ASSERT_TRUE(j["curves"].contains(name)) << j.dump();
+    EXPECT_LT(j["curves"][name]["mean"].get<double>(), 0.5);
+    for (const char* key : {"max", "min", "rms"}) EXPECT_TRUE(j["curves"][name].contains(key));
+  }
+  EXPECT_LT(j["average"]["max"].get<double>(), 2.0);
+  const auto out = io::readMarkups((dir / "pc.mrk.json").string());
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0]->name(), "LHV");
+  EXPECT_EQ(out[1]->name(), "RHV");
+  EXPECT_EQ(out[0]->pointCount(), int(lhvT.size()));
+  // Fewer landmarks (a subset) still run; bad input exits with 2.
+  EXPECT_EQ(cli(base + " --landmark-subset 1,2,3,5 --quiet").code, 0);
+  io::writeMarkups(Nodes{markups("Other", MarkupsNode::Type::OpenCurve, lhvS)}, (dir / "other.mrk.json").string());
+  auto bad = cli(base + " --source-curves " + (dir / "other.mrk.json").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("matched by name"), std::string::npos) << bad.err;
+  EXPECT_EQ(cli(base + " --landmark-subset 1,2,99").code, 2);
+  bad = cli("project --source " + (dir / "missing.vtk").string() + " --source-landmarks a --target b --target-landmarks c "
+            "--target-curves d --output e.mrk.json");
+  EXPECT_EQ(bad.code, 2);
+}
