@@ -14,6 +14,7 @@
 #include "io/ModelIO.h"
 #include "resection/HepatectomyPlan.h"
 #include "resection/SurfaceGeodesic.h"
+#include "resection/projection/CurveProjection.h"
 #include "scene/ModelNode.h"
 
 namespace {
@@ -83,6 +84,29 @@ void BM_SurfacePath12k(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(g.shortestPath({80, 0, 0}, {-56.6, 56.6, 0}));
 }
 
+/// Five 100-point curves projected between two 12k-vertex livers once their correspondence exists.
+void BM_ProjectFiveCurves12k(benchmark::State& state) {
+  const TriMesh source = test::ellipsoid(35, 80, 60, 45), target = test::ellipsoid(34, 85, 58, 44);
+  std::vector<int> ls, lt;
+  for (int a = 0; a < 3; ++a)
+    for (const TriMesh* m : {&source, &target}) {
+      Eigen::Index lo, hi;
+      m->V.col(a).minCoeff(&lo);
+      m->V.col(a).maxCoeff(&hi);
+      (m == &source ? ls : lt).push_back(int(lo));
+      (m == &source ? ls : lt).push_back(int(hi));
+    }
+  const LiverCorrespondence c = correspondLivers(source, ls, target, lt);
+  std::vector<std::vector<Vec3>> curves(5);
+  for (int k = 0; k < 5; ++k)
+    for (int i = 0; i < 100; ++i) {
+      const double t = M_PI * i / 99.0, phi = 2 * M_PI * k / 5;
+      curves[k].push_back({85 * std::sin(t) * std::cos(phi), 58 * std::sin(t) * std::sin(phi), 44 * std::cos(t)});
+    }
+  for (auto _ : state)
+    for (const auto& curve : curves) benchmark::DoNotOptimize(projectTargetCurve(c, curve));
+}
+
 void BM_SksurgeryPatientPlan(benchmark::State& state) {
   const std::filesystem::path dir = std::filesystem::path(HEPATICA_SHARED_DATA_DIR) / "sksurgery-liver/patient_liver_models";
   if (!std::filesystem::exists(dir / "liver.vtk")) {
@@ -113,5 +137,6 @@ BENCHMARK(BM_SegmentsTerritory512)->Unit(benchmark::kMillisecond)->Iterations(1)
 BENCHMARK(BM_SkeletonsAndBranches512)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_WholePlan512)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SurfacePath12k)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProjectFiveCurves12k)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SksurgeryPatientPlan)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_MAIN();
