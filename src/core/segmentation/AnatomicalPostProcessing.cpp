@@ -357,7 +357,27 @@ void applyKept(Mask& m, int z, const SliceComponents& s) {
 }
 } // namespace
 
-void interSliceConstraint(Mask& mask, const PostProcessingParameters& p) {
+namespace {
+// One walk of §2.6.2 from slice `start` (whose components `first` marks as
+// kept) up and down, writing the kept voxels into `out`.
+void interSliceWalk(const Mask& mask, int start, const SliceComponents& first, double ts, Mask& out) {
+  applyKept(out, start, first);
+  for (int dir = -1; dir <= 1; dir += 2) {
+    SliceComponents prev = first;
+    for (int z = start + dir; z >= 0 && z < mask.nz; z += dir) {
+      SliceComponents cur = components(const_cast<Mask&>(mask), z);
+      propagate(prev, cur, ts);
+      if (std::none_of(cur.kept.begin(), cur.kept.end(), [](uint8_t k) { return k; })) break;
+      uint8_t* o = out.slice(z);
+      const int* l = cur.labels.ptr<int>();
+      for (size_t i = 0; i < out.sliceSize(); ++i) o[i] |= cur.kept[size_t(l[i])];
+      prev = std::move(cur);
+    }
+  }
+}
+} // namespace
+
+void interSliceConstraint(Mask& mask, const PostProcessingParameters& p, const std::vector<std::array<int, 3>>* seeds) {
   if (mask.nz == 0) return;
   std::vector<size_t> area(size_t(mask.nz), 0);
   for (int z = 0; z < mask.nz; ++z)
@@ -365,17 +385,21 @@ void interSliceConstraint(Mask& mask, const PostProcessingParameters& p) {
   const int start = int(std::max_element(area.begin(), area.end()) - area.begin());
   if (area[size_t(start)] == 0) return;
   const double ts = interSliceThreshold(p, mask.spacing[2]);
+  Mask out(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
   SliceComponents first = components(mask, start);
   std::fill(first.kept.begin() + 1, first.kept.end(), 1);
-  for (int dir = -1; dir <= 1; dir += 2) {
-    SliceComponents prev = first;
-    for (int z = start + dir; z >= 0 && z < mask.nz; z += dir) {
-      SliceComponents cur = components(mask, z);
-      propagate(prev, cur, ts);
-      applyKept(mask, z, cur);
-      prev = std::move(cur);
+  interSliceWalk(mask, start, first, ts, out);
+  // Our addition: a walk also starts at every seed, from the component that
+  // holds it: a slice where the liver shrank below T_s (a cut, a tumour)
+  // no longer drops everything beyond it on the seeds' side.
+  if (seeds && p.interSliceFromSeeds)
+    for (const auto& s : *seeds) {
+      if (!mask.contains(s[0], s[1], s[2]) || !mask.at(s[0], s[1], s[2])) continue;
+      SliceComponents c = components(mask, s[2]);
+      c.kept[size_t(c.labels.at<int>(s[1], s[0]))] = 1;
+      interSliceWalk(mask, s[2], c, ts, out);
     }
-  }
+  mask = std::move(out);
 }
 
 size_t keepLargestComponent(Mask& m) {
@@ -536,7 +560,7 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
     if (p.restoreOverlap > 0) restoreConsistentPieces(mask, before, p.restoreOverlap);
   }
   if (p.fillHoles) fillHolesVolume(mask, p, threads, ct);
-  if (p.interSlice) interSliceConstraint(mask, p);
+  if (p.interSlice) interSliceConstraint(mask, p, seeds);
   if (p.largestComponent) keepLargestComponent(mask);
 }
 

@@ -69,6 +69,9 @@ struct PostProcessingParameters {
   /// not a neighbouring organ. 0 = off (the paper). Needs the CT.
   double sameTissueHU = 0;
   double sameTissueRadiusMM = 20;
+  /// Our addition: the inter-slice walk also starts at every seed's slice
+  /// (from the component holding the seed), not only at the largest slice.
+  bool interSliceFromSeeds = false;
 };
 
 /// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
@@ -101,7 +104,10 @@ void fillHolesSlice(uint8_t* slice, int nx, int ny, double maxHolePixels = 0, co
 /// §2.6.2 on a mask, in place: from the slice with the largest area walk up
 /// and down; a slice component survives only if it overlaps a kept component
 /// of the previous slice by more than T_s of the smaller of the two areas.
-void interSliceConstraint(Mask& mask, const PostProcessingParameters& p);
+/// With `seeds` and interSliceFromSeeds, walks also start at the seeds'
+/// components and the kept voxels are the union of all walks.
+void interSliceConstraint(Mask& mask, const PostProcessingParameters& p,
+                          const std::vector<std::array<int, 3>>* seeds = nullptr);
 
 /// Keeps the largest 6-connected component (in place); returns its size.
 size_t keepLargestComponent(Mask& mask);

@@ -39,6 +39,7 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   p.postProcessing.maxNoduleFraction = 0.15;
   p.postProcessing.maxHoleAreaMM2 = 0;  // 250 measured: VOE equal, ASD worse (docs)
   p.postProcessing.seedProtectionMM = 20;  // docs: seed protection
+  p.postProcessing.interSliceFromSeeds = true;  // docs: third round (full grid 13.00 -> see table)
   return p;
 }
 
@@ -110,7 +111,8 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"largestComponent", q.largestComponent}, {"sliceConsistency", q.sliceConsistency},
         {"consistencyOverlap", q.consistencyOverlap}, {"restoreOverlap", q.restoreOverlap},
         {"seedProtectionMM", q.seedProtectionMM}, {"regionProtectFraction", q.regionProtectFraction},
-        {"sameTissueHU", q.sameTissueHU}, {"sameTissueRadiusMM", q.sameTissueRadiusMM}}},
+        {"sameTissueHU", q.sameTissueHU}, {"sameTissueRadiusMM", q.sameTissueRadiusMM},
+        {"interSliceFromSeeds", q.interSliceFromSeeds}}},
       {"separation",
        {{"enabled", p.separation.enabled}, {"coreRadiusMM", p.separation.coreRadiusMM},
         {"mergeRatio", p.separation.mergeRatio}, {"removeRegions", p.separation.removeRegions}}},
@@ -184,6 +186,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("regionProtectFraction", q.regionProtectFraction);
     r("sameTissueHU", q.sameTissueHU);
     r("sameTissueRadiusMM", q.sameTissueRadiusMM);
+    r("interSliceFromSeeds", q.interSliceFromSeeds);
   });
   readSection(j, "separation", [&](Reader& r) {
     r("enabled", p.separation.enabled);

@@ -246,3 +246,26 @@ TEST(Improvements, SameTissueOnBothSidesOfANeckVetoesTheCut) {
   EXPECT_GE(other.first, 1);
   EXPECT_EQ(other.second, 0);
 }
+
+TEST(Improvements, InterSliceWalkAlsoStartsAtTheSeeds) {
+  // Slices 0-3: the large section (the walk's start); slice 4: a section
+  // that overlaps neither neighbour by T_s (shifted); slices 5-8: the part
+  // the seed is in.
+  Mask m = maskOf(60, 60, 9, [](int x, int y, int z) {
+    if (z < 4) return inBall(x, y, 0, 22, 30, 0, 16);
+    if (z == 4) return inBall(x, y, 0, 46, 30, 0, 6);
+    return inBall(x, y, 0, 30, 30, 0, 10);
+  });
+  const std::vector<std::array<int, 3>> seeds{{30, 30, 6}};
+  PostProcessingParameters p;
+  Mask paper = m;
+  interSliceConstraint(paper, p, &seeds);  // interSliceFromSeeds off: the paper's single walk
+  EXPECT_EQ(paper.at(30, 30, 6), 0);
+  EXPECT_EQ(paper.at(22, 30, 2), 1);
+  p.interSliceFromSeeds = true;
+  Mask both = m;
+  interSliceConstraint(both, p, &seeds);
+  EXPECT_EQ(both.at(22, 30, 2), 1);
+  for (int z = 5; z < 9; ++z) EXPECT_EQ(both.at(30, 30, z), 1) << z;
+  EXPECT_EQ(both.at(46, 30, 4), 0);  // overlaps no kept section by T_s
+}
