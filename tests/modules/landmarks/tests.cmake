@@ -7,7 +7,7 @@ hepatica_add_gtest(test_registration_modules_logic
 
 hepatica_add_gtest(test_registration_modules_gui
   SOURCES
-    ${CMAKE_SOURCE_DIR}/tests/app/shell/QtTestMain.cpp
+    ${CMAKE_SOURCE_DIR}/tests/app/GuiTestMain.cpp
     ${CMAKE_CURRENT_LIST_DIR}/RegistrationModulesGuiTest.cpp
   LIBS hepatica_gui Qt6::Test
   GUI)
