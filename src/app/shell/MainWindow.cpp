@@ -231,6 +231,11 @@ void MainWindow::selectModule(const QString& name) {
 
 QString MainWindow::currentModuleName() const { return current_ ? current_->name() : QString(); }
 
+QWidget* MainWindow::modulePanel(const QString& name) const {
+  auto it = panelByModule_.find(name);
+  return it == panelByModule_.end() ? nullptr : it->second;
+}
+
 void MainWindow::showError(const QString& title, const QString& message) {
   qWarning().noquote() << title + ":" << message;
   statusBar()->showMessage(title + ": " + message, 8000);

@@ -52,6 +52,8 @@ public:
   void openScene(const QString& path);
   void saveScene(const QString& path);
   QString currentModuleName() const;
+  /// The panel of a loaded module (null when no such module is loaded).
+  QWidget* modulePanel(const QString& name) const;
   /// Errors are logged instead of shown in a dialog (tests, --screenshot).
   void setNonInteractive(bool on) { nonInteractive_ = on; }
   QStringList recentFiles() const;

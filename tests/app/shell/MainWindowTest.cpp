@@ -162,7 +162,10 @@ TEST(MainWindow, ClickingInTheAxialViewInPlaceModeAddsAMarkupThere) {
   QCoreApplication::processEvents();
 
   window.selectModule("Markups");
-  auto* place = window.findChild<QPushButton*>("placeButton");
+  // Other modules (Landmarks, Seeds) have place buttons of their own.
+  QWidget* panel = window.modulePanel("Markups");
+  ASSERT_NE(panel, nullptr);
+  auto* place = panel->findChild<QPushButton*>("placeButton");
   ASSERT_NE(place, nullptr);
   place->click();
   ASSERT_TRUE(place->isChecked());
