@@ -3,6 +3,7 @@
 #include <array>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "CliSupport.h"
 
@@ -19,6 +20,16 @@ template <class T> std::array<T, 3> parseTriple(const std::string& text, const s
       throw BadInputError(option + ": '" + part + "' is not a number (in '" + text + "')");
   }
   if (std::getline(in, part, ',')) throw BadInputError(option + " needs exactly three values, got '" + text + "'");
+  return out;
+}
+
+/// Non-empty parts of a comma-separated list ("1,2,,10" -> 1, 2, 10).
+inline std::vector<std::string> splitCommaList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ','))
+    if (!part.empty()) out.push_back(part);
   return out;
 }
 

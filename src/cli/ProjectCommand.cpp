@@ -5,11 +5,11 @@
 #include <chrono>
 #include <iostream>
 #include <map>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "CliParse.h"
 #include "CliSupport.h"
 #include "io/MarkupsIO.h"
 #include "mapping/MappingPipeline.h"
@@ -25,15 +25,6 @@ struct ProjectArgs {
   double gamma = 10.0;
   bool quiet = false;
 };
-
-std::vector<std::string> splitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ','))
-    if (!part.empty()) out.push_back(part);
-  return out;
-}
 
 std::vector<Vec3> pointsOf(const MarkupsNode& n) {
   std::vector<Vec3> out;
@@ -61,7 +52,7 @@ int runProject(const ProjectArgs& a) {
   StderrProgress progress("project", a.quiet);
   MappingMesh source = readMappingMesh(a.source), target = readMappingMesh(a.target);
   const LandmarkPairs pairs = matchLandmarks(readLandmarkFile(a.sourceLandmarks), readLandmarkFile(a.targetLandmarks),
-                                             splitList(a.subset));
+                                             splitCommaList(a.subset));
   std::vector<std::string> warnings;
   const std::vector<int> lmSource = landmarkVertices(source.mesh, pairs.source, pairs.labels, warnings);
   const std::vector<int> lmTarget = landmarkVertices(target.mesh, pairs.target, pairs.labels, warnings);
