@@ -59,6 +59,19 @@ Matrix3Xr rowsOf(const Matrix3Xr& S, const std::vector<int>& ids) {
   return out;
 }
 
+// A refused mesh or landmark set, and a map that stays folded, are
+// properties of the input: bad input (exit 2), named by the mesh's path.
+template <class Fn>
+auto namingMesh(const std::string& path, Fn&& fn) {
+  try {
+    return fn();
+  } catch (const FoldedMapError& e) {
+    throw BadInputError(path + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw BadInputError(path + ": " + e.what());
+  }
+}
+
 int runMap(const MapArgs& a, Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
   if (!a.targetLandmarks.empty() && a.landmarks.empty()) throw BadInputError("--target-landmarks needs --landmarks");
@@ -71,7 +84,7 @@ int runMap(const MapArgs& a, Progress& progress) {
   SphericalConformalOptions so;
   so.areaNormalization = a.areaNormalization && a.targetLandmarks.empty();
   Progress conformalProgress = progress.sub(0.0, a.targetLandmarks.empty() ? 0.9 : 0.4);
-  SphericalConformalResult conformal = sphericalConformalMap(m.mesh, so, conformalProgress);
+  SphericalConformalResult conformal = namingMesh(a.mesh, [&] { return sphericalConformalMap(m.mesh, so, conformalProgress); });
   for (const auto& n : conformal.notes) std::cerr << "map: note: " << n << "\n";
   Matrix3Xr sphere = conformal.sphere;
   report["landmark_mismatch_before"] = nullptr;
@@ -92,7 +105,7 @@ int runMap(const MapArgs& a, Progress& progress) {
       FlashOptions fo;
       fo.gamma = a.gamma;
       Progress flashProgress = progress.sub(0.4, 0.9);
-      const FlashResult f = flashMap(m.mesh, sphere, ids, pairs.target, fo, flashProgress);
+      const FlashResult f = namingMesh(a.mesh, [&] { return flashMap(m.mesh, sphere, ids, pairs.target, fo, flashProgress); });
       for (const auto& n : f.notes) std::cerr << "map: note: " << n << "\n";
       sphere = f.sphere;
       report["landmarks"] = pairs.labels;

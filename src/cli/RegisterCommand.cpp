@@ -59,6 +59,19 @@ MappingMesh readAndReport(const std::string& path, const char* role) {
   return m;
 }
 
+// A refused mesh or landmark set, and a map that stays folded, are
+// properties of the input: bad input (exit 2), named by the mesh's path.
+template <class Fn>
+auto namingMesh(const std::string& path, Fn&& fn) {
+  try {
+    return fn();
+  } catch (const FoldedMapError& e) {
+    throw BadInputError(path + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw BadInputError(path + ": " + e.what());
+  }
+}
+
 nlohmann::json registrationJson(const RegistrationResult& r) {
   const Eigen::VectorXd disp = r.displacement.rowwise().norm();
   return {{"distance_to_target_mean", r.distanceToTarget.cwiseAbs().mean()},
@@ -79,11 +92,12 @@ int runRegister(const RegisterArgs& a, Progress& progress) {
   for (const auto& w : warnings) std::cerr << "register: warning: " << w << "\n";
 
   Progress p1 = progress.sub(0.0, 0.25), p2 = progress.sub(0.25, 0.5), p3 = progress.sub(0.5, 0.8);
-  const SphericalConformalResult s1 = sphericalConformalMap(source.mesh, {}, p1);
-  const SphericalConformalResult s2 = sphericalConformalMap(target.mesh, {}, p2);
+  const SphericalConformalResult s1 = namingMesh(a.source, [&] { return sphericalConformalMap(source.mesh, {}, p1); });
+  const SphericalConformalResult s2 = namingMesh(a.target, [&] { return sphericalConformalMap(target.mesh, {}, p2); });
   FlashOptions fo;
   fo.gamma = a.gamma;
-  const FlashResult f = flashMap(source.mesh, s1.sphere, lmSource, rowsOf(s2.sphere, lmTarget), fo, p3);
+  const FlashResult f =
+      namingMesh(a.source, [&] { return flashMap(source.mesh, s1.sphere, lmSource, rowsOf(s2.sphere, lmTarget), fo, p3); });
   for (const auto& n : f.notes) std::cerr << "register: note: " << n << "\n";
   progress.report(0.8, "registering through the sphere");
   const SphericalCorrespondence correspondence(target.mesh, s2.sphere);

@@ -209,3 +209,39 @@ TEST(MappingCliTest, RegisterPlotsBothMaps) {
   EXPECT_NE(std::find(report["outputs"].begin(), report["outputs"].end(), "angle_distortion.png"),
             report["outputs"].end());
 }
+
+// Regression: on a coarse mesh (1,002 vertices) the twisted target used to
+// leave one triangle folded after FLASH and the CLI exited 1 with
+// "internal error".
+TEST(MappingCliTest, RegisterCoarseMeshIsFoldFree) {
+  const fs::path dir = test::tempDir("register-cli-coarse");
+  const TriMesh source = test::liverLike(10), target = twisted(source);
+  const std::vector<std::string> labels{"1", "2", "3", "4", "5", "6"};
+  const CliRun r = cli("register --quiet --source " + writeMesh(source, dir / "s.vtp") + " --source-landmarks " +
+                       writeLandmarks(source, dir / "s.mrk.json", labels) + " --target " + writeMesh(target, dir / "t.vtp") +
+                       " --target-landmarks " + writeLandmarks(target, dir / "t.mrk.json", labels) + " --output-dir " +
+                       (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  const auto report = nlohmann::json::parse(slurp(dir / "out" / "report.json"));
+  EXPECT_EQ(report["flipped_triangles"], 0);
+  EXPECT_LT(report["landmark_mismatch_after"].get<double>(), 0.01 * report["sphere_mean_edge_length"].get<double>());
+}
+
+// Landmarks whose labels are swapped pairwise on the target do not
+// correspond: bad input (exit 2) naming the mesh, never "internal error"
+// (here the aligned landmarks leave no room for the map's fixed pole).
+TEST(MappingCliTest, RegisterRefusesNonCorrespondingLandmarks) {
+  const fs::path dir = test::tempDir("register-cli-folded");
+  const TriMesh source = test::liverLike(8);
+  const CliRun r = cli("register --quiet --source " + writeMesh(source, dir / "s.vtp") + " --source-landmarks " +
+                       writeLandmarks(source, dir / "s.mrk.json", {"1", "2", "3", "4", "5", "6"}) + " --target " +
+                       writeMesh(source, dir / "t.vtp") + " --target-landmarks " +
+                       writeLandmarks(source, dir / "t.mrk.json", {"2", "1", "4", "3", "6", "5"}) + " --output-dir " +
+                       (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("s.vtp: FLASH: landmark at vertex"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("check their labels"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "registered_source.vtp"));
+}

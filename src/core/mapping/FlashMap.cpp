@@ -54,6 +54,18 @@ Eigen::Vector3d farthestDirection(const Matrix3Xr& points) {
   return best;
 }
 
+Matrix3Xr rowsOf(const Matrix3Xr& S, const std::vector<int>& ids) {
+  Matrix3Xr out(Eigen::Index(ids.size()), 3);
+  for (size_t i = 0; i < ids.size(); ++i) out.row(Eigen::Index(i)) = S.row(ids[i]);
+  return out;
+}
+
+Matrix3Xr withRows(const Matrix3Xr& a, const Matrix3Xr& b) {
+  Matrix3Xr out(a.rows() + b.rows(), 3);
+  out << a, b;
+  return out;
+}
+
 Eigen::VectorXcd gather(const Eigen::VectorXcd& z, const std::vector<int>& ids) {
   Eigen::VectorXcd out(Eigen::Index(ids.size()));
   for (size_t i = 0; i < ids.size(); ++i) out[Eigen::Index(i)] = z[ids[i]];
@@ -179,7 +191,22 @@ struct PlaneProblem {
   std::vector<int> boundary;    // pinned: the north triangle (and any vertex outside it)
   std::vector<int> landmarks;   // not pinned
   Eigen::VectorXcd lmTargets;   // in the plane
+  Faces sphereFaces;            // all faces, the north triangle included
+  double orientation = 1.0;     // of the surface (sign of its volume)
 };
+
+// Folded triangles of a planar map: |mu| >= 1 in the plane, or, when none,
+// turned over once the map is lifted back onto the sphere. A face with |mu|
+// just below 1 is a sliver in the plane; the inverse stereographic
+// projection is not affine, so its image on the sphere can still turn over
+// (a coarse liver, 1,002 vertices, kept one such face at |mu| = 0.9991).
+int folds(const PlaneProblem& p, const Eigen::VectorXcd& z) {
+  const int planar = countOverlaps(beltramiCoefficient(p.domain, p.faces, z));
+  if (planar > 0) return planar;
+  Matrix3Xr S = sphereFromNorthPlane(z);
+  normalizeRows(S);
+  return countFlipped(S, p.sphereFaces, p.orientation);
+}
 
 Eigen::VectorXcd harmonicWithLandmarks(const PlaneProblem& p, double gamma, SparseBackend backend) {
   const int n = int(p.domain.size());
@@ -271,7 +298,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   LinearBeltramiSolver hard(p.domain, p.faces, hardIds, o.backend), soft(p.domain, p.faces, p.boundary, o.backend);
   MuSmoother smoother(p, o.backend);
   Eigen::VectorXcd mu = beltramiCoefficient(p.domain, p.faces, map);
-  out.initialOverlaps = out.overlaps = countOverlaps(mu);
+  out.initialOverlaps = out.overlaps = folds(p, map);
   double tau = 0.01;
   const double blend = std::exp(-std::sqrt(o.gamma) / 4.0); // 1 at gamma = 0, 0 as gamma grows
   // Exact landmarks by continuation: move the landmarks towards their targets
@@ -289,7 +316,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
       clip(m, o.muBound);
       targets.tail(from.size()) = from + next * (p.lmTargets - from);
       const Eigen::VectorXcd z = hard.map(m, targets);
-      if (z.size() > 0 && countOverlaps(beltramiCoefficient(p.domain, p.faces, z)) == 0) {
+      if (z.size() > 0 && folds(p, z) == 0) {
         current = z, reached = next, step = std::min(1.0, 2.0 * step);
       } else {
         step /= 2.0;
@@ -318,7 +345,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
     ++out.iterations;
     if (exactMap.size() == 0) break;
     const Eigen::VectorXcd exactMu = beltramiCoefficient(p.domain, p.faces, exactMap);
-    if (o.exactLandmarks && countOverlaps(exactMu) == 0) {
+    if (o.exactLandmarks && folds(p, exactMap) == 0) {
       out.map = exactMap, out.exact = true, out.overlaps = 0;
       return out;
     }
@@ -328,7 +355,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
     if (next.size() == 0) break;
     map = next;
     mu = beltramiCoefficient(p.domain, p.faces, map);
-    out.overlaps = countOverlaps(mu);
+    out.overlaps = folds(p, map);
   }
   out.map = map;
   if (out.overlaps == 0) tryExact(map, 24);
@@ -371,12 +398,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   r.before = landmarkMismatch(sourceSphere, source.F, landmarks, targets);
 
   // 1. a frame with the north pole away from the landmarks of both spheres
-  Matrix3Xr both(2 * targets.rows(), 3);
-  for (size_t i = 0; i < landmarks.size(); ++i) {
-    both.row(Eigen::Index(i)) = targets.row(Eigen::Index(i));
-    both.row(Eigen::Index(i + landmarks.size())) = sourceSphere.row(landmarks[i]);
-  }
-  Eigen::Matrix3d R = rotationToNorth(farthestDirection(both));
+  Eigen::Matrix3d R = rotationToNorth(farthestDirection(withRows(targets, rowsOf(sourceSphere, landmarks))));
   Matrix3Xr targetsR = rotated(targets, R);
 
   // 2. least-squares Möbius (or similarity) alignment
@@ -384,6 +406,13 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   Matrix3Xr aligned = alignLandmarks(rotated(sourceSphere, R), landmarks, targetsR, o, r.notes);
   r.afterSimilarity = landmarkMismatch(aligned, source.F, landmarks, targetsR);
 
+  // The alignment moves the source landmarks, possibly towards the pole of
+  // step 1 (a large Möbius part, inconsistent landmarks): choose the pole
+  // again, away from the aligned landmarks and the targets.
+  const Eigen::Matrix3d R1 = rotationToNorth(farthestDirection(withRows(rowsOf(aligned, landmarks), targetsR)));
+  aligned = rotated(aligned, R1);
+  targetsR = rotated(targetsR, R1);
+  R = R1 * R;
   // Re-centre the frame on the face that now holds the pole (see circumcenterDirection).
   const int north = northFace(aligned, source.F, orientation);
   const Eigen::Matrix3d R2 = rotationToNorth(poleDirection(aligned, source.F, north, orientation));
@@ -401,11 +430,14 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   p.boundary = pinnedVertices(aligned, z, source.F, north);
   for (size_t i = 0; i < landmarks.size(); ++i) {
     if (std::find(p.boundary.begin(), p.boundary.end(), landmarks[i]) != p.boundary.end())
-      throw std::runtime_error("FLASH: landmark at vertex " + std::to_string(landmarks[i]) +
-                               " lies at the pinned north triangle; choose other landmarks");
+      throw std::invalid_argument("FLASH: landmark at vertex " + std::to_string(landmarks[i]) +
+                                  " lies next to the pole of the aligned map, where the map is held fixed; the "
+                                  "landmarks surround the whole sphere or do not correspond (check their labels)");
     p.landmarks.push_back(landmarks[i]);
   }
   p.lmTargets = w;
+  p.sphereFaces = source.F;
+  p.orientation = orientation;
   const Eigen::VectorXcd harmonic = harmonicWithLandmarks(p, o.gamma, o.backend);
   // 4-5. restore bijectivity, match landmarks exactly
   const LoopOutcome loop = bijectivityLoop(p, harmonic, o, progress);
@@ -431,9 +463,10 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   progress.report(1.0, "FLASH done");
   if (o.requireBijective && r.flippedTriangles > 0)
-    throw std::runtime_error("FLASH could not make the map bijective: " + std::to_string(r.flippedTriangles) +
+    throw FoldedMapError("FLASH could not make the map bijective: " + std::to_string(r.flippedTriangles) +
                              " triangles stay folded after " + std::to_string(r.iterations) +
-                             " iterations; try fewer or more consistent landmarks, or a larger --gamma tolerance");
+                             " iterations; try fewer or more consistent landmarks, or a smaller --gamma",
+                         r.flippedTriangles);
   return r;
 }
 

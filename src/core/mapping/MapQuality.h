@@ -3,6 +3,8 @@
 // the angle of the corresponding flat triangle on the sphere, in degrees,
 // as the reference implementation measures it) with its histogram, area
 // distortion per face, flipped triangles, and landmark mismatch.
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "mapping/TriMesh.h"
@@ -22,6 +24,14 @@ struct MapQuality {
   Eigen::VectorXd areaLogRatio;       // per face: log((sphere area / sphere total) / (surface area / surface total))
   double areaDistortionMean = 0;      // mean |areaLogRatio|
   int flippedTriangles = 0;           // orientation on the sphere differs from the surface's
+};
+
+/// Thrown (with requireBijective) when a spherical or FLASH map stays folded:
+/// a folded map is never returned. The CLI reports it as bad input (exit 2),
+/// prefixed with the mesh's path.
+struct FoldedMapError : std::runtime_error {
+  FoldedMapError(const std::string& what, int folded) : std::runtime_error(what), foldedTriangles(folded) {}
+  int foldedTriangles;
 };
 
 MapQuality evaluateMap(const TriMesh& mesh, const Matrix3Xr& sphere, const MapQualityOptions& options = {});

@@ -1,5 +1,7 @@
 #include "mapping/SphericalConformalMap.h"
 
+#include "mapping/MapQuality.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -187,9 +189,10 @@ SphericalConformalResult sphericalConformalMap(const TriMesh& mesh, const Spheri
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   progress.report(1.0, "spherical map done");
   if (options.requireBijective && r.flippedTriangles > 0)
-    throw std::runtime_error("the spherical map folds " + std::to_string(r.flippedTriangles) +
+    throw FoldedMapError("the spherical map folds " + std::to_string(r.flippedTriangles) +
                              " triangles; the mesh is probably badly triangulated: remesh it "
-                             "(hepatica-cli surface --repair)");
+                             "(hepatica-cli surface --repair)",
+                         r.flippedTriangles);
   return r;
 }
 

@@ -70,6 +70,44 @@ TEST(FlashMapTest, BringsLandmarksTogetherWithoutFolds) {
               r.before.mean, r.afterSimilarity.mean, r.after.mean, edge, r.iterations, angle, r.seconds);
 }
 
+// A coarse mesh (1,002 vertices) once left a sliver with |mu| = 0.9991 in the
+// plane that turned over on the sphere: fold-freeness is now checked on the
+// sphere too, and the loop goes on until both hold.
+TEST(FlashMapTest, CoarseMeshIsFoldFreeOnTheSphere) {
+  const TriMesh source = test::liverLike(10);
+  const TriMesh target = twisted(source, 0.008);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  const std::vector<int> lmSource = extremeVertices(source), lmTarget = extremeVertices(target);
+  const FlashResult r = flashMap(source, s1.sphere, lmSource, rowsOf(s2.sphere, lmTarget));
+  EXPECT_EQ(r.flippedTriangles, 0);
+  EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
+  EXPECT_LT(r.after.mean, 0.01 * meanEdgeLength(r.sphere, source.F));
+}
+
+// With the bijectivity loop and the continuations switched off the
+// landmark-constrained harmonic map folds: it is refused with the count,
+// never returned.
+TEST(FlashMapTest, FoldedMapIsRefusedWithTheCount) {
+  const TriMesh source = test::liverLike(10);
+  const TriMesh target = twisted(source, 0.008);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  FlashOptions o;
+  o.maxIterations = 0;
+  o.exactLandmarks = false;
+  o.poleFix = false;
+  try {
+    flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
+    FAIL() << "a folded map was returned";
+  } catch (const FoldedMapError& e) {
+    EXPECT_GT(e.foldedTriangles, 0);
+    EXPECT_NE(std::string(e.what()).find(std::to_string(e.foldedTriangles) + " triangles stay folded"), std::string::npos)
+        << e.what();
+  }
+  o.requireBijective = false;
+  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
+  EXPECT_GT(r.flippedTriangles, 0);
+}
+
 TEST(FlashMapTest, RefusesBadLandmarks) {
   const TriMesh m = test::liverLike(8);
   const auto s = sphericalConformalMap(m);
