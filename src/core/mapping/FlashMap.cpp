@@ -184,6 +184,32 @@ void clip(Eigen::VectorXcd& mu, double bound) {
   }
 }
 
+// The stereographic frame of steps 3-5: the pole re-centred on the face that
+// holds it (see circumcenterDirection), and the vertices held there.
+struct PlaneFrame {
+  Eigen::Matrix3d rotation; // applied after the alignment
+  int north = 0;
+  Eigen::VectorXcd z, w;    // aligned source and targets, projected
+  std::vector<int> pinned;
+};
+
+PlaneFrame planeFrame(const Matrix3Xr& aligned, const Matrix3Xr& targets, const Faces& F, double orientation) {
+  PlaneFrame f;
+  f.north = northFace(aligned, F, orientation);
+  f.rotation = rotationToNorth(poleDirection(aligned, F, f.north, orientation));
+  const Matrix3Xr sphere = rotated(aligned, f.rotation);
+  f.z = projectFromNorth(sphere);
+  f.w = projectFromNorth(rotated(targets, f.rotation));
+  f.pinned = pinnedVertices(sphere, f.z, F, f.north);
+  return f;
+}
+
+int firstPinnedLandmark(const PlaneFrame& f, const std::vector<int>& landmarks) {
+  for (int v : landmarks)
+    if (std::find(f.pinned.begin(), f.pinned.end(), v) != f.pinned.end()) return v;
+  return -1;
+}
+
 // The state of steps 3 to 5 in the stereographic plane.
 struct PlaneProblem {
   Eigen::VectorXcd domain;      // the aligned conformal map, projected
@@ -406,36 +432,30 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   Matrix3Xr aligned = alignLandmarks(rotated(sourceSphere, R), landmarks, targetsR, o, r.notes);
   r.afterSimilarity = landmarkMismatch(aligned, source.F, landmarks, targetsR);
 
-  // The alignment moves the source landmarks, possibly towards the pole of
-  // step 1 (a large Möbius part, inconsistent landmarks): choose the pole
-  // again, away from the aligned landmarks and the targets.
-  const Eigen::Matrix3d R1 = rotationToNorth(farthestDirection(withRows(rowsOf(aligned, landmarks), targetsR)));
-  aligned = rotated(aligned, R1);
-  targetsR = rotated(targetsR, R1);
-  R = R1 * R;
-  // Re-centre the frame on the face that now holds the pole (see circumcenterDirection).
-  const int north = northFace(aligned, source.F, orientation);
-  const Eigen::Matrix3d R2 = rotationToNorth(poleDirection(aligned, source.F, north, orientation));
-  aligned = rotated(aligned, R2);
-  targetsR = rotated(targetsR, R2);
-  R = R2 * R;
-  const Eigen::VectorXcd z = projectFromNorth(aligned);
-  const Eigen::VectorXcd w = projectFromNorth(targetsR);
+  PlaneFrame frame = planeFrame(aligned, targetsR, source.F, orientation);
+  if (firstPinnedLandmark(frame, landmarks) >= 0) {
+    // The alignment moved a landmark next to the pole of step 1 (a large
+    // Möbius part, inconsistent landmarks): choose the pole again, away from
+    // the aligned landmarks and the targets.
+    const Eigen::Matrix3d R1 = rotationToNorth(farthestDirection(withRows(rowsOf(aligned, landmarks), targetsR)));
+    frame = planeFrame(rotated(aligned, R1), rotated(targetsR, R1), source.F, orientation);
+    frame.rotation = frame.rotation * R1;
+    r.notes.push_back("pole moved away from the aligned landmarks");
+  }
+  if (const int v = firstPinnedLandmark(frame, landmarks); v >= 0)
+    throw std::invalid_argument("FLASH: landmark at vertex " + std::to_string(v) +
+                                " lies next to the pole of the aligned map, where the map is held fixed; the "
+                                "landmarks surround the whole sphere or do not correspond (check their labels)");
+  R = frame.rotation * R;
 
   // 3. landmark-constrained harmonic map with the north triangle pinned
   progress.report(0.15, "landmark-constrained harmonic map");
   PlaneProblem p;
-  p.domain = z;
-  p.faces = withoutFace(source.F, north);
-  p.boundary = pinnedVertices(aligned, z, source.F, north);
-  for (size_t i = 0; i < landmarks.size(); ++i) {
-    if (std::find(p.boundary.begin(), p.boundary.end(), landmarks[i]) != p.boundary.end())
-      throw std::invalid_argument("FLASH: landmark at vertex " + std::to_string(landmarks[i]) +
-                                  " lies next to the pole of the aligned map, where the map is held fixed; the "
-                                  "landmarks surround the whole sphere or do not correspond (check their labels)");
-    p.landmarks.push_back(landmarks[i]);
-  }
-  p.lmTargets = w;
+  p.domain = frame.z;
+  p.faces = withoutFace(source.F, frame.north);
+  p.boundary = frame.pinned;
+  p.landmarks = landmarks;
+  p.lmTargets = frame.w;
   p.sphereFaces = source.F;
   p.orientation = orientation;
   const Eigen::VectorXcd harmonic = harmonicWithLandmarks(p, o.gamma, o.backend);
