@@ -75,12 +75,13 @@ auto namingMesh(const std::string& path, Fn&& fn) {
 int runMap(const MapArgs& a, Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
   if (!a.targetLandmarks.empty() && a.landmarks.empty()) throw BadInputError("--target-landmarks needs --landmarks");
-  MappingMesh m = readMappingMesh(a.mesh);
+  MappingMesh m = readPreparedMappingMesh(a.mesh);
   nlohmann::json report;
   report["mesh"] = a.mesh;
   report["repairs"] = m.conversion.changes;
   for (const auto& c : m.conversion.changes)
-    std::cerr << "map: input needed cleaning (" << c << "); working on the cleaned mesh, vertex order differs from the file\n";
+    std::cerr << "map: " << a.mesh << " needed cleaning (" << c
+              << "); working on the cleaned mesh, vertex order differs from the file\n";
   SphericalConformalOptions so;
   so.areaNormalization = a.areaNormalization && a.targetLandmarks.empty();
   Progress conformalProgress = progress.sub(0.0, a.targetLandmarks.empty() ? 0.9 : 0.4);

@@ -53,9 +53,9 @@ Matrix3Xr rowsOf(const Matrix3Xr& S, const std::vector<int>& ids) {
 }
 
 MappingMesh readAndReport(const std::string& path, const char* role) {
-  MappingMesh m = readMappingMesh(path);
+  MappingMesh m = readPreparedMappingMesh(path);
   for (const auto& c : m.conversion.changes)
-    std::cerr << "register: " << role << " needed cleaning (" << c << "); working on the cleaned mesh\n";
+    std::cerr << "register: " << role << " " << path << " needed cleaning (" << c << "); working on the cleaned mesh\n";
   return m;
 }
 
@@ -113,6 +113,8 @@ int runRegister(const RegisterArgs& a, Progress& progress) {
   report["source"] = a.source;
   report["target"] = a.target;
   report["target_map"] = qualityJson(target.mesh, q2);
+  report["source_repairs"] = source.conversion.changes;
+  report["target_repairs"] = target.conversion.changes;
   report["landmarks"] = pairs.labels;
   report["gamma"] = a.gamma;
   report["landmark_mismatch_before"] = f.before.mean;

@@ -245,3 +245,68 @@ TEST(MappingCliTest, RegisterRefusesNonCorrespondingLandmarks) {
   EXPECT_NE(r.err.find("check their labels"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "registered_source.vtp"));
 }
+
+// A mesh whose only defect is local (a duplicated triangle) is repaired, with
+// a message and the "repairs" report field; a clean mesh reports no repair; a
+// (numerically) zero-area triangle is refused, naming the file.
+TEST(MappingCliTest, MapRepairsLocalDefectsAndSaysSo) {
+  const fs::path dir = test::tempDir("map-cli-repair");
+  const TriMesh clean = test::liverLike(10);
+  TriMesh duplicated = clean;
+  duplicated.F.conservativeResize(clean.F.rows() + 1, 3);
+  duplicated.F.row(clean.F.rows()) = clean.F.row(7);
+  TriMesh flat = clean;
+  flat.V.row(flat.F(3, 2)) = 0.5 * (flat.V.row(flat.F(3, 0)) + flat.V.row(flat.F(3, 1)));
+
+  CliRun r = cli("map --quiet --mesh " + writeMesh(clean, dir / "clean.vtp") + " --output " + (dir / "c.vtp").string() +
+                 " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["repairs"].empty());
+  EXPECT_EQ(r.err.find("needed cleaning"), std::string::npos) << r.err;
+
+  r = cli("map --quiet --mesh " + writeMesh(duplicated, dir / "dup.vtp") + " --output " + (dir / "o.vtp").string() + " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("dup.vtp needed cleaning (repaired: "), std::string::npos) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_NE(report["repairs"].dump().find("duplicate faces removed"), std::string::npos) << report["repairs"].dump();
+  EXPECT_EQ(report["faces"], clean.faceCount());
+  EXPECT_EQ(report["flipped_triangles"], 0);
+
+  r = cli("map --quiet --mesh " + writeMesh(flat, dir / "flat.vtp") + " --output " + (dir / "f.vtp").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("flat.vtp: mesh has 1 degenerate (zero-area) triangles"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "f.vtp"));
+}
+
+// Defects whose repair would change the shape are refused, naming the file,
+// the defect and the surface repair.
+TEST(MappingCliTest, MapRefusesTwoComponents) {
+  const fs::path dir = test::tempDir("map-cli-two");
+  const TriMesh a = test::liverLike(6);
+  TriMesh two = a;
+  two.V.conservativeResize(2 * a.V.rows(), 3);
+  two.V.bottomRows(a.V.rows()) = a.V.rowwise() + Eigen::RowVector3d(500, 0, 0);
+  two.F.conservativeResize(2 * a.F.rows(), 3);
+  two.F.bottomRows(a.F.rows()) = a.F.array() + int(a.V.rows());
+  const CliRun r = cli("map --quiet --mesh " + writeMesh(two, dir / "two.vtp") + " --output " + (dir / "o.vtp").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("two.vtp"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 components"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("surface --repair"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o.vtp"));
+}
+
+// A landmark away from the surface is snapped to the nearest vertex with a
+// warning naming it.
+TEST(MappingCliTest, MapWarnsAboutLandmarksOffTheMesh) {
+  const fs::path dir = test::tempDir("map-cli-snap");
+  const TriMesh liver = test::liverLike(10);
+  Matrix3Xr pts(3, 3);
+  pts << liver.V.row(0), liver.V.row(100), 1.5 * liver.V.row(200); // the blob is star-shaped about the origin
+  writeLandmarkFile((dir / "lm.mrk.json").string(), "lm", {"a", "b", "far"}, pts);
+  const CliRun r = cli("map --quiet --mesh " + writeMesh(liver, dir / "l.vtp") + " --landmarks " + (dir / "lm.mrk.json").string() +
+                       " --output " + (dir / "o.vtp").string() + " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: landmark 'far' is"), std::string::npos) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["warnings"].size(), 1u);
+}

@@ -8,6 +8,7 @@
 
 #include "io/MarkupsIO.h"
 #include "io/ModelIO.h"
+#include "mesh/MeshRepair.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 
@@ -19,6 +20,35 @@ MappingMesh readMappingMesh(const std::string& path) {
   auto model = io::readModel(path);
   m.input = model->polyData();
   m.mesh = fromPolyData(m.input, &m.conversion);
+  return m;
+}
+
+namespace {
+bool hasLocalDefects(const SurfaceDefects& d) { return d.zeroAreaFaces > 0 || d.duplicateFaces > 0; }
+} // namespace
+
+MappingMesh readPreparedMappingMesh(const std::string& path) {
+  MappingMesh m;
+  m.path = path;
+  auto model = io::readModel(path);
+  m.input = model->polyData();
+  if (!m.input || m.input->GetNumberOfCells() == 0) throw std::invalid_argument(path + ": mesh has no triangles");
+  const SurfaceDefects defects = findSurfaceDefects(m.input, false);
+  std::vector<std::string> repairs;
+  vtkSmartPointer<vtkPolyData> poly = m.input;
+  if (hasLocalDefects(defects)) {
+    MeshRepairOptions o;
+    o.keepLargestComponent = false; // dropping pieces or filling holes changes the shape: refused below instead
+    o.fillHoles = false;
+    o.removeSelfIntersections = false;
+    o.requireGenusZero = false;
+    MeshRepairResult r = repairMesh(m.input, o);
+    poly = r.mesh;
+    for (const auto& fix : r.report.fixes()) repairs.push_back("repaired: " + fix);
+  }
+  m.mesh = fromPolyData(poly, &m.conversion);
+  m.conversion.changes.insert(m.conversion.changes.begin(), repairs.begin(), repairs.end());
+  requireGenusZero(m.mesh, path);
   return m;
 }
 

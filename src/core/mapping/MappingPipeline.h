@@ -26,6 +26,15 @@ struct MappingMesh {
 /// Reads any mesh format of io::readModel and converts it for the solvers.
 MappingMesh readMappingMesh(const std::string& path);
 
+/// readMappingMesh for the map/register commands: a mesh whose only defects
+/// are local (zero-area or duplicate triangles) goes through the surface
+/// repair first, and each fix is listed in conversion.changes as
+/// "repaired: ..." (so the input's vertex order no longer holds). A mesh that
+/// is not one closed genus-0 piece (several components, holes, handles,
+/// non-manifold edges) is refused with std::invalid_argument "<path>: <defect>;
+/// ... hepatica-cli surface --repair": repairing it would change its shape.
+MappingMesh readPreparedMappingMesh(const std::string& path);
+
 /// The defined control points of every markups node in the file.
 LabeledPoints readLandmarkFile(const std::string& path);
 
