@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "CliParse.h"
 #include "CliSupport.h"
 #include "io/ModelIO.h"
 #include "mapping/FlashMap.h"
@@ -27,15 +28,6 @@ struct MapArgs {
   double gamma = 10.0;
   bool areaNormalization = false, quiet = false;
 };
-
-std::vector<std::string> splitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ','))
-    if (!part.empty()) out.push_back(part);
-  return out;
-}
 
 void writeSphere(const MappingMesh& m, const Matrix3Xr& sphere, const MapQuality& q, const std::string& path,
                  const std::vector<std::string>& inputs) {
@@ -101,7 +93,7 @@ int runMap(const MapArgs& a, Progress& progress) {
       report["sphere_landmarks"] = out;
     } else {
       LabeledPoints target = readLandmarkFile(a.targetLandmarks);
-      const LandmarkPairs pairs = matchLandmarks(lm, target, splitList(a.subset));
+      const LandmarkPairs pairs = matchLandmarks(lm, target, splitCommaList(a.subset));
       const std::vector<int> ids = landmarkVertices(m.mesh, pairs.source, pairs.labels, warnings);
       FlashOptions fo;
       fo.gamma = a.gamma;

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "CliParse.h"
 #include "CliSupport.h"
 #include "io/ModelIO.h"
 #include "mapping/FlashMap.h"
@@ -29,15 +30,6 @@ struct RegisterArgs {
   double gamma = 10.0;
   bool quiet = false, plots = false;
 };
-
-std::vector<std::string> splitSubset(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ','))
-    if (!part.empty()) out.push_back(part);
-  return out;
-}
 
 void writePoly(vtkPolyData* poly, const fs::path& path) {
   auto node = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
@@ -85,7 +77,7 @@ int runRegister(const RegisterArgs& a, Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
   MappingMesh source = readAndReport(a.source, "source"), target = readAndReport(a.target, "target");
   const LandmarkPairs pairs =
-      matchLandmarks(readLandmarkFile(a.sourceLandmarks), readLandmarkFile(a.targetLandmarks), splitSubset(a.subset));
+      matchLandmarks(readLandmarkFile(a.sourceLandmarks), readLandmarkFile(a.targetLandmarks), splitCommaList(a.subset));
   std::vector<std::string> warnings;
   const std::vector<int> lmSource = landmarkVertices(source.mesh, pairs.source, pairs.labels, warnings);
   const std::vector<int> lmTarget = landmarkVertices(target.mesh, pairs.target, pairs.labels, warnings);

@@ -10,6 +10,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "TestData.h"
+
 namespace hepatica::test {
 
 struct CliRun {
@@ -28,8 +30,7 @@ inline std::string slurp(const std::filesystem::path& p) {
 inline CliRun cli(const std::string& args) {
   namespace fs = std::filesystem;
   static int counter = 0;
-  static const fs::path dir = fs::temp_directory_path() / ("hepatica-cli-run-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const fs::path dir = ::hepatica::test::tempDir("cli-run");
   const fs::path out = dir / ("out" + std::to_string(counter) + ".txt");
   const fs::path err = dir / ("err" + std::to_string(counter++) + ".txt");
   const std::string cmd =

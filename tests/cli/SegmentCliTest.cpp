@@ -20,8 +20,7 @@ using hepatica::test::slurp;
 
 namespace {
 fs::path workDir() {
-  static const fs::path dir = fs::temp_directory_path() / ("hepatica-segment-cli-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const fs::path dir = ::hepatica::test::tempDir("segment-cli");
   return dir;
 }
 

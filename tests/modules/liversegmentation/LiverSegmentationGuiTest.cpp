@@ -36,8 +36,12 @@ using namespace hepatica;
 namespace {
 QString moduleDir() { return QString(HEPATICA_BINARY_DIR) + "/lib/hepatica/modules"; }
 
-template <class T> T* child(QWidget& w, const char* name) {
-  T* c = w.findChild<T*>(QString::fromLatin1(name));
+// Looks in the current module's panel first: other modules' panels use the
+// same object names ("runButton", "placeButton").
+template <class T> T* child(MainWindow& w, const char* name) {
+  QWidget* panel = w.modulePanel(w.currentModuleName());
+  T* c = panel ? panel->findChild<T*>(QString::fromLatin1(name)) : nullptr;
+  if (!c) c = w.findChild<T*>(QString::fromLatin1(name));
   if (!c) ADD_FAILURE() << "no widget " << name;
   return c;
 }
