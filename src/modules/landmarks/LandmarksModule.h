@@ -23,7 +23,7 @@ public:
   QString category() const override { return QStringLiteral("Registration"); }
   QIcon icon() const override;
   QString helpText() const override;
-  int order() const override { return 60; }
+  int order() const override { return 80; }
   void setup(ModuleContext* context) override;
   QWidget* createPanel(QWidget* parent) override;
   void exit() override;

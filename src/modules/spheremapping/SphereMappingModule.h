@@ -21,7 +21,7 @@ public:
   QString category() const override { return QStringLiteral("Registration"); }
   QIcon icon() const override;
   QString helpText() const override;
-  int order() const override { return 61; }
+  int order() const override { return 81; }
   void setup(ModuleContext* context) override;
   QWidget* createPanel(QWidget* parent) override;
 
