@@ -37,10 +37,10 @@ vtkSmartPointer<MarkupsNode> markups(const std::string& name, MarkupsNode::Type 
   return n;
 }
 
-} // namespace
-
-TEST(ProjectCli, CurvesOfARotatedCopyLandOnTheOriginal) {
-  const fs::path dir = test::tempDir("cli-project");
+/// A liver-like ellipsoid and its rotated copy, six extreme-point landmarks,
+/// curves LHV and RHV on both; returns the project command line without
+/// --source-curves and the point count of the target LHV.
+std::pair<std::string, size_t> rotatedCopyCase(const fs::path& dir) {
   const TriMesh source = test::ellipsoid(12, 80, 60, 45);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
   TriMesh target = source;
@@ -71,6 +71,14 @@ TEST(ProjectCli, CurvesOfARotatedCopyLandOnTheOriginal) {
                            (dir / "sl.mrk.json").string() + " --target " + (dir / "target.vtk").string() +
                            " --target-landmarks " + (dir / "tl.mrk.json").string() + " --target-curves " +
                            (dir / "tc.mrk.json").string() + " --output " + (dir / "pc.mrk.json").string();
+  return {base, lhvT.size()};
+}
+
+} // namespace
+
+TEST(ProjectCli, CurvesOfARotatedCopyLandOnTheOriginal) {
+  const fs::path dir = test::tempDir("cli-project");
+  const auto [base, lhvPoints] = rotatedCopyCase(dir);
   const auto r = cli(base + " --source-curves " + (dir / "sc.mrk.json").string() + " --json " + (dir / "r.json").string());
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(dir / "r.json");
@@ -85,15 +93,60 @@ TEST(ProjectCli, CurvesOfARotatedCopyLandOnTheOriginal) {
   ASSERT_EQ(out.size(), 2u);
   EXPECT_EQ(out[0]->name(), "LHV");
   EXPECT_EQ(out[1]->name(), "RHV");
-  EXPECT_EQ(out[0]->pointCount(), int(lhvT.size()));
+  EXPECT_EQ(out[0]->pointCount(), int(lhvPoints));
   // Fewer landmarks (a subset) still run; bad input exits with 2.
   EXPECT_EQ(cli(base + " --landmark-subset 1,2,3,5 --quiet").code, 0);
-  io::writeMarkups(Nodes{markups("Other", MarkupsNode::Type::OpenCurve, lhvS)}, (dir / "other.mrk.json").string());
+  auto other = io::readMarkups((dir / "sc.mrk.json").string());
+  other[0]->setName("Other");
+  io::writeMarkups(Nodes{other[0]}, (dir / "other.mrk.json").string());
   auto bad = cli(base + " --source-curves " + (dir / "other.mrk.json").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("matched by name"), std::string::npos) << bad.err;
   EXPECT_EQ(cli(base + " --landmark-subset 1,2,99").code, 2);
+  bad = cli(base + " --landmark-subset all --landmark-subset 1,2,99");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("'99'"), std::string::npos) << bad.err;
+  bad = cli(base + " --chart " + (dir / "c.svg").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--source-curves"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "c.svg"));
   bad = cli("project --source " + (dir / "missing.vtk").string() + " --source-landmarks a --target b --target-landmarks c "
             "--target-curves d --output e.mrk.json");
   EXPECT_EQ(bad.code, 2);
+}
+
+TEST(ProjectCli, TwoLandmarkSubsetsInOneRunWithAChart) {
+  const fs::path dir = test::tempDir("cli-project-subsets");
+  const std::string base = rotatedCopyCase(dir).first + " --quiet --source-curves " + (dir / "sc.mrk.json").string() +
+                           " --landmark-subset all --landmark-subset 1,2,3,5";
+  const auto r = cli(base + " --json " + (dir / "r.json").string() + " --chart " + (dir / "c.svg").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(dir / "r.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j.contains("subsets")) << j.dump();
+  for (const char* subset : {"all", "1,2,3,5"}) {
+    ASSERT_TRUE(j["subsets"].contains(subset)) << j.dump();
+    for (const char* name : {"LHV", "RHV"}) {
+      ASSERT_TRUE(j["subsets"][subset]["curves"].contains(name)) << j.dump();
+      EXPECT_LT(j["subsets"][subset]["curves"][name]["mean"].get<double>(), 2.0);
+    }
+    EXPECT_TRUE(j["subsets"][subset]["average"].contains("rms"));
+  }
+  // The top-level keys stay those of the first subset.
+  EXPECT_EQ(j["curves"], j["subsets"]["all"]["curves"]);
+  EXPECT_EQ(j["landmarks"].size(), 6u);
+  EXPECT_EQ(j["subsets"]["1,2,3,5"]["landmarks"].size(), 4u);
+  std::ifstream svgIn(dir / "c.svg");
+  const std::string svg((std::istreambuf_iterator<char>(svgIn)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(svg.empty());
+  for (const char* text : {"LHV", "RHV", "all mean", "1,2,3,5 rms"}) EXPECT_NE(svg.find(text), std::string::npos) << text;
+  size_t bars = 0;
+  for (size_t p = svg.find("class=\"bar\""); p != std::string::npos; p = svg.find("class=\"bar\"", p + 1)) ++bars;
+  EXPECT_EQ(bars, 8u); // 2 curves x 2 subsets x (mean, rms)
+  ASSERT_EQ(cli(base + " --chart " + (dir / "c.png").string()).code, 0);
+  std::ifstream pngIn(dir / "c.png", std::ios::binary);
+  char magic[8] = {};
+  pngIn.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  EXPECT_GT(fs::file_size(dir / "c.png"), 1000u);
 }
