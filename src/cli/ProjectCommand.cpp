@@ -2,6 +2,7 @@
 // liver through landmark-aligned spherical maps, optionally compared with the
 // source's own curves (Hausdorff statistics of the paper's Tables 4-5;
 // docs/resection.md).
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -68,8 +69,12 @@ SubsetResult projectWithSubset(const ProjectArgs& a, const std::string& subset, 
                                std::vector<std::string>& warnings, Progress& progress) {
   SubsetResult r;
   r.pairs = matchLandmarks(readLandmarkFile(a.sourceLandmarks), readLandmarkFile(a.targetLandmarks), subsetEntries(subset));
-  const std::vector<int> lmSource = landmarkVertices(source.mesh, r.pairs.source, r.pairs.labels, warnings);
-  const std::vector<int> lmTarget = landmarkVertices(target.mesh, r.pairs.target, r.pairs.labels, warnings);
+  std::vector<std::string> snapWarnings;
+  const std::vector<int> lmSource = landmarkVertices(source.mesh, r.pairs.source, r.pairs.labels, snapWarnings);
+  const std::vector<int> lmTarget = landmarkVertices(target.mesh, r.pairs.target, r.pairs.labels, snapWarnings);
+  // Subsets share landmarks: a far-off landmark is reported once, not once per subset.
+  for (const std::string& w : snapWarnings)
+    if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
   const LiverCorrespondence c = correspondLivers(source.mesh, lmSource, target.mesh, lmTarget, a.gamma, progress);
   r.mismatchAfter = c.landmarkMismatchAfter;
   for (const auto& curve : curves) {
