@@ -11,6 +11,7 @@
 
 #include "CliParse.h"
 #include "CliSupport.h"
+#include "MeshInputErrors.h"
 #include "io/ModelIO.h"
 #include "mapping/FlashMap.h"
 #include "mapping/MapQualityPlot.h"
@@ -49,19 +50,6 @@ Matrix3Xr rowsOf(const Matrix3Xr& S, const std::vector<int>& ids) {
   Matrix3Xr out(Eigen::Index(ids.size()), 3);
   for (size_t i = 0; i < ids.size(); ++i) out.row(Eigen::Index(i)) = S.row(ids[i]);
   return out;
-}
-
-// A refused mesh or landmark set, and a map that stays folded, are
-// properties of the input: bad input (exit 2), named by the mesh's path.
-template <class Fn>
-auto namingMesh(const std::string& path, Fn&& fn) {
-  try {
-    return fn();
-  } catch (const FoldedMapError& e) {
-    throw BadInputError(path + ": " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw BadInputError(path + ": " + e.what());
-  }
 }
 
 int runMap(const MapArgs& a, Progress& progress) {

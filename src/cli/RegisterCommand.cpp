@@ -10,6 +10,7 @@
 
 #include "CliParse.h"
 #include "CliSupport.h"
+#include "MeshInputErrors.h"
 #include "io/ModelIO.h"
 #include "mapping/FlashMap.h"
 #include "mapping/MapQualityPlot.h"
@@ -49,19 +50,6 @@ MappingMesh readAndReport(const std::string& path, const char* role) {
   for (const auto& c : m.conversion.changes)
     std::cerr << "register: " << role << " " << path << " needed cleaning (" << c << "); working on the cleaned mesh\n";
   return m;
-}
-
-// A refused mesh or landmark set, and a map that stays folded, are
-// properties of the input: bad input (exit 2), named by the mesh's path.
-template <class Fn>
-auto namingMesh(const std::string& path, Fn&& fn) {
-  try {
-    return fn();
-  } catch (const FoldedMapError& e) {
-    throw BadInputError(path + ": " + e.what());
-  } catch (const std::invalid_argument& e) {
-    throw BadInputError(path + ": " + e.what());
-  }
 }
 
 nlohmann::json registrationJson(const RegistrationResult& r) {
