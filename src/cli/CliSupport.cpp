@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/IOCommon.h"
+#include "io/TextFile.h"
 
 namespace hepatica::cli {
 
@@ -45,13 +46,7 @@ void writeJson(const nlohmann::json& j, const std::string& path) {
     std::cout << text;
     return;
   }
-  io::detail::AtomicWrite write(path, {});
-  {
-    std::ofstream out(write.tempPath(), std::ios::binary);
-    out << text;
-    if (!out) throw io::IOError(path, "could not write");
-  }
-  write.commit();
+  io::writeTextFile(path, text);
 }
 
 } // namespace hepatica::cli

@@ -17,6 +17,7 @@
 #include "evaluation/EvaluationReport.h"
 #include "evaluation/SegmentationMetrics.h"
 #include "io/IOCommon.h"
+#include "io/TextFile.h"
 #include "io/SegmentationIO.h"
 #include "io/VolumeIO.h"
 #include "plot/PngWriter.h"
@@ -263,13 +264,7 @@ void writeHtml(const std::vector<CaseResult>& results, const std::string& title,
   const std::string text = evaluationReportHtml(evaluatedCases(results), title);
   io::WriteOptions options;
   options.protectedInputs = inputs;
-  io::detail::AtomicWrite write(path, options);
-  {
-    std::ofstream out(write.tempPath(), std::ios::binary);
-    out << text;
-    if (!out) throw io::IOError(path, "could not write");
-  }
-  write.commit();
+  io::writeTextFile(path, text, options);
 }
 
 std::string csvField(const std::string& s) {
@@ -311,13 +306,7 @@ void writeTable(const std::vector<CaseResult>& results, const Summary* summary, 
   }
   io::WriteOptions options;
   options.protectedInputs = inputs;
-  io::detail::AtomicWrite write(path, options);
-  {
-    std::ofstream out(write.tempPath(), std::ios::binary);
-    out << text;
-    if (!out) throw io::IOError(path, "could not write");
-  }
-  write.commit();
+  io::writeTextFile(path, text, options);
 }
 
 nlohmann::json batchJson(const std::vector<CaseResult>& results, const Summary& s) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "io/IOCommon.h"
+#include "io/TextFile.h"
 #include "plot/FigureLayout.h"
 
 namespace hepatica::plot {
@@ -129,13 +130,7 @@ std::string svgDocument(const Figure& figure) {
 
 void writeSvg(const Figure& figure, const std::string& path) {
   const std::string text = svgDocument(figure);
-  io::detail::AtomicWrite write(path, {});
-  {
-    std::ofstream out(write.tempPath(), std::ios::binary);
-    out << text;
-    if (!out) throw io::IOError(path, "could not write");
-  }
-  write.commit();
+  io::writeTextFile(path, text);
 }
 
 } // namespace hepatica::plot
