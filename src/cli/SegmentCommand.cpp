@@ -60,13 +60,8 @@ LiverSegmentationParameters parameters(const SegmentArgs& a) {
   } catch (const nlohmann::json::exception& e) {
     throw BadInputError(a.params + " is not valid JSON: " + e.what());
   }
-  nlohmann::json merged = p;
   if (!patch.is_object()) throw BadInputError(a.params + ": segmentation parameters must be a JSON object");
-  // Validate the file alone first so an unknown key is named as the user wrote it.
-  LiverSegmentationParameters check = p;
-  from_json(patch, check);
-  merged.merge_patch(patch);
-  return merged.get<LiverSegmentationParameters>();
+  return withParameterPatch(p, patch);
 }
 
 std::vector<Vec3> seedPoints(const SegmentArgs& a) {

@@ -13,6 +13,7 @@
 #include "scene/MarkupsNode.h"
 #include "scene/SegmentationNode.h"
 #include "scene/VolumeNode.h"
+#include "segmentation/SeedCheck.h"
 
 namespace hepatica {
 
@@ -131,6 +132,16 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
       {"surface",
        {{"maskSmoothingVoxels", p.surface.maskSmoothingVoxels}, {"smoothingIterations", p.surface.smoothingIterations},
         {"passBand", p.surface.passBand}, {"targetVertices", p.surface.targetVertices}}}};
+}
+
+LiverSegmentationParameters withParameterPatch(const LiverSegmentationParameters& base, const nlohmann::json& patch) {
+  if (!patch.is_object()) throw std::invalid_argument("segmentation parameters must be a JSON object");
+  // The patch alone first, so an unknown key is named as the user wrote it.
+  LiverSegmentationParameters check = base;
+  from_json(patch, check);
+  nlohmann::json merged = base;
+  merged.merge_patch(patch);
+  return merged.get<LiverSegmentationParameters>();
 }
 
 void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
@@ -303,22 +314,9 @@ std::vector<std::array<int, 3>> seedVoxels(const Volume<float>& ct, const ImageG
   if (seedsLPS.empty()) throw std::invalid_argument("no seeds: place at least one seed inside the liver");
   std::vector<std::array<int, 3>> out;
   for (size_t i = 0; i < seedsLPS.size(); ++i) {
-    const Vec3& s = seedsLPS[i];
-    const Vec3 ijk = g.physicalToIndex(s);
-    const std::array<int, 3> v{int(std::lround(ijk[0])), int(std::lround(ijk[1])), int(std::lround(ijk[2]))};
-    const std::string name = "seed " + std::to_string(i + 1) + " (" + fmt(s[0]) + ", " + fmt(s[1]) + ", " + fmt(s[2]) + ")";
-    if (!ct.contains(v[0], v[1], v[2])) throw std::invalid_argument(name + " is outside the volume");
-    // Mean over the model window: a single voxel is too noisy to judge.
-    const int r = p.seedModel.window / 2;
-    double sum = 0;
-    int n = 0;
-    for (int y = std::max(0, v[1] - r); y <= std::min(ct.ny - 1, v[1] + r); ++y)
-      for (int x = std::max(0, v[0] - r); x <= std::min(ct.nx - 1, v[0] + r); ++x, ++n) sum += ct.at(x, y, v[2]);
-    const double hu = sum / n;
-    if (hu < p.minSeedHU || hu > p.maxSeedHU)
-      throw std::invalid_argument(name + " lies at " + fmt(hu) + " HU, outside the plausible liver range " +
-                                  fmt(p.minSeedHU) + " .. " + fmt(p.maxSeedHU) + " HU");
-    out.push_back(v);
+    const SeedCheck c = checkSeed(ct, g, int(i), seedsLPS[i], p.seedModel.window, p.minSeedHU, p.maxSeedHU);
+    if (!c.ok()) throw std::invalid_argument(c.message);
+    out.push_back(c.voxel);
   }
   return out;
 }

@@ -69,6 +69,9 @@ struct LiverSegmentationParameters {
 void to_json(nlohmann::json& j, const LiverSegmentationParameters& p);
 /// Missing keys keep their defaults; unknown keys throw std::invalid_argument.
 void from_json(const nlohmann::json& j, LiverSegmentationParameters& p);
+/// `base` with the keys of a parameter file (`--params`, the GUI's Load) on
+/// top; unknown keys throw std::invalid_argument naming them as written.
+LiverSegmentationParameters withParameterPatch(const LiverSegmentationParameters& base, const nlohmann::json& patch);
 
 struct StageTiming {
   std::string stage;

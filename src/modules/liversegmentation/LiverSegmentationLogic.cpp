@@ -113,13 +113,7 @@ LiverSegmentationParameters LiverSegmentationLogic::preset(const std::string& na
 
 LiverSegmentationParameters LiverSegmentationLogic::withPatch(const LiverSegmentationParameters& base,
                                                               const json& patch) {
-  if (!patch.is_object()) throw std::invalid_argument("segmentation parameters must be a JSON object");
-  // The patch alone first, so an unknown key is named as the user wrote it.
-  LiverSegmentationParameters check = base;
-  from_json(patch, check);
-  json merged = base;
-  merged.merge_patch(patch);
-  return merged.get<LiverSegmentationParameters>();
+  return withParameterPatch(base, patch);
 }
 
 LiverSegmentationParameters LiverSegmentationLogic::readParameterFile(const std::string& path,
