@@ -120,16 +120,18 @@ public:
     validate(p);
     const double tickFont = 0.85 * font_;
     yTicks_ = axisTicks(yData(p), p.yMin, p.yMax, 6);
-    double labelW = 0;
-    for (double v : yTicks_.values) labelW = std::max(labelW, textWidth(formatTick(v, yTicks_.decimals), tickFont));
-    const double left = 10 + (p.yLabel.empty() ? 0 : 1.4 * font_) + 1.2 * labelW + 8; // raster digits run wider
+    legendEntries_ = legendEntries(p);
     const double top = 12 + (p.title.empty() ? 0 : 1.6 * font_);
     const double bottom = 6 + 1.3 * tickFont + (p.xLabel.empty() ? 0 : 1.5 * font_) + 6;
     cell_ = {x0, y0, double(f.panelWidth), double(f.panelHeight)};
-    plotL_ = x0 + left;
-    plotR_ = x0 + f.panelWidth - 14;
     plotT_ = y0 + top;
     plotB_ = y0 + f.panelHeight - bottom;
+    makeRoomForLegend();
+    double labelW = 0;
+    for (double v : yTicks_.values) labelW = std::max(labelW, textWidth(formatTick(v, yTicks_.decimals), tickFont));
+    const double left = 10 + (p.yLabel.empty() ? 0 : 1.4 * font_) + 1.2 * labelW + 8; // raster digits run wider
+    plotL_ = x0 + left;
+    plotR_ = x0 + f.panelWidth - 14;
     if (categorical(p)) {
       const double n = double(std::max<size_t>(p.categories.size(), 1));
       xLo_ = -0.5;
@@ -338,20 +340,46 @@ private:
       for (const Point& p : pts) circle(p, 3, l.color, "marker");
   }
 
-  void legend() {
-    if (!p_.legend) return;
+  static std::vector<std::pair<std::string, Color>> legendEntries(const Panel& p) {
     std::vector<std::pair<std::string, Color>> entries;
+    if (!p.legend) return entries;
     auto addEntry = [&](const std::string& name, Color c) {
       if (!name.empty()) entries.emplace_back(name, c);
     };
-    for (const auto& b : p_.bars) addEntry(b.name, b.color);
-    for (const auto& h : p_.histograms) addEntry(h.name, h.color);
-    for (const auto& l : p_.lines) addEntry(l.name, l.color);
+    for (const auto& b : p.bars) addEntry(b.name, b.color);
+    for (const auto& h : p.histograms) addEntry(h.name, h.color);
+    for (const auto& l : p.lines) addEntry(l.name, l.color);
     // Distributions get a legend only when categories hold several (else the axis names them).
-    if (p_.distributions.size() > std::max<size_t>(p_.categories.size(), 1))
-      for (const auto& d : p_.distributions) addEntry(d.name, d.color);
+    if (p.distributions.size() > std::max<size_t>(p.categories.size(), 1))
+      for (const auto& d : p.distributions) addEntry(d.name, d.color);
+    return entries;
+  }
+
+  double legendRow() const { return 1.35 * 0.85 * font_; }
+  /// Pixels from the plot's top edge to the legend's bottom edge.
+  double legendDepth() const { return legendEntries_.empty() ? 0 : 6 + legendRow() * double(legendEntries_.size()) + 6; }
+
+  /// The legend sits in the top right corner; rather than let it cover the
+  /// tallest bar or point, the y axis grows until the data stays below it.
+  /// A range the caller fixed is left alone.
+  void makeRoomForLegend() {
+    if (legendEntries_.empty() || p_.yMax) return;
+    const Range data = yData(p_);
+    if (data.empty() || data.hi <= yTicks_.lo) return;
+    const double height = plotB_ - plotT_, free = height - legendDepth() - 4;
+    if (free <= 0.25 * height) return; // a legend this tall cannot be avoided by scaling
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      const double top = (data.hi - yTicks_.lo) / (yTicks_.hi - yTicks_.lo) * height;
+      if (top <= free) return;
+      const double hi = yTicks_.lo + (data.hi - yTicks_.lo) * height / free;
+      yTicks_ = axisTicks(Range{data.lo, hi}, p_.yMin, std::nullopt, 6);
+    }
+  }
+
+  void legend() {
+    const auto& entries = legendEntries_;
     if (entries.empty()) return;
-    const double size = 0.85 * font_, row = 1.35 * size;
+    const double size = 0.85 * font_, row = legendRow();
     double w = 0;
     for (const auto& e : entries) w = std::max(w, textWidth(e.first, size));
     const double x1 = plotR_ - 6, x0 = x1 - w - 30, y0 = plotT_ + 6;
@@ -371,6 +399,7 @@ private:
   std::array<double, 4> cell_{};
   double plotL_ = 0, plotR_ = 0, plotT_ = 0, plotB_ = 0, xLo_ = 0, xHi_ = 1;
   Ticks yTicks_, xTicks_;
+  std::vector<std::pair<std::string, Color>> legendEntries_;
 };
 
 } // namespace

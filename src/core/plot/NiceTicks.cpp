@@ -71,6 +71,14 @@ Ticks niceTicksWithin(double lo, double hi, int target) {
 
 std::string formatTick(double value, int decimals) {
   char buf[64];
+  if (decimals > 6) {
+    if (value == 0) return "0";
+    // "0.000000000002" cannot be read at a glance; "2e-12" can. Keep the
+    // significant digits that tell neighbouring ticks apart.
+    const int digits = std::clamp(decimals + int(std::floor(std::log10(std::abs(value)))) + 1, 1, 6);
+    std::snprintf(buf, sizeof buf, "%.*g", digits, value);
+    return buf;
+  }
   std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
   std::string s = buf;
   if (s.find_first_not_of("-0.") == std::string::npos && s[0] == '-') s.erase(0, 1);

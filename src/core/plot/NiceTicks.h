@@ -21,7 +21,8 @@ Ticks niceTicks(double lo, double hi, int target = 5);
 /// first and last tick inside the range.
 Ticks niceTicksWithin(double lo, double hi, int target = 5);
 
-/// A tick value with `decimals` digits ("-0" printed as "0").
+/// A tick value with `decimals` digits ("-0" printed as "0"); below 1e-6 steps
+/// (decimals > 6) in scientific notation ("2e-12").
 std::string formatTick(double value, int decimals);
 
 } // namespace hepatica::plot

@@ -144,6 +144,20 @@ TEST(NiceTicks, DegenerateAndFixedRanges) {
   }
 }
 
+TEST(NiceTicks, TinyValuesAreLabelledInScientificNotation) {
+  const Ticks t = niceTicks(0, 4e-12, 5);
+  std::vector<std::string> labels;
+  for (double v : t.values) labels.push_back(formatTick(v, t.decimals));
+  EXPECT_EQ(labels.front(), "0");
+  for (size_t i = 1; i < labels.size(); ++i) {
+    EXPECT_NE(labels[i].find("e-12"), std::string::npos) << labels[i];
+    EXPECT_LE(labels[i].size(), 7u) << labels[i];
+    EXPECT_NE(labels[i], labels[i - 1]);
+  }
+  EXPECT_EQ(formatTick(1.5e-11, 13), "1.5e-11");
+  EXPECT_EQ(formatTick(0.25, 2), "0.25"); // ordinary steps unchanged
+}
+
 TEST(BoxStatistics, QuartilesWhiskersAndNonFinite) {
   const BoxStatistics s = boxStatistics({9, 1, 2, 3, 4, 5, 6, 7, 8, 100, NAN, INFINITY});
   EXPECT_EQ(s.count, 10);
@@ -213,6 +227,36 @@ TEST(Svg, BarsErrorBarsHistogramAndLine) {
   for (const char* t : {"A", "B", "C", "-30", "-20", "0", "30"})
     EXPECT_NE(std::find(labels.begin(), labels.end(), t), labels.end()) << t;
   EXPECT_NE(svg.find("angle difference [°]"), std::string::npos);
+}
+
+TEST(Svg, LegendDoesNotCoverTheTallestBar) {
+  Figure f;
+  Panel p;
+  p.categories = {"LHV", "MHV", "RHV"};
+  p.bars.push_back({"all 11 landmarks", {2, 3, 10}, {}, paletteColor(0)});
+  p.bars.push_back({"5 landmarks", {1, 4, 9.8}, {}, paletteColor(1)});
+  f.panels = {p};
+  const std::string svg = svgElement(f);
+  const auto legend = elements(svg, "rect", "legend");
+  ASSERT_EQ(legend.size(), 1u);
+  const double legendL = num(legend[0], "x"), legendR = legendL + num(legend[0], "width");
+  const double legendBottom = num(legend[0], "y") + num(legend[0], "height");
+  int underLegend = 0;
+  for (const auto& b : elements(svg, "rect", "bar")) {
+    const double l = num(b, "x"), r = l + num(b, "width");
+    if (r < legendL || l > legendR) continue;
+    ++underLegend;
+    EXPECT_GT(num(b, "y"), legendBottom) << "bar " << b.at("data-value") << " reaches into the legend";
+  }
+  EXPECT_GT(underLegend, 0); // the case this test is about: bars under the legend's corner
+
+  // A range the caller fixed is kept even if the legend then covers data.
+  f.panels[0].yMax = 10;
+  const std::string fixed = svgElement(f);
+  double topTick = -1;
+  for (const auto& t : elements(fixed, "line", "tick"))
+    if (t.at("data-axis") == "y") topTick = std::max(topTick, num(t, "data-value"));
+  EXPECT_DOUBLE_EQ(topTick, 10);
 }
 
 TEST(Svg, InconsistentDescriptionsAreRefused) {
