@@ -74,6 +74,29 @@ std::pair<std::string, size_t> rotatedCopyCase(const fs::path& dir) {
   return {base, lhvT.size()};
 }
 
+/// A third rigid copy as the reference liver, its landmarks labelled like
+/// the others' (only the first `labelCount`); returns the extra options.
+std::string referenceCase(const fs::path& dir, size_t labelCount = 6) {
+  const TriMesh source = test::ellipsoid(12, 80, 60, 45);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(-1.1, Eigen::Vector3d(1, -0.4, 0.5).normalized()).toRotationMatrix();
+  TriMesh reference = source;
+  for (Eigen::Index i = 0; i < reference.V.rows(); ++i)
+    reference.V.row(i) = (R * source.V.row(i).transpose()).transpose() + Eigen::RowVector3d(-15, 60, 5);
+  writeMesh(reference, dir / "reference.vtk");
+  std::vector<Vec3> pts;
+  std::vector<std::string> labels;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Index lo, hi;
+    source.V.col(a).minCoeff(&lo);
+    source.V.col(a).maxCoeff(&hi);
+    for (Eigen::Index v : {lo, hi}) pts.push_back({reference.V(v, 0), reference.V(v, 1), reference.V(v, 2)});
+  }
+  pts.resize(labelCount);
+  for (size_t i = 0; i < labelCount; ++i) labels.push_back(std::to_string(i + 1));
+  io::writeMarkups(Nodes{markups("L", MarkupsNode::Type::PointList, pts, labels)}, (dir / "rl.mrk.json").string());
+  return " --reference " + (dir / "reference.vtk").string() + " --reference-landmarks " + (dir / "rl.mrk.json").string();
+}
+
 } // namespace
 
 TEST(ProjectCli, CurvesOfARotatedCopyLandOnTheOriginal) {
@@ -149,4 +172,47 @@ TEST(ProjectCli, TwoLandmarkSubsetsInOneRunWithAChart) {
   pngIn.read(magic, 8);
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
   EXPECT_GT(fs::file_size(dir / "c.png"), 1000u);
+}
+
+TEST(ProjectCli, ThroughAReferenceLiverWithTwoSubsets) {
+  const fs::path dir = test::tempDir("cli-project-reference");
+  const std::string base = rotatedCopyCase(dir).first + " --quiet --source-curves " + (dir / "sc.mrk.json").string();
+  const auto r = cli(base + referenceCase(dir) + " --landmark-subset all --landmark-subset 1,2,3,5 --json " +
+                     (dir / "r.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("through the reference"), std::string::npos) << r.out;
+  std::ifstream in(dir / "r.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["route"], "reference");
+  EXPECT_EQ(j["reference"], (dir / "reference.vtk").string());
+  for (const char* subset : {"all", "1,2,3,5"})
+    for (const char* name : {"LHV", "RHV"}) {
+      ASSERT_TRUE(j["subsets"][subset]["curves"].contains(name)) << j.dump();
+      EXPECT_LT(j["subsets"][subset]["curves"][name]["mean"].get<double>(), 0.5) << subset << " " << name;
+    }
+  EXPECT_EQ(j["subsets"]["1,2,3,5"]["landmarks"].size(), 4u);
+  const auto out = io::readMarkups((dir / "pc.mrk.json").string());
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0]->name(), "LHV");
+  // Without --reference the route is reported as direct.
+  ASSERT_EQ(cli(base + " --json " + (dir / "d.json").string()).code, 0);
+  std::ifstream din(dir / "d.json");
+  EXPECT_EQ(nlohmann::json::parse(din)["route"], "direct");
+}
+
+TEST(ProjectCli, ReferenceRefusals) {
+  const fs::path dir = test::tempDir("cli-project-reference-bad");
+  const std::string base = rotatedCopyCase(dir).first + " --quiet";
+  const std::string ref = referenceCase(dir, 5); // label 6 missing on the reference
+  auto bad = cli(base + " --reference " + (dir / "reference.vtk").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("needs --reference-landmarks"), std::string::npos) << bad.err;
+  bad = cli(base + ref);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("rl.mrk.json"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("'6'"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "pc.mrk.json"));
+  // A subset the reference has is fine.
+  EXPECT_EQ(cli(base + ref + " --landmark-subset 1,2,3,4,5").code, 0);
+  EXPECT_TRUE(fs::exists(dir / "pc.mrk.json"));
 }

@@ -10,4 +10,5 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/VirtualResection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceGeodesic.cpp
   ${CMAKE_CURRENT_LIST_DIR}/EdgeLabelCurves.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/projection/CurveProjection.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/projection/CurveProjection.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/projection/ProjectionStudy.cpp)

@@ -85,3 +85,115 @@ TEST(CurveProjection, AcrossDifferentTessellationsOfOneShape) {
   std::printf("two tessellations: distance max %.2f mean %.2f rms %.2f mm\n", d.max, d.mean, d.rms);
   EXPECT_LT(d.mean, 3.0);
 }
+
+namespace {
+
+/// The six extreme vertices along the axes (the same ids on rigid copies).
+std::vector<int> axisExtremes(const TriMesh& m) {
+  std::vector<int> lm;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Index lo, hi;
+    m.V.col(a).minCoeff(&lo);
+    m.V.col(a).maxCoeff(&hi);
+    lm.push_back(int(lo));
+    lm.push_back(int(hi));
+  }
+  return lm;
+}
+
+struct Rigid {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  TriMesh apply(const TriMesh& m) const {
+    TriMesh out = m;
+    for (Eigen::Index i = 0; i < m.V.rows(); ++i) out.V.row(i) = (R * m.V.row(i).transpose() + t).transpose();
+    return out;
+  }
+  Vec3 inverse(const Vec3& p) const {
+    const Eigen::Vector3d q = R.transpose() * (Eigen::Vector3d(p[0], p[1], p[2]) - t);
+    return {q[0], q[1], q[2]};
+  }
+};
+
+double maxPointwise(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  double worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::hypot(a[i][0] - b[i][0], a[i][1] - b[i][1], a[i][2] - b[i][2]));
+  return worst;
+}
+
+} // namespace
+
+TEST(CurveProjection, ThroughAReferenceCopyACurveLandsOnItselfAndEqualsTheDirectMap) {
+  const TriMesh source = test::ellipsoid(12, 80, 60, 45);
+  const Rigid toTarget{Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix(), {40, -25, 10}};
+  const Rigid toReference{Eigen::AngleAxisd(-1.1, Eigen::Vector3d(1, -0.4, 0.5).normalized()).toRotationMatrix(), {-15, 60, 5}};
+  const TriMesh target = toTarget.apply(source), reference = toReference.apply(source);
+  const std::vector<int> lm = axisExtremes(source);
+  const MappedLiver s = mapLiver(source), r = mapLiver(reference), t = mapLiver(target);
+  const ProjectionRoute viaReference = referenceRoute(s, lm, r, lm, t, lm);
+  const ProjectionRoute direct = directRoute(s, lm, t, lm);
+  ASSERT_TRUE(viaReference.throughReference());
+  ASSERT_FALSE(direct.throughReference());
+  // The first leg carries target curves onto the reference, the second onto the source.
+  EXPECT_EQ(viaReference.legs[0].target.V, target.V);
+  EXPECT_EQ(viaReference.legs[0].source.V, reference.V);
+  EXPECT_EQ(viaReference.legs[1].target.V, reference.V);
+  EXPECT_EQ(viaReference.legs[1].source.V, source.V);
+
+  const SurfaceGraph g(target);
+  auto at = [&](int v) { return Vec3{target.V(v, 0), target.V(v, 1), target.V(v, 2)}; };
+  const std::vector<std::vector<Vec3>> curves{g.shortestPath(at(lm[0]), at(lm[4])), g.shortestPath(at(lm[1]), at(lm[3]))};
+  const auto throughRef = projectTargetCurves(viaReference, curves);
+  const auto straight = projectTargetCurves(direct, curves);
+  ASSERT_EQ(throughRef.size(), 2u);
+  for (size_t k = 0; k < curves.size(); ++k) {
+    std::vector<Vec3> expected;
+    for (const Vec3& p : curves[k]) expected.push_back(toTarget.inverse(p));
+    ASSERT_EQ(throughRef[k].size(), curves[k].size());
+    const CurveDistance d = curveDistance(throughRef[k], expected);
+    const double gap = maxPointwise(throughRef[k], straight[k]);
+    std::printf("via reference, curve %zu: max %.2e mean %.2e mm from itself; max %.2e mm from the direct map\n", k, d.max,
+                d.mean, gap);
+    EXPECT_LT(d.mean, 0.5);
+    EXPECT_LT(d.max, 2.0);
+    EXPECT_LT(gap, 0.01); // exact copies: g_RS o g_TR = g_TS
+  }
+  // The batch equals curve-by-curve projection of each leg in turn.
+  const std::vector<Vec3> onReference = projectTargetCurve(viaReference.legs[0], curves[0]);
+  EXPECT_LT(maxPointwise(projectTargetCurve(viaReference.legs[1], onReference), throughRef[0]), 1e-9);
+  EXPECT_LT(viaReference.landmarkMismatchAfter(), 1e-6);
+}
+
+TEST(CurveProjection, ReferenceRouteRefusesDifferentLandmarkCounts) {
+  const TriMesh m = test::ellipsoid(10, 80, 60, 45);
+  const MappedLiver s = mapLiver(m);
+  std::vector<int> lm = axisExtremes(m), fewer(lm.begin(), lm.begin() + 5);
+  try {
+    referenceRoute(s, lm, s, fewer, s, lm);
+    FAIL() << "different landmark counts accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("5 (reference)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(directRoute(s, lm, s, fewer), std::invalid_argument);
+  EXPECT_THROW(projectTargetCurves(ProjectionRoute{}, {{{0, 0, 0}}}), std::invalid_argument);
+}
+
+TEST(CurveProjection, ThroughADifferentlyTessellatedReference) {
+  // The reference is the same shape meshed differently, so the second leg is
+  // only as exact as two maps of one shape agree (cf. AcrossDifferentTessellationsOfOneShape).
+  const TriMesh source = test::ellipsoid(12, 80, 60, 45);
+  const Rigid toTarget{Eigen::AngleAxisd(0.7, Eigen::Vector3d(0, 0.2, 1).normalized()).toRotationMatrix(), {5, 5, -20}};
+  const TriMesh target = toTarget.apply(source), reference = test::ellipsoid(14, 80, 60, 45);
+  const std::vector<int> lm = axisExtremes(source);
+  const ProjectionRoute route =
+      referenceRoute(mapLiver(source), lm, mapLiver(reference), axisExtremes(reference), mapLiver(target), lm);
+  const SurfaceGraph g(target);
+  auto at = [&](int v) { return Vec3{target.V(v, 0), target.V(v, 1), target.V(v, 2)}; };
+  const std::vector<Vec3> curve = g.shortestPath(at(lm[0]), at(lm[5]));
+  std::vector<Vec3> expected;
+  for (const Vec3& p : curve) expected.push_back(toTarget.inverse(p));
+  const CurveDistance d = curveDistance(projectTargetCurves(route, {curve}).front(), expected);
+  std::printf("via a re-tessellated reference: max %.2f mean %.2f mm\n", d.max, d.mean);
+  EXPECT_LT(d.mean, 1.0);
+  EXPECT_LT(d.max, 3.0);
+}

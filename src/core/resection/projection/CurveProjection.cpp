@@ -60,36 +60,103 @@ CurveDistance averageDistance(const std::vector<CurveDistance>& perCurve) {
   return out;
 }
 
+MappedLiver mapLiver(const TriMesh& mesh, Progress& progress, const std::string& what) {
+  requireGenusZero(mesh, what);
+  MappedLiver out;
+  out.mesh = mesh;
+  out.sphere = sphericalConformalMap(mesh, {}, progress).sphere;
+  return out;
+}
+
+LiverCorrespondence alignLivers(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                                const MappedLiver& target, const std::vector<int>& targetLandmarks, double gamma,
+                                Progress& progress) {
+  if (sourceLandmarks.size() != targetLandmarks.size() || sourceLandmarks.empty())
+    throw std::invalid_argument("projection: the two livers need the same number of landmarks (at least one), got " +
+                                std::to_string(sourceLandmarks.size()) + " and " + std::to_string(targetLandmarks.size()));
+  LiverCorrespondence c;
+  c.source = source.mesh;
+  c.target = target.mesh;
+  Matrix3Xr anchors(Eigen::Index(targetLandmarks.size()), 3);
+  for (size_t i = 0; i < targetLandmarks.size(); ++i) anchors.row(Eigen::Index(i)) = target.sphere.row(targetLandmarks[i]);
+  FlashOptions fo;
+  fo.gamma = gamma;
+  const FlashResult f = flashMap(source.mesh, source.sphere, sourceLandmarks, anchors, fo, progress);
+  c.sourceSphere = f.sphere;
+  c.targetSphere = target.sphere;
+  c.landmarkMismatchAfter = f.after.mean;
+  return c;
+}
+
 LiverCorrespondence correspondLivers(const TriMesh& source, const std::vector<int>& sourceLandmarks,
                                      const TriMesh& target, const std::vector<int>& targetLandmarks, double gamma,
                                      Progress& progress) {
   if (sourceLandmarks.size() != targetLandmarks.size() || sourceLandmarks.empty())
     throw std::invalid_argument("projection: the two livers need the same number of landmarks (at least one)");
-  requireGenusZero(source, "source liver");
-  requireGenusZero(target, "target liver");
-  LiverCorrespondence c;
-  c.source = source;
-  c.target = target;
   Progress p1 = progress.sub(0.0, 0.35), p2 = progress.sub(0.35, 0.7), p3 = progress.sub(0.7, 1.0);
-  const SphericalConformalResult s1 = sphericalConformalMap(source, {}, p1);
-  const SphericalConformalResult s2 = sphericalConformalMap(target, {}, p2);
-  Matrix3Xr anchors(Eigen::Index(targetLandmarks.size()), 3);
-  for (size_t i = 0; i < targetLandmarks.size(); ++i) anchors.row(Eigen::Index(i)) = s2.sphere.row(targetLandmarks[i]);
-  FlashOptions fo;
-  fo.gamma = gamma;
-  const FlashResult f = flashMap(source, s1.sphere, sourceLandmarks, anchors, fo, p3);
-  c.sourceSphere = f.sphere;
-  c.targetSphere = s2.sphere;
-  c.landmarkMismatchAfter = f.after.mean;
-  return c;
+  const MappedLiver s = mapLiver(source, p1, "source liver");
+  const MappedLiver t = mapLiver(target, p2, "target liver");
+  return alignLivers(s, sourceLandmarks, t, targetLandmarks, gamma, p3);
 }
 
 std::vector<Vec3> projectTargetCurve(const LiverCorrespondence& c, const std::vector<Vec3>& targetCurve) {
-  if (targetCurve.empty()) return {};
-  const SphericalCorrespondence onSource(c.source, c.sourceSphere);
-  const Matrix3Xr moved = transferPoints(rows(targetCurve), c.target, c.targetSphere, onSource);
-  std::vector<Vec3> out(size_t(moved.rows()));
-  for (Eigen::Index i = 0; i < moved.rows(); ++i) out[size_t(i)] = {moved(i, 0), moved(i, 1), moved(i, 2)};
+  ProjectionRoute one;
+  one.legs.push_back(c);
+  return projectTargetCurves(one, {targetCurve}).front();
+}
+
+double ProjectionRoute::landmarkMismatchAfter() const {
+  double sum = 0;
+  for (const LiverCorrespondence& leg : legs) sum += leg.landmarkMismatchAfter;
+  return sum;
+}
+
+ProjectionRoute directRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks, const MappedLiver& target,
+                            const std::vector<int>& targetLandmarks, double gamma, Progress& progress) {
+  ProjectionRoute r;
+  r.legs.push_back(alignLivers(source, sourceLandmarks, target, targetLandmarks, gamma, progress));
+  return r;
+}
+
+ProjectionRoute referenceRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                               const MappedLiver& reference, const std::vector<int>& referenceLandmarks,
+                               const MappedLiver& target, const std::vector<int>& targetLandmarks, double gamma,
+                               Progress& progress) {
+  if (referenceLandmarks.size() != targetLandmarks.size() || sourceLandmarks.size() != targetLandmarks.size())
+    throw std::invalid_argument("projection through a reference: the three livers need the same number of landmarks, got " +
+                                std::to_string(sourceLandmarks.size()) + " (source), " +
+                                std::to_string(referenceLandmarks.size()) + " (reference), " +
+                                std::to_string(targetLandmarks.size()) + " (target)");
+  Progress first = progress.sub(0.0, 0.5), second = progress.sub(0.5, 1.0);
+  ProjectionRoute r;
+  r.legs.push_back(alignLivers(reference, referenceLandmarks, target, targetLandmarks, gamma, first));
+  r.legs.push_back(alignLivers(source, sourceLandmarks, reference, referenceLandmarks, gamma, second));
+  return r;
+}
+
+Matrix3Xr projectTargetPoints(const ProjectionRoute& route, const Matrix3Xr& targetPoints) {
+  if (route.legs.empty()) throw std::invalid_argument("projection: the route has no correspondence");
+  Matrix3Xr pts = targetPoints;
+  for (const LiverCorrespondence& leg : route.legs) {
+    if (pts.rows() == 0) break;
+    const SphericalCorrespondence onSource(leg.source, leg.sourceSphere);
+    pts = transferPoints(pts, leg.target, leg.targetSphere, onSource);
+  }
+  return pts;
+}
+
+std::vector<std::vector<Vec3>> projectTargetCurves(const ProjectionRoute& route,
+                                                   const std::vector<std::vector<Vec3>>& targetCurves) {
+  std::vector<Vec3> all;
+  for (const auto& curve : targetCurves) all.insert(all.end(), curve.begin(), curve.end());
+  const Matrix3Xr moved = projectTargetPoints(route, rows(all));
+  std::vector<std::vector<Vec3>> out;
+  Eigen::Index next = 0;
+  for (const auto& curve : targetCurves) {
+    std::vector<Vec3> c(curve.size());
+    for (Vec3& p : c) p = {moved(next, 0), moved(next, 1), moved(next, 2)}, ++next;
+    out.push_back(std::move(c));
+  }
   return out;
 }
 

@@ -4,6 +4,26 @@
 // FLASH alignment of the source's sphere to the target's landmarks), and the
 // Hausdorff statistics the paper reports for projected against correct
 // paths (Tables 4 and 5: maximum, minimum, mean and RMS distance).
+//
+// Direction: curves always go from the TARGET liver (where they were drawn)
+// to the SOURCE liver (the one registered onto it), as in the paper.
+//
+// Typical use, with vertex-index landmarks in the same label order on every
+// liver (mapping/MappingLandmarks.h matchLandmarks + snapToVertices):
+//
+//   const MappedLiver s = mapLiver(sourceMesh), t = mapLiver(targetMesh);
+//   // direct: target -> source
+//   ProjectionRoute direct = directRoute(s, lmS, t, lmT);
+//   // through a reference liver r: target -> reference -> source
+//   const MappedLiver r = mapLiver(referenceMesh);
+//   ProjectionRoute viaRef = referenceRoute(s, lmS, r, lmR, t, lmT);
+//   std::vector<std::vector<Vec3>> onSource = projectTargetCurves(viaRef, curvesOnTarget);
+//   CurveDistance d = curveDistance(onSource[0], sourcesOwnCurve);
+//
+// mapLiver is the expensive step (one conformal map); do it once per liver
+// and reuse it for every landmark subset and route. The landmark alignment
+// (FLASH) is redone per route and subset. Projection itself is cheap.
+#include <string>
 #include <vector>
 
 #include "mapping/TriMesh.h"
@@ -21,6 +41,15 @@ CurveDistance curveDistance(const std::vector<Vec3>& a, const std::vector<Vec3>&
 /// The mean of each statistic over curves (the tables' "Average" row).
 CurveDistance averageDistance(const std::vector<CurveDistance>& perCurve);
 
+/// A closed genus-0 liver surface with its spherical conformal map.
+struct MappedLiver {
+  TriMesh mesh;
+  Matrix3Xr sphere; ///< unit vectors, one per vertex
+};
+/// Throws std::invalid_argument naming `what` when the mesh is not genus 0.
+MappedLiver mapLiver(const TriMesh& mesh, Progress& progress = noProgress(), const std::string& what = "liver");
+
+/// One leg of a projection: the source's sphere aligned to the target's.
 struct LiverCorrespondence {
   TriMesh source, target;
   Matrix3Xr sourceSphere; ///< FLASH map of the source, aligned to the target's landmarks
@@ -28,13 +57,48 @@ struct LiverCorrespondence {
   double landmarkMismatchAfter = 0; ///< mean landmark distance on the sphere after alignment
 };
 
-/// Maps both closed genus-0 livers and aligns the source's sphere to the
-/// target's at the landmark vertices (same order in both lists).
+/// Aligns the source's sphere to the target's at the landmark vertices
+/// (same count and order in both lists, at least one; std::invalid_argument otherwise).
+LiverCorrespondence alignLivers(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                                const MappedLiver& target, const std::vector<int>& targetLandmarks,
+                                double gamma = 10.0, Progress& progress = noProgress());
+
+/// mapLiver on both, then alignLivers.
 LiverCorrespondence correspondLivers(const TriMesh& source, const std::vector<int>& sourceLandmarks,
                                      const TriMesh& target, const std::vector<int>& targetLandmarks,
                                      double gamma = 10.0, Progress& progress = noProgress());
 
-/// A curve on (or near) the target surface onto the source surface.
+/// A curve on (or near) the target surface onto the source surface (one leg).
 std::vector<Vec3> projectTargetCurve(const LiverCorrespondence& c, const std::vector<Vec3>& targetCurve);
+
+/// How target curves reach the source: legs applied in order, each leg's
+/// target being the previous leg's source. Direct: one leg target -> source.
+/// Through a reference: {reference aligned to target, source aligned to
+/// reference}; the curve is carried onto the reference surface, then from
+/// there onto the source (the composition g_RS o g_TR of the two maps).
+struct ProjectionRoute {
+  std::vector<LiverCorrespondence> legs;
+  bool throughReference() const { return legs.size() == 2; }
+  /// Mean landmark mismatch on the sphere after alignment, summed over the legs.
+  double landmarkMismatchAfter() const;
+};
+
+ProjectionRoute directRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                            const MappedLiver& target, const std::vector<int>& targetLandmarks,
+                            double gamma = 10.0, Progress& progress = noProgress());
+
+/// Target -> reference -> source. The three landmark lists name the same
+/// anatomical points in the same order (same count, at least one).
+ProjectionRoute referenceRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                               const MappedLiver& reference, const std::vector<int>& referenceLandmarks,
+                               const MappedLiver& target, const std::vector<int>& targetLandmarks,
+                               double gamma = 10.0, Progress& progress = noProgress());
+
+/// Every curve along the route, in one batch (each leg's locators are built
+/// once for all curves). Empty curves stay empty.
+std::vector<std::vector<Vec3>> projectTargetCurves(const ProjectionRoute& route,
+                                                   const std::vector<std::vector<Vec3>>& targetCurves);
+/// Arbitrary points (e.g. surface vertices) along the route, one row per point.
+Matrix3Xr projectTargetPoints(const ProjectionRoute& route, const Matrix3Xr& targetPoints);
 
 } // namespace hepatica
