@@ -7,6 +7,7 @@ if(TARGET hepatica_gui)
             ${CMAKE_CURRENT_LIST_DIR}/SliceViewTest.cpp
             ${CMAKE_CURRENT_LIST_DIR}/ThreeDViewTest.cpp
             ${CMAKE_CURRENT_LIST_DIR}/ViewLayoutTest.cpp
+            ${CMAKE_CURRENT_LIST_DIR}/TwoThreeDViewsTest.cpp
     LIBS hepatica_gui Qt6::Test
     GUI)
 endif()

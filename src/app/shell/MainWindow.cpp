@@ -47,7 +47,8 @@ constexpr int kMaxRecent = 10;
 const std::vector<std::pair<QString, QString>>& layoutChoices() {
   static const std::vector<std::pair<QString, QString>> layouts = {
       {"conventional", QObject::tr("Conventional")}, {"fourUp", QObject::tr("Four-up")},
-      {"3dOnly", QObject::tr("3D only")},            {"singleSlice", QObject::tr("Single slice (axial)")}};
+      {"3dOnly", QObject::tr("3D only")},            {"singleSlice", QObject::tr("Single slice (axial)")},
+      {"dual3d", QObject::tr("Two 3D views")},       {"dual3dOnly", QObject::tr("Two 3D views only")}};
   return layouts;
 }
 } // namespace

@@ -519,9 +519,12 @@ void SliceMarkupsDisplayableManager::addPointGlyphs(MarkupsNode* node, MarkupsDi
   const Vec3 &U = view_->axisU(), &V = view_->axisV(), &A = view_->scrollAxis();
   const double half = view_->sliceSpacing() / 2 + 1e-6, off = view_->sliceOffset();
   const double r = d->glyphSize() / 2;
+  vtkNew<vtkMatrix4x4> toWorld; // points are in the node's coordinates
+  nodeToWorld(node, toWorld);
   for (const ControlPoint& p : node->points()) {
-    if (p.status == PositionStatus::Undefined || !p.visible || std::abs(dot(p.position, A) - off) > half) continue;
-    const double u = dot(p.position, U), v = dot(p.position, V);
+    const Vec3 w = transformPoint(toWorld, p.position);
+    if (p.status == PositionStatus::Undefined || !p.visible || std::abs(dot(w, A) - off) > half) continue;
+    const double u = dot(w, U), v = dot(w, V);
     lb.circle(u, v, r, p.selected ? d->selectedColor() : d->color());
     if (d->labelsVisible() && !p.label.empty()) {
       labelPts->InsertNextPoint(u + r * 1.2, v + r * 0.6, layerZ::Markups);
@@ -534,8 +537,10 @@ void SliceMarkupsDisplayableManager::addCurve(MarkupsNode* node, MarkupsDisplayN
   const bool closed = node->type() == MarkupsNode::Type::ClosedCurve;
   if (!closed && node->type() != MarkupsNode::Type::OpenCurve) return;
   std::vector<Vec3> curve;
+  vtkNew<vtkMatrix4x4> toWorld;
+  nodeToWorld(node, toWorld);
   for (const ControlPoint& p : node->points())
-    if (p.status != PositionStatus::Undefined) curve.push_back(p.position);
+    if (p.status != PositionStatus::Undefined) curve.push_back(transformPoint(toWorld, p.position));
   if (closed && curve.size() > 2) curve.push_back(curve.front());
   const Vec3 &U = view_->axisU(), &V = view_->axisV(), &A = view_->scrollAxis();
   const double half = view_->sliceSpacing() / 2 + 1e-6, off = view_->sliceOffset();
@@ -558,10 +563,15 @@ bool SliceMarkupsDisplayableManager::pick(double u, double v, double tolerance, 
     auto* d = m->displayNode();
     if (!d || !d->visibleIn(view_->viewName()) || m->locked()) continue;
     const double r = std::max(tolerance, MarkupsDisplayNode::SafeDownCast(d)->glyphSize() / 2);
+    vtkNew<vtkMatrix4x4> toWorld;
+    nodeToWorld(m, toWorld);
     for (int i = 0; i < m->pointCount(); ++i) {
       const ControlPoint& p = m->point(i);
-      if (!p.visible || p.locked || std::abs(dot(p.position, A) - view_->sliceOffset()) > half) continue;
-      const double du = dot(p.position, U) - u, dv = dot(p.position, V) - v;
+      const Vec3 w = transformPoint(toWorld, p.position);
+      if (p.status == PositionStatus::Undefined || !p.visible || p.locked ||
+          std::abs(dot(w, A) - view_->sliceOffset()) > half)
+        continue;
+      const double du = dot(w, U) - u, dv = dot(w, V) - v;
       const double dist = std::sqrt(du * du + dv * dv);
       if (dist <= r && dist < best) best = dist, node = m, index = i;
     }

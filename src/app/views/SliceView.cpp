@@ -368,7 +368,11 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
     case Drag::Zoom: zoomDrag(pos); break;
     case Drag::Pan: panDrag(pos); break;
     case Drag::Point:
-      if (moved_ && dragNode_) dragNode_->setPointPosition(dragPoint_, widgetToLPS(pos));
+      if (moved_ && dragNode_) {
+        const Vec3 world = widgetToLPS(pos);
+        if (!mover_ || !mover_(dragNode_, dragPoint_, world, viewName_))
+          dragNode_->setPointPosition(dragPoint_, worldPointToNode(dragNode_, world));
+      }
       break;
     case Drag::None:
       if ((e->modifiers() & Qt::ShiftModifier) && cursor_)

@@ -24,6 +24,7 @@
 #include <QString>
 
 #include "scene/ImageGeometry.h"
+#include "views/PointMover.h"
 #include "views/SliceCursor.h"
 #include "views/VtkOpenGLWidget.h"
 
@@ -106,6 +107,8 @@ public:
 
   void setPlacementMode(bool on) { placementMode_ = on; }
   bool placementMode() const { return placementMode_; }
+  /// How dragged control points follow the mouse (see PointMover.h).
+  void setPointMover(PointMover mover) { mover_ = std::move(mover); }
   void setCrosshairVisible(bool on);
   bool crosshairVisible() const { return crosshairVisible_; }
 
@@ -167,6 +170,7 @@ private:
   double startWindow_ = 0, startLevel_ = 0, startScale_ = 1;
   MarkupsNode* dragNode_ = nullptr;
   int dragPoint_ = -1;
+  PointMover mover_;
   double wheelAccumulator_ = 0;
   bool userMovedCamera_ = false;
 };

@@ -41,10 +41,6 @@
 
 namespace hepatica {
 
-namespace {
-constexpr const char* kView = "3d";
-} // namespace
-
 // --- models -------------------------------------------------------------------
 
 ModelDisplayableManager::~ModelDisplayableManager() {
@@ -121,7 +117,7 @@ void ModelDisplayableManager::updateNode(Node* node) {
   entry.scalarBar->SetVisibility(false);
   auto* d = model->modelDisplay();
   vtkPolyData* mesh = model->polyData();
-  const bool visible = d && d->visibleIn(kView) && mesh && mesh->GetNumberOfPoints() > 0;
+  const bool visible = d && d->visibleIn(view_) && mesh && mesh->GetNumberOfPoints() > 0;
   actor->SetVisibility(visible);
   actor->SetPickable(visible);
   if (!visible) return;
@@ -184,8 +180,10 @@ size_t gridVoxels(const SegmentationNode& seg) {
 } // namespace
 
 SegmentationSurfaceDisplayableManager::SegmentationSurfaceDisplayableManager(vtkRenderer* renderer,
-                                                                             std::function<void(bool)> arrived)
-    : renderer_(renderer), arrived_(std::move(arrived)), guard_(std::make_unique<QObject>()) {}
+                                                                             std::function<void(bool)> arrived,
+                                                                             std::string view)
+    : renderer_(renderer), arrived_(std::move(arrived)), view_(std::move(view)),
+      guard_(std::make_unique<QObject>()) {}
 
 SegmentationSurfaceDisplayableManager::~SegmentationSurfaceDisplayableManager() {
   for (auto& [n, e] : entries_) {
@@ -232,7 +230,7 @@ void SegmentationSurfaceDisplayableManager::updateNode(Node* node) {
   auto* seg = SegmentationNode::SafeDownCast(node);
   Entry& e = *entries_.at(node);
   auto* d = SegmentationDisplayNode::SafeDownCast(seg->displayNode());
-  const bool visible = d && d->visibleIn(kView) && d->visible3D() && seg->hasGrid();
+  const bool visible = d && d->visibleIn(view_) && d->visible3D() && seg->hasGrid();
   if (visible) {
     const std::string key = contentKey(*seg);
     if (key != e.builtFrom) {
@@ -246,7 +244,7 @@ void SegmentationSurfaceDisplayableManager::updateNode(Node* node) {
 void SegmentationSurfaceDisplayableManager::updateActors(Node* node, Entry& e) {
   auto* seg = SegmentationNode::SafeDownCast(node);
   auto* d = SegmentationDisplayNode::SafeDownCast(seg->displayNode());
-  const bool visible = d && d->visibleIn(kView) && d->visible3D() && seg->hasGrid();
+  const bool visible = d && d->visibleIn(view_) && d->visible3D() && seg->hasGrid();
   vtkNew<vtkMatrix4x4> toWorld;
   nodeToWorld(seg, toWorld);
   for (auto it = e.actors.begin(); it != e.actors.end();) {
@@ -422,7 +420,13 @@ struct MarkupsDisplayableManager::Entry {
   }
 };
 
-MarkupsDisplayableManager::MarkupsDisplayableManager(vtkRenderer* renderer) : renderer_(renderer) {}
+MarkupsDisplayableManager::MarkupsDisplayableManager(vtkRenderer* renderer, std::string view)
+    : renderer_(renderer), view_(std::move(view)) {}
+
+vtkActor* MarkupsDisplayableManager::glyphActor(Node* node) const {
+  auto it = entries_.find(node);
+  return it == entries_.end() || !it->second->glyphActor->GetVisibility() ? nullptr : it->second->glyphActor.Get();
+}
 
 MarkupsDisplayableManager::~MarkupsDisplayableManager() {
   for (auto& [n, e] : entries_) {
@@ -430,6 +434,30 @@ MarkupsDisplayableManager::~MarkupsDisplayableManager() {
     renderer_->RemoveViewProp(e->labelActor);
     renderer_->RemoveViewProp(e->curveActor);
   }
+}
+
+bool MarkupsDisplayableManager::pick(double x, double y, double tolerance, MarkupsNode*& node, int& index) const {
+  double best = tolerance * tolerance;
+  bool found = false;
+  for (const auto& [n, e] : entries_) {
+    auto* m = MarkupsNode::SafeDownCast(n);
+    auto* d = m->displayNode();
+    if (!d || !d->visibleIn(view_) || m->locked()) continue;
+    vtkNew<vtkMatrix4x4> toWorld;
+    nodeToWorld(m, toWorld);
+    for (int i = 0; i < m->pointCount(); ++i) {
+      const ControlPoint& p = m->point(i);
+      if (p.status == PositionStatus::Undefined || !p.visible || p.locked) continue;
+      const Vec3 w = transformPoint(toWorld, p.position);
+      renderer_->SetWorldPoint(w[0], w[1], w[2], 1);
+      renderer_->WorldToDisplay();
+      double s[3];
+      renderer_->GetDisplayPoint(s);
+      const double d2 = (s[0] - x) * (s[0] - x) + (s[1] - y) * (s[1] - y);
+      if (d2 <= best) best = d2, node = m, index = i, found = true;
+    }
+  }
+  return found;
 }
 
 bool MarkupsDisplayableManager::handles(Node* node) const { return MarkupsNode::SafeDownCast(node); }
@@ -456,7 +484,7 @@ void MarkupsDisplayableManager::updateNode(Node* node) {
   auto* m = MarkupsNode::SafeDownCast(node);
   Entry& e = *entries_.at(node);
   auto* d = MarkupsDisplayNode::SafeDownCast(m->displayNode());
-  const bool visible = d && d->visibleIn(kView);
+  const bool visible = d && d->visibleIn(view_);
   vtkNew<vtkPoints> pts;
   vtkNew<vtkUnsignedCharArray> colors;
   colors->SetNumberOfComponents(3);
@@ -464,11 +492,16 @@ void MarkupsDisplayableManager::updateNode(Node* node) {
   vtkNew<vtkStringArray> labels;
   labels->SetName("labels");
   vtkNew<vtkPoints> curvePts;
+  // Control points are in the node's coordinates: drawn where its parent
+  // transform puts them, like models.
+  vtkNew<vtkMatrix4x4> toWorld;
+  nodeToWorld(m, toWorld);
   for (const ControlPoint& p : m->points()) {
     if (p.status == PositionStatus::Undefined) continue;
-    curvePts->InsertNextPoint(p.position.data());
+    const Vec3 world = transformPoint(toWorld, p.position);
+    curvePts->InsertNextPoint(world.data());
     if (!p.visible || !d) continue;
-    pts->InsertNextPoint(p.position.data());
+    pts->InsertNextPoint(world.data());
     const Color& c = p.selected ? d->selectedColor() : d->color();
     colors->InsertNextTuple3(c[0] * 255, c[1] * 255, c[2] * 255);
     labels->InsertNextValue(p.label);

@@ -25,9 +25,13 @@ class vtkTubeFilter;
 
 namespace hepatica {
 
+class MarkupsNode;
+
 class ModelDisplayableManager : public DisplayableManager {
 public:
-  explicit ModelDisplayableManager(vtkRenderer* renderer) : renderer_(renderer) {}
+  /// `view`: the name display nodes use for this 3D view ("3d", "3d2").
+  explicit ModelDisplayableManager(vtkRenderer* renderer, std::string view = "3d")
+      : renderer_(renderer), view_(std::move(view)) {}
   ~ModelDisplayableManager() override;
   bool handles(Node* node) const override;
   void addNode(Node* node) override;
@@ -40,6 +44,7 @@ private:
     vtkSmartPointer<vtkScalarBarActor> scalarBar; // of the active scalars, when asked for
   };
   vtkRenderer* renderer_;
+  std::string view_;
   std::map<Node*, Entry> actors_;
 };
 
@@ -55,7 +60,8 @@ public:
   /// `arrived(firstTime)` runs on the GUI thread when surfaces built in the
   /// background are shown; firstTime: the node had none before.
   explicit SegmentationSurfaceDisplayableManager(vtkRenderer* renderer,
-                                                 std::function<void(bool firstTime)> arrived = {});
+                                                 std::function<void(bool firstTime)> arrived = {},
+                                                 std::string view = "3d");
   ~SegmentationSurfaceDisplayableManager() override;
   bool handles(Node* node) const override;
   void addNode(Node* node) override;
@@ -83,22 +89,31 @@ private:
 
   vtkRenderer* renderer_;
   std::function<void(bool)> arrived_;
+  std::string view_;
   std::map<Node*, std::unique_ptr<Entry>> entries_;
   std::unique_ptr<QObject> guard_; // parent of timers and watchers; receives worker results
 };
 
 class MarkupsDisplayableManager : public DisplayableManager {
 public:
-  explicit MarkupsDisplayableManager(vtkRenderer* renderer);
+  explicit MarkupsDisplayableManager(vtkRenderer* renderer, std::string view = "3d");
   ~MarkupsDisplayableManager() override;
   bool handles(Node* node) const override;
   void addNode(Node* node) override;
   void removeNode(Node* node) override;
   void updateNode(Node* node) override;
 
+  /// The glyph actor of a node's control points (tests: its bounds are the
+  /// displayed, i.e. transformed, positions); null when not shown here.
+  vtkActor* glyphActor(Node* node) const;
+  /// The shown, unlocked control point nearest to a display position
+  /// (VTK pixels) within `tolerance` pixels; false when none.
+  bool pick(double x, double y, double tolerance, MarkupsNode*& node, int& index) const;
+
 private:
   struct Entry;
   vtkRenderer* renderer_;
+  std::string view_;
   std::map<Node*, std::unique_ptr<Entry>> entries_;
 };
 

@@ -8,28 +8,42 @@
 #include <vtkImageSliceMapper.h>
 #include <vtkRenderer.h>
 
+#include "scene/MarkupsNode.h"
+#include "scene/Scene.h"
+#include "scene/UndoStack.h"
 #include "views/DisplayableManager.h"
 #include "views/SliceView.h"
 #include "views/ThreeDDisplayableManagers.h"
+#include "views/ViewUtils.h"
 
 namespace hepatica {
 
-ThreeDView::ThreeDView(QWidget* parent) : VtkOpenGLWidget(parent) {
-  setObjectName("3d");
+namespace {
+constexpr double kPointPickTolerancePx = 8;
+constexpr double kClickTolerancePx = 3;
+} // namespace
+
+ThreeDView::ThreeDView(QWidget* parent) : ThreeDView("3d", parent) {}
+
+ThreeDView::ThreeDView(const std::string& viewName, QWidget* parent)
+    : VtkOpenGLWidget(parent), viewName_(viewName) {
+  setObjectName(QString::fromStdString(viewName_));
   vtkRenderer* ren = renderer();
   ren->GradientBackgroundOn();
   ren->SetBackground(0.06, 0.06, 0.12);  // bottom
   ren->SetBackground2(0.45, 0.50, 0.65); // top
   managers_ = std::make_unique<DisplayableManagerGroup>([this] { requestRender(); });
-  managers_->addManager(std::make_unique<ModelDisplayableManager>(ren));
+  managers_->addManager(std::make_unique<ModelDisplayableManager>(ren, viewName_));
   // Surfaces meshed in the background frame the camera when they first appear.
   auto surfaces = std::make_unique<SegmentationSurfaceDisplayableManager>(ren, [this](bool firstTime) {
     if (firstTime) renderer()->ResetCamera();
     requestRender();
-  });
+  }, viewName_);
   segmentSurfaces_ = surfaces.get();
   managers_->addManager(std::move(surfaces));
-  managers_->addManager(std::make_unique<MarkupsDisplayableManager>(ren));
+  auto markups = std::make_unique<MarkupsDisplayableManager>(ren, viewName_);
+  markups_ = markups.get();
+  managers_->addManager(std::move(markups));
   setCameraPreset(CameraPreset::Anterior);
 }
 
@@ -144,11 +158,16 @@ void ThreeDView::mousePressEvent(QMouseEvent* e) {
     pressPos_ = e->position();
     return; // no rotation while placing
   }
+  if (e->button() == Qt::LeftButton && beginPointDrag(e->position())) return;
   VtkOpenGLWidget::mousePressEvent(e);
 }
 
 void ThreeDView::mouseMoveEvent(QMouseEvent* e) {
   if (placing_) return;
+  if (dragNode_) {
+    if ((e->position() - pressPos_).manhattanLength() > kClickTolerancePx) dragPointTo(e->position());
+    return;
+  }
   VtkOpenGLWidget::mouseMoveEvent(e);
 }
 
@@ -156,11 +175,39 @@ void ThreeDView::mouseReleaseEvent(QMouseEvent* e) {
   if (placing_ && e->button() == Qt::LeftButton) {
     placing_ = false;
     Vec3 lps;
-    if ((e->position() - pressPos_).manhattanLength() <= 3 && pickSurface(e->position(), lps))
-      emit pointPlaced(lps, "3d");
+    if ((e->position() - pressPos_).manhattanLength() <= kClickTolerancePx && pickSurface(e->position(), lps))
+      emit pointPlaced(lps, QString::fromStdString(viewName_));
+    return;
+  }
+  if (dragNode_ && e->button() == Qt::LeftButton) {
+    dragNode_ = nullptr;
+    if (scene()) scene()->undoStack().endStep();
     return;
   }
   VtkOpenGLWidget::mouseReleaseEvent(e);
+}
+
+bool ThreeDView::beginPointDrag(const QPointF& pos) {
+  if (!scene()) return false;
+  const double dpr = devicePixelRatioF();
+  MarkupsNode* node = nullptr;
+  int index = -1;
+  if (!markups_->pick(pos.x() * dpr, (height() - pos.y()) * dpr, kPointPickTolerancePx * dpr, node, index))
+    return false;
+  scene()->undoStack().beginStep("Move control point");
+  scene()->undoStack().saveState(node);
+  dragNode_ = node;
+  dragPoint_ = index;
+  pressPos_ = pos;
+  return true;
+}
+
+void ThreeDView::dragPointTo(const QPointF& pos) {
+  // The point slides over the surfaces; off the surfaces it stays put.
+  Vec3 world;
+  if (!pickSurface(pos, world)) return;
+  if (!mover_ || !mover_(dragNode_, dragPoint_, world, viewName_))
+    dragNode_->setPointPosition(dragPoint_, worldPointToNode(dragNode_, world));
 }
 
 } // namespace hepatica

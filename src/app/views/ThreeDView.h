@@ -2,7 +2,10 @@
 // The 3D view: models, segment surfaces, markups and (optionally) the slice
 // views' planes, in LPS world coordinates. Rotation/zoom/pan come from VTK's
 // trackball-camera style; in placement mode a left click picks a surface
-// point and emits pointPlaced(lps, "3d").
+// point and emits pointPlaced(lps, viewName). A left-drag that starts on a
+// markup control point moves it over the surfaces under the mouse (one undo
+// step per drag). Several 3D views (e.g. "3d" and "3d2") each have their own
+// camera and show what the display nodes make visible in their name.
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +15,7 @@
 #include <QString>
 
 #include "scene/ImageGeometry.h"
+#include "views/PointMover.h"
 #include "views/SliceCursor.h"
 #include "views/VtkOpenGLWidget.h"
 
@@ -29,11 +33,13 @@ public:
   enum class CameraPreset { Anterior, Posterior, Left, Right, Superior, Inferior };
 
   explicit ThreeDView(QWidget* parent = nullptr);
+  /// A 3D view with another name than "3d" (display nodes' view names).
+  explicit ThreeDView(const std::string& viewName, QWidget* parent = nullptr);
   ~ThreeDView() override;
 
   void setScene(Scene* scene);
   Scene* scene() const;
-  /// "3d": the name display nodes use.
+  /// "3d" (or the name given): the name display nodes use.
   const std::string& viewName() const { return viewName_; }
 
   /// Fits the camera to everything visible, keeping the view direction.
@@ -45,6 +51,11 @@ public:
   bool placementMode() const { return placementMode_; }
   /// Surface point (models, segment surfaces) under a widget position.
   bool pickSurface(const QPointF& pos, Vec3& lps);
+
+  /// How dragged control points follow the mouse (see PointMover.h).
+  void setPointMover(PointMover mover) { mover_ = std::move(mover); }
+  /// The markups manager (tests read displayed positions from it).
+  class MarkupsDisplayableManager* markupsManager() const { return markups_; }
 
   /// Blocks until segment surfaces being meshed in the background are shown (tests).
   void waitForSegmentSurfaces();
@@ -71,9 +82,16 @@ private:
   void bindSlicePlane(SlicePlane& plane);
   void noteCameraFramed();
 
+  bool beginPointDrag(const QPointF& pos);
+  void dragPointTo(const QPointF& pos);
+
   std::string viewName_ = "3d";
   std::unique_ptr<DisplayableManagerGroup> managers_;
   class SegmentationSurfaceDisplayableManager* segmentSurfaces_ = nullptr;
+  class MarkupsDisplayableManager* markups_ = nullptr;
+  PointMover mover_;
+  class MarkupsNode* dragNode_ = nullptr;
+  int dragPoint_ = -1;
   std::vector<SlicePlane> planes_;
   bool slicePlanesVisible_ = false;
   bool placementMode_ = false;

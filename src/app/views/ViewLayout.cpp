@@ -9,7 +9,8 @@
 namespace hepatica {
 
 const QStringList& ViewLayout::layoutNames() {
-  static const QStringList names{"conventional", "fourUp", "3dOnly", "singleSlice", "axial", "sagittal", "coronal"};
+  static const QStringList names{"conventional", "fourUp", "3dOnly", "singleSlice", "axial",
+                                 "sagittal",     "coronal", "dual3d", "dual3dOnly"};
   return names;
 }
 
@@ -31,6 +32,25 @@ ViewLayout::ViewLayout(QWidget* parent) : QWidget(parent) {
   applyLayout("conventional");
 }
 
+ThreeDView* ViewLayout::secondThreeDView() {
+  if (!threeD2_) {
+    // Created on demand: every 3D view builds its own props (segment surfaces too).
+    threeD2_ = new ThreeDView(kSecondThreeDViewName, this);
+    threeD2_->hide();
+    connect(threeD2_, &ThreeDView::pointPlaced, this, &ViewLayout::pointPlaced);
+    threeD2_->setPlacementMode(placementMode_);
+    threeD2_->setPointMover(mover_);
+    threeD2_->setScene(scene_);
+  }
+  return threeD2_;
+}
+
+std::vector<ThreeDView*> ViewLayout::threeDViews() const {
+  std::vector<ThreeDView*> v{threeD_};
+  if (threeD2_) v.push_back(threeD2_);
+  return v;
+}
+
 ViewLayout::ViewLayout(Scene* scene, QWidget* parent) : ViewLayout(parent) { setScene(scene); }
 
 ViewLayout::~ViewLayout() { setScene(nullptr); }
@@ -40,7 +60,7 @@ void ViewLayout::setScene(Scene* scene) {
   layoutTag_ = 0;
   scene_ = scene;
   for (SliceView* v : sliceViews()) v->setScene(scene);
-  threeD_->setScene(scene);
+  for (ThreeDView* v : threeDViews()) v->setScene(scene);
   if (scene_) {
     layoutTag_ = scene_->AddObserver(Scene::LayoutChangedEvent, this, &ViewLayout::onLayoutEvent);
     applyLayout(QString::fromStdString(scene_->layout()));
@@ -60,11 +80,14 @@ void ViewLayout::applyLayout(const QString& requested) {
   const QString name = layoutNames().contains(requested) ? requested : QString("conventional");
   // Widgets stay children of this widget (no reparenting: that would
   // destroy their GL contexts); they are only re-placed and shown/hidden.
-  for (QWidget* w : std::initializer_list<QWidget*>{axial_, sagittal_, coronal_, threeD_}) {
+  if (name.startsWith("dual3d")) secondThreeDView();
+  for (QWidget* w : std::initializer_list<QWidget*>{axial_, sagittal_, coronal_, threeD_, threeD2_}) {
+    if (!w) continue;
     grid_->removeWidget(w);
     w->hide();
   }
-  for (int i = 0; i < 3; ++i) grid_->setRowStretch(i, 0), grid_->setColumnStretch(i, 0);
+  for (int i = 0; i < 3; ++i) grid_->setRowStretch(i, 0);
+  for (int i = 0; i < 6; ++i) grid_->setColumnStretch(i, 0);
   auto place = [&](QWidget* w, int r, int c, int rs = 1, int cs = 1) {
     grid_->addWidget(w, r, c, rs, cs);
     w->show();
@@ -79,6 +102,15 @@ void ViewLayout::applyLayout(const QString& requested) {
     for (int i = 0; i < 2; ++i) grid_->setRowStretch(i, 1), grid_->setColumnStretch(i, 1);
   } else if (name == "3dOnly") {
     place(threeD_, 0, 0);
+  } else if (name == "dual3d") {
+    // Six grid columns: the two 3D views take three each, the slices two each.
+    place(threeD_, 0, 0, 1, 3), place(threeD2_, 0, 3, 1, 3);
+    place(axial_, 1, 0, 1, 2), place(sagittal_, 1, 2, 1, 2), place(coronal_, 1, 4, 1, 2);
+    grid_->setRowStretch(0, 3), grid_->setRowStretch(1, 2);
+    for (int c = 0; c < 6; ++c) grid_->setColumnStretch(c, 1);
+  } else if (name == "dual3dOnly") {
+    place(threeD_, 0, 0), place(threeD2_, 0, 1);
+    grid_->setColumnStretch(0, 1), grid_->setColumnStretch(1, 1);
   } else if (name == "sagittal") {
     place(sagittal_, 0, 0);
   } else if (name == "coronal") {
@@ -102,13 +134,20 @@ SliceView* ViewLayout::sliceView(const QString& name) const {
 std::vector<SliceView*> ViewLayout::sliceViews() const { return {axial_, sagittal_, coronal_}; }
 
 void ViewLayout::setPlacementMode(bool on) {
+  placementMode_ = on;
   for (SliceView* v : sliceViews()) v->setPlacementMode(on);
-  threeD_->setPlacementMode(on);
+  for (ThreeDView* v : threeDViews()) v->setPlacementMode(on);
+}
+
+void ViewLayout::setPointMover(PointMover mover) {
+  mover_ = std::move(mover);
+  for (SliceView* v : sliceViews()) v->setPointMover(mover_);
+  for (ThreeDView* v : threeDViews()) v->setPointMover(mover_);
 }
 
 void ViewLayout::resetViews() {
   for (SliceView* v : sliceViews()) v->fitToVolume();
-  threeD_->resetCamera();
+  for (ThreeDView* v : threeDViews()) v->resetCamera();
 }
 
 } // namespace hepatica

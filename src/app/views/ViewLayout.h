@@ -12,6 +12,7 @@
 #include "scene/Scene.h"
 
 #include "scene/ImageGeometry.h"
+#include "views/PointMover.h"
 #include "views/SliceCursor.h"
 
 class QGridLayout;
@@ -32,7 +33,8 @@ public:
   ~ViewLayout() override;
 
   /// "conventional" (3D above three slices), "fourUp" (2×2), "3dOnly",
-  /// "singleSlice" (axial), "axial", "sagittal", "coronal".
+  /// "singleSlice" (axial), "axial", "sagittal", "coronal", "dual3d" (two
+  /// 3D views side by side above the three slices), "dual3dOnly".
   static const QStringList& layoutNames();
 
   void setScene(Scene* scene);
@@ -46,9 +48,18 @@ public:
   SliceView* sliceView(const QString& name) const;
   std::vector<SliceView*> sliceViews() const;
   ThreeDView* threeDView() const { return threeD_; }
+  /// The second 3D view ("3d2", own camera), created by the first dual
+  /// layout (or by this call); display nodes choose what it shows.
+  ThreeDView* secondThreeDView();
+  /// The 3D views that exist: "3d", then "3d2" once created.
+  std::vector<ThreeDView*> threeDViews() const;
+  /// Name display nodes use for the second 3D view.
+  static constexpr const char* kSecondThreeDViewName = "3d2";
   SliceCursor* cursor() const { return cursor_; }
 
   void setPlacementMode(bool on);
+  /// How dragged control points follow the mouse in every view (PointMover.h).
+  void setPointMover(PointMover mover);
   /// Fits the slice views to the background volume and the 3D camera to the content.
   void resetViews();
 
@@ -58,6 +69,7 @@ signals:
 
 private:
   void applyLayout(const QString& name);
+  void setUpThreeDView(ThreeDView* view);
   void onLayoutEvent(vtkObject*, unsigned long, void*);
 
   QGridLayout* grid_;
@@ -65,7 +77,10 @@ private:
   SliceView* sagittal_;
   SliceView* coronal_;
   ThreeDView* threeD_;
+  ThreeDView* threeD2_ = nullptr;
   SliceCursor* cursor_;
+  bool placementMode_ = false;
+  PointMover mover_;
   vtkSmartPointer<Scene> scene_;
   unsigned long layoutTag_ = 0;
   QString current_;

@@ -4,6 +4,7 @@
 // same whether or not the view layer is built yet, and a change of the
 // ViewLayout API is fixed here once.
 #include <functional>
+#include <string>
 
 #include <QMetaObject>
 #include <QObject>
@@ -17,6 +18,10 @@
 #include "views/ViewLayout.h"
 #define HEPATICA_HAVE_VIEW_LAYOUT 1
 #endif
+
+namespace hepatica {
+class MarkupsNode;
+}
 
 namespace hepatica::views {
 
@@ -50,6 +55,17 @@ inline QMetaObject::Connection onPointPlaced(ModuleContext* context, QObject* re
   (void)context, (void)receiver, (void)callback;
 #endif
   return {};
+}
+
+/// How dragged control points follow the mouse in every view (PointMover.h);
+/// an empty mover restores the default (the point goes where the mouse is).
+inline void setPointMover(ModuleContext* context,
+                          std::function<bool(MarkupsNode*, int, const Vec3&, const std::string&)> mover) {
+#ifdef HEPATICA_HAVE_VIEW_LAYOUT
+  if (available(context)) context->views()->setPointMover(std::move(mover));
+#else
+  (void)context, (void)mover;
+#endif
 }
 
 /// Moves the linked slice cursor (and so every slice view) to `lps`.
