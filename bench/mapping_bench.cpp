@@ -59,9 +59,11 @@ void flash(benchmark::State& state) {
     lm.push_back(int(a));
     targets.row(k) = s2.sphere.row(b);
   }
+  FlashOptions o;
+  o.factorReuse.enabled = state.range(1) != 0;
   FlashResult r;
   for (auto _ : state) {
-    r = flashMap(source, s1.sphere, lm, targets);
+    r = flashMap(source, s1.sphere, lm, targets, o);
     benchmark::DoNotOptimize(r.sphere.data());
   }
   const MapQuality q = evaluateMap(source, r.sphere);
@@ -72,6 +74,11 @@ void flash(benchmark::State& state) {
   state.counters["mismatch_after"] = r.after.mean;
   state.counters["mismatch_after_per_edge"] = r.after.mean / r.after.meanEdgeLength;
   state.counters["iterations"] = r.iterations;
+  state.counters["factorizations"] = r.solves.factorizations;
+  state.counters["cg_solves"] = r.solves.iterativeSolves;
+  state.counters["cg_iterations"] = r.solves.iterations;
+  state.counters["cg_max_residual"] = r.solves.maxRelativeResidual;
+  state.SetLabel(o.factorReuse.enabled ? "factor reuse + CG" : "factorise every solve");
 }
 
 } // namespace
@@ -83,6 +90,7 @@ BENCHMARK(conformal)
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime() // CPU of every thread (CHOLMOD's OpenMP workers included)
     ->UseRealTime();
-BENCHMARK(flash)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(3);
+// Second argument: factor reuse (CG preconditioned by an earlier factor) off / on.
+BENCHMARK(flash)->ArgsProduct({{10000, 50000}, {0, 1}})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(3);
 
 BENCHMARK_MAIN();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 
@@ -103,6 +104,111 @@ struct ConstrainedSystem::Impl {
   Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
   bool analysed = false, factorised = false;
+  // Factor reuse: `haveFactor` a valid factor of some earlier values,
+  // `current` of the values in A now.
+  FactorReuse reuse;
+  SolveStats stats;
+  bool haveFactor = false, current = false, refactorNext = false;
+
+  bool numericFactorization() {
+    const SerialOpenMP serial;
+    bool ok;
+    if (backend == SparseBackend::EigenLDLT) {
+      if (!analysed) ldlt.analyzePattern(A);
+      ldlt.factorize(A);
+      ok = ldlt.info() == Eigen::Success;
+    } else {
+      if (!analysed) cholmod.analyzePattern(A);
+      cholmod.factorize(A);
+      ok = cholmod.info() == Eigen::Success;
+    }
+    analysed = true;
+    ++stats.factorizations;
+    haveFactor = current = ok;
+    refactorNext = false;
+    return ok;
+  }
+
+  Eigen::MatrixXd factorSolve(const Eigen::MatrixXd& b) const {
+    const SerialOpenMP serial;
+    return backend == SparseBackend::EigenLDLT ? Eigen::MatrixXd(ldlt.solve(b)) : Eigen::MatrixXd(cholmod.solve(b));
+  }
+
+  /// Conjugate gradients on A x = b, column by column in lockstep,
+  /// preconditioned by the factor of earlier values. False when a column
+  /// does not reach the tolerance in time or the iteration breaks down
+  /// (A not positive definite).
+  bool conjugateGradients(const Eigen::MatrixXd& b, Eigen::MatrixXd& x) {
+    const Eigen::Index k = b.cols();
+    const auto a = A.selfadjointView<Eigen::Lower>();
+    const Eigen::RowVectorXd bNorm = b.colwise().norm();
+    x = Eigen::MatrixXd::Zero(b.rows(), k);
+    Eigen::MatrixXd r = b, z = factorSolve(r), p = z, q(b.rows(), k);
+    Eigen::RowVectorXd rz = (r.array() * z.array()).colwise().sum();
+    auto relative = [&](const Eigen::MatrixXd& res, Eigen::Index j) { return bNorm[j] > 0 ? res.col(j).norm() / bNorm[j] : 0.0; };
+    std::vector<char> done(size_t(k), 0);
+    for (int it = 1; it <= reuse.maxIterations; ++it) {
+      ++stats.iterations;
+      q.noalias() = a * p;
+      bool all = true;
+      for (Eigen::Index j = 0; j < k; ++j) {
+        if (done[size_t(j)]) continue;
+        const double pq = p.col(j).dot(q.col(j));
+        if (!(pq > 0.0)) return false;
+        const double alpha = rz[j] / pq;
+        x.col(j) += alpha * p.col(j);
+        r.col(j) -= alpha * q.col(j);
+        all = all && relative(r, j) <= reuse.tolerance;
+      }
+      if (all) {
+        // The recurrence drifts from the true residual: check that one.
+        const Eigen::MatrixXd trueResidual = b - a * x;
+        double worst = 0.0;
+        for (Eigen::Index j = 0; j < k; ++j) worst = std::max(worst, relative(trueResidual, j));
+        if (worst <= reuse.tolerance) {
+          stats.maxRelativeResidual = std::max(stats.maxRelativeResidual, worst);
+          refactorNext = it > reuse.refactorAfter;
+          return true;
+        }
+        r = trueResidual; // restart from the true residual
+        std::fill(done.begin(), done.end(), 0);
+        z = factorSolve(r);
+        p = z;
+        rz = (r.array() * z.array()).colwise().sum();
+        continue;
+      }
+      z = factorSolve(r);
+      for (Eigen::Index j = 0; j < k; ++j) {
+        if (done[size_t(j)]) continue;
+        if (relative(r, j) <= reuse.tolerance) {
+          done[size_t(j)] = 1;
+          continue;
+        }
+        const double rzNew = r.col(j).dot(z.col(j));
+        p.col(j) = z.col(j) + (rzNew / rz[j]) * p.col(j);
+        rz[j] = rzNew;
+      }
+    }
+    return false;
+  }
+
+  /// The free unknowns for `b`: with a factor of the current values
+  /// directly, else by conjugate gradients and, failing those, a fresh
+  /// factorisation (NaN when that fails: the matrix is not positive definite).
+  Eigen::MatrixXd freeSolution(const Eigen::MatrixXd& b) {
+    if (!current && haveFactor) {
+      Eigen::MatrixXd x;
+      const SerialOpenMP serial;
+      if (conjugateGradients(b, x)) {
+        ++stats.iterativeSolves;
+        return x;
+      }
+    }
+    if (!current && !numericFactorization())
+      return Eigen::MatrixXd::Constant(b.rows(), b.cols(), std::numeric_limits<double>::quiet_NaN());
+    ++stats.directSolves;
+    return factorSolve(b);
+  }
 
   int findSlot(int row, int col) const {
     if (row < col) std::swap(row, col);
@@ -213,24 +319,16 @@ bool ConstrainedSystem::factorize(const ElementMatrices& elements, const Eigen::
   if (diagonal.size() == m.n)
     for (int v = 0; v < m.n; ++v)
       if (m.freeIndex[v] >= 0) values[m.diagonalSlot[m.freeIndex[v]]] += diagonal[v];
-  m.factorised = false;
+  m.current = false;
   if (m.nFree == 0) return m.factorised = true;
-  const SerialOpenMP serial;
-  if (m.backend == SparseBackend::EigenLDLT) {
-    if (!m.analysed) m.ldlt.analyzePattern(m.A);
-    m.ldlt.factorize(m.A);
-    m.factorised = m.ldlt.info() == Eigen::Success;
-  } else {
-    if (!m.analysed) m.cholmod.analyzePattern(m.A);
-    m.cholmod.factorize(m.A);
-    m.factorised = m.cholmod.info() == Eigen::Success;
-  }
-  m.analysed = true;
-  return m.factorised;
+  // Reuse: the factor of earlier values preconditions the solves; whether
+  // these values are positive definite shows in solve().
+  if (m.reuse.enabled && m.haveFactor && !m.refactorNext) return m.factorised = true;
+  return m.factorised = m.numericFactorization();
 }
 
 Eigen::MatrixXd ConstrainedSystem::solve(const Eigen::MatrixXd& constrainedValues, const Eigen::MatrixXd& rhs) const {
-  const Impl& m = *impl_;
+  const Impl& m = *impl_; // freeSolution() may refactorise (factor reuse)
   if (!m.factorised) throw std::logic_error("ConstrainedSystem::solve before a successful factorize");
   const Eigen::Index k = constrainedValues.cols();
   if (constrainedValues.rows() != Eigen::Index(m.constrained.size()))
@@ -249,14 +347,15 @@ Eigen::MatrixXd ConstrainedSystem::solve(const Eigen::MatrixXd& constrainedValue
         b.row(m.freeIndex[vc]) -= a * constrainedValues.row(m.conIndex[vr]);
     }
   Eigen::MatrixXd xf;
-  const SerialOpenMP serial;
-  if (m.nFree > 0) xf = m.backend == SparseBackend::EigenLDLT ? Eigen::MatrixXd(m.ldlt.solve(b)) : Eigen::MatrixXd(m.cholmod.solve(b));
+  if (m.nFree > 0) xf = impl_->freeSolution(b);
   Eigen::MatrixXd x(m.n, k);
   for (int v = 0; v < m.n; ++v)
     x.row(v) = m.freeIndex[v] >= 0 ? Eigen::MatrixXd(xf.row(m.freeIndex[v])) : Eigen::MatrixXd(constrainedValues.row(m.conIndex[v]));
   return x;
 }
 
+void ConstrainedSystem::setFactorReuse(const FactorReuse& reuse) { impl_->reuse = reuse; }
+const SolveStats& ConstrainedSystem::stats() const { return impl_->stats; }
 const std::vector<int>& ConstrainedSystem::constrained() const { return impl_->constrained; }
 int ConstrainedSystem::freeCount() const { return impl_->nFree; }
 SparseBackend ConstrainedSystem::backend() const { return impl_->backend; }

@@ -29,6 +29,29 @@ const char* toString(SparseBackend backend);
 /// order (0,0), (1,1), (2,2), (1,0), (2,1), (2,0) of the face's corners.
 using ElementMatrices = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
 
+/// For systems refactorised many times with similar values (the FLASH
+/// loop): factorize() after the first one only assembles the new matrix, and
+/// solve() runs conjugate gradients preconditioned by the last numeric
+/// factor until the relative residual of every column is below `tolerance`
+/// (a fresh factorisation and a direct solve when it is not reached within
+/// `maxIterations`, or the iteration breaks down). A solve that needed more
+/// than `refactorAfter` iterations makes the next factorize() factorise.
+struct FactorReuse {
+  bool enabled = false;
+  double tolerance = 1e-12;
+  int maxIterations = 40;
+  int refactorAfter = 12;
+};
+
+/// What the solves of one system cost (for the benchmark and tests).
+struct SolveStats {
+  int factorizations = 0;  // numeric factorisations
+  int directSolves = 0;    // solves with a factor of the current matrix
+  int iterativeSolves = 0; // solves by preconditioned conjugate gradients
+  int iterations = 0;      // their iterations in all
+  double maxRelativeResidual = 0.0; // of the iterative solves
+};
+
 class ConstrainedSystem {
 public:
   /// `constrained`: vertices whose values are given at solve time (need not
@@ -50,8 +73,14 @@ public:
 
   /// Solution for every vertex (n x k): constrained rows are
   /// `constrainedValues` (rows in the order of constrained()), free rows solve
-  /// A_ff x_f = rhs_f - A_fc x_c. `rhs` is n x k or empty (zero).
+  /// A_ff x_f = rhs_f - A_fc x_c. `rhs` is n x k or empty (zero). With factor
+  /// reuse it may factorise (one caller at a time); its rows are NaN when
+  /// the matrix turns out not to be positive definite.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& constrainedValues, const Eigen::MatrixXd& rhs = Eigen::MatrixXd()) const;
+
+  /// Off by default: every factorize() factorises.
+  void setFactorReuse(const FactorReuse& reuse);
+  const SolveStats& stats() const;
 
   const std::vector<int>& constrained() const;
   int freeCount() const;

@@ -234,7 +234,15 @@ int folds(const PlaneProblem& p, const Eigen::VectorXcd& z) {
   return countFlipped(S, p.sphereFaces, p.orientation);
 }
 
-Eigen::VectorXcd harmonicWithLandmarks(const PlaneProblem& p, double gamma, SparseBackend backend) {
+void add(SolveStats& sum, const SolveStats& s) {
+  sum.factorizations += s.factorizations;
+  sum.directSolves += s.directSolves;
+  sum.iterativeSolves += s.iterativeSolves;
+  sum.iterations += s.iterations;
+  sum.maxRelativeResidual = std::max(sum.maxRelativeResidual, s.maxRelativeResidual);
+}
+
+Eigen::VectorXcd harmonicWithLandmarks(const PlaneProblem& p, double gamma, SparseBackend backend, SolveStats& solves) {
   const int n = int(p.domain.size());
   ConstrainedSystem system(n, p.faces, p.boundary, backend);
   ElementMatrices k = cotangentElements(p.domain, p.faces) / 4.0;
@@ -251,6 +259,7 @@ Eigen::VectorXcd harmonicWithLandmarks(const PlaneProblem& p, double gamma, Spar
     values.row(Eigen::Index(i)) << z.real(), z.imag();
   }
   const Eigen::MatrixXd x = system.solve(values, rhs);
+  add(solves, system.stats());
   Eigen::VectorXcd z(n);
   for (int v = 0; v < n; ++v) z[v] = Complex(x(v, 0), x(v, 1));
   return z;
@@ -307,6 +316,7 @@ struct LoopOutcome {
   bool exact = false, continuation = false;
 };
 
+
 /// Whether `solves` more continuation steps could reach 1 from `reached`
 /// even if every one succeeds (each success doubles the step, up to 1).
 bool canStillArrive(double reached, double step, int solves) {
@@ -314,7 +324,8 @@ bool canStillArrive(double reached, double step, int solves) {
   return reached >= 1.0;
 }
 
-LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const FlashOptions& o, Progress& progress) {
+LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const FlashOptions& o, Progress& progress,
+                            SolveStats& solves) {
   LoopOutcome out;
   std::vector<int> hardIds = p.boundary;
   hardIds.insert(hardIds.end(), p.landmarks.begin(), p.landmarks.end());
@@ -322,6 +333,13 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   Eigen::VectorXcd hardTargets(bdyTargets.size() + p.lmTargets.size());
   hardTargets << bdyTargets, p.lmTargets;
   LinearBeltramiSolver hard(p.domain, p.faces, hardIds, o.backend), soft(p.domain, p.faces, p.boundary, o.backend);
+  hard.setFactorReuse(o.factorReuse);
+  soft.setFactorReuse(o.factorReuse);
+  struct Tally { // the solvers' costs on every return
+    SolveStats& sum;
+    const LinearBeltramiSolver &a, &b;
+    ~Tally() { add(sum, a.stats()), add(sum, b.stats()); }
+  } tally{solves, hard, soft};
   MuSmoother smoother(p, o.backend);
   Eigen::VectorXcd mu = beltramiCoefficient(p.domain, p.faces, map);
   out.initialOverlaps = out.overlaps = folds(p, map);
@@ -391,7 +409,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
 // Step 6: conformal to the surface north of the highest landmark (landmarks
 // and everything south of them stay).
 bool northPoleFix(const TriMesh& mesh, Matrix3Xr& S, const std::vector<int>& landmarks, double orientation,
-                  SparseBackend backend) {
+                  SparseBackend backend, SolveStats& solves) {
   double top = -1.0;
   for (int v : landmarks) top = std::max(top, S(v, 2));
   std::vector<int> fixed;
@@ -399,6 +417,7 @@ bool northPoleFix(const TriMesh& mesh, Matrix3Xr& S, const std::vector<int>& lan
     if (S(v, 2) <= top) fixed.push_back(int(v));
   if (fixed.size() < 3 || fixed.size() == size_t(S.rows())) return false;
   Matrix3Xr fixedSphere = fixNorthDistortion(mesh, S, fixed, backend);
+  ++solves.factorizations; // one system, factorised once
   if (fixedSphere.rows() == 0 || !fixedSphere.allFinite()) return false;
   normalizeRows(fixedSphere);
   if (countFlipped(fixedSphere, mesh.F, orientation) > 0) return false;
@@ -458,9 +477,9 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   p.lmTargets = frame.w;
   p.sphereFaces = source.F;
   p.orientation = orientation;
-  const Eigen::VectorXcd harmonic = harmonicWithLandmarks(p, o.gamma, o.backend);
+  const Eigen::VectorXcd harmonic = harmonicWithLandmarks(p, o.gamma, o.backend, r.solves);
   // 4-5. restore bijectivity, match landmarks exactly
-  const LoopOutcome loop = bijectivityLoop(p, harmonic, o, progress);
+  const LoopOutcome loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
   r.initialOverlaps = loop.initialOverlaps;
   r.iterations = loop.iterations;
   r.exactLandmarks = loop.exact;
@@ -474,7 +493,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   // 6. conformality north of the landmarks
   if (o.poleFix) {
     progress.report(0.85, "north pole fix");
-    r.poleFixApplied = northPoleFix(source, S, landmarks, orientation, o.backend);
+    r.poleFixApplied = northPoleFix(source, S, landmarks, orientation, o.backend, r.solves);
     if (!r.poleFixApplied) r.notes.push_back("north pole fix not applied (no gain in angle distortion, or it would fold)");
   }
   r.sphere = S * R; // back to the target sphere's frame

@@ -37,6 +37,11 @@ struct FlashOptions {
   bool poleFix = true;          // step 6
   bool requireBijective = true; // throw std::runtime_error when folds remain
   SparseBackend backend = SparseBackend::Auto;
+  /// The loop's Beltrami solves (steps 4-5, many with nearly equal
+  /// matrices): conjugate gradients preconditioned by an earlier factor, to
+  /// a relative residual of 1e-12 (docs/mapping.md: the same maps as direct
+  /// solves); `enabled = false` factorises for every solve.
+  FactorReuse factorReuse = FactorReuse{true, 1e-12, 40, 12};
 };
 
 struct FlashResult {
@@ -51,6 +56,7 @@ struct FlashResult {
   bool poleFixApplied = false;
   std::vector<std::string> notes;
   double seconds = 0.0;
+  SolveStats solves;              // of every sparse system FLASH solved
 };
 
 /// `sourceSphere`: the spherical conformal map of `source`; `landmarks`:

@@ -27,6 +27,10 @@ public:
   /// factorize + solve; returns an empty vector when the solve degenerates.
   Eigen::VectorXcd map(const Eigen::VectorXcd& mu, const Eigen::VectorXcd& targets);
 
+  /// See ConstrainedSystem::setFactorReuse (off by default).
+  void setFactorReuse(const FactorReuse& reuse) { system_.setFactorReuse(reuse); }
+  const SolveStats& stats() const { return system_.stats(); }
+
   const std::vector<int>& constrained() const { return constrained_; }
   const Eigen::VectorXcd& domain() const { return domain_; }
 

@@ -192,3 +192,31 @@ TEST(SphericalRegistrationTest, RotatedScaledCopyGivesIdentity) {
   const Matrix3Xr moved = transferPoints(rowsOf(source.V, {3, 50, 400}), source, f.sphere, corr);
   EXPECT_LT((moved - rowsOf(target.V, {3, 50, 400})).rowwise().norm().maxCoeff(), 0.01 * edge);
 }
+
+// The loop's solves by conjugate gradients preconditioned with an earlier
+// factor (the default) give the map of a factorisation per solve: the same
+// decisions (iterations, exact landmarks, pole fix) and vertices within
+// rounding of the 1e-12 residual.
+TEST(FlashMapTest, FactorReuseGivesTheSameMapAsFactorisingEverySolve) {
+  const TriMesh source = test::liverLike(24);
+  const TriMesh target = twisted(source, 0.009);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
+  FlashOptions direct;
+  direct.factorReuse.enabled = false;
+  const FlashResult a = flashMap(source, s1.sphere, extremeVertices(source), targets, direct);
+  const FlashResult b = flashMap(source, s1.sphere, extremeVertices(source), targets);
+  ASSERT_GT(b.solves.iterativeSolves, 0) << "the default must use factor reuse";
+  EXPECT_LT(b.solves.factorizations, a.solves.factorizations);
+  EXPECT_EQ(a.solves.iterativeSolves, 0);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.exactLandmarks, b.exactLandmarks);
+  EXPECT_EQ(a.poleFixApplied, b.poleFixApplied);
+  EXPECT_EQ(b.flippedTriangles, 0);
+  const double edge = meanEdgeLength(a.sphere, source.F);
+  EXPECT_LT((a.sphere - b.sphere).rowwise().norm().maxCoeff(), 1e-6 * edge);
+  EXPECT_NEAR(evaluateMap(source, a.sphere).angleDistortionMean, evaluateMap(source, b.sphere).angleDistortionMean, 1e-6);
+  std::printf("factorisations %d -> %d (+%d CG solves, %d iterations), max vertex difference %.3g of an edge\n",
+              a.solves.factorizations, b.solves.factorizations, b.solves.iterativeSolves, b.solves.iterations,
+              (a.sphere - b.sphere).rowwise().norm().maxCoeff() / edge);
+}
