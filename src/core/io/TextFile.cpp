@@ -4,14 +4,18 @@
 
 namespace hepatica::io {
 
-void writeTextFile(const std::string& path, const std::string& text, const WriteOptions& options) {
+void writeBinaryFile(const std::string& path, const void* data, std::size_t size, const WriteOptions& options) {
   detail::AtomicWrite write(path, options);
   {
     std::ofstream out(write.tempPath(), std::ios::binary);
-    out << text;
+    out.write(static_cast<const char*>(data), std::streamsize(size));
     if (!out) throw IOError(path, "could not write");
   }
   write.commit();
+}
+
+void writeTextFile(const std::string& path, const std::string& text, const WriteOptions& options) {
+  writeBinaryFile(path, text.data(), text.size(), options);
 }
 
 } // namespace hepatica::io

@@ -1,6 +1,7 @@
 #pragma once
-// Text outputs (JSON, SVG, CSV, HTML reports) written atomically: a reader
+// Text outputs (JSON, SVG, CSV, HTML reports) and encoded images written atomically: a reader
 // never sees half a file, and a failed write leaves the old file in place.
+#include <cstddef>
 #include <string>
 
 #include "io/IOCommon.h"
@@ -11,5 +12,8 @@ namespace hepatica::io {
 /// throws IOError naming the path when it cannot be written or is a
 /// protected input.
 void writeTextFile(const std::string& path, const std::string& text, const WriteOptions& options = {});
+
+/// The same for encoded binary outputs (PNG figures).
+void writeBinaryFile(const std::string& path, const void* data, std::size_t size, const WriteOptions& options = {});
 
 } // namespace hepatica::io

@@ -2,14 +2,13 @@
 
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "io/IOCommon.h"
+#include "io/TextFile.h"
 #include "plot/FigureLayout.h"
 
 namespace hepatica::plot {
@@ -152,13 +151,7 @@ std::vector<std::uint8_t> encodePng(const Figure& figure, const PngOptions& opti
 
 void writePng(const Figure& figure, const std::string& path, const PngOptions& options) {
   const std::vector<std::uint8_t> bytes = encodePng(figure, options);
-  io::detail::AtomicWrite write(path, {});
-  {
-    std::ofstream out(write.tempPath(), std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (!out) throw io::IOError(path, "could not write");
-  }
-  write.commit();
+  io::writeBinaryFile(path, bytes.data(), bytes.size());
 }
 
 } // namespace hepatica::plot
