@@ -45,3 +45,7 @@ add_executable(hepatica_bench_resection resection_bench.cpp)
 target_link_libraries(hepatica_bench_resection PRIVATE hepatica_core benchmark::benchmark)
 target_include_directories(hepatica_bench_resection PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(hepatica_bench_resection PRIVATE HEPATICA_SHARED_DATA_DIR="${HEPATICA_SHARED_DATA_DIR}")
+
+# Cross-individual projection validated on the tsmcn livers (issue 5; docs/resection.md "Validation on real livers").
+add_executable(tsmcn_projection_bench tsmcn_projection_bench.cpp)
+target_link_libraries(tsmcn_projection_bench PRIVATE hepatica_core)

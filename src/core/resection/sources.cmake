@@ -10,5 +10,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/VirtualResection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceGeodesic.cpp
   ${CMAKE_CURRENT_LIST_DIR}/EdgeLabelCurves.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/CurveSnapping.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/LabelledLiverPreparation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/projection/CurveProjection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/projection/ProjectionStudy.cpp)

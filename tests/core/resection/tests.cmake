@@ -6,3 +6,8 @@ hepatica_add_gtest(test_resection SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/PatientResectionTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ProjectionTest.cpp
   LIBS hepatica_core)
+
+# Curves carried onto prepared surfaces and the tsmcn projection pipeline on shared livers (skips without ../shared/data).
+hepatica_add_gtest(test_tsmcn_projection SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/TsmcnProjectionTest.cpp
+  LIBS hepatica_core)

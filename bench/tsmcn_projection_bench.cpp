@@ -1,0 +1,646 @@
+// Cross-individual curve projection on real livers (docs/resection.md,
+// "Validation on real livers"): the tsmcn meshes (3D-IRCADb and LiTS
+// livers of different patients, falciform ligament and ridge labelled on
+// their edges) are prepared for mapping, paired, and each pair's curves
+// projected A -> B (directly, and through a reference liver A -> R -> B) and
+// compared with B's own curves (symmetric Hausdorff statistics).
+//
+//   tsmcn_projection_bench --data ../shared/data/tsmcn-liver-meshes --out DIR
+//       [--pairs 60] [--seed 1] [--vertices 6000] [--gamma 1] [--sets a,b,...]
+//       [--reference-sets a,b,...|none] [--max-livers N] [--worst 5]
+//
+// The tarballs are unpacked into a temporary folder that is removed at exit.
+// Outputs in DIR: pairs.csv (one row per pair, route, set, curve), summary.json,
+// livers.csv (preparation of every liver), boxplot.png/.svg.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStaticPointLocator.h>
+
+#include "io/TextFile.h"
+#include "landmarks/LandmarkProposal.h"
+#include "landmarks/LandmarkTemplate.h"
+#include "mapping/TriMesh.h"
+#include "plot/BoxStatistics.h"
+#include "plot/Figure.h"
+#include "plot/FigureFile.h"
+#include "resection/LabelledLiverPreparation.h"
+#include "resection/projection/CurveProjection.h"
+
+namespace fs = std::filesystem;
+using namespace hepatica;
+using nlohmann::json;
+
+namespace {
+
+constexpr int kLigament = 2, kRidge = 3; // TSMCN edge labels
+const char* kCurveNames[2] = {"ligament", "ridge"};
+
+struct Options {
+  std::string data, out;
+  int pairs = 60, seed = 1, vertices = 6000, maxLivers = 0, worst = 5;
+  double gamma = 1.0; // FLASH at 10 (the CLI's default) failed to unfold most tsmcn pairs (docs/resection.md)
+  std::vector<std::string> sets;          // empty: every set
+  std::vector<std::string> only;          // --pair A:B (repeatable): these pairs instead of the seeded choice
+  std::vector<std::string> referenceSets = {"proposed-11", "proposed-5", "extremal-6", "extremal-14"};
+};
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+double dist(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
+
+// ---------------------------------------------------------------- the data
+
+struct LiverFiles {
+  std::string name, obj, edges, eseg;
+};
+
+class TempFolder {
+public:
+  TempFolder() {
+    char pattern[] = "/tmp/tsmcn-projection-XXXXXX";
+    if (!mkdtemp(pattern)) throw std::runtime_error("cannot create a temporary folder in /tmp");
+    path_ = pattern;
+  }
+  ~TempFolder() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+private:
+  fs::path path_;
+};
+
+void untar(const fs::path& archive, const fs::path& into) {
+  if (!fs::exists(archive)) throw std::runtime_error(archive.string() + ": missing");
+  const std::string cmd = "tar xJf '" + archive.string() + "' -C '" + into.string() + "'";
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error(archive.string() + ": tar xJf failed");
+}
+
+/// 3D-IRCADb OBJ in the folder, LiTS OBJ from the tarball; edge labels of all from the tarballs.
+std::vector<LiverFiles> listLivers(const fs::path& data, const fs::path& tmp) {
+  for (const char* t : {"lits_108_obj.tar.xz", "edges_all_200.tar.xz", "eseg_all_200.tar.xz"}) untar(data / t, tmp);
+  std::vector<LiverFiles> out;
+  auto add = [&](const fs::path& obj) {
+    const std::string name = obj.stem().string();
+    LiverFiles f{name, obj.string(), (tmp / "edges" / (name + ".edges")).string(), (tmp / "seg" / (name + ".eseg")).string()};
+    if (fs::exists(f.edges) && fs::exists(f.eseg)) out.push_back(f);
+    else std::fprintf(stderr, "%s: no edge labels in the tarballs; left out\n", name.c_str());
+  };
+  std::vector<fs::path> objs;
+  for (const fs::path dir : {data / "3dircadb_obj", tmp / "all_obj"})
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".obj") objs.push_back(e.path());
+  // Natural order (LiTS-2 before LiTS-10) so that the seeded pair choice is reproducible and readable.
+  auto key = [](const fs::path& p) {
+    const std::string s = p.stem().string();
+    const size_t dash = s.rfind('-');
+    return std::make_pair(s.substr(0, dash), std::atoi(s.c_str() + dash + 1));
+  };
+  std::sort(objs.begin(), objs.end(), [&](auto& a, auto& b) { return key(a) < key(b); });
+  for (const auto& p : objs) add(p);
+  return out;
+}
+
+// ---------------------------------------------------------------- one liver
+
+struct Liver {
+  std::string name;
+  vtkSmartPointer<vtkPolyData> surface; // prepared, LPS
+  TriMesh mesh;
+  MappedLiver mapped;                   // its conformal map, computed once
+  SurfaceCurve curves[2];               // ligament, ridge on the prepared surface
+  double snapMax[2] = {0, 0};
+  std::vector<int> proposed;            // shape-model-11, in template order
+  std::vector<int> extremal;            // extreme vertices: 6 axis directions, then 8 diagonals
+  std::vector<int> onCurve[2];          // 5 points along each curve (ends, quartiles)
+  double prepareSeconds = 0;
+};
+
+struct PreparationRecord {
+  std::string name, status, reason;
+  size_t inputVertices = 0, vertices = 0;
+  int remeshRetries = 0; // other vertex counts tried because the conformal map folded
+  double ligamentLength = 0, ridgeLength = 0, ligamentSnap = 0, ridgeSnap = 0, seconds = 0;
+};
+
+int closestVertex(const TriMesh& m, const Vec3& p) {
+  const Eigen::RowVector3d q(p[0], p[1], p[2]);
+  Eigen::Index best = 0;
+  (m.V.rowwise() - q).rowwise().squaredNorm().minCoeff(&best);
+  return int(best);
+}
+
+/// Points at arc-length fractions 0, 1/4, 1/2, 3/4, 1 of the curve, as surface vertices.
+std::vector<int> alongCurve(const TriMesh& m, const SurfaceCurve& c) {
+  std::vector<double> s{0};
+  for (size_t i = 1; i < c.points.size(); ++i) s.push_back(s.back() + dist(c.points[i - 1], c.points[i]));
+  std::vector<int> out;
+  for (double f : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    const size_t i = size_t(std::lower_bound(s.begin(), s.end(), f * s.back()) - s.begin());
+    out.push_back(closestVertex(m, c.points[std::min(i, c.points.size() - 1)]));
+  }
+  return out;
+}
+
+/// The vertex farthest along each direction (LPS): the 6 axis directions
+/// -L, +L, -P, +P, -S, +S, then, with `diagonals`, the 8 (±L, ±P, ±S) corners.
+std::vector<int> extremalVertices(const TriMesh& m, bool diagonals) {
+  std::vector<Eigen::Vector3d> dirs;
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {-1.0, 1.0}) dirs.push_back(sign * Eigen::Vector3d::Unit(axis));
+  if (diagonals)
+    for (double x : {-1.0, 1.0})
+      for (double y : {-1.0, 1.0})
+        for (double z : {-1.0, 1.0}) dirs.push_back(Eigen::Vector3d(x, y, z).normalized());
+  std::vector<int> out;
+  for (const Eigen::Vector3d& d : dirs) {
+    Eigen::Index best = 0;
+    (m.V * d).maxCoeff(&best);
+    out.push_back(int(best));
+  }
+  return out;
+}
+
+/// The labelled edges give a curve without a direction; points along it
+/// correspond across livers only when it runs the same way on each: the
+/// ligament from its superior end, the ridge from the patient's right (-L) end.
+SurfaceCurve orientCurve(SurfaceCurve c, int curve) {
+  const int axis = curve == 0 ? 2 : 0;
+  const bool startHigh = curve == 0;
+  if ((c.points.front()[axis] < c.points.back()[axis]) == startHigh) std::reverse(c.points.begin(), c.points.end());
+  return c;
+}
+
+std::optional<Liver> prepareLiver(const LiverFiles& f, const Options& o, PreparationRecord& rec) {
+  const auto start = std::chrono::steady_clock::now();
+  rec.name = f.name;
+  LabelledLiverOptions options;
+  options.vertices = o.vertices;
+  LabelledLiver prepared;
+  try {
+    prepared = prepareLabelledLiver(f.obj, f.edges, f.eseg, {{kLigament, "ligament"}, {kRidge, "ridge"}}, options);
+  } catch (const LiverPreparationRefused& e) {
+    using Stage = LiverPreparationRefused::Stage;
+    rec.status = e.stage == Stage::Curves ? "no-curve" : e.stage == Stage::Repair ? "refused" : "map-folds";
+    rec.reason = e.what(), rec.seconds = seconds(start);
+    return std::nullopt;
+  }
+  Liver l;
+  l.name = f.name;
+  l.surface = prepared.surface;
+  l.mapped = prepared.mapped;
+  l.mesh = prepared.mapped.mesh;
+  rec.inputVertices = prepared.inputVertices, rec.vertices = size_t(l.mesh.V.rows());
+  rec.remeshRetries = prepared.attempts - 1;
+  rec.ligamentLength = prepared.rawLengths[0], rec.ridgeLength = prepared.rawLengths[1];
+  for (int c = 0; c < 2; ++c) {
+    l.curves[c] = orientCurve(prepared.curves[size_t(c)].curve, c);
+    l.snapMax[c] = prepared.curves[size_t(c)].maxDisplacement;
+    l.onCurve[c] = alongCurve(l.mesh, l.curves[c]);
+  }
+  rec.ligamentSnap = l.snapMax[0], rec.ridgeSnap = l.snapMax[1];
+  for (const LandmarkProposal& p : proposeLandmarks(l.surface, *builtInLandmarkTemplate("shape-model-11")))
+    l.proposed.push_back(p.vertex);
+  l.extremal = extremalVertices(l.mesh, true);
+  l.prepareSeconds = rec.seconds = seconds(start);
+  rec.status = "ok";
+  return l;
+}
+
+// ---------------------------------------------------------------- landmark sets
+
+/// A landmark set: vertex ids on a liver, in corresponding order, for
+/// projecting curve `curve` (0 ligament, 1 ridge). None uses the projected
+/// curve's own labels.
+struct LandmarkSet {
+  std::string name, description;
+  std::function<std::vector<int>(const Liver&, int curve)> pick;
+};
+
+std::vector<int> pickLabels(const std::vector<int>& proposed, std::initializer_list<int> labels) {
+  std::vector<int> out;
+  for (int l : labels) out.push_back(proposed[size_t(l - 1)]);
+  return out;
+}
+
+std::vector<LandmarkSet> allSets() {
+  auto concat = [](std::vector<int> a, const std::vector<int>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  return {
+      {"proposed-11", "the 11 shape-model-11 landmarks proposed automatically from the surface (LandmarkProposal)",
+       [](const Liver& l, int) { return l.proposed; }},
+      {"proposed-5", "shape-model-11 proposals 1, 2, 3, 4, 10",
+       [](const Liver& l, int) { return pickLabels(l.proposed, {1, 2, 3, 4, 10}); }},
+      {"extremal-6", "the extreme vertices along -L, +L, -P, +P, -S, +S",
+       [](const Liver& l, int) { return std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6); }},
+      {"extremal-14", "extremal-6 and the extreme vertices along the 8 diagonals (+-L, +-P, +-S)",
+       [](const Liver& l, int) { return l.extremal; }},
+      {"other-5", "5 points along the OTHER curve (ends, quartiles by arc length): ridge for the ligament and vice versa",
+       [](const Liver& l, int c) { return l.onCurve[1 - c]; }},
+      {"extremal+other-11", "extremal-6 and other-5",
+       [concat](const Liver& l, int c) {
+         return concat(std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6), l.onCurve[1 - c]);
+       }},
+      {"proposed+extremal-17", "proposed-11 and extremal-6",
+       [concat](const Liver& l, int) {
+         return concat(l.proposed, std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6));
+       }},
+  };
+}
+
+/// Drops landmark k where its vertex repeats an earlier one on any of the
+/// livers (FLASH needs distinct constrained vertices); the lists stay in correspondence.
+void distinctLandmarks(std::vector<std::vector<int>*> lists) {
+  std::vector<std::set<int>> seen(lists.size());
+  std::vector<std::vector<int>> kept(lists.size());
+  for (size_t k = 0; k < lists.front()->size(); ++k) {
+    bool fresh = true;
+    for (size_t i = 0; i < lists.size(); ++i) fresh = seen[i].insert((*lists[i])[k]).second && fresh;
+    if (fresh)
+      for (size_t i = 0; i < lists.size(); ++i) kept[i].push_back((*lists[i])[k]);
+  }
+  for (size_t i = 0; i < lists.size(); ++i) *lists[i] = kept[i];
+}
+
+// ---------------------------------------------------------------- the reference liver
+
+/// Centred symmetric mean closest-vertex distance between two surfaces (mm):
+/// how unlike two livers are in shape and size, position removed.
+double shapeDistance(const Liver& a, const Liver& b, vtkStaticPointLocator* locB, const Eigen::RowVector3d& ca,
+                     const Eigen::RowVector3d& cb, int stride) {
+  double sum = 0;
+  int n = 0;
+  for (Eigen::Index i = 0; i < a.mesh.V.rows(); i += stride, ++n) {
+    const Eigen::RowVector3d q = a.mesh.V.row(i) - ca + cb;
+    const vtkIdType j = locB->FindClosestPoint(q.data());
+    sum += (b.mesh.V.row(j) - q).norm();
+  }
+  return sum / n;
+}
+
+/// The medoid: the liver with the smallest mean shapeDistance to all others.
+size_t medoid(const std::vector<Liver>& livers, std::vector<double>& meanDistance) {
+  const size_t n = livers.size();
+  std::vector<vtkSmartPointer<vtkStaticPointLocator>> loc(n);
+  std::vector<Eigen::RowVector3d> centre(n);
+  for (size_t i = 0; i < n; ++i) {
+    loc[i] = vtkSmartPointer<vtkStaticPointLocator>::New();
+    loc[i]->SetDataSet(livers[i].surface);
+    loc[i]->BuildLocator();
+    centre[i] = livers[i].mesh.V.colwise().mean();
+  }
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(Eigen::Index(n), Eigen::Index(n));
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j)
+      d(Eigen::Index(i), Eigen::Index(j)) = d(Eigen::Index(j), Eigen::Index(i)) =
+          0.5 * (shapeDistance(livers[i], livers[j], loc[j], centre[i], centre[j], 4) +
+                 shapeDistance(livers[j], livers[i], loc[i], centre[j], centre[i], 4));
+  meanDistance.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) meanDistance[i] = d.row(Eigen::Index(i)).sum() / double(n - 1);
+  return size_t(std::min_element(meanDistance.begin(), meanDistance.end()) - meanDistance.begin());
+}
+
+// ---------------------------------------------------------------- projections
+
+struct Row {
+  std::string a, b, route, set, curve;
+  CurveDistance d;
+  int landmarks = 0;
+  double mismatch = 0, lengthA = 0, lengthB = 0, lengthProjected = 0, endGap = 0, seconds = 0;
+  std::string error;
+};
+
+double polylineLength(const std::vector<Vec3>& p) {
+  double l = 0;
+  for (size_t i = 1; i < p.size(); ++i) l += dist(p[i - 1], p[i]);
+  return l;
+}
+
+/// Mean of the distances between corresponding ends (both orders tried: the
+/// curves carry no direction of their own).
+double endGap(const std::vector<Vec3>& p, const std::vector<Vec3>& q) {
+  const double same = dist(p.front(), q.front()) + dist(p.back(), q.back());
+  const double swapped = dist(p.front(), q.back()) + dist(p.back(), q.front());
+  return 0.5 * std::min(same, swapped);
+}
+
+Row compare(const Liver& a, const Liver& b, const std::string& route, const std::string& set, int curve,
+            const std::vector<Vec3>& projected, int landmarks, double mismatch, double secs) {
+  Row r{a.name, b.name, route, set, kCurveNames[curve]};
+  r.d = curveDistance(projected, b.curves[curve].points);
+  r.landmarks = landmarks, r.mismatch = mismatch, r.seconds = secs;
+  r.lengthA = a.curves[curve].length(), r.lengthB = b.curves[curve].length();
+  r.lengthProjected = polylineLength(projected);
+  r.endGap = endGap(projected, b.curves[curve].points);
+  return r;
+}
+
+/// A's curves onto B with one landmark set, directly (reference == nullptr)
+/// or through the reference liver: one route per distinct landmark list
+/// (sets built from the other curve differ per curve).
+void projectPair(const Liver& a, const Liver& b, const Liver* reference, const LandmarkSet& set, const Options& o,
+                 std::vector<Row>& rows) {
+  const std::string routeName = reference ? "reference" : "direct";
+  std::vector<int> la[2], lb[2], lr[2];
+  for (int c = 0; c < 2; ++c) {
+    la[c] = set.pick(a, c), lb[c] = set.pick(b, c);
+    if (reference) lr[c] = set.pick(*reference, c), distinctLandmarks({&la[c], &lb[c], &lr[c]});
+    else distinctLandmarks({&la[c], &lb[c]});
+  }
+  std::optional<ProjectionRoute> route;
+  double routeSeconds = 0;
+  for (int c = 0; c < 2; ++c) {
+    try {
+      if (c == 0 || la[1] != la[0] || lb[1] != lb[0] || lr[1] != lr[0]) {
+        route.reset();
+        const auto start = std::chrono::steady_clock::now();
+        route = reference ? referenceRoute(b.mapped, lb[c], reference->mapped, lr[c], a.mapped, la[c], o.gamma)
+                          : directRoute(b.mapped, lb[c], a.mapped, la[c], o.gamma);
+        routeSeconds = seconds(start);
+      }
+      if (!route) throw std::runtime_error("the alignment failed for the other curve with the same landmarks");
+      const std::vector<Vec3> moved = projectTargetCurves(*route, {a.curves[c].points}).front();
+      rows.push_back(compare(a, b, routeName, set.name, c, moved, int(la[c].size()), route->landmarkMismatchAfter(),
+                             routeSeconds));
+    } catch (const std::exception& e) {
+      Row r{a.name, b.name, routeName, set.name, kCurveNames[c]};
+      r.error = e.what();
+      r.d.max = r.d.min = r.d.mean = r.d.rms = std::nan("");
+      rows.push_back(r);
+    }
+  }
+}
+
+// ---------------------------------------------------------------- reporting
+
+std::vector<double> column(const std::vector<Row>& rows, const std::string& route, const std::string& set,
+                           const std::string& curve, double CurveDistance::*stat) {
+  std::vector<double> v;
+  for (const Row& r : rows)
+    if (r.route == route && r.set == set && r.curve == curve && r.error.empty()) v.push_back(r.d.*stat);
+  return v;
+}
+
+void writeCsv(const std::vector<Row>& rows, const std::string& path) {
+  std::ostringstream s;
+  s << "a,b,route,set,curve,max_mm,min_mm,mean_mm,rms_mm,landmarks,landmark_mismatch,length_a_mm,length_b_mm,"
+       "length_projected_mm,end_gap_mm,seconds,error\n";
+  for (const Row& r : rows) {
+    std::string err = r.error;
+    std::replace(err.begin(), err.end(), ',', ';');
+    std::replace(err.begin(), err.end(), '\n', ' ');
+    s << r.a << ',' << r.b << ',' << r.route << ',' << r.set << ',' << r.curve << ',' << r.d.max << ',' << r.d.min << ','
+      << r.d.mean << ',' << r.d.rms << ',' << r.landmarks << ',' << r.mismatch << ',' << r.lengthA << ',' << r.lengthB
+      << ',' << r.lengthProjected << ',' << r.endGap << ',' << r.seconds << ',' << err << '\n';
+  }
+  io::writeTextFile(path, s.str());
+}
+
+void writePreparationCsv(const std::vector<PreparationRecord>& recs, const std::string& path) {
+  std::ostringstream s;
+  s << "liver,status,input_vertices,vertices,remesh_retries,ligament_mm,ridge_mm,ligament_snap_max_mm,ridge_snap_max_mm,seconds,reason\n";
+  for (const auto& r : recs) {
+    std::string reason = r.reason;
+    std::replace(reason.begin(), reason.end(), ',', ';');
+    s << r.name << ',' << r.status << ',' << r.inputVertices << ',' << r.vertices << ',' << r.remeshRetries << ','
+      << r.ligamentLength << ',' << r.ridgeLength << ','
+      << r.ligamentSnap << ',' << r.ridgeSnap << ',' << r.seconds << ',' << reason << '\n';
+  }
+  io::writeTextFile(path, s.str());
+}
+
+json boxJson(const plot::BoxStatistics& b) {
+  return {{"n", b.count}, {"median", b.median}, {"q1", b.q1}, {"q3", b.q3}, {"mean", b.mean}, {"min", b.min}, {"max", b.max}};
+}
+
+plot::Figure boxPlot(const std::vector<Row>& rows, const std::vector<std::string>& sets,
+                     const std::vector<std::string>& routes) {
+  plot::Figure fig;
+  fig.title = "Projected vs own curve, mean symmetric distance per pair";
+  fig.columns = 2;
+  fig.panelWidth = std::max(480, 90 * int(sets.size() * routes.size()));
+  fig.panelHeight = 360;
+  for (const char* curve : kCurveNames) {
+    plot::Panel p;
+    p.title = std::string("falciform ") + curve;
+    if (std::string(curve) == "ridge") p.title = "ridge";
+    p.xLabel = "landmark set";
+    p.yLabel = "mean distance (mm)";
+    p.categories = sets;
+    p.yMin = 0.0;
+    for (size_t s = 0; s < sets.size(); ++s)
+      for (size_t r = 0; r < routes.size(); ++r) {
+        plot::Distribution d;
+        d.name = routes[r];
+        d.category = int(s);
+        d.values = column(rows, routes[r], sets[s], curve, &CurveDistance::mean);
+        if (d.values.empty()) continue;
+        d.color = plot::paletteColor(int(r));
+        for (const Row& row : rows)
+          if (row.route == routes[r] && row.set == sets[s] && row.curve == curve && row.error.empty())
+            d.pointLabels.push_back(row.a + " -> " + row.b);
+        p.distributions.push_back(d);
+      }
+    fig.panels.push_back(p);
+  }
+  return fig;
+}
+
+std::vector<std::string> commaList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string x; std::getline(s, x, ',');)
+    if (!x.empty() && x != "none") out.push_back(x);
+  return out;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(a + ": needs a value");
+      return argv[++i];
+    };
+    if (a == "--data") o.data = next();
+    else if (a == "--out") o.out = next();
+    else if (a == "--pairs") o.pairs = std::stoi(next());
+    else if (a == "--seed") o.seed = std::stoi(next());
+    else if (a == "--vertices") o.vertices = std::stoi(next());
+    else if (a == "--gamma") o.gamma = std::stod(next());
+    else if (a == "--max-livers") o.maxLivers = std::stoi(next());
+    else if (a == "--worst") o.worst = std::stoi(next());
+    else if (a == "--sets") o.sets = commaList(next());
+    else if (a == "--reference-sets") o.referenceSets = commaList(next());
+    else if (a == "--pair") o.only.push_back(next());
+    else throw std::invalid_argument("unknown option " + a);
+  }
+  if (o.data.empty() || o.out.empty()) throw std::invalid_argument("--data DIR and --out DIR are required");
+  return o;
+}
+
+int run(const Options& o) {
+  const auto start = std::chrono::steady_clock::now();
+  fs::create_directories(o.out);
+  TempFolder tmp;
+  std::vector<LiverFiles> files = listLivers(o.data, tmp.path());
+  if (o.maxLivers > 0 && int(files.size()) > o.maxLivers) files.resize(size_t(o.maxLivers));
+
+  // 1. Preparation.
+  std::vector<Liver> livers;
+  std::vector<PreparationRecord> recs;
+  for (const LiverFiles& f : files) {
+    PreparationRecord rec;
+    if (auto l = prepareLiver(f, o, rec)) livers.push_back(std::move(*l));
+    std::fprintf(stderr, "%-12s %-8s %s\n", f.name.c_str(), rec.status.c_str(), rec.reason.c_str());
+    recs.push_back(rec);
+  }
+  writePreparationCsv(recs, o.out + "/livers.csv");
+  std::map<std::string, int> refusals;
+  for (const auto& r : recs)
+    if (r.status != "ok") {
+      std::string why = r.reason;
+      if (why.find("handle") != std::string::npos) why = "genus 1 after repair (a handle)";
+      else if (why.find("self-intersecting") != std::string::npos)
+        why = "folds through itself: cutting out the self-intersections loses > 3 % of the area";
+      else if (r.status == "map-folds") why = "conformal map folds at every tried vertex count";
+      ++refusals[r.status + ": " + why];
+    }
+  std::printf("prepared %zu of %zu livers (%d vertices each)\n", livers.size(), files.size(), o.vertices);
+  for (const auto& [why, n] : refusals) std::printf("  %3d %s\n", n, why.c_str());
+  if (livers.size() < 3) throw std::runtime_error("fewer than 3 livers could be prepared");
+
+  // 2. Reference liver and pairs.
+  std::vector<double> meanShape;
+  const size_t ref = medoid(livers, meanShape);
+  std::printf("reference liver (medoid, centred mean surface distance %.2f mm to the others): %s\n", meanShape[ref],
+              livers[ref].name.c_str());
+  std::vector<std::pair<size_t, size_t>> all;
+  for (size_t i = 0; i < livers.size(); ++i)
+    for (size_t j = 0; j < livers.size(); ++j)
+      if (i != j && i != ref && j != ref) all.push_back({i, j});
+  std::mt19937 rng(unsigned(o.seed));
+  std::shuffle(all.begin(), all.end(), rng);
+  if (int(all.size()) > o.pairs) all.resize(size_t(o.pairs));
+  if (!o.only.empty()) {
+    all.clear();
+    auto index = [&](const std::string& name) {
+      for (size_t i = 0; i < livers.size(); ++i)
+        if (livers[i].name == name) return i;
+      throw std::invalid_argument("--pair: no prepared liver named " + name);
+    };
+    for (const std::string& p : o.only) all.push_back({index(p.substr(0, p.find(':'))), index(p.substr(p.find(':') + 1))});
+  }
+
+  std::vector<LandmarkSet> sets;
+  for (const LandmarkSet& s : allSets())
+    if (o.sets.empty() || std::find(o.sets.begin(), o.sets.end(), s.name) != o.sets.end()) sets.push_back(s);
+  std::vector<std::string> setNames, routes{"direct"};
+  if (!o.referenceSets.empty()) routes.push_back("reference");
+  for (const auto& s : sets) setNames.push_back(s.name);
+
+  // 3. Projections.
+  std::vector<Row> rows;
+  for (size_t k = 0; k < all.size(); ++k) {
+    const Liver &a = livers[all[k].first], &b = livers[all[k].second];
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const LandmarkSet& s : sets) {
+      projectPair(a, b, nullptr, s, o, rows);
+      if (std::find(o.referenceSets.begin(), o.referenceSets.end(), s.name) != o.referenceSets.end())
+        projectPair(a, b, &livers[ref], s, o, rows);
+    }
+    std::fprintf(stderr, "pair %zu/%zu %s -> %s: %.1f s\n", k + 1, all.size(), a.name.c_str(), b.name.c_str(), seconds(t0));
+  }
+  writeCsv(rows, o.out + "/pairs.csv");
+
+  // 4. Distribution.
+  json summary = {{"pairs", all.size()},
+                  {"livers_prepared", livers.size()},
+                  {"livers_total", files.size()},
+                  {"vertices", o.vertices},
+                  {"gamma", o.gamma},
+                  {"seed", o.seed},
+                  {"reference", livers[ref].name},
+                  {"reference_mean_shape_distance_mm", meanShape[ref]}};
+  for (const auto& [why, n] : refusals) summary["refused"][why] = n;
+  for (const LandmarkSet& s : sets) summary["sets"][s.name] = s.description;
+  std::printf("\n%-8s %-18s %-9s %4s %7s %7s %7s %7s %7s %6s\n", "route", "set", "curve", "n", "median", "q1", "q3",
+              "mean", "rms", "fail");
+  for (const std::string& route : routes)
+    for (const LandmarkSet& s : sets)
+      for (const char* curve : kCurveNames) {
+        const auto b = plot::boxStatistics(column(rows, route, s.name, curve, &CurveDistance::mean));
+        const auto rms = plot::boxStatistics(column(rows, route, s.name, curve, &CurveDistance::rms));
+        const auto mx = plot::boxStatistics(column(rows, route, s.name, curve, &CurveDistance::max));
+        int fail = 0, any = 0;
+        for (const Row& r : rows)
+          if (r.route == route && r.set == s.name && r.curve == curve) ++any, fail += !r.error.empty();
+        if (any == 0) continue;
+        std::printf("%-8s %-18s %-9s %4d %7.2f %7.2f %7.2f %7.2f %7.2f %6d\n", route.c_str(), s.name.c_str(), curve,
+                    b.count, b.median, b.q1, b.q3, b.mean, rms.mean, fail);
+        summary["results"][route][s.name][curve] = {
+            {"mean", boxJson(b)}, {"rms", boxJson(rms)}, {"max", boxJson(mx)}, {"failures", fail}};
+      }
+
+  // 5. The worst pairs of the ligament (direct, with the set of the lowest median), for the analysis.
+  std::string bestSet = setNames.front();
+  double bestMedian = 1e300;
+  for (const std::string& name : setNames) {
+    const auto b = plot::boxStatistics(column(rows, "direct", name, "ligament", &CurveDistance::mean));
+    if (b.count > 0 && b.median < bestMedian) bestMedian = b.median, bestSet = name;
+  }
+  std::vector<const Row*> lig;
+  for (const Row& r : rows)
+    if (r.route == "direct" && r.set == bestSet && r.curve == std::string("ligament") && r.error.empty())
+      lig.push_back(&r);
+  std::sort(lig.begin(), lig.end(), [](auto* x, auto* y) { return x->d.mean > y->d.mean; });
+  std::printf("\nworst ligament pairs (%s, direct; the lowest median): mean / max mm, lengths A / B / projected mm, end gap mm, mismatch\n",
+              bestSet.c_str());
+  for (int i = 0; i < o.worst && i < int(lig.size()); ++i)
+    std::printf("  %-12s -> %-12s %6.1f %6.1f   %5.0f %5.0f %5.0f   %5.1f  %.3f\n", lig[i]->a.c_str(), lig[i]->b.c_str(),
+                lig[i]->d.mean, lig[i]->d.max, lig[i]->lengthA, lig[i]->lengthB, lig[i]->lengthProjected, lig[i]->endGap,
+                lig[i]->mismatch);
+  summary["seconds"] = seconds(start);
+  io::writeTextFile(o.out + "/summary.json", summary.dump(2));
+  const plot::Figure fig = boxPlot(rows, setNames, routes);
+  plot::writeFigure(fig, o.out + "/boxplot.png");
+  plot::writeFigure(fig, o.out + "/boxplot.svg");
+  std::printf("\nwrote %s/{pairs.csv,livers.csv,summary.json,boxplot.png,boxplot.svg} in %.0f s\n", o.out.c_str(),
+              seconds(start));
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(parse(argc, argv));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tsmcn_projection_bench: %s\n", e.what());
+    return 2;
+  }
+}
