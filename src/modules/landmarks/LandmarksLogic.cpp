@@ -12,6 +12,16 @@
 
 namespace hepatica {
 
+namespace {
+// Landmarks are stored in the model's coordinates: drawn under its transform.
+void followModelTransform(MarkupsNode& node, const ModelNode& model) {
+  const std::string id = model.referenceID(role::Transform);
+  if (node.referenceID(role::Transform) == id) return;
+  if (id.empty()) node.clearReferences(role::Transform);
+  else node.setReference(role::Transform, id);
+}
+} // namespace
+
 LandmarksLogic::LandmarksLogic(Scene* scene) : scene_(scene) {}
 LandmarksLogic::~LandmarksLogic() = default;
 
@@ -51,6 +61,7 @@ MarkupsNode* LandmarksLogic::createLandmarks(ModelNode* model, const LandmarkTem
   MarkupsNode* node = markups.createMarkups(MarkupsNode::Type::PointList, scene_->uniqueName(model->name() + " landmarks"));
   ModifyScope batch(node);
   node->setReference(role::LandmarksOf, model->id());
+  followModelTransform(*node, *model);
   applyTemplate(*node, t);
   if (auto* d = MarkupsDisplayNode::SafeDownCast(node->displayNode())) d->setLabelsVisible(true);
   return node;
@@ -99,12 +110,21 @@ int LandmarksLogic::placeNext(MarkupsNode* node, const Vec3& lps) {
 }
 
 bool LandmarksLogic::place(MarkupsNode* node, int index, const Vec3& lps) {
-  const SurfaceLocator* surface = surfaceOf(modelOf(node));
+  ModelNode* model = modelOf(node);
+  const SurfaceLocator* surface = surfaceOf(model);
   if (!editable(node, index) || !surface) return false;
   UndoStep step(scene_, "Place landmark");
   step.save(node);
-  placeOnSurface(*node, index, *surface, lps);
+  ModifyScope batch(node);
+  followModelTransform(*node, *model);
+  placeOnSurface(*node, index, *surface, MarkupsLogic::worldToNode(model, lps));
   return true;
+}
+
+bool LandmarksLogic::moveDragged(MarkupsNode* node, int index, const Vec3& world) {
+  if (!node || !node->hasAttribute(kTemplateAttribute) || !modelOf(node)) return false;
+  place(node, index, world);
+  return true; // a landmark never leaves its surface, even when the move is refused
 }
 
 bool LandmarksLogic::confirm(MarkupsNode* node, int index) {
@@ -211,6 +231,7 @@ MarkupsNode* LandmarksLogic::load(const std::string& path, ModelNode* model) {
   UndoStep step(scene_, "Load landmarks");
   node->setName(scene_->uniqueName(node->name()));
   node->setReference(role::LandmarksOf, model->id());
+  followModelTransform(*node, *model);
   if (const LandmarkTemplate* t = templateOf(node)) applyTemplate(*node, *t);
   for (int i = 0; i < node->pointCount(); ++i) {
     const PositionStatus s = node->point(i).status;

@@ -43,9 +43,18 @@ public:
 
   /// Places the next unplaced (or proposed) landmark at the surface point
   /// nearest `lps`; returns its index or -1 (nothing left, locked, no model).
+  /// `lps` is in world coordinates (where the views show it). Landmarks are
+  /// stored in their model's coordinates, under the model's transform, so
+  /// they stay on the surface whatever transform the model is under.
   int placeNext(MarkupsNode* node, const Vec3& lps);
-  /// Places or moves landmark `index` to the surface point nearest `lps`.
+  /// Places or moves landmark `index` to the surface point nearest `lps`
+  /// (world coordinates, as placeNext).
   bool place(MarkupsNode* node, int index, const Vec3& lps);
+  /// For the views' drags (views::setPointMover): re-snaps a dragged
+  /// landmark to its model's surface; false for points that are not
+  /// template landmarks of a model (the view moves those itself). Joins the
+  /// drag's open undo step.
+  bool moveDragged(MarkupsNode* node, int index, const Vec3& world);
   /// Proposed -> placed (the user accepts the proposal where it is).
   bool confirm(MarkupsNode* node, int index);
   int confirmAll(MarkupsNode* node);

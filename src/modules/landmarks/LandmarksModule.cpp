@@ -3,6 +3,7 @@
 #include "LandmarksLogic.h"
 #include "LandmarksPanel.h"
 #include "common/ModuleIcon.h"
+#include "common/ViewsAdapter.h"
 #include "shell/ModuleContext.h"
 
 namespace hepatica {
@@ -27,6 +28,11 @@ QString LandmarksModule::helpText() const {
 void LandmarksModule::setup(ModuleContext* context) {
   context_ = context;
   logic_ = std::make_unique<LandmarksLogic>(context->scene());
+  // Dragged landmarks stay on their surface in every view, whichever module is shown.
+  QPointer<LandmarksModule> self(this);
+  views::setPointMover(context, [self](MarkupsNode* node, int index, const Vec3& world, const std::string&) {
+    return self && self->logic_ && self->logic_->moveDragged(node, index, world);
+  });
 }
 
 QWidget* LandmarksModule::createPanel(QWidget* parent) {

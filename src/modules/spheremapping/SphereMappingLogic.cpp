@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include <vtkDoubleArray.h>
@@ -169,6 +170,9 @@ SphereMappingResult SphereMappingLogic::compute(const SphereMappingInput& in, Pr
 
 SphereMappingNodes SphereMappingLogic::apply(const SphereMappingInput& in, const SphereMappingResult& r) {
   SphereMappingNodes ids;
+  ids.sourceModelID = in.parameters.sourceModelID;
+  ids.targetModelID = in.parameters.targetModelID;
+  const bool beside = in.parameters.display == MappingDisplay::SideBySide;
   UndoStep step(scene_, "Spherical mapping");
   auto addModel = [&](const std::string& name, vtkPolyData* poly, const std::string& scalars, double lo, double hi,
                       const Color& color) {
@@ -193,7 +197,7 @@ SphereMappingNodes SphereMappingLogic::apply(const SphereMappingInput& in, const
                        std::string& modelID, std::string& landmarksID) {
     ModelNode* m = addModel(liverName + " sphere", sphere, "AngleDistortionVertex", 0.0, 10.0, {0.8, 0.8, 0.8});
     Placement place{{0, 0, 0}, 1.0};
-    if (in.parameters.placeBeside) {
+    if (beside) {
       place = besideLiver(liver);
       // Livers that overlap would put their spheres on top of each other.
       for (const Placement& other : placed)
@@ -206,11 +210,12 @@ SphereMappingNodes SphereMappingLogic::apply(const SphereMappingInput& in, const
     m->setAttribute("mapping.sphereOf", liverName);
     modelID = m->id();
     auto* lm = scene_->addNew<MarkupsNode>(scene_->uniqueName(liverName + " sphere landmarks"));
-    for (Eigen::Index i = 0; i < landmarks.rows(); ++i) {
-      Vec3 p;
-      for (int a = 0; a < 3; ++a) p[a] = place.centre[a] + place.radius * landmarks(i, a);
-      lm->addPoint(p, r.labels[size_t(i)]);
-    }
+    // On the unit sphere, like the sphere's own points; the sphere's
+    // placement transform (if any) draws them where the sphere is.
+    for (Eigen::Index i = 0; i < landmarks.rows(); ++i)
+      lm->addPoint({landmarks(i, 0), landmarks(i, 1), landmarks(i, 2)}, r.labels[size_t(i)]);
+    const std::string placement = m->referenceID(role::Transform);
+    if (!placement.empty()) lm->setReference(role::Transform, placement);
     lm->setLocked(true); // they follow from the map; moving them would mean nothing
     if (auto* d = MarkupsDisplayNode::SafeDownCast(lm->ensureDisplayNode())) d->setLabelsVisible(true);
     lm->setReference(role::LandmarksOf, m->id());
@@ -224,7 +229,7 @@ SphereMappingNodes SphereMappingLogic::apply(const SphereMappingInput& in, const
   ModelNode* reg = addModel(in.sourceName + " registered", r.registered, "DistanceToTarget", -range, range, {0.9, 0.6, 0.4});
   ModelDisplayNode::SafeDownCast(reg->displayNode())->setColorMap("diverging");
   reg->setAttribute("mapping.registeredOnto", in.targetName);
-  if (in.parameters.placeBeside) {
+  if (beside) {
     // It lies on the target liver: shown to the patient's right of it instead,
     // so its error colours are not hidden in the target's surface.
     double b[6];
@@ -233,7 +238,35 @@ SphereMappingNodes SphereMappingLogic::apply(const SphereMappingInput& in, const
     placeBy(reg, in.sourceName + " registered placement", 1.0, offset);
   }
   ids.registeredID = reg->id();
+  if (!beside) showInViews(ids, MappingShown::SourceSphere, MappingShown::TargetSphere);
   return ids;
+}
+
+void SphereMappingLogic::showInViews(const SphereMappingNodes& ids, MappingShown left, MappingShown right) {
+  const std::pair<MappingShown, std::string> models[] = {
+      {MappingShown::SourceSphere, ids.sourceSphereID}, {MappingShown::TargetSphere, ids.targetSphereID},
+      {MappingShown::SourceLiver, ids.sourceModelID},   {MappingShown::TargetLiver, ids.targetModelID},
+      {MappingShown::Registered, ids.registeredID}};
+  UndoStep step(scene_, "Show in 3D views");
+  for (const auto& [what, id] : models) {
+    auto* model = ModelNode::SafeDownCast(scene_->nodeByID(id));
+    if (!model) continue;
+    const bool sphere = what == MappingShown::SourceSphere || what == MappingShown::TargetSphere;
+    // Spheres are unit spheres about the origin: meaningless in the slice views.
+    std::set<std::string> views;
+    if (!sphere) views = {"axial", "sagittal", "coronal"};
+    if (left == what) views.insert(kLeftThreeDView);
+    if (right == what) views.insert(kRightThreeDView);
+    std::vector<DisplayableNode*> shown{model};
+    for (auto* lm : scene_->nodesOfType<MarkupsNode>())
+      if (lm->referenceID(role::LandmarksOf) == id) shown.push_back(lm);
+    for (DisplayableNode* n : shown) {
+      DisplayNode* d = n->ensureDisplayNode();
+      step.save(d);
+      d->setViewNames(views);
+      if (sphere) d->setVisible(!views.empty());
+    }
+  }
 }
 
 SphereMappingNodes SphereMappingLogic::run(const SphereMappingParameters& p, SphereMappingResult* result,

@@ -26,11 +26,24 @@ namespace hepatica {
 class Node;
 class Scene;
 
+/// How the results are shown.
+enum class MappingDisplay {
+  /// Each in its own 3D view (layout "dual3d"; see showInViews): by
+  /// default the source sphere in "3d", the target sphere in "3d2".
+  SeparateViews,
+  /// One 3D view: spheres beside their livers and the registered source
+  /// beside the target, placed by transforms.
+  SideBySide,
+};
+
+/// What one 3D view shows in the two-view display.
+enum class MappingShown { SourceSphere, TargetSphere, SourceLiver, TargetLiver, Registered };
+
 struct SphereMappingParameters {
   std::string sourceModelID, targetModelID, sourceLandmarksID, targetLandmarksID;
   std::string subset;     // "1,2,3,4,10": labels (or 1-based positions); empty = all labels
   double gamma = 10.0;    // landmark weight of eq. 13
-  bool placeBeside = true; // spheres beside their livers, the registered source beside the target (transforms)
+  MappingDisplay display = MappingDisplay::SeparateViews;
 };
 
 struct SphereMappingInput {
@@ -55,7 +68,12 @@ struct SphereMappingResult {
 
 struct SphereMappingNodes {
   std::string sourceSphereID, targetSphereID, registeredID, sourceSphereLandmarksID, targetSphereLandmarksID;
+  std::string sourceModelID, targetModelID; // the inputs
 };
+
+/// View names of the two 3D views (views/ViewLayout: "3d" and its second 3D view).
+inline constexpr const char* kLeftThreeDView = "3d";
+inline constexpr const char* kRightThreeDView = "3d2";
 
 class SphereMappingLogic {
 public:
@@ -71,6 +89,12 @@ public:
   /// gather + compute + apply (headless use and tests).
   SphereMappingNodes run(const SphereMappingParameters& p, SphereMappingResult* result = nullptr,
                          Progress& progress = noProgress());
+
+  /// Two-view display: `left` only in the "3d" view, `right` only in "3d2"
+  /// (per-view visibility of the display nodes; landmarks follow their
+  /// model). Livers and the registered source stay in the slice views;
+  /// spheres not chosen are hidden. One undo step; missing nodes are skipped.
+  void showInViews(const SphereMappingNodes& ids, MappingShown left, MappingShown right);
 
   static std::vector<std::string> parseSubset(const std::string& text);
   /// Rows of the report table: {name, value}.

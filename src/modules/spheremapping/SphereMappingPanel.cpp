@@ -2,7 +2,6 @@
 
 #include <memory>
 
-#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -22,6 +21,10 @@
 #include "scene/ModelNode.h"
 #include "shell/ModuleContext.h"
 #include "shell/TaskRunner.h"
+#include "common/ViewsAdapter.h"
+#if __has_include("views/ThreeDView.h")
+#include "views/ThreeDView.h"
+#endif
 
 namespace hepatica {
 
@@ -31,7 +34,8 @@ struct SphereMappingPanel::Histograms {
 };
 
 SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext* context, QWidget* parent)
-    : QWidget(parent), logic_(logic), context_(context), histograms_(new Histograms) {
+    : QWidget(parent), logic_(logic), context_(context), histograms_(new Histograms),
+      last_(new SphereMappingNodes) {
   Scene* scene = context->scene();
   auto* layout = new QVBoxLayout(this);
   auto* form = new QFormLayout;
@@ -60,16 +64,32 @@ SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext*
   gamma_->setRange(0.01, 1e4);
   gamma_->setDecimals(2);
   gamma_->setValue(10.0);
-  beside_ = new QCheckBox(tr("Show the results side by side"), this);
-  beside_->setObjectName("besideCheck");
-  beside_->setChecked(true);
+  display_ = new QComboBox(this);
+  display_->setObjectName("displayCombo");
+  display_->addItem(tr("In two 3D views"), int(MappingDisplay::SeparateViews));
+  display_->addItem(tr("Side by side in one 3D view"), int(MappingDisplay::SideBySide));
+  // What the two 3D views show (after a run in two views).
+  const QList<QPair<QString, MappingShown>> shownChoices = {
+      {tr("Source sphere"), MappingShown::SourceSphere}, {tr("Target sphere"), MappingShown::TargetSphere},
+      {tr("Source liver"), MappingShown::SourceLiver},   {tr("Target liver"), MappingShown::TargetLiver},
+      {tr("Registered source"), MappingShown::Registered}};
+  leftView_ = new QComboBox(this);
+  rightView_ = new QComboBox(this);
+  leftView_->setObjectName("leftViewCombo");
+  rightView_->setObjectName("rightViewCombo");
+  for (const auto& [text, what] : shownChoices) leftView_->addItem(text, int(what)), rightView_->addItem(text, int(what));
+  rightView_->setCurrentIndex(1);
+  auto* viewsRow = new QHBoxLayout;
+  viewsRow->addWidget(leftView_);
+  viewsRow->addWidget(rightView_);
   form->addRow(tr("Source model:"), sourceModel_);
   form->addRow(tr("Source landmarks:"), sourceLandmarks_);
   form->addRow(tr("Target model:"), targetModel_);
   form->addRow(tr("Target landmarks:"), targetLandmarks_);
   form->addRow(tr("Landmark subset:"), subset_);
   form->addRow(tr("γ (landmark weight):"), gamma_);
-  form->addRow(beside_);
+  form->addRow(tr("Show results:"), display_);
+  form->addRow(tr("Left | right 3D view:"), viewsRow);
   layout->addLayout(form);
 
   auto* buttons = new QHBoxLayout;
@@ -103,6 +123,8 @@ SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext*
   connect(run_, &QPushButton::clicked, this, &SphereMappingPanel::run);
   connect(cancel_, &QPushButton::clicked, context->tasks(), &TaskRunner::cancel);
   connect(histogramOf_, &QComboBox::currentIndexChanged, this, &SphereMappingPanel::showHistogram);
+  connect(leftView_, &QComboBox::currentIndexChanged, this, &SphereMappingPanel::showInViews);
+  connect(rightView_, &QComboBox::currentIndexChanged, this, &SphereMappingPanel::showInViews);
   connect(sourceModel_, &QComboBox::currentIndexChanged, this,
           [this] { pickLandmarksOf(sourceModel_, sourceLandmarks_); });
   connect(targetModel_, &QComboBox::currentIndexChanged, this,
@@ -116,7 +138,10 @@ SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext*
   pickLandmarksOf(targetModel_, targetLandmarks_);
 }
 
-SphereMappingPanel::~SphereMappingPanel() { delete histograms_; }
+SphereMappingPanel::~SphereMappingPanel() {
+  delete histograms_;
+  delete last_;
+}
 
 void SphereMappingPanel::pickLandmarksOf(NodeComboBox<ModelNode>* model, NodeComboBox<MarkupsNode>* landmarks) {
   ModelNode* m = model->currentNode();
@@ -134,7 +159,7 @@ void SphereMappingPanel::run() {
   p.targetLandmarksID = id(targetLandmarks_);
   p.subset = subset_->text().toStdString();
   p.gamma = gamma_->value();
-  p.placeBeside = beside_->isChecked();
+  p.display = MappingDisplay(display_->currentData().toInt());
   std::shared_ptr<const SphereMappingInput> in;
   try {
     in = std::make_shared<const SphereMappingInput>(logic_->gather(p));
@@ -147,8 +172,8 @@ void SphereMappingPanel::run() {
   const bool started = context_->tasks()->run(tr("Spherical mapping"), [in, self, logic](Progress& progress) {
     auto r = std::make_shared<const SphereMappingResult>(SphereMappingLogic::compute(*in, progress));
     return TaskRunner::Apply([in, r, self, logic] {
-      logic->apply(*in, *r);
-      if (self) self->showResult(*r);
+      const SphereMappingNodes ids = logic->apply(*in, *r);
+      if (self) self->showResult(*r, ids, in->parameters.display == MappingDisplay::SeparateViews);
     });
   });
   if (!started) {
@@ -159,7 +184,34 @@ void SphereMappingPanel::run() {
   cancel_->setEnabled(true);
 }
 
-void SphereMappingPanel::showResult(const SphereMappingResult& r) {
+namespace {
+void resetThreeDCameras(ModuleContext* context) {
+#ifdef HEPATICA_HAVE_VIEW_LAYOUT
+  if (views::available(context))
+    for (ThreeDView* v : context->views()->threeDViews()) v->resetCamera();
+#else
+  (void)context;
+#endif
+}
+} // namespace
+
+void SphereMappingPanel::showInViews() {
+  if (last_->sourceSphereID.empty()) return;
+  logic_->showInViews(*last_, MappingShown(leftView_->currentData().toInt()),
+                      MappingShown(rightView_->currentData().toInt()));
+  resetThreeDCameras(context_);
+}
+
+void SphereMappingPanel::showResult(const SphereMappingResult& r, const SphereMappingNodes& ids, bool separateViews) {
+  *last_ = separateViews ? ids : SphereMappingNodes{};
+  if (separateViews) {
+    Scene* scene = context_->scene();
+    if (scene->layout().rfind("dual3d", 0) != 0) scene->setLayout("dual3d");
+    // apply() showed the default pair; other choices are a step of their own.
+    const auto left = MappingShown(leftView_->currentData().toInt()), right = MappingShown(rightView_->currentData().toInt());
+    if (left != MappingShown::SourceSphere || right != MappingShown::TargetSphere) logic_->showInViews(ids, left, right);
+    resetThreeDCameras(context_);
+  }
   const auto rows = SphereMappingLogic::reportRows(r);
   report_->setRowCount(int(rows.size()));
   for (size_t i = 0; i < rows.size(); ++i) {

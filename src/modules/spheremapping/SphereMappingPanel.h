@@ -4,7 +4,6 @@
 // histogram and the report table.
 #include <QWidget>
 
-class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -20,6 +19,7 @@ class ModelNode;
 class ModuleContext;
 class SphereMappingLogic;
 struct SphereMappingResult;
+struct SphereMappingNodes;
 template <class T> class NodeComboBox;
 
 class SphereMappingPanel : public QWidget {
@@ -30,7 +30,8 @@ public:
 
 private:
   void run();
-  void showResult(const SphereMappingResult& r);
+  void showResult(const SphereMappingResult& r, const SphereMappingNodes& ids, bool separateViews);
+  void showInViews();
   void showHistogram();
   void pickLandmarksOf(NodeComboBox<ModelNode>* model, NodeComboBox<MarkupsNode>* landmarks);
 
@@ -42,7 +43,9 @@ private:
   NodeComboBox<MarkupsNode>* targetLandmarks_;
   QLineEdit* subset_;
   QDoubleSpinBox* gamma_;
-  QCheckBox* beside_;
+  QComboBox* display_;
+  QComboBox* leftView_;
+  QComboBox* rightView_;
   QPushButton* run_;
   QPushButton* cancel_;
   QComboBox* histogramOf_;
@@ -51,6 +54,7 @@ private:
   QLabel* notes_;
   struct Histograms;
   Histograms* histograms_;
+  SphereMappingNodes* last_; // nodes of the last result (for the view choices)
 };
 
 } // namespace hepatica

@@ -8,7 +8,10 @@
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
+#include "scene/TransformNode.h"
 #include "scene/UndoStack.h"
+#include <vtkMatrix4x4.h>
+#include "io/SceneBundle.h"
 
 namespace hepatica {
 namespace {
@@ -124,6 +127,65 @@ TEST_F(LandmarksLogicTest, UserTemplatesAreLoadedBesideTheBuiltInOnes) {
   EXPECT_EQ(node->pointCount(), 5);
   EXPECT_EQ(logic.templateOf(node)->name, "Five");
   EXPECT_THROW(logic.loadTemplate((dir / "none.json").string()), io::IOError);
+}
+
+} // namespace
+} // namespace hepatica
+
+namespace hepatica {
+namespace {
+
+TEST_F(LandmarksLogicTest, OnATransformedModelPlacementIsInTheModelsCoordinatesAndSurvivesFiles) {
+  // The model is shown 40 mm to the patient's left and 10 mm up: clicks come in world coordinates.
+  auto* shift = scene->addNew<TransformNode>("shift");
+  vtkNew<vtkMatrix4x4> m;
+  m->SetElement(0, 3, 40);
+  m->SetElement(2, 3, 10);
+  shift->setMatrixToParent(m);
+  liver->setReference(role::Transform, shift->id());
+  MarkupsNode* node = create();
+  EXPECT_EQ(node->referenceID(role::Transform), shift->id()) << "landmarks are drawn under their model's transform";
+  Vec3 vertex;
+  liver->polyData()->GetPoint(123, vertex.data());
+  const Vec3 clicked{vertex[0] + 40, vertex[1], vertex[2] + 10}; // where the view shows that vertex
+  ASSERT_EQ(logic.placeNext(node, clicked), 0);
+  const Vec3& stored = node->point(0).position;
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(stored[a], vertex[a], 1e-6) << "stored in the model's coordinates";
+  EXPECT_LT(bindingResidual(*node, liver->polyData()), 1e-9);
+
+  // .mrk.json keeps the node's own coordinates; the scene bundle keeps the transform too.
+  const std::string dir = test::tempDir("landmarks-transformed").string();
+  const std::string file = dir + "/lm.mrk.json";
+  LandmarksLogic::save(node, file);
+  MarkupsNode* loaded = logic.load(file, liver);
+  EXPECT_EQ(loaded->referenceID(role::Transform), shift->id());
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(loaded->point(0).position[a], vertex[a], 1e-6);
+  EXPECT_LT(bindingResidual(*loaded, liver->polyData()), 1e-9) << "nothing re-snapped";
+  io::saveScene(*scene, dir + "/scene.hepatica");
+  vtkNew<Scene> back;
+  io::loadScene(*back, dir + "/scene.hepatica");
+  auto* again = MarkupsNode::SafeDownCast(back->nodeByID(node->id()));
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->referenceID(role::Transform), shift->id());
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(again->point(0).position[a], vertex[a], 1e-6);
+}
+
+TEST_F(LandmarksLogicTest, DraggedLandmarksAreReSnappedOtherMarkupsAreNot) {
+  MarkupsNode* node = create();
+  Vec3 vertex;
+  liver->polyData()->GetPoint(10, vertex.data());
+  ASSERT_EQ(logic.placeNext(node, vertex), 0);
+  double b[6];
+  liver->polyData()->GetBounds(b);
+  const Vec3 off{b[1] + 15, 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
+  EXPECT_TRUE(logic.moveDragged(node, 0, off));
+  EXPECT_LT(logic.surfaceOf(liver)->closest(node->point(0).position).distance, 1e-6);
+  const Vec3 nearest = logic.surfaceOf(liver)->closest(off).position;
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(node->point(0).position[a], nearest[a], 1e-9) << "the surface point nearest the drop";
+  EXPECT_LT(bindingResidual(*node, liver->polyData()), 1e-9);
+  auto* plain = scene->addNew<MarkupsNode>("plain");
+  plain->addPoint({0, 0, 0});
+  EXPECT_FALSE(logic.moveDragged(plain, 0, off)) << "the view moves ordinary markups itself";
 }
 
 } // namespace

@@ -5,6 +5,7 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QElapsedTimer>
+#include <QMouseEvent>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QTest>
@@ -13,18 +14,25 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
+#include <cmath>
 #include <iostream>
+#include <set>
 
 #include "DemoLivers.h"
 #include "landmarks/SurfaceLandmarks.h"
+#include "landmarks/SurfaceLocator.h"
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
 #include "shell/MainWindow.h"
 #include "shell/TaskRunner.h"
+#include "scene/UndoStack.h"
+#include "views/SliceView.h"
 #include "views/ThreeDView.h"
 #include "views/ViewLayout.h"
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
 
 using namespace hepatica;
 
@@ -157,6 +165,22 @@ TEST(RegistrationModulesGui, PlaceLandmarksOnTwoLiversAndMapThemThroughTheMainWi
   }
   EXPECT_EQ(spheres, 2);
   EXPECT_EQ(registered, 1);
+  // Shown in two 3D views, each sphere in its own.
+  EXPECT_EQ(scene->layout(), "dual3d");
+  ASSERT_EQ(window.views()->threeDViews().size(), 2u);
+  for (ThreeDView* v : window.views()->threeDViews()) EXPECT_TRUE(v->isVisible()) << v->viewName();
+  for (auto* m : scene->nodesOfType<ModelNode>()) {
+    if (!m->hasAttribute("mapping.sphereOf")) continue;
+    const bool ofSource = m->attribute("mapping.sphereOf") == "Source liver";
+    EXPECT_EQ(m->displayNode()->viewNames(), std::set<std::string>{ofSource ? "3d" : "3d2"}) << m->name();
+    EXPECT_TRUE(m->referenceID(role::Transform).empty()) << "no placement transforms in two views";
+  }
+  // The view choices re-assign the second view: the target liver beside the source sphere.
+  auto* rightView = shown<QComboBox>(&window, "rightViewCombo");
+  ASSERT_TRUE(rightView);
+  rightView->setCurrentIndex(rightView->findText("Target liver"));
+  EXPECT_TRUE(targetModel->displayNode()->visibleIn("3d2"));
+  EXPECT_FALSE(targetModel->displayNode()->visibleIn("3d"));
   if (!qEnvironmentVariableIsEmpty("HEPATICA_SCREENSHOT_DIR")) { // for looking at the result, not a check
     window.views()->resetViews();
     QCoreApplication::processEvents();
@@ -171,4 +195,144 @@ TEST(RegistrationModulesGui, PlaceLandmarksOnTwoLiversAndMapThemThroughTheMainWi
       EXPECT_EQ(report->item(r, 1)->text(), "0 / 0");
     }
   EXPECT_TRUE(flippedRow);
+}
+
+namespace {
+double distance(const Vec3& a, const Vec3& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+QPointF toWidget(ThreeDView* view, const Vec3& p) {
+  vtkRenderer* ren = view->renderer();
+  ren->SetWorldPoint(p[0], p[1], p[2], 1);
+  ren->WorldToDisplay();
+  double d[3];
+  ren->GetDisplayPoint(d);
+  const double dpr = view->devicePixelRatioF();
+  return {d[0] / dpr, view->height() - d[1] / dpr};
+}
+
+void drag(QWidget* w, QPointF from, QPointF to) {
+  auto send = [w](QEvent::Type type, QPointF pos, Qt::MouseButton b, Qt::MouseButtons bs) {
+    QMouseEvent ev(type, pos, w->mapToGlobal(pos), b, bs, Qt::NoModifier);
+    QApplication::sendEvent(w, &ev);
+  };
+  send(QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+  send(QEvent::MouseMove, (from + to) / 2, Qt::NoButton, Qt::LeftButton);
+  send(QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton);
+  send(QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
+  QCoreApplication::processEvents();
+}
+} // namespace
+
+TEST(RegistrationModulesGui, LandmarkPlacedByAnAxialClickDraggedInSliceAnd3DViewsLabelledInSlices) {
+  MainWindow window;
+  window.setNonInteractive(true);
+  window.loadModules({moduleDir()});
+  window.resize(1400, 900);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  Scene* scene = window.scene();
+  auto poly = vtkSmartPointer<vtkPolyData>::New();
+  poly->DeepCopy(test::demoLiver().surface);
+  ModelNode* liver = addLiver(scene, "Liver", poly);
+  scene->setLayout("conventional");
+  QCoreApplication::processEvents();
+  window.views()->resetViews();
+  window.selectModule("Landmarks");
+  QCoreApplication::processEvents();
+  ASSERT_TRUE(selectText(shown<QComboBox>(&window, "modelCombo"), "Liver"));
+  ASSERT_TRUE(selectData(shown<QComboBox>(&window, "templateCombo"), "hepatectomy-11"));
+  shown<QPushButton>(&window, "newLandmarksButton")->click();
+  ASSERT_EQ(scene->nodesOfType<MarkupsNode>().size(), 1u);
+  MarkupsNode* lm = scene->nodesOfType<MarkupsNode>().front();
+  const SurfaceLocator locator(poly);
+
+  // A liver boundary point on the axial slice through the liver's middle,
+  // well inside the axial view: that is where the user clicks.
+  SliceView* axial = window.views()->sliceView("axial");
+  ASSERT_TRUE(axial && axial->isVisible());
+  double b[6];
+  poly->GetBounds(b);
+  const double zMid = 0.5 * (b[4] + b[5]);
+  Vec3 target{0, 0, 1e9};
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
+    Vec3 p;
+    poly->GetPoint(i, p.data());
+    const QPointF w = axial->lpsToWidget(p);
+    const bool inside = w.x() > 30 && w.y() > 30 && w.x() < axial->width() - 30 && w.y() < axial->height() - 30;
+    if (inside && std::abs(p[2] - zMid) < std::abs(target[2] - zMid)) target = p;
+  }
+  ASSERT_LT(std::abs(target[2] - zMid), 5.0) << "a liver vertex in the axial view";
+  axial->jumpTo(target);
+  auto* place = shown<QPushButton>(&window, "placeButton");
+  place->click();
+  const QPoint click = axial->lpsToWidget(target).toPoint();
+  const Vec3 clicked = axial->widgetToLPS(click);
+  QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, click);
+  QCoreApplication::processEvents();
+  ASSERT_EQ(landmarkState(*lm, 0), LandmarkState::Placed) << "the axial click placed landmark 1";
+  const Vec3 p0 = lm->point(0).position;
+  EXPECT_LT(locator.closest(p0).distance, 1e-6) << "on the surface";
+  EXPECT_LE(distance(p0, clicked), 0.75) << "within one voxel (0.75 x 0.75 x 3 mm) of the click";
+  ASSERT_TRUE(surfaceBinding(*lm, 0));
+  place->click(); // place mode off: clicks navigate, drags move points
+  ASSERT_FALSE(place->isChecked());
+
+  // The label is drawn beside the point in the slice view.
+  axial->jumpTo(p0);
+  auto* display = MarkupsDisplayNode::SafeDownCast(lm->displayNode());
+  ASSERT_TRUE(display && display->labelsVisible());
+  const QImage withLabels = axial->grabFramebuffer();
+  display->setLabelsVisible(false);
+  QCoreApplication::processEvents();
+  const QImage without = axial->grabFramebuffer();
+  display->setLabelsVisible(true);
+  const double dpr = axial->devicePixelRatioF();
+  const QPointF at = axial->lpsToWidget(p0) * dpr;
+  int changed = 0;
+  for (int y = int(at.y()) - 30; y <= int(at.y()) + 5; ++y)
+    for (int x = int(at.x()); x <= int(at.x()) + 40; ++x)
+      if (x >= 0 && y >= 0 && x < withLabels.width() && y < withLabels.height())
+        changed += withLabels.pixel(x, y) != without.pixel(x, y);
+  EXPECT_GT(changed, 10) << "the label '1' is drawn to the upper right of its point";
+
+  // Drag in the axial view: the landmark follows, re-snapped to the surface; one undo step.
+  const size_t steps = scene->undoStack().size();
+  const QPointF from = axial->lpsToWidget(p0), to = from + QPointF(12, 8);
+  drag(axial, from, to);
+  const Vec3 expected = locator.closest(axial->widgetToLPS(to)).position;
+  const Vec3 p1 = lm->point(0).position;
+  EXPECT_LT(distance(p1, expected), 1e-6) << "the surface point nearest the drop point";
+  EXPECT_GT(distance(p1, p0), 1.0);
+  EXPECT_LT(bindingResidual(*lm, poly), 1e-9);
+  ASSERT_EQ(scene->undoStack().size(), steps + 1);
+  scene->undoStack().undo();
+  lm = scene->nodesOfType<MarkupsNode>().front();
+  EXPECT_LT(distance(lm->point(0).position, p0), 1e-9) << "undo restores the landmark";
+
+  // Drag in the 3D view onto the liver under the view's centre.
+  ThreeDView* view = window.views()->threeDView();
+  view->resetCamera();
+  view->renderNow();
+  const QPointF start = toWidget(view, lm->point(0).position);
+  const QPointF centre(view->width() / 2.0, view->height() / 2.0);
+  Vec3 onSurface;
+  ASSERT_TRUE(view->pickSurface(centre, onSurface));
+  ASSERT_GT(std::hypot(start.x() - centre.x(), start.y() - centre.y()), 10.0);
+  double dop[3];
+  view->renderer()->GetActiveCamera()->GetDirectionOfProjection(dop);
+  drag(view, start, centre);
+  const Vec3 p2 = lm->point(0).position;
+  EXPECT_LT(distance(p2, locator.closest(onSurface).position), 1e-6) << "snapped where the mouse let go";
+  EXPECT_LT(bindingResidual(*lm, poly), 1e-9);
+  double after[3];
+  view->renderer()->GetActiveCamera()->GetDirectionOfProjection(after);
+  EXPECT_NEAR(after[0], dop[0], 1e-12) << "the drag did not rotate the camera";
+  EXPECT_NEAR(after[2], dop[2], 1e-12);
+  ASSERT_EQ(scene->undoStack().size(), steps + 1);
+  scene->undoStack().undo();
+  lm = scene->nodesOfType<MarkupsNode>().front();
+  EXPECT_LT(distance(lm->point(0).position, p0), 1e-9);
+  EXPECT_EQ(liver->referenceID(role::Transform), lm->referenceID(role::Transform));
 }

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <vtkDataArray.h>
@@ -14,6 +15,7 @@
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
+#include "scene/UndoStack.h"
 
 namespace hepatica {
 namespace {
@@ -54,7 +56,9 @@ struct SphereMappingTest : ::testing::Test {
 
 TEST_F(SphereMappingTest, RunAddsSpheresWithDistortionAndTheRegisteredSourceWithDistances) {
   SphereMappingResult r;
-  const SphereMappingNodes ids = logic.run(params(), &r);
+  SphereMappingParameters p = params();
+  p.display = MappingDisplay::SideBySide;
+  const SphereMappingNodes ids = logic.run(p, &r);
   auto* s1 = ModelNode::SafeDownCast(scene->nodeByID(ids.sourceSphereID));
   auto* s2 = ModelNode::SafeDownCast(scene->nodeByID(ids.targetSphereID));
   auto* reg = ModelNode::SafeDownCast(scene->nodeByID(ids.registeredID));
@@ -104,7 +108,58 @@ TEST_F(SphereMappingTest, RunAddsSpheresWithDistortionAndTheRegisteredSourceWith
   auto* sphereLm = MarkupsNode::SafeDownCast(scene->nodeByID(ids.sourceSphereLandmarksID));
   ASSERT_TRUE(sphereLm);
   EXPECT_EQ(sphereLm->pointCount(), 11);
+  // Sphere landmarks are stored on the unit sphere, under the sphere's placement transform.
+  EXPECT_EQ(sphereLm->referenceID(role::Transform), s1->referenceID(role::Transform));
+  for (int i = 0; i < sphereLm->pointCount(); ++i) {
+    const Vec3& q = sphereLm->point(i).position;
+    EXPECT_NEAR(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), 1.0, 1e-6) << i;
+  }
   EXPECT_FALSE(SphereMappingLogic::reportRows(r).empty());
+}
+
+TEST_F(SphereMappingTest, SeparateViewsShowEachSphereInItsOwn3DViewWithoutTransforms) {
+  const SphereMappingNodes ids = logic.run(params()); // the default display
+  auto* s1 = ModelNode::SafeDownCast(scene->nodeByID(ids.sourceSphereID));
+  auto* s2 = ModelNode::SafeDownCast(scene->nodeByID(ids.targetSphereID));
+  auto* l1 = MarkupsNode::SafeDownCast(scene->nodeByID(ids.sourceSphereLandmarksID));
+  auto* l2 = MarkupsNode::SafeDownCast(scene->nodeByID(ids.targetSphereLandmarksID));
+  auto* reg = ModelNode::SafeDownCast(scene->nodeByID(ids.registeredID));
+  ASSERT_TRUE(s1 && s2 && l1 && l2 && reg);
+  for (Node* n : std::initializer_list<Node*>{s1, s2, l1, l2, reg})
+    EXPECT_TRUE(n->referenceID(role::Transform).empty()) << n->name();
+  auto views = [](DisplayableNode* n) {
+    return n->displayNode() ? n->displayNode()->viewNames() : std::set<std::string>{"(no display node)"};
+  };
+  EXPECT_EQ(views(s1), std::set<std::string>{"3d"});
+  EXPECT_EQ(views(l1), std::set<std::string>{"3d"}) << "landmarks follow their sphere";
+  EXPECT_EQ(views(s2), std::set<std::string>{"3d2"});
+  EXPECT_EQ(views(l2), std::set<std::string>{"3d2"});
+  const std::set<std::string> slices{"axial", "sagittal", "coronal"};
+  EXPECT_EQ(views(source), slices) << "the livers leave the 3D views to the spheres";
+  EXPECT_EQ(views(sourceLm), slices);
+  EXPECT_EQ(views(target), slices);
+  EXPECT_EQ(views(reg), slices);
+  for (int i = 0; i < l2->pointCount(); ++i) {
+    const Vec3& q = l2->point(i).position;
+    EXPECT_NEAR(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), 1.0, 1e-6);
+  }
+
+  // A sphere beside a liver: the source sphere left, the target liver right.
+  const size_t steps = scene->undoStack().size();
+  logic.showInViews(ids, MappingShown::SourceSphere, MappingShown::TargetLiver);
+  EXPECT_EQ(scene->undoStack().size(), steps + 1);
+  EXPECT_EQ(views(s1), std::set<std::string>{"3d"});
+  EXPECT_FALSE(s2->displayNode()->visible()) << "a sphere shown nowhere is hidden";
+  EXPECT_EQ(views(target), (std::set<std::string>{"axial", "sagittal", "coronal", "3d2"}));
+  EXPECT_EQ(views(targetLm), views(target));
+  ASSERT_TRUE(scene->undoStack().undo());
+  EXPECT_TRUE(s2->displayNode()->visible());
+  EXPECT_EQ(views(target), slices);
+  // Undoing the run gives the livers their views back.
+  ASSERT_TRUE(scene->undoStack().undo());
+  EXPECT_FALSE(source->displayNode()) << "the run gave it its display node";
+  EXPECT_FALSE(target->displayNode());
+  EXPECT_FALSE(scene->nodeByID(ids.sourceSphereID));
 }
 
 TEST_F(SphereMappingTest, LandmarkSubsetIsUsed) {
