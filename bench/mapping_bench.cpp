@@ -78,6 +78,9 @@ void flash(benchmark::State& state) {
   state.counters["cg_solves"] = r.solves.iterativeSolves;
   state.counters["cg_iterations"] = r.solves.iterations;
   state.counters["cg_max_residual"] = r.solves.maxRelativeResidual;
+  state.counters["cpu_factor"] = r.solves.factorSeconds;
+  state.counters["cpu_solve"] = r.solves.solveSeconds;
+  for (const auto& [name, s] : r.stageCpuSeconds) state.counters["cpu_" + name] = s;
   state.SetLabel(o.factorReuse.enabled ? "factor reuse + CG" : "factorise every solve");
 }
 

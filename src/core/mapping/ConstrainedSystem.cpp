@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -15,6 +16,12 @@
 #include <sys/mman.h>
 
 namespace hepatica {
+
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 const char* toString(SparseBackend backend) {
   switch (backend) {
@@ -85,6 +92,12 @@ void useHugePagesForCholmod() {
   });
 }
 
+/// Eigen's CHOLMOD wrapper with its factor in reach (a protected member).
+class Cholmod : public Eigen::CholmodDecomposition<SpMat, Eigen::Lower> {
+public:
+  cholmod_factor* factor() { return m_cholmodFactor; }
+};
+
 // Local (row, col) of the six stored element entries.
 constexpr int kRow[6] = {0, 1, 2, 1, 2, 2};
 constexpr int kCol[6] = {0, 1, 2, 0, 1, 0};
@@ -101,7 +114,7 @@ struct ConstrainedSystem::Impl {
   std::vector<int> slot;         // 6 per face: index into A's values, or -1
   std::vector<int> diagonalSlot; // per free vertex
   ElementMatrices elements;      // last factorised values (for the coupling in solve)
-  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod;
+  Cholmod cholmod;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
   bool analysed = false, factorised = false;
   // Factor reuse: `haveFactor` a valid factor of some earlier values,
@@ -109,9 +122,40 @@ struct ConstrainedSystem::Impl {
   FactorReuse reuse;
   SolveStats stats;
   bool haveFactor = false, current = false, refactorNext = false;
+  // A simplicial copy of a supernodal factor for the conjugate-gradient
+  // preconditioner: CHOLMOD's supernodal solve with two right-hand sides
+  // runs BLAS kernels on tiny blocks, the simplicial one is about twice as
+  // fast (docs/mapping.md).
+  cholmod_factor* simplicialCopy = nullptr;
+
+  ~Impl() { dropSimplicialCopy(); }
+
+  void dropSimplicialCopy() {
+    if (simplicialCopy) cholmod_free_factor(&simplicialCopy, &cholmod.cholmod());
+  }
+
+  void makeSimplicialCopy() {
+    dropSimplicialCopy();
+    cholmod_factor* f = cholmod.factor();
+    if (!f || !f->is_super) return;
+    simplicialCopy = cholmod_copy_factor(f, &cholmod.cholmod());
+    if (simplicialCopy && !cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, simplicialCopy, &cholmod.cholmod()))
+      dropSimplicialCopy();
+  }
+
+  Eigen::MatrixXd preconditionerSolve(Eigen::MatrixXd& r) {
+    if (!simplicialCopy) return factorSolve(r);
+    cholmod_dense view = Eigen::viewAsCholmod(r);
+    cholmod_dense* x = cholmod_solve(CHOLMOD_A, simplicialCopy, &view, &cholmod.cholmod());
+    if (!x) return factorSolve(r);
+    Eigen::MatrixXd out = Eigen::Map<Eigen::MatrixXd>(static_cast<double*>(x->x), r.rows(), r.cols());
+    cholmod_free_dense(&x, &cholmod.cholmod());
+    return out;
+  }
 
   bool numericFactorization() {
     const SerialOpenMP serial;
+    const double start = threadCpuSeconds();
     bool ok;
     if (backend == SparseBackend::EigenLDLT) {
       if (!analysed) ldlt.analyzePattern(A);
@@ -124,8 +168,10 @@ struct ConstrainedSystem::Impl {
     }
     analysed = true;
     ++stats.factorizations;
+    stats.factorSeconds += threadCpuSeconds() - start;
     haveFactor = current = ok;
     refactorNext = false;
+    if (reuse.enabled && ok && backend != SparseBackend::EigenLDLT) makeSimplicialCopy();
     return ok;
   }
 
@@ -143,7 +189,7 @@ struct ConstrainedSystem::Impl {
     const auto a = A.selfadjointView<Eigen::Lower>();
     const Eigen::RowVectorXd bNorm = b.colwise().norm();
     x = Eigen::MatrixXd::Zero(b.rows(), k);
-    Eigen::MatrixXd r = b, z = factorSolve(r), p = z, q(b.rows(), k);
+    Eigen::MatrixXd r = b, z = preconditionerSolve(r), p = z, q(b.rows(), k);
     Eigen::RowVectorXd rz = (r.array() * z.array()).colwise().sum();
     auto relative = [&](const Eigen::MatrixXd& res, Eigen::Index j) { return bNorm[j] > 0 ? res.col(j).norm() / bNorm[j] : 0.0; };
     std::vector<char> done(size_t(k), 0);
@@ -172,12 +218,12 @@ struct ConstrainedSystem::Impl {
         }
         r = trueResidual; // restart from the true residual
         std::fill(done.begin(), done.end(), 0);
-        z = factorSolve(r);
+        z = preconditionerSolve(r);
         p = z;
         rz = (r.array() * z.array()).colwise().sum();
         continue;
       }
-      z = factorSolve(r);
+      z = preconditionerSolve(r);
       for (Eigen::Index j = 0; j < k; ++j) {
         if (done[size_t(j)]) continue;
         if (relative(r, j) <= reuse.tolerance) {
@@ -196,6 +242,13 @@ struct ConstrainedSystem::Impl {
   /// directly, else by conjugate gradients and, failing those, a fresh
   /// factorisation (NaN when that fails: the matrix is not positive definite).
   Eigen::MatrixXd freeSolution(const Eigen::MatrixXd& b) {
+    const double start = threadCpuSeconds(), factorBefore = stats.factorSeconds;
+    Eigen::MatrixXd x = freeSolutionUntimed(b);
+    stats.solveSeconds += threadCpuSeconds() - start - (stats.factorSeconds - factorBefore);
+    return x;
+  }
+
+  Eigen::MatrixXd freeSolutionUntimed(const Eigen::MatrixXd& b) {
     if (!current && haveFactor) {
       Eigen::MatrixXd x;
       const SerialOpenMP serial;

@@ -50,7 +50,12 @@ struct SolveStats {
   int iterativeSolves = 0; // solves by preconditioned conjugate gradients
   int iterations = 0;      // their iterations in all
   double maxRelativeResidual = 0.0; // of the iterative solves
+  double factorSeconds = 0.0;        // CPU time of the calling thread: analysis and factorisations
+  double solveSeconds = 0.0;         // and solves (direct and iterative)
 };
+
+/// CPU time of the calling thread (seconds), for the stage timings.
+double threadCpuSeconds();
 
 class ConstrainedSystem {
 public:

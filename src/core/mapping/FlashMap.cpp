@@ -240,6 +240,8 @@ void add(SolveStats& sum, const SolveStats& s) {
   sum.iterativeSolves += s.iterativeSolves;
   sum.iterations += s.iterations;
   sum.maxRelativeResidual = std::max(sum.maxRelativeResidual, s.maxRelativeResidual);
+  sum.factorSeconds += s.factorSeconds;
+  sum.solveSeconds += s.solveSeconds;
 }
 
 Eigen::VectorXcd harmonicWithLandmarks(const PlaneProblem& p, double gamma, SparseBackend backend, SolveStats& solves) {
@@ -439,6 +441,12 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   Matrix3Xr targets = targetsIn;
   normalizeRows(targets);
   FlashResult r;
+  double last = threadCpuSeconds();
+  auto stage = [&](const char* name) {
+    const double now = threadCpuSeconds();
+    r.stageCpuSeconds.emplace_back(name, now - last);
+    last = now;
+  };
   const double orientation = surfaceOrientationSign(source.V, source.F);
   r.before = landmarkMismatch(sourceSphere, source.F, landmarks, targets);
 
@@ -466,6 +474,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
                                 " lies next to the pole of the aligned map, where the map is held fixed; the "
                                 "landmarks surround the whole sphere or do not correspond (check their labels)");
   R = frame.rotation * R;
+  stage("alignment");
 
   // 3. landmark-constrained harmonic map with the north triangle pinned
   progress.report(0.15, "landmark-constrained harmonic map");
@@ -478,6 +487,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   p.sphereFaces = source.F;
   p.orientation = orientation;
   const Eigen::VectorXcd harmonic = harmonicWithLandmarks(p, o.gamma, o.backend, r.solves);
+  stage("harmonic");
   // 4-5. restore bijectivity, match landmarks exactly
   const LoopOutcome loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
   r.initialOverlaps = loop.initialOverlaps;
@@ -489,12 +499,14 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
                       std::to_string(loop.overlaps) + " folded triangles");
   Matrix3Xr S = sphereFromNorthPlane(loop.map);
   normalizeRows(S);
+  stage("bijectivity");
 
   // 6. conformality north of the landmarks
   if (o.poleFix) {
     progress.report(0.85, "north pole fix");
     r.poleFixApplied = northPoleFix(source, S, landmarks, orientation, o.backend, r.solves);
     if (!r.poleFixApplied) r.notes.push_back("north pole fix not applied (no gain in angle distortion, or it would fold)");
+    stage("pole fix");
   }
   r.sphere = S * R; // back to the target sphere's frame
   r.flippedTriangles = countFlipped(r.sphere, source.F, orientation);

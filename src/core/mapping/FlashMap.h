@@ -57,6 +57,7 @@ struct FlashResult {
   std::vector<std::string> notes;
   double seconds = 0.0;
   SolveStats solves;              // of every sparse system FLASH solved
+  std::vector<std::pair<std::string, double>> stageCpuSeconds; // CPU time of the calling thread per step
 };
 
 /// `sourceSphere`: the spherical conformal map of `source`; `landmarks`:

@@ -2,7 +2,9 @@
 // the factor of earlier values must reach the direct solution, fall back to
 // a fresh factorisation when they do not converge, and report a singular
 // matrix as NaN instead of a wrong answer.
+#include <algorithm>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -79,11 +81,14 @@ double relativeResidual(const Domain& d, const ElementMatrices& e, const Eigen::
 
 } // namespace
 
-TEST(ConstrainedSystemTest, ConjugateGradientsWithThePreviousFactorReachTheDirectSolution) {
+// Per backend: the supernodal one preconditions with a simplicial copy of its factor.
+class ConstrainedSystemReuseTest : public ::testing::TestWithParam<SparseBackend> {};
+
+TEST_P(ConstrainedSystemReuseTest, ConjugateGradientsWithThePreviousFactorReachTheDirectSolution) {
   const Domain d = planarDomain(20);
   const ElementMatrices first = beltramiElements(d.z, d.faces, randomMu(d.faces.rows(), 0.3, 1));
   const ElementMatrices second = beltramiElements(d.z, d.faces, randomMu(d.faces.rows(), 0.3, 2));
-  ConstrainedSystem reused(int(d.z.size()), d.faces, d.fixed), direct(int(d.z.size()), d.faces, d.fixed);
+  ConstrainedSystem reused(int(d.z.size()), d.faces, d.fixed, GetParam()), direct(int(d.z.size()), d.faces, d.fixed, GetParam());
   FactorReuse reuse;
   reuse.enabled = true;
   reuse.tolerance = 1e-10;
@@ -101,6 +106,15 @@ TEST(ConstrainedSystemTest, ConjugateGradientsWithThePreviousFactorReachTheDirec
   EXPECT_GT(relativeResidual(d, first, x, reused), 1e-6) << "the two matrices must differ for the test to mean anything";
   EXPECT_LT((x - reference).norm() / reference.norm(), 1e-8);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, ConstrainedSystemReuseTest,
+                         ::testing::Values(SparseBackend::CholmodSimplicial, SparseBackend::CholmodSupernodal,
+                                           SparseBackend::EigenLDLT),
+                         [](const auto& info) {
+                           std::string name = toString(info.param); // gtest names: letters and digits only
+                           name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
+                           return name;
+                         });
 
 TEST(ConstrainedSystemTest, FallsBackToAFreshFactorisationWhenConjugateGradientsDoNotConverge) {
   const Domain d = planarDomain(12);
