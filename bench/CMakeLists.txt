@@ -49,3 +49,7 @@ target_compile_definitions(hepatica_bench_resection PRIVATE HEPATICA_SHARED_DATA
 # Cross-individual projection validated on the tsmcn livers (issue 5; docs/resection.md "Validation on real livers").
 add_executable(tsmcn_projection_bench tsmcn_projection_bench.cpp)
 target_link_libraries(tsmcn_projection_bench PRIVATE hepatica_core)
+
+# Cancel latency of the segmentation stages (editing engineer; docs/segmentation.md "Cancel latency").
+add_executable(cancel_latency_bench cancel_latency_bench.cpp)
+target_link_libraries(cancel_latency_bench PRIVATE hepatica_core)

@@ -481,7 +481,7 @@ int consistencyStart(const Mask& mask, const Mask& seeds) {
 
 void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads,
                              const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion,
-                             const Volume<float>* ct) {
+                             const Volume<float>* ct, Progress& progress) {
   const bool useCt = ct && ct->sameGrid(mask) && p.sameTissueHU > 0;
   auto cts = [&](int z) { return useCt ? ct->slice(z) : nullptr; };
   const double px = mask.spacing[0];
@@ -490,9 +490,12 @@ void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int 
     for (size_t i = 0; i < protect.size(); ++i)
       if (!protect.data[i] && liverRegion->data[i]) protect.data[i] = 2;
   auto prot = [&](int z) { return hasAny(protect.slice(z), protect.sliceSize()) ? protect.slice(z) : nullptr; };
+  ProgressCounter slices(progress, size_t(mask.nz), "bottlenecks");
   if (!p.sliceConsistency) {
-    parallelFor(0, mask.nz, threads,
-                [&](int z) { removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, nullptr, prot(z), cts(z), px); });
+    parallelFor(0, mask.nz, threads, [&](int z) {
+      removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, nullptr, prot(z), cts(z), px);
+      slices.done();
+    });
     return;
   }
   const int start = consistencyStart(mask, protect);
@@ -501,8 +504,10 @@ void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int 
   // The two directions are independent: one thread each.
   parallelFor(0, 2, threads, [&](int dir) {
     const int step = dir == 0 ? -1 : 1;
-    for (int z = start + step; z >= 0 && z < mask.nz; z += step)
+    for (int z = start + step; z >= 0 && z < mask.nz; z += step) {
       removeBottlenecks(mask.slice(z), mask.nx, mask.ny, p, mask.slice(z - step), prot(z), cts(z), px);
+      slices.done();
+    }
   });
 }
 
@@ -542,32 +547,44 @@ void restoreConsistentPieces(Mask& mask, const Mask& before, double t) {
   }
 }
 
-void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct) {
+void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
+                     Progress& progress) {
   const double px = mask.spacing[0] * mask.spacing[1];
   const bool ivcRule = ct && p.openHoleMinAreaMM2 > 0;
   const double above = ivcRule ? medianInMask(*ct, mask) + p.openHoleContrastHU : 0;
+  ProgressCounter slices(progress, size_t(mask.nz), "holes");
   parallelFor(0, mask.nz, threads, [&](int z) {
     fillHolesSlice(mask.slice(z), mask.nx, mask.ny, p.maxHoleAreaMM2 / px, ivcRule ? ct->slice(z) : nullptr,
                    p.openHoleMinAreaMM2 / px, above);
+    slices.done();
   });
 }
 
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
-                              const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion) {
+                              const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion,
+                              Progress& progress) {
   if (p.bottleneck) {
     const Mask before = p.restoreOverlap > 0 ? mask : Mask();
-    removeBottlenecksVolume(mask, p, threads, seeds, liverRegion, ct);
+    Progress sub = progress.sub(0.0, 0.6);
+    removeBottlenecksVolume(mask, p, threads, seeds, liverRegion, ct, sub);
     if (p.restoreOverlap > 0) restoreConsistentPieces(mask, before, p.restoreOverlap);
   }
-  if (p.fillHoles) fillHolesVolume(mask, p, threads, ct);
+  if (p.fillHoles) {
+    Progress sub = progress.sub(0.6, 0.8);
+    fillHolesVolume(mask, p, threads, ct, sub);
+  }
+  progress.report(0.8, "inter-slice constraint");
   if (p.interSlice) interSliceConstraint(mask, p, seeds);
+  progress.report(0.9, "largest component");
   if (p.largestComponent) keepLargestComponent(mask);
+  progress.report(1.0, "post-processing");
 }
 
-void reapplyAnatomicalConstraints(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct) {
+void reapplyAnatomicalConstraints(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
+                                  Progress& progress) {
   PostProcessingParameters q = p;
   q.bottleneck = false;
-  anatomicalPostProcessing(mask, q, threads, ct);
+  anatomicalPostProcessing(mask, q, threads, ct, nullptr, nullptr, progress);
 }
 
 } // namespace hepatica

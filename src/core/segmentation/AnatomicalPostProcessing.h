@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "segmentation/Volume.h"
+#include "util/Progress.h"
 
 namespace hepatica {
 
@@ -118,16 +119,19 @@ size_t keepLargestComponent(Mask& mask);
 /// `seeds` (voxel indices on the mask's grid, may be null) are never cut off.
 /// `liverRegion` (same grid, may be null): the seeds' 3D region of the organ
 /// separation; cuts that would erase mostly that region are vetoed.
+/// Bottlenecks and holes report per slice (Cancelled stops them within one
+/// slice per thread); the other steps check for cancellation in between.
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads = 2,
                               const Volume<float>* ct = nullptr,
                               const std::vector<std::array<int, 3>>* seeds = nullptr,
-                              const Mask* liverRegion = nullptr);
+                              const Mask* liverRegion = nullptr, Progress& progress = noProgress());
 
 /// Bottleneck removal over all slices (in parallel, or outward from the
 /// seed slice of largest area with sliceConsistency); seeds are never cut off.
 void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int threads = 2,
                              const std::vector<std::array<int, 3>>* seeds = nullptr,
-                             const Mask* liverRegion = nullptr, const Volume<float>* ct = nullptr);
+                             const Mask* liverRegion = nullptr, const Volume<float>* ct = nullptr,
+                             Progress& progress = noProgress());
 
 /// The restoration of restoreOverlap: `before` is the mask before the cuts.
 void restoreConsistentPieces(Mask& mask, const Mask& before, double overlap);
@@ -136,12 +140,13 @@ void restoreConsistentPieces(Mask& mask, const Mask& before, double overlap);
 double medianInMask(const Volume<float>& ct, const Mask& mask);
 
 /// Per-slice hole filling with the parameters' size and IVC rules.
-void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads = 2, const Volume<float>* ct = nullptr);
+void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads = 2, const Volume<float>* ct = nullptr,
+                     Progress& progress = noProgress());
 
 /// The paper's editing workflow: after the user erased e.g. the IVC on a few
 /// slices, re-run the inter-slice constraint, hole filling and the largest
 /// component (no bottleneck search: the user's cut is authoritative).
 void reapplyAnatomicalConstraints(Mask& mask, const PostProcessingParameters& p, int threads = 2,
-                                  const Volume<float>* ct = nullptr);
+                                  const Volume<float>* ct = nullptr, Progress& progress = noProgress());
 
 } // namespace hepatica

@@ -180,7 +180,7 @@ double estimateNoiseSigma(const Volume<float>& ct, const Volume<float>& weight, 
 
 Mask liverGraphCut(const Volume<float>& ct, const Volume<float>& pr, const Volume<float>* g,
                    const std::vector<std::array<int, 3>>& seeds, const GraphCutParameters& params, int threads,
-                   GraphCutInfo* info) {
+                   GraphCutInfo* info, Progress& progress) {
   if (!ct.sameGrid(pr) || (g && !ct.sameGrid(*g))) throw std::invalid_argument("graph cut inputs differ in size");
   Mask out(ct.nx, ct.ny, ct.nz, ct.spacing, 0);
   if (ct.size() == 0) return out;
@@ -205,10 +205,17 @@ Mask liverGraphCut(const Volume<float>& ct, const Volume<float>& pr, const Volum
   }
   std::vector<double> flows(size_t(ct.nz), 0.0);
   std::vector<size_t> nodes(size_t(ct.nz), 0);
-  if (params.mode == GraphCutMode::Slice2D)
-    parallelFor(0, ct.nz, threads, [&](int z) { nodes[size_t(z)] = cutBlock(c, z, z + 1, out, flows[size_t(z)]); });
-  else
+  if (params.mode == GraphCutMode::Slice2D) {
+    ProgressCounter slices(progress, size_t(ct.nz), "graph cut");
+    parallelFor(0, ct.nz, threads, [&](int z) {
+      nodes[size_t(z)] = cutBlock(c, z, z + 1, out, flows[size_t(z)]);
+      slices.done();
+    });
+  } else {
+    progress.report(0.0, "graph cut");
     nodes[0] = cutBlock(c, 0, ct.nz, out, flows[0]);
+    progress.report(1.0, "graph cut");
+  }
   if (info) {
     info->noiseSigma = sigma;
     info->nodes = 0;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "segmentation/Volume.h"
+#include "util/Progress.h"
 
 namespace hepatica {
 
@@ -50,8 +51,10 @@ struct GraphCutInfo {
 
 /// `ct`, `pr`, `g` (may be null: F = 1) share one grid (the volume of
 /// interest); seeds are voxel indices on that grid. Returns the liver mask.
+/// The 2D cut reports per slice (Cancelled stops it within one slice per
+/// thread); the 3D cut can only be cancelled before and after its max-flow.
 Mask liverGraphCut(const Volume<float>& ct, const Volume<float>& pr, const Volume<float>* g,
                    const std::vector<std::array<int, 3>>& seeds, const GraphCutParameters& params,
-                   int threads = 2, GraphCutInfo* info = nullptr);
+                   int threads = 2, GraphCutInfo* info = nullptr, Progress& progress = noProgress());
 
 } // namespace hepatica

@@ -438,7 +438,8 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
   if (p.compensateWindow) dilateInPlane(probVoi, p.seedModel.window / 2, threads);
 
   timer.begin("relaxation labeling", 0.2);
-  Volume<float> mrl = relaxationLabeling(probVoi, p.mrl, threads);
+  Progress mrlProgress = progress.sub(0.2, 0.35);
+  Volume<float> mrl = relaxationLabeling(probVoi, p.mrl, threads, mrlProgress);
 
   timer.begin("anisotropy", 0.35);
   Volume<float> g;
@@ -446,7 +447,9 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
 
   timer.begin("graph cut", 0.45);
   GraphCutInfo info;
-  Mask cut = liverGraphCut(ctVoi, mrl, p.graphCut.useAnisotropy ? &g : nullptr, seedsVoi, p.graphCut, threads, &info);
+  Progress cutProgress = progress.sub(0.45, 0.7);
+  Mask cut = liverGraphCut(ctVoi, mrl, p.graphCut.useAnisotropy ? &g : nullptr, seedsVoi, p.graphCut, threads, &info,
+                           cutProgress);
   r.noiseSigma = info.noiseSigma;
   r.graphNodes = info.nodes;
 
@@ -465,8 +468,9 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
     }
     timer.begin("post-processing", 0.75);
   }
+  Progress postProgress = progress.sub(0.75, 0.8);
   anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi, &seedsVoi,
-                           liverRegion.size() ? &liverRegion : nullptr);
+                           liverRegion.size() ? &liverRegion : nullptr, postProgress);
   if (p.refinement.enabled) {
     timer.begin("boundary refinement", 0.8);
     refineBoundary(ctVoi, liver, p.refinement, threads);

@@ -68,14 +68,19 @@ void relaxSlice(const Padded& in, const std::array<float, 27>& w, int z, const V
 }
 } // namespace
 
-Volume<float> relaxationLabeling(const Volume<float>& p, const MRLParameters& params, int threads) {
+Volume<float> relaxationLabeling(const Volume<float>& p, const MRLParameters& params, int threads,
+                                 Progress& progress) {
   Volume<float> cur = p, next = p;
   if (p.size() == 0) return cur;
   const auto w = mrlWeights(p.spacing);
   Padded pad(p);
+  ProgressCounter slices(progress, size_t(std::max(0, params.iterations)) * p.nz, "relaxation labeling");
   for (int it = 0; it < params.iterations; ++it) {
     pad.fill(cur);
-    parallelFor(0, p.nz, threads, [&](int z) { relaxSlice(pad, w, z, cur, next); });
+    parallelFor(0, p.nz, threads, [&](int z) {
+      relaxSlice(pad, w, z, cur, next);
+      slices.done();
+    });
     std::swap(cur, next);
   }
   return cur;

@@ -9,6 +9,7 @@
 #include <array>
 
 #include "segmentation/Volume.h"
+#include "util/Progress.h"
 
 namespace hepatica {
 
@@ -23,6 +24,8 @@ std::array<float, 27> mrlWeights(const std::array<double, 3>& spacing);
 /// the volume are taken from the nearest border voxel (replicate), so a
 /// volume of interest cut from a larger image behaves like its interior.
 /// Deterministic for any thread count (double-buffered Jacobi updates).
-Volume<float> relaxationLabeling(const Volume<float>& p, const MRLParameters& params, int threads = 2);
+/// Reports per slice and iteration; Cancelled stops it within one slice per thread.
+Volume<float> relaxationLabeling(const Volume<float>& p, const MRLParameters& params, int threads = 2,
+                                 Progress& progress = noProgress());
 
 } // namespace hepatica

@@ -22,6 +22,12 @@ Progress Progress::sub(double begin, double end) {
   return Progress(this, begin, end);
 }
 
+void ProgressCounter::done(size_t items) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  done_ += items;
+  progress_.report(double(done_) / double(total_), message_);
+}
+
 Progress& noProgress() {
   thread_local Progress none;
   return none;

@@ -3,7 +3,9 @@
 // Core algorithms take a Progress& and call step()/check(); the GUI runs them
 // on a worker thread and the CLI prints to stderr.
 #include <atomic>
+#include <cstddef>
 #include <functional>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -40,6 +42,24 @@ private:
   std::atomic<bool> cancelled_{false};
   Progress* parent_ = nullptr;
   double begin_ = 0.0, end_ = 1.0;
+};
+
+/// Counts finished items of a loop (slices, iterations) from any worker
+/// thread and reports done/total on `progress`; the reports are serialised,
+/// so the callback needs no locking. done() throws Cancelled in the worker
+/// that calls it after cancellation, so a cancelled loop stops within one
+/// item per thread.
+class ProgressCounter {
+public:
+  ProgressCounter(Progress& progress, size_t total, std::string message = {})
+      : progress_(progress), total_(total ? total : 1), message_(std::move(message)) {}
+  void done(size_t items = 1);
+
+private:
+  Progress& progress_;
+  size_t total_, done_ = 0;
+  std::string message_;
+  std::mutex mutex_;
 };
 
 /// A Progress that does nothing, for callers that do not care.

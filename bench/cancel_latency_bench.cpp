@@ -1,0 +1,105 @@
+// Cancel latency of the liver segmentation on the 512 x 512 x 200 phantom
+// (0.7 x 0.7 x 1.5 mm, noise 15 HU, seed 1), best preset, 2 threads: for each
+// long stage, Cancel is pressed 30 % into the stage (its duration measured by
+// a first, uncancelled run) and the time until segmentLiver throws Cancelled
+// is measured; median of 5 per stage (docs/segmentation.md, "Cancel latency").
+// Run: ./bin/cancel_latency_bench [runs]
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "phantom/AbdominalPhantom.h"
+#include "scene/VolumeNode.h"
+#include "segmentation/LiverSegmentationPipeline.h"
+
+using namespace hepatica;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// Presses Cancel `delay` after the stage named `stage` began; returns the
+// time from the press to Cancelled arriving (ms), or -1 when the run ended
+// before the press.
+double cancelLatency(const Volume<float>& ct, const ImageGeometry& g, const std::vector<Vec3>& seeds,
+                     const std::string& stage, Clock::duration delay) {
+  std::mutex m;
+  bool started = false;
+  Clock::time_point stageStart, pressed;
+  std::atomic<bool> done{false}, didPress{false};
+  Progress progress([&](double, const std::string& message) {
+    std::lock_guard<std::mutex> lock(m);
+    if (!started && message == stage) started = true, stageStart = Clock::now();
+  });
+  std::thread watcher([&] {
+    while (!done) {
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::lock_guard<std::mutex> lock(m);
+      if (started && Clock::now() - stageStart >= delay) {
+        pressed = Clock::now();
+        didPress = true;
+        progress.cancel();
+        return;
+      }
+    }
+  });
+  Clock::time_point end;
+  try {
+    segmentLiver(ct, g, seeds, LiverSegmentationParameters::best(), progress);
+    end = Clock::now();
+  } catch (const Cancelled&) {
+    end = Clock::now();
+  }
+  done = true;
+  watcher.join();
+  return didPress ? ms(end - pressed) : -1;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  PhantomOptions o;
+  o.seed = 1;
+  o.noiseSigma = 15;
+  o.size = {512, 512, 200};
+  o.spacing = {0.7, 0.7, 1.5};
+  const Phantom ph = generatePhantom(o);
+  const Volume<float> ct = volumeFromNode(*ph.ct);
+  const ImageGeometry g = ph.ct->geometry();
+
+  const LiverSegmentationResult full = segmentLiver(ct, g, ph.seeds, LiverSegmentationParameters::best());
+  std::map<std::string, double> seconds;
+  for (const auto& t : full.timings) seconds[t.stage] += t.seconds;
+  std::printf("uncancelled run: %.2f s\n", full.totalSeconds());
+  std::printf("| stage | stage time (ms) | cancel 30 %% in: latency, median of %d (ms) | all runs (ms) |\n", runs);
+  std::printf("|---|---|---|---|\n");
+  for (const std::string stage : {"volume of interest", "seed probability", "relaxation labeling", "anisotropy",
+                                  "graph cut", "post-processing", "surface"}) {
+    if (!seconds.count(stage)) continue;
+    const auto delay = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(0.3 * seconds[stage]));
+    std::vector<double> lat;
+    std::string all;
+    for (int r = 0; r < runs; ++r) {
+      const double l = cancelLatency(ct, g, ph.seeds, stage, delay);
+      if (l >= 0) lat.push_back(l);
+      all += (all.empty() ? "" : ", ") + (l >= 0 ? std::to_string(int(l + 0.5)) : std::string("ended first"));
+    }
+    std::printf("| %s | %.0f | %.0f | %s |\n", stage.c_str(), 1000 * seconds[stage], median(lat), all.c_str());
+    std::fflush(stdout);
+  }
+  return 0;
+}

@@ -1,0 +1,130 @@
+// Cancellation inside the long stages of the liver segmentation: a Progress
+// whose callback cancels after N reports stops the stage with Cancelled
+// before it has processed all its slices. Every stage reports once per
+// slice it finishes, so the reports count the slices processed.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "segmentation/AnatomicalPostProcessing.h"
+#include "segmentation/LiverGraphCut.h"
+#include "segmentation/MultiSliceRelaxationLabeling.h"
+#include "util/Progress.h"
+
+using namespace hepatica;
+
+namespace {
+
+// Counts reports; cancels itself at the `cancelAt`-th (0: never).
+struct CountingProgress {
+  std::atomic<int> reports{0};
+  int cancelAt;
+  Progress progress;
+  explicit CountingProgress(int at = 0)
+      : cancelAt(at), progress([this](double, const std::string&) {
+          if (++reports == cancelAt) progress.cancel();
+        }) {}
+};
+
+constexpr int kX = 48, kY = 44, kZ = 30;
+
+// A ball of liver probability (1 inside radius 14, falling off outside).
+Volume<float> ballProbability() {
+  Volume<float> v(kX, kY, kZ, {1, 1, 1}, 0.f);
+  for (int z = 0; z < kZ; ++z)
+    for (int y = 0; y < kY; ++y)
+      for (int x = 0; x < kX; ++x) {
+        const double r = std::sqrt(std::pow(x - 24, 2) + std::pow(y - 22, 2) + std::pow(z - 15, 2));
+        v.at(x, y, z) = float(std::clamp(15.0 - r, 0.0, 1.0));
+      }
+  return v;
+}
+
+Mask ballMask() {
+  const Volume<float> p = ballProbability();
+  Mask m(kX, kY, kZ, p.spacing, 0);
+  for (size_t i = 0; i < m.size(); ++i) m.data[i] = p.data[i] > 0.5f;
+  return m;
+}
+
+} // namespace
+
+TEST(ProgressCounter, ReportsTheFractionOfItemsDoneFromAnyThread) {
+  std::vector<double> fractions;
+  Progress progress([&](double f, const std::string& message) {
+    fractions.push_back(f); // serialised by the counter: no lock needed here
+    EXPECT_EQ(message, "items");
+  });
+  ProgressCounter counter(progress, 200, "items");
+  std::thread a([&] { for (int i = 0; i < 100; ++i) counter.done(); });
+  std::thread b([&] { for (int i = 0; i < 100; ++i) counter.done(); });
+  a.join();
+  b.join();
+  ASSERT_EQ(fractions.size(), 200u);
+  for (size_t i = 0; i < fractions.size(); ++i) EXPECT_DOUBLE_EQ(fractions[i], double(i + 1) / 200);
+  progress.cancel();
+  EXPECT_THROW(counter.done(), Cancelled);
+}
+
+TEST(StageCancellation, RelaxationLabelingStopsWithinTheIterations) {
+  const Volume<float> p = ballProbability();
+  MRLParameters params;
+  params.iterations = 5;
+  CountingProgress all;
+  relaxationLabeling(p, params, 2, all.progress);
+  EXPECT_EQ(all.reports.load(), 5 * kZ); // one report per slice and iteration
+
+  CountingProgress cancelled(kZ + 3); // during the second iteration
+  EXPECT_THROW(relaxationLabeling(p, params, 2, cancelled.progress), Cancelled);
+  EXPECT_EQ(cancelled.reports.load(), kZ + 3); // no slice reported after the cancel
+}
+
+TEST(StageCancellation, SliceGraphCutStopsBetweenSlices) {
+  const Volume<float> pr = ballProbability();
+  Volume<float> ct(kX, kY, kZ, {1, 1, 1}, 0.f);
+  for (size_t i = 0; i < ct.size(); ++i) ct.data[i] = 100.f * pr.data[i] + float(i % 7);
+  GraphCutParameters params;
+  params.mode = GraphCutMode::Slice2D;
+  const std::vector<std::array<int, 3>> seeds{{24, 22, 15}};
+  CountingProgress all;
+  const Mask full = liverGraphCut(ct, pr, nullptr, seeds, params, 2, nullptr, all.progress);
+  EXPECT_EQ(all.reports.load(), kZ);
+  EXPECT_GT(countNonZero(full), 1000u);
+
+  CountingProgress cancelled(4);
+  EXPECT_THROW(liverGraphCut(ct, pr, nullptr, seeds, params, 2, nullptr, cancelled.progress), Cancelled);
+  EXPECT_EQ(cancelled.reports.load(), 4);
+  // The 3D cut reports before and after its one max-flow: a cancel during
+  // it stops the stage as soon as the max-flow returns.
+  params.mode = GraphCutMode::Volume3D;
+  params.neighbourhood = 6;
+  CountingProgress volume(1);
+  EXPECT_THROW(liverGraphCut(ct, pr, nullptr, seeds, params, 2, nullptr, volume.progress), Cancelled);
+}
+
+TEST(StageCancellation, PostProcessingStopsInsideItsSliceLoops) {
+  PostProcessingParameters params;
+  params.bottleneck = true;
+  params.fillHoles = true;
+  CountingProgress all;
+  Mask m = ballMask();
+  anatomicalPostProcessing(m, params, 2, nullptr, nullptr, nullptr, all.progress);
+  // Bottlenecks and holes: one report per slice each, then the three steps after.
+  EXPECT_EQ(all.reports.load(), 2 * kZ + 3);
+
+  for (int at : {5, kZ + 5}) { // in the bottleneck loop, in the hole loop
+    CountingProgress cancelled(at);
+    Mask c = ballMask();
+    EXPECT_THROW(anatomicalPostProcessing(c, params, 2, nullptr, nullptr, nullptr, cancelled.progress), Cancelled);
+    EXPECT_EQ(cancelled.reports.load(), at);
+  }
+  // The editor's re-application of the constraints (holes, inter-slice, component).
+  CountingProgress reapply(3);
+  Mask r = ballMask();
+  EXPECT_THROW(reapplyAnatomicalConstraints(r, params, 2, nullptr, reapply.progress), Cancelled);
+  EXPECT_EQ(reapply.reports.load(), 3);
+}
