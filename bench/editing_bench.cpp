@@ -1,18 +1,25 @@
 // Segment editing on a 512 x 512 x 300 segmentation (0.7 x 0.7 x 1.5 mm)
 // holding a liver-sized ball: brush dabs (2D disc, 3D sphere), a scissors
-// cut through all slices, keep-largest-island, and the signed surface
-// distance map of the Review module.
+// cut through all slices, keep-largest-island, the signed surface
+// distance map of the Review module, and the undo entry of a stroke: a
+// snapshot of the node (before) or the changed voxels (VoxelChange, now),
+// per stroke and for 50 strokes.
 // Run: ./bin/hepatica_bench_editing --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <cmath>
+#include <fstream>
+
+#include <unistd.h>
 
 #include <benchmark/benchmark.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 
 #include "editing/SegmentEditing.h"
+#include "editing/VoxelChange.h"
 #include "evaluation/SurfaceDistanceMap.h"
 #include "scene/Scene.h"
 #include "scene/SegmentationNode.h"
+#include "scene/UndoStack.h"
 
 using namespace hepatica;
 
@@ -60,6 +67,65 @@ void BM_UndoSnapshot(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(c.seg->clone());
 }
 BENCHMARK(BM_UndoSnapshot)->Unit(benchmark::kMillisecond);
+
+// A stroke of 40 dabs of a 10 mm disc along the ball's edge (paint, then
+// erase on the next stroke) with its undo entry.
+void stroke(Case& c, int n, bool snapshot) {
+  const EditAction action = n % 2 ? EditAction::Erase : EditAction::Paint;
+  const double a0 = 0.7 * (n / 2);
+  auto dabs = [&](VoxelChangeRecorder* rec) {
+    for (int d = 0; d < 40; ++d) {
+      const double a = a0 + 0.012 * d;
+      const Vec3 p{c.centre()[0] + 80 * std::cos(a), c.centre()[1] + 80 * std::sin(a), c.centre()[2]};
+      paintBrush(*c.seg, c.id, p, p, 5, BrushShape::Disc, {0, 0, 1}, action, false, rec);
+    }
+  };
+  if (snapshot) {
+    UndoStep step(c.scene, "Paint");
+    step.save(c.seg);
+    dabs(nullptr);
+  } else {
+    VoxelChangeRecorder rec(*c.seg);
+    dabs(&rec);
+    c.scene->undoStack().saveChange(c.seg, rec.finish(), "Paint");
+  }
+}
+
+double residentMB() {
+  long pages = 0, resident = 0;
+  std::ifstream("/proc/self/statm") >> pages >> resident;
+  return resident * double(sysconf(_SC_PAGESIZE)) / (1 << 20);
+}
+
+void BM_StrokeWithUndo(benchmark::State& state) {
+  Case& c = sharedCase();
+  const bool snapshot = state.range(0);
+  c.scene->undoStack().clear();
+  c.scene->undoStack().setMaximumSteps(4); // the snapshots' memory stays bounded here
+  int n = 0;
+  for (auto _ : state) stroke(c, n++, snapshot);
+  c.scene->undoStack().clear();
+  c.scene->undoStack().setMaximumSteps(50);
+}
+BENCHMARK(BM_StrokeWithUndo)->Arg(0)->Arg(1)->ArgName("snapshot")->Unit(benchmark::kMillisecond);
+
+// Memory after 50 strokes (the undo stack's default depth): resident growth
+// of the process and the bytes the change entries report.
+void BM_FiftyStrokesMemory(benchmark::State& state) {
+  Case& c = sharedCase();
+  const bool snapshot = state.range(0);
+  for (auto _ : state) {
+    c.scene->undoStack().clear();
+    const double before = residentMB();
+    for (int n = 0; n < 50; ++n) stroke(c, n, snapshot);
+    state.counters["resident_growth_MB"] = residentMB() - before;
+    state.counters["undo_change_bytes"] = double(c.scene->undoStack().changeBytes());
+    state.counters["steps"] = double(c.scene->undoStack().size());
+    while (c.scene->undoStack().undo()) {}
+    c.scene->undoStack().clear();
+  }
+}
+BENCHMARK(BM_FiftyStrokesMemory)->Arg(0)->Arg(1)->ArgName("snapshot")->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_ScissorsAllSlices(benchmark::State& state) {
   Case& c = sharedCase();

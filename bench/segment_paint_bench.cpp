@@ -2,7 +2,8 @@
 // (0.7 x 0.7 x 1.5 mm) shown over a CT of the same grid in an axial slice
 // view and a 3D view: per brush dab, the edit with the scene's update
 // dispatch (what the mouse-move handler costs) and the following render of
-// the axial view. Prints medians over several strokes.
+// the axial view, the start and end of a stroke (its undo entry) and the
+// undo of a stroke. Prints medians over several strokes.
 // Run: xvfb-run -a -s "-screen 0 1600x1000x24" ./bin/segment_paint_bench
 #include <algorithm>
 #include <chrono>
@@ -71,19 +72,15 @@ int main(int argc, char** argv) {
   axial.renderNow();
   threeD.renderNow();
 
-  std::vector<double> edit, render, strokeStart, prepared;
+  std::vector<double> edit, render, strokeStart, strokeEnd, undoTimes;
   logic.setBrushShape(BrushShape::Disc);
   logic.setBrushDiameterMM(10);
   for (int stroke = 0; stroke < 8; ++stroke) {
     const EditAction action = stroke % 2 ? EditAction::Paint : EditAction::Erase;
     Vec3 at{c[0] + 80 * std::cos(0.3 * stroke), c[1] + 80 * std::sin(0.3 * stroke), c[2]};
-    // Odd strokes: the panel's idle-time snapshot is ready (as in the
-    // application); even strokes: the undo step copies the node at once.
-    if (stroke % 2) logic.prepareSnapshot();
     const auto s0 = Clock::now();
     logic.beginStroke(action, at, {0, 0, 1});
-    const auto s1 = Clock::now();
-    (stroke % 2 ? prepared : strokeStart).push_back(ms(s0, s1));
+    strokeStart.push_back(ms(s0, Clock::now()));
     for (int dab = 0; dab < 40; ++dab) {
       at = {at[0] - 0.8, at[1] + 0.5, at[2]};
       const auto t0 = Clock::now();
@@ -95,13 +92,23 @@ int main(int argc, char** argv) {
       render.push_back(ms(t1, t2));
       app.processEvents();
     }
-    logic.endStroke();
+    const auto e0 = Clock::now();
+    logic.endStroke(); // the undo entry: the stroke's changed voxels
+    strokeEnd.push_back(ms(e0, Clock::now()));
+  }
+  const size_t bytes = scene->undoStack().changeBytes();
+  for (int i = 0; i < 8; ++i) {
+    const auto u0 = Clock::now();
+    scene->undoStack().undo();
+    undoTimes.push_back(ms(u0, Clock::now()));
   }
   std::printf("512x512x300 segmentation, 10 mm 2D brush, %zu dabs:\n", edit.size());
   std::printf("  edit + scene update per dab: median %.2f ms\n", median(edit));
   std::printf("  axial render after a dab:    median %.2f ms\n", median(render));
-  std::printf("  stroke start, undo snapshot copied then (78.6 MB layer): median %.1f ms\n", median(strokeStart));
-  std::printf("  stroke start, snapshot prepared while idle:          median %.2f ms\n", median(prepared));
+  std::printf("  stroke start (first dab):    median %.2f ms\n", median(strokeStart));
+  std::printf("  stroke end (undo entry):     median %.2f ms\n", median(strokeEnd));
+  std::printf("  undo of a stroke:            median %.2f ms\n", median(undoTimes));
+  std::printf("  undo memory of the 8 strokes: %zu bytes (a snapshot per stroke: 8 x 78.6 MB)\n", bytes);
   std::printf("  dab total (edit + render):   median %.2f ms\n", median([&] {
                 std::vector<double> t(edit.size());
                 for (size_t i = 0; i < t.size(); ++i) t[i] = edit[i] + render[i];

@@ -7,6 +7,7 @@
 #include <vtkImageData.h>
 
 #include "editing/LabelRegion.h"
+#include "editing/VoxelChange.h"
 #include "scene/SegmentationNode.h"
 
 namespace hepatica {
@@ -32,6 +33,7 @@ V3 normalized(const V3& a) {
 struct Target {
   SegmentationNode& node;
   vtkImageData* layer;
+  int layerIndex;
   unsigned char* voxels;
   unsigned char label;
   int dims[3];
@@ -41,6 +43,7 @@ struct Target {
     const Segment* s = n.segment(id);
     if (!s) throw std::invalid_argument("no segment '" + id + "' in " + n.name());
     if (!n.hasGrid()) throw std::invalid_argument("segmentation '" + n.name() + "' has no grid");
+    layerIndex = s->layer;
     layer = n.layer(s->layer);
     voxels = static_cast<unsigned char*>(layer->GetScalarPointer());
     label = static_cast<unsigned char>(s->labelValue);
@@ -69,14 +72,21 @@ struct Writer {
   Target& t;
   EditAction action;
   bool dryRun;
+  VoxelChangeRecorder* recorder;
   EditResult result;
-  Writer(Target& target, EditAction a, bool dry = false) : t(target), action(a), dryRun(dry) {
+  Writer(Target& target, EditAction a, bool dry = false, VoxelChangeRecorder* rec = nullptr)
+      : t(target), action(a), dryRun(dry), recorder(rec) {
+    if (rec && &rec->node() != &t.node) throw std::invalid_argument("the change recorder belongs to another segmentation");
     result.box = Box{{t.dims[0], t.dims[1], t.dims[2]}, {0, 0, 0}};
   }
   void apply(int i, int j, int k) {
-    unsigned char& v = t.voxels[t.index(i, j, k)];
+    const size_t index = t.index(i, j, k);
+    unsigned char& v = t.voxels[index];
     if ((action == EditAction::Paint) == (v == t.label)) return;
-    if (!dryRun) v = action == EditAction::Paint ? t.label : 0;
+    if (!dryRun) {
+      if (recorder) recorder->aboutToWrite(t.layerIndex, index);
+      v = action == EditAction::Paint ? t.label : 0;
+    }
     ++result.changed;
     Box& b = result.box;
     b.lo = {std::min(b.lo[0], i), std::min(b.lo[1], j), std::min(b.lo[2], k)};
@@ -235,7 +245,7 @@ private:
 
 EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, const Vec3& from, const Vec3& to,
                       double radiusMM, BrushShape shape, const Vec3& planeNormal, EditAction action,
-                      bool dryRun) {
+                      bool dryRun, VoxelChangeRecorder* recorder) {
   Target t(node, segmentId);
   const double minSpacing = std::min({t.spacing[0], t.spacing[1], t.spacing[2]});
   const double r = std::max(radiusMM, 0.5 * minSpacing);
@@ -250,7 +260,7 @@ EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, cons
     lo[c] = std::max(0, static_cast<int>(std::floor((std::min(a[c], b[c]) - r) / t.spacing[c])));
     hi[c] = std::min(t.dims[c] - 1, static_cast<int>(std::ceil((std::max(a[c], b[c]) + r) / t.spacing[c])));
   }
-  Writer w(t, action, dryRun);
+  Writer w(t, action, dryRun, recorder);
   const double r2 = r * r * (1 + 1e-9);
   for (int k = lo[2]; k <= hi[2]; ++k)
     for (int j = lo[1]; j <= hi[1]; ++j)
@@ -272,9 +282,9 @@ EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, cons
 
 EditResult editPolygon(SegmentationNode& node, const std::string& segmentId, const std::vector<Vec3>& polygon,
                        const Vec3& planeNormal, PolygonRegion region, PolygonExtent extent, EditAction action,
-                       bool dryRun) {
+                       bool dryRun, VoxelChangeRecorder* recorder) {
   Target t(node, segmentId);
-  Writer w(t, action, dryRun);
+  Writer w(t, action, dryRun, recorder);
   if (polygon.size() < 3) return w.finish();
   const V3 n = normalized(t.directionToGrid(planeNormal));
   V3 u, v;
@@ -309,9 +319,10 @@ EditResult editPolygon(SegmentationNode& node, const std::string& segmentId, con
   return w.finish();
 }
 
-EditResult removeIsland(SegmentationNode& node, const std::string& segmentId, const std::array<int, 3>& voxel) {
+EditResult removeIsland(SegmentationNode& node, const std::string& segmentId, const std::array<int, 3>& voxel,
+                        VoxelChangeRecorder* recorder) {
   Target t(node, segmentId);
-  Writer w(t, EditAction::Erase);
+  Writer w(t, EditAction::Erase, false, recorder);
   for (int a = 0; a < 3; ++a)
     if (voxel[a] < 0 || voxel[a] >= t.dims[a]) return w.finish();
   if (t.voxels[t.index(voxel[0], voxel[1], voxel[2])] != t.label) return w.finish();
@@ -319,9 +330,9 @@ EditResult removeIsland(SegmentationNode& node, const std::string& segmentId, co
   return w.finish();
 }
 
-EditResult keepLargestIsland(SegmentationNode& node, const std::string& segmentId) {
+EditResult keepLargestIsland(SegmentationNode& node, const std::string& segmentId, VoxelChangeRecorder* recorder) {
   Target t(node, segmentId);
-  Writer w(t, EditAction::Erase);
+  Writer w(t, EditAction::Erase, false, recorder);
   Islands islands(t);
   islands.findAll();
   const auto& list = islands.islands();

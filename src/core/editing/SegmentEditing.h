@@ -6,8 +6,9 @@
 // segments of the same layer there, and leaves segments of other layers
 // alone); erasing clears only the segment's own voxels. Every call changes
 // nothing outside the box it returns and fires ModifiedEvent on the node at
-// most once, and only when a voxel changed. Undo is the caller's: one
-// UndoStep around a whole stroke.
+// most once, and only when a voxel changed. Undo is the caller's: pass a
+// VoxelChangeRecorder to the calls of one stroke and record the change it
+// finishes as one undo step.
 //
 // All geometry is in the segmentation's LPS mm (a parent transform is the
 // caller's business). Voxel centres decide membership: a brush covers the
@@ -24,6 +25,7 @@
 namespace hepatica {
 
 class SegmentationNode;
+class VoxelChangeRecorder;
 
 enum class EditAction { Paint, Erase };
 enum class BrushShape {
@@ -41,15 +43,16 @@ struct EditResult {
 /// for Disc (measured in-plane) and is ignored for Sphere. The radius is at
 /// least half the smallest voxel spacing, so a dab always reaches the voxel
 /// under the pointer.
-/// With `dryRun` nothing is written: the result says what would change (so
-/// a caller opens an undo step only for an edit that does something).
+/// With `dryRun` nothing is written: the result says what would change.
+/// A `recorder` (on the same node) is told of every voxel before it is
+/// written, for undo; the same holds for the other edits below.
 EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, const Vec3& from, const Vec3& to,
                       double radiusMM, BrushShape shape, const Vec3& planeNormal, EditAction action,
-                      bool dryRun = false);
+                      bool dryRun = false, VoxelChangeRecorder* recorder = nullptr);
 inline EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, const Vec3& centre,
                              double radiusMM, BrushShape shape, const Vec3& planeNormal, EditAction action,
-                             bool dryRun = false) {
-  return paintBrush(node, segmentId, centre, centre, radiusMM, shape, planeNormal, action, dryRun);
+                             bool dryRun = false, VoxelChangeRecorder* recorder = nullptr) {
+  return paintBrush(node, segmentId, centre, centre, radiusMM, shape, planeNormal, action, dryRun, recorder);
 }
 
 enum class PolygonRegion { Inside, Outside };
@@ -64,14 +67,16 @@ enum class PolygonExtent {
 /// slices. Fewer than 3 points change nothing. `dryRun` as for paintBrush.
 EditResult editPolygon(SegmentationNode& node, const std::string& segmentId, const std::vector<Vec3>& polygon,
                        const Vec3& planeNormal, PolygonRegion region, PolygonExtent extent, EditAction action,
-                       bool dryRun = false);
+                       bool dryRun = false, VoxelChangeRecorder* recorder = nullptr);
 
 /// Islands are 6-connected components (voxels sharing a face), as in the
 /// segmentation's largest-component step. Removes the island holding
 /// `voxel` (IJK); nothing when that voxel is not in the segment.
-EditResult removeIsland(SegmentationNode& node, const std::string& segmentId, const std::array<int, 3>& voxel);
+EditResult removeIsland(SegmentationNode& node, const std::string& segmentId, const std::array<int, 3>& voxel,
+                        VoxelChangeRecorder* recorder = nullptr);
 /// Removes every island but the largest (the first in raster order on ties).
-EditResult keepLargestIsland(SegmentationNode& node, const std::string& segmentId);
+EditResult keepLargestIsland(SegmentationNode& node, const std::string& segmentId,
+                             VoxelChangeRecorder* recorder = nullptr);
 /// Number of islands of a segment.
 int countIslands(const SegmentationNode& node, const std::string& segmentId);
 

@@ -54,94 +54,78 @@ std::string SegmentEditorLogic::addSegment(const std::string& name) {
 
 void SegmentEditorLogic::setBrushDiameterMM(double mm) { diameter_ = std::clamp(mm, 0.1, 500.0); }
 
-EditResult SegmentEditorLogic::dab(const Vec3& from, const Vec3& to, bool dryRun) {
-  return paintBrush(*segmentation(), segmentId_, from, to, diameter_ / 2, shape_, normal_, action_, dryRun);
+EditResult SegmentEditorLogic::dab(const Vec3& from, const Vec3& to) {
+  return paintBrush(*segmentation(), segmentId_, from, to, diameter_ / 2, shape_, normal_, action_, false,
+                    recorder_.get());
 }
 
 void SegmentEditorLogic::beginStroke(EditAction action, const Vec3& lps, const Vec3& normal) {
   if (stroking_) endStroke();
-  if (!segmentation()) return;
+  SegmentationNode* node = segmentation();
+  if (!node) return;
   stroking_ = true;
   stepOpen_ = false;
   strokeChanged_ = 0;
   action_ = action;
   normal_ = normal;
   last_ = lps;
+  recorder_ = std::make_unique<VoxelChangeRecorder>(*node);
   continueStroke(lps);
 }
 
 void SegmentEditorLogic::continueStroke(const Vec3& lps) {
   SegmentationNode* node = segmentation();
-  if (!stroking_ || !node) return;
-  if (!stepOpen_) {
-    // The step opens with the first dab that changes something.
-    if (dab(last_, lps, true).changed == 0) {
-      last_ = lps;
-      return;
-    }
+  if (!stroking_ || !node || &recorder_->node() != node) return;
+  const size_t changed = dab(last_, lps).changed;
+  last_ = lps;
+  if (changed && !stepOpen_) {
+    // Open while the stroke lasts, so that undo waits for its end.
     scene_->undoStack().beginStep(action_ == EditAction::Paint ? "Paint" : "Erase");
-    if (spare_ && spareKey_ == stateKey(*node) && spare_->id() == node->id())
-      scene_->undoStack().saveState(node, spare_);
-    else
-      scene_->undoStack().saveState(node);
-    spare_ = nullptr;
     stepOpen_ = true;
   }
-  strokeChanged_ += dab(last_, lps, false).changed;
-  last_ = lps;
-}
-
-std::string SegmentEditorLogic::stateKey(const SegmentationNode& node) {
-  std::string key = node.id() + ':' + std::to_string(const_cast<SegmentationNode&>(node).GetMTime());
-  for (int i = 0; i < node.layerCount(); ++i) key += ':' + std::to_string(node.layer(i)->GetMTime());
-  return key;
-}
-
-void SegmentEditorLogic::prepareSnapshot() {
-  SegmentationNode* node = segmentation();
-  if (!node || stroking_ || snapshotReady()) return;
-  spare_ = node->clone();
-  spareKey_ = stateKey(*node);
-}
-
-bool SegmentEditorLogic::snapshotReady() const {
-  SegmentationNode* node = segmentation();
-  return node && spare_ && spareKey_ == stateKey(*node);
+  strokeChanged_ += changed;
 }
 
 size_t SegmentEditorLogic::endStroke() {
-  if (stepOpen_) scene_->undoStack().endStep();
+  if (stepOpen_) {
+    scene_->undoStack().saveChange(&recorder_->node(), recorder_->finish());
+    scene_->undoStack().endStep();
+  }
+  recorder_.reset();
   stroking_ = stepOpen_ = false;
   return strokeChanged_;
 }
 
+template <class Edit> size_t SegmentEditorLogic::recordedEdit(const std::string& label, Edit edit) {
+  SegmentationNode* node = segmentation();
+  if (!node) return 0;
+  VoxelChangeRecorder recorder(*node);
+  const size_t changed = edit(*node, &recorder).changed;
+  if (changed) scene_->undoStack().saveChange(node, recorder.finish(), label);
+  return changed;
+}
+
 size_t SegmentEditorLogic::cut(const std::vector<Vec3>& polygon, const Vec3& normal, PolygonRegion region,
                                PolygonExtent extent, EditAction action) {
-  SegmentationNode* node = segmentation();
-  if (!node || editPolygon(*node, segmentId_, polygon, normal, region, extent, action, true).changed == 0) return 0;
-  UndoStep step(scene_, action == EditAction::Paint ? "Scissors fill" : "Scissors erase");
-  step.save(node);
-  return editPolygon(*node, segmentId_, polygon, normal, region, extent, action).changed;
+  return recordedEdit(action == EditAction::Paint ? "Scissors fill" : "Scissors erase",
+                      [&](SegmentationNode& node, VoxelChangeRecorder* recorder) {
+                        return editPolygon(node, segmentId_, polygon, normal, region, extent, action, false, recorder);
+                      });
 }
 
 size_t SegmentEditorLogic::removeIslandAt(const Vec3& lps) {
   SegmentationNode* node = segmentation();
   std::array<int, 3> ijk{};
   if (!node || !voxelAt(*node, lps, ijk)) return 0;
-  const Segment* s = node->segment(segmentId_);
-  if (*static_cast<unsigned char*>(node->layer(s->layer)->GetScalarPointer(ijk[0], ijk[1], ijk[2])) != s->labelValue)
-    return 0;
-  UndoStep step(scene_, "Remove island");
-  step.save(node);
-  return removeIsland(*node, segmentId_, ijk).changed;
+  return recordedEdit("Remove island", [&](SegmentationNode& n, VoxelChangeRecorder* recorder) {
+    return removeIsland(n, segmentId_, ijk, recorder);
+  });
 }
 
 size_t SegmentEditorLogic::keepLargestIsland() {
-  SegmentationNode* node = segmentation();
-  if (!node || countIslands(*node, segmentId_) < 2) return 0;
-  UndoStep step(scene_, "Keep largest island");
-  step.save(node);
-  return hepatica::keepLargestIsland(*node, segmentId_).changed;
+  return recordedEdit("Keep largest island", [&](SegmentationNode& node, VoxelChangeRecorder* recorder) {
+    return hepatica::keepLargestIsland(node, segmentId_, recorder);
+  });
 }
 
 PostProcessingParameters SegmentEditorLogic::defaultConstraints() {
@@ -171,9 +155,9 @@ SegmentEditorLogic::ConstraintJob SegmentEditorLogic::prepareConstraints(const V
   return job;
 }
 
-Mask SegmentEditorLogic::computeConstraints(const ConstraintJob& job, int threads) {
+Mask SegmentEditorLogic::computeConstraints(const ConstraintJob& job, int threads, Progress& progress) {
   Mask mask = job.mask;
-  hepatica::reapplyAnatomicalConstraints(mask, job.params, threads, job.ct.size() ? &job.ct : nullptr);
+  hepatica::reapplyAnatomicalConstraints(mask, job.params, threads, job.ct.size() ? &job.ct : nullptr, progress);
   return mask;
 }
 

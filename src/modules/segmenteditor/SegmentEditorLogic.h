@@ -4,19 +4,24 @@
 // constraints" step, each change one undo step of the scene's UndoStack.
 //
 // A stroke (press - drag - release) is one step, opened by its first dab
-// that changes a voxel, so clicks that change nothing leave no step. Points
+// that changes a voxel, so clicks that change nothing leave no step. Strokes,
+// scissors and islands keep only the voxels they changed (VoxelChange), not
+// a copy of the segmentation. Points
 // are in the segmentation's own LPS frame (the caller maps world points
 // through the inverse of a parent transform).
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <vtkSmartPointer.h>
 
 #include "editing/SegmentEditing.h"
+#include "editing/VoxelChange.h"
 #include "scene/Node.h"
 #include "scene/ImageGeometry.h"
 #include "segmentation/AnatomicalPostProcessing.h"
 #include "segmentation/Volume.h"
+#include "util/Progress.h"
 
 namespace hepatica {
 
@@ -55,12 +60,6 @@ public:
   /// Ends the stroke; returns the voxels it changed.
   size_t endStroke();
   bool inStroke() const { return stroking_; }
-  /// Copies the target now for the undo step of the next stroke (a large
-  /// segmentation takes a noticeable time to copy): call when the user is
-  /// idle. A snapshot made stale by any later change is not used.
-  void prepareSnapshot();
-  bool snapshotReady() const;
-  void dropSnapshot() { spare_ = nullptr; }
 
   // --- one-shot tools ----------------------------------------------------------
   /// Scissors; returns the voxels changed (0: nothing, no undo step).
@@ -85,16 +84,18 @@ public:
   };
   /// std::invalid_argument without a target.
   ConstraintJob prepareConstraints(const VolumeNode* ct, const PostProcessingParameters& params) const;
-  static Mask computeConstraints(const ConstraintJob& job, int threads = 2);
+  /// Cancelled (from `progress`) stops it within a slice.
+  static Mask computeConstraints(const ConstraintJob& job, int threads = 2, Progress& progress = noProgress());
   /// Writes the result as one undo step; returns the voxels changed.
   size_t applyConstraints(const ConstraintJob& job, const Mask& result);
   /// The three above in a row.
   size_t reapplyAnatomicalConstraints(const VolumeNode* ct, const PostProcessingParameters& params = defaultConstraints());
 
 private:
-  EditResult dab(const Vec3& from, const Vec3& to, bool dryRun);
-  /// Changes whenever the node or any of its layers changes.
-  static std::string stateKey(const SegmentationNode& node);
+  EditResult dab(const Vec3& from, const Vec3& to);
+  /// Runs `edit(node, recorder)` on the target and records what it changed
+  /// as one undo step; returns the voxels changed.
+  template <class Edit> size_t recordedEdit(const std::string& label, Edit edit);
 
   Scene* scene_;
   std::string nodeID_, segmentId_;
@@ -105,8 +106,7 @@ private:
   EditAction action_ = EditAction::Paint;
   Vec3 last_{0, 0, 0}, normal_{0, 0, 1};
   size_t strokeChanged_ = 0;
-  vtkSmartPointer<Node> spare_; // prepared undo snapshot
-  std::string spareKey_;
+  std::unique_ptr<VoxelChangeRecorder> recorder_; // the stroke's voxels before it
 };
 
 } // namespace hepatica

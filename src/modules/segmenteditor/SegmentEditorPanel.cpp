@@ -49,12 +49,6 @@ SegmentEditorPanel::SegmentEditorPanel(SegmentEditorLogic* logic, ModuleContext*
   summaryTimer_->setSingleShot(true);
   summaryTimer_->setInterval(300); // counting voxels scans the grid: not at every dab
   connect(summaryTimer_, &QTimer::timeout, this, &SegmentEditorPanel::refreshSummary);
-  snapshotTimer_ = new QTimer(this);
-  snapshotTimer_->setSingleShot(true);
-  snapshotTimer_->setInterval(150);
-  connect(snapshotTimer_, &QTimer::timeout, this, [this] {
-    if (active_ && !logic_->inStroke()) logic_->prepareSnapshot();
-  });
 
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(buildTargetBox());
@@ -78,7 +72,6 @@ SegmentEditorPanel::SegmentEditorPanel(SegmentEditorLogic* logic, ModuleContext*
   connect(interactor_, &SliceEditInteractor::message, this, [this](const QString& m) { context_->showStatus(m); });
   connect(interactor_, &SliceEditInteractor::edited, this, [this](qulonglong n) {
     if (n) summaryTimer_->start();
-    prepareSnapshotSoon();
   });
   observer_ = std::make_unique<SceneObserver>(logic_->scene(), [this](unsigned long e, Node* n) { onSceneEvent(e, n); });
   undoTag_ = logic_->scene()->AddObserver(Scene::UndoStackChangedEvent, this, &SegmentEditorPanel::refreshUndo);
@@ -195,19 +188,11 @@ QWidget* SegmentEditorPanel::buildConstraintsBox() {
 }
 
 void SegmentEditorPanel::activate() {
-  active_ = true;
   if (ViewLayout* views = context_->views()) interactor_->attach(views->sliceViews());
-  prepareSnapshotSoon();
 }
 
 void SegmentEditorPanel::deactivate() {
-  active_ = false;
   interactor_->detach();
-  logic_->dropSnapshot(); // a copy of the segmentation: no need to keep it elsewhere
-}
-
-void SegmentEditorPanel::prepareSnapshotSoon() {
-  if (active_) snapshotTimer_->start();
 }
 
 void SegmentEditorPanel::onSegmentationChanged() {
@@ -246,7 +231,6 @@ void SegmentEditorPanel::onSegmentChanged() {
   reapply_->setEnabled(ok);
   hint_->setText(ok ? QString() : tr("Load or create a segmentation to edit."));
   refreshSummary();
-  prepareSnapshotSoon();
 }
 
 void SegmentEditorPanel::onToolClicked(QToolButton* button) {
@@ -298,10 +282,7 @@ void SegmentEditorPanel::onSceneEvent(unsigned long event, Node* node) {
       same = segment_->itemData(i).toString().toStdString() == seg->segments()[i].id &&
              segment_->itemText(i).toStdString() == seg->segments()[i].name;
     if (!same) refillSegments();
-    if (!logic_->inStroke()) {
-      summaryTimer_->start();
-      prepareSnapshotSoon(); // undo/redo or another module changed it
-    }
+    if (!logic_->inStroke()) summaryTimer_->start(); // undo/redo or another module changed it
   }
 }
 
@@ -331,9 +312,7 @@ void SegmentEditorPanel::reapplyConstraints() {
   const bool withCT = job.ct.size() > 0;
   auto shared = std::make_shared<SegmentEditorLogic::ConstraintJob>(std::move(job));
   const bool started = context_->tasks()->run(tr("Re-applying anatomical constraints"), [this, shared, withCT](Progress& progress) {
-    progress.report(0.1, "inter-slice constraint and holes");
-    auto result = std::make_shared<Mask>(SegmentEditorLogic::computeConstraints(*shared));
-    progress.report(1.0);
+    auto result = std::make_shared<Mask>(SegmentEditorLogic::computeConstraints(*shared, 2, progress));
     return TaskRunner::Apply([this, shared, result, withCT] {
       try {
         const size_t changed = logic_->applyConstraints(*shared, *result);

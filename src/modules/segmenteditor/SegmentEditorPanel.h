@@ -51,7 +51,6 @@ private:
   void refreshUndo();
   void onSceneEvent(unsigned long event, Node* node);
   void createSegmentation();
-  void prepareSnapshotSoon();
 
   SegmentEditorLogic* logic_;
   ModuleContext* context_;
@@ -70,8 +69,6 @@ private:
   QLabel* summary_ = nullptr;
   QLabel* hint_ = nullptr;
   QTimer* summaryTimer_ = nullptr;
-  QTimer* snapshotTimer_ = nullptr; // prepares the next stroke's undo snapshot while idle
-  bool active_ = false;
   std::unique_ptr<SceneObserver> observer_;
   unsigned long undoTag_ = 0;
 };

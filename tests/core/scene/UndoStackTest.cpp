@@ -94,3 +94,59 @@ TEST(UndoStack, KeepsAtMostTheMaximumNumberOfSteps) {
   while (scene->undoStack().undo()) {}
   EXPECT_EQ(m->name(), "n1"); // the state before the third-last edit
 }
+
+namespace {
+// Moves point 0 of a markups node along x by `dx` (already moved when recorded).
+struct ShiftX : UndoChange {
+  double dx;
+  explicit ShiftX(double d) : dx(d) {}
+  bool shift(Node& node, double by) const {
+    auto* m = MarkupsNode::SafeDownCast(&node);
+    if (!m || m->pointCount() == 0) return false;
+    Vec3 p = m->point(0).position;
+    p[0] += by;
+    m->setPointPosition(0, p);
+    return true;
+  }
+  bool revert(Node& node) const override { return shift(node, -dx); }
+  bool reapply(Node& node) const override { return shift(node, dx); }
+  size_t byteSize() const override { return sizeof(*this); }
+};
+double x0(Scene* scene, const std::string& id) {
+  return MarkupsNode::SafeDownCast(scene->nodeByID(id))->point(0).position[0];
+}
+} // namespace
+
+TEST(UndoStack, ChangesAndSnapshotsOfOneNodeInOneStepUndoAndRedoInOrder) {
+  vtkNew<Scene> scene;
+  auto* m = scene->addNew<MarkupsNode>();
+  m->addPoint({0, 0, 0});
+  {
+    UndoStep step(scene, "Mixed");
+    m->setPointPosition(0, {1, 0, 0});
+    scene->undoStack().saveChange(m, std::make_shared<ShiftX>(1.0)); // 0 -> 1
+    step.save(m);                                                    // snapshot at 1
+    m->setPointPosition(0, {5, 0, 0});
+    m->setPointPosition(0, {15, 0, 0});
+    scene->undoStack().saveChange(m, std::make_shared<ShiftX>(10.0)); // 5 -> 15
+  }
+  EXPECT_EQ(scene->undoStack().size(), 1u);
+  EXPECT_EQ(scene->undoStack().undoStepChangeBytes(), 2 * sizeof(ShiftX));
+  ASSERT_TRUE(scene->undoStack().undo()); // backwards: 15 -> 5, snapshot 1, 1 -> 0
+  EXPECT_EQ(x0(scene, m->id()), 0.0);
+  ASSERT_TRUE(scene->undoStack().redo()); // forwards: 0 -> 1, snapshot 5, 5 -> 15
+  EXPECT_EQ(x0(scene, m->id()), 15.0);
+  EXPECT_EQ(scene->undoStack().changeBytes(), 2 * sizeof(ShiftX));
+}
+
+TEST(UndoStack, AChangeOutsideAStepIsAStepOfItsOwn) {
+  vtkNew<Scene> scene;
+  auto* m = scene->addNew<MarkupsNode>();
+  m->addPoint({2, 0, 0});
+  scene->undoStack().saveChange(m, nullptr, "Nothing");
+  EXPECT_FALSE(scene->undoStack().canUndo());
+  scene->undoStack().saveChange(m, std::make_shared<ShiftX>(2.0), "Shift");
+  EXPECT_EQ(scene->undoStack().undoLabel(), "Shift");
+  scene->undoStack().undo();
+  EXPECT_EQ(m->point(0).position[0], 0.0);
+}

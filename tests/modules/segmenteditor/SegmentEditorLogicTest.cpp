@@ -173,28 +173,89 @@ TEST_F(EditorLogic, ConstraintResultIsRefusedAfterConcurrentEdits) {
   EXPECT_THROW(logic.prepareConstraints(ct, SegmentEditorLogic::defaultConstraints()), std::invalid_argument);
 }
 
-TEST_F(EditorLogic, PreparedSnapshotIsUsedOnlyWhileCurrent) {
+TEST_F(EditorLogic, MixedUndoRedoRestoresTheExactVoxels) {
+  // stroke, segment rename, scissors, stroke, island, node delete; every
+  // layer byte compared after each undo and redo.
+  auto state = [](const SegmentationNode& node) {
+    std::vector<unsigned char> s;
+    for (int l = 0; l < node.layerCount(); ++l) {
+      auto* p = static_cast<const unsigned char*>(node.layer(l)->GetScalarPointer());
+      s.insert(s.end(), p, p + node.layer(l)->GetNumberOfPoints());
+    }
+    for (const Segment& g : node.segments()) s.insert(s.end(), g.name.begin(), g.name.end());
+    return s;
+  };
+  const std::string id = seg->id();
+  const size_t base = scene->undoStack().size();
+  std::vector<std::vector<unsigned char>> states{state(*seg)};
   logic.setBrushDiameterMM(8);
-  logic.prepareSnapshot();
-  EXPECT_TRUE(logic.snapshotReady());
   logic.beginStroke(EditAction::Paint, {20, 20, 20}, {0, 0, 1});
-  const size_t first = logic.endStroke();
-  EXPECT_FALSE(logic.snapshotReady()); // used up by the stroke
-  scene->undoStack().undo();
-  EXPECT_EQ(count(), 0u);
-  scene->undoStack().redo();
-  EXPECT_EQ(count(), first);
-
-  // A snapshot made stale by a later edit is not used: undo goes back to
-  // the state just before the stroke, not to the stale copy.
-  logic.prepareSnapshot();
-  logic.cut({{30, 30, 20}, {50, 30, 20}, {50, 50, 20}, {30, 50, 20}}, {0, 0, 1}, PolygonRegion::Inside,
-            PolygonExtent::Slice, EditAction::Paint);
-  EXPECT_FALSE(logic.snapshotReady());
-  const size_t beforeStroke = count();
-  logic.beginStroke(EditAction::Paint, {60, 60, 20}, {0, 0, 1});
+  for (int x = 21; x <= 50; ++x) logic.continueStroke({double(x), 20 + 0.3 * (x - 20), 20});
   logic.endStroke();
-  EXPECT_GT(count(), beforeStroke);
-  scene->undoStack().undo();
-  EXPECT_EQ(count(), beforeStroke);
+  states.push_back(state(*seg));
+  {
+    UndoStep step(scene, "Rename segment");
+    step.save(seg);
+    seg->setSegmentName(logic.segmentId(), "Right lobe");
+  }
+  states.push_back(state(*seg));
+  logic.cut({{30, 10, 20}, {40, 10, 20}, {40, 40, 20}, {30, 40, 20}}, {0, 0, 1}, PolygonRegion::Inside,
+            PolygonExtent::AllSlices, EditAction::Erase);
+  states.push_back(state(*seg));
+  logic.setBrushShape(BrushShape::Sphere);
+  logic.beginStroke(EditAction::Paint, {60, 60, 40}, {0, 0, 1});
+  logic.continueStroke({62, 58, 42});
+  logic.endStroke();
+  states.push_back(state(*seg));
+  ASSERT_GT(logic.removeIslandAt({60, 60, 40}), 0u);
+  states.push_back(state(*seg));
+  {
+    UndoStep step(scene, "Delete");
+    scene->removeNode(seg);
+  }
+  ASSERT_EQ(scene->undoStack().size(), base + 6);
+  for (size_t s = states.size(); s-- > 0;) {
+    ASSERT_TRUE(scene->undoStack().undo());
+    auto* node = SegmentationNode::SafeDownCast(scene->nodeByID(id));
+    ASSERT_NE(node, nullptr);
+    EXPECT_TRUE(state(*node) == states[s]) << "after undo to state " << s;
+  }
+  for (size_t s = 1; s < states.size(); ++s) {
+    ASSERT_TRUE(scene->undoStack().redo());
+    EXPECT_TRUE(state(*SegmentationNode::SafeDownCast(scene->nodeByID(id))) == states[s]) << "after redo to " << s;
+  }
+  ASSERT_TRUE(scene->undoStack().redo());
+  EXPECT_EQ(scene->nodeByID(id), nullptr);
+}
+
+TEST_F(EditorLogic, EditUndoStepsHoldOnlyTheChangedVoxels) {
+  // On a 512 x 512 x 300 grid a snapshot would hold 78.6 MB per step.
+  vtkNew<Scene> big;
+  auto* node = big->addNew<SegmentationNode>("Big");
+  const int dims[3] = {512, 512, 300};
+  ImageGeometry g;
+  g.spacing = {0.7, 0.7, 1.5};
+  node->setGrid(dims, g);
+  SegmentEditorLogic editor(big);
+  editor.setTarget(node, node->addSegment("Liver", {1, 0, 0}));
+  const Vec3 c{0.7 * 256, 0.7 * 256, 1.5 * 150};
+  editor.setBrushDiameterMM(5);
+  editor.beginStroke(EditAction::Paint, c, {0, 0, 1});
+  const size_t dab = editor.endStroke();
+  ASSERT_GT(dab, 30u);
+  EXPECT_EQ(big->undoStack().size(), 1u);
+  EXPECT_LT(big->undoStack().undoStepChangeBytes(), size_t(1) << 20);
+  // A stroke of 40 dabs: still far below a megabyte.
+  editor.beginStroke(EditAction::Paint, c, {0, 0, 1});
+  for (int d = 1; d <= 40; ++d) editor.continueStroke({c[0] + 0.8 * d, c[1] + 0.5 * d, c[2]});
+  editor.endStroke();
+  EXPECT_GT(big->undoStack().undoStepChangeBytes(), 0u);
+  EXPECT_LT(big->undoStack().undoStepChangeBytes(), size_t(1) << 20);
+  // Scissors through all slices hold what they cut, not the grid.
+  const size_t cut = editor.cut({{c[0] - 5, c[1] - 5, c[2]}, {c[0] + 5, c[1] - 5, c[2]}, {c[0] + 5, c[1] + 5, c[2]},
+                                 {c[0] - 5, c[1] + 5, c[2]}},
+                                {0, 0, 1}, PolygonRegion::Outside, PolygonExtent::AllSlices, EditAction::Erase);
+  EXPECT_GT(cut, 0u);
+  EXPECT_LT(big->undoStack().undoStepChangeBytes(), size_t(1) << 20);
+  EXPECT_EQ(big->undoStack().size(), 3u);
 }
