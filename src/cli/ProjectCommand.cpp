@@ -16,7 +16,11 @@
 #include "io/MarkupsIO.h"
 #include "mapping/MappingPipeline.h"
 #include "plot/FigureFile.h"
+#include "io/SegmentationIO.h"
+#include "resection/LiverGrid.h"
 #include "resection/projection/ProjectionStudy.h"
+#include "resection/projection/SegmentProjection.h"
+#include "scene/SegmentationNode.h"
 #include "scene/MarkupsNode.h"
 
 namespace hepatica::cli {
@@ -26,6 +30,9 @@ namespace {
 struct ProjectArgs {
   std::string source, sourceLandmarks, target, targetLandmarks, targetCurves, output, sourceCurves, json, chart;
   std::string reference, referenceLandmarks;
+  std::string targetSegments, sourceLabel, outputSegments;
+  int sourceLabelValue = 0;
+  double segmentGrid = 2.0;
   std::vector<std::string> subsets; // each a comma list or "all"
   double gamma = 10.0;
   bool quiet = false;
@@ -62,8 +69,10 @@ ProjectionStudyInput studyInput(const ProjectArgs& a) {
     in.referenceLandmarks = readLandmarkFile(a.referenceLandmarks);
     in.referenceLandmarksName = a.referenceLandmarks;
   }
-  in.targetCurves = io::readMarkups(a.targetCurves);
-  if (in.targetCurves.empty()) throw BadInputError(a.targetCurves + ": no curves");
+  if (!a.targetCurves.empty()) {
+    in.targetCurves = io::readMarkups(a.targetCurves);
+    if (in.targetCurves.empty()) throw BadInputError(a.targetCurves + ": no curves");
+  }
   if (!a.sourceCurves.empty()) in.sourceCurves = io::readMarkups(a.sourceCurves);
   for (const std::string& s : a.subsets.empty() ? std::vector<std::string>{"all"} : a.subsets)
     in.subsets.push_back(parseSubset(s));
@@ -71,14 +80,78 @@ ProjectionStudyInput studyInput(const ProjectArgs& a) {
   return in;
 }
 
-int runProject(const ProjectArgs& a) {
-  const auto start = std::chrono::steady_clock::now();
-  StderrProgress progress("project", a.quiet);
+void printSummary(const ProjectArgs& a, const ProjectionStudy& study, const nlohmann::json& report) {
+  const SubsetProjection& first = study.subsets.front();
+  const std::string route = study.throughReference ? "through the reference " + a.reference : std::string("directly");
+  if (!a.output.empty())
+    std::cout << "projected " << first.projected.size() << " curves with " << first.labels.size() << " landmarks "
+              << route << " to " << a.output << "\n";
+  for (const SubsetProjection& s : study.subsets) {
+    if (study.subsets.size() > 1) std::cout << "subset " << s.subset << ":\n";
+    for (const NamedDistance& d : s.distances)
+      std::cout << "  " << d.curve << ": max " << d.distance.max << " min " << d.distance.min << " mean "
+                << d.distance.mean << " rms " << d.distance.rms << " mm\n";
+  }
+  if (report.contains("segments")) {
+    std::cout << "projected " << report["segments"].size() << " segments " << route << " to " << a.outputSegments << "\n";
+    for (const auto& seg : report["segments"])
+      std::cout << "  " << seg["name"].get<std::string>() << ": " << seg["volume_ml"].get<double>() << " ml (target "
+                << seg["target_volume_ml"].get<double>() << " ml)\n";
+  }
+}
+
+void checkOptions(const ProjectArgs& a) {
   if (!a.chart.empty() && a.sourceCurves.empty())
     throw BadInputError("--chart " + a.chart + ": needs --source-curves (the chart shows distances to them)");
   if (a.reference.empty() != a.referenceLandmarks.empty())
     throw BadInputError(a.reference.empty() ? "--reference-landmarks " + a.referenceLandmarks + ": needs --reference"
                                             : "--reference " + a.reference + ": needs --reference-landmarks");
+  if (a.targetCurves.empty() && a.targetSegments.empty())
+    throw BadInputError("nothing to project: give --target-curves and/or --target-segments");
+  if (a.targetCurves.empty() != a.output.empty())
+    throw BadInputError(a.output.empty() ? "--target-curves " + a.targetCurves + ": needs --output"
+                                         : "--output " + a.output + ": needs --target-curves");
+  if (!a.sourceCurves.empty() && a.targetCurves.empty())
+    throw BadInputError("--source-curves " + a.sourceCurves + ": needs --target-curves");
+  if (!a.targetSegments.empty() && (a.sourceLabel.empty() || a.outputSegments.empty()))
+    throw BadInputError("--target-segments " + a.targetSegments + ": needs --source-label and --output-segments");
+  if (a.targetSegments.empty() && !(a.sourceLabel.empty() && a.outputSegments.empty()))
+    throw BadInputError("--source-label / --output-segments: need --target-segments");
+}
+
+/// The target's segments onto the source's label grid along the first subset's route.
+nlohmann::json projectSegmentFiles(const ProjectArgs& a, const ProjectionRoute& route, const io::WriteOptions& write,
+                                   Progress& progress) {
+  const auto targetSegments = io::readSegmentation(a.targetSegments);
+  PlacedMask liver;
+  try {
+    liver = maskFromSegmentation(*io::readSegmentation(a.sourceLabel), a.sourceLabelValue, a.sourceLabel);
+  } catch (const std::invalid_argument& e) {
+    throw BadInputError(e.what());
+  }
+  SegmentProjectionOptions options;
+  options.gridSpacing = a.segmentGrid;
+  SegmentProjectionResult r;
+  try {
+    r = projectSegments(route, *targetSegments, liver, options, progress);
+  } catch (const std::invalid_argument& e) {
+    throw BadInputError(a.targetSegments + " -> " + a.sourceLabel + ": " + e.what());
+  }
+  io::writeSegmentation(*r.segments, a.outputSegments, write);
+  nlohmann::json list = nlohmann::json::array();
+  for (const ProjectedSegmentVolume& v : r.volumes)
+    list.push_back({{"name", v.name}, {"volume_ml", v.sourceML}, {"target_volume_ml", v.targetML}});
+  return {{"segments", list},
+          {"source_liver_ml", r.sourceLiverML},
+          {"segment_transfer",
+           {{"method", "harmonic"}, {"grid_spacing_mm", options.gridSpacing}, {"unknowns", r.harmonicUnknowns},
+            {"iterations", r.solverIterations}, {"flooded_voxels", r.outsideTargetVoxels}, {"seconds", r.seconds}}}};
+}
+
+int runProject(const ProjectArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  StderrProgress progress("project", a.quiet);
+  checkOptions(a);
   const MappingMesh sourceMesh = readMappingMesh(a.source), targetMesh = readMappingMesh(a.target);
   ProjectionStudyInput in = studyInput(a);
   const bool viaReference = !a.reference.empty();
@@ -91,10 +164,10 @@ int runProject(const ProjectArgs& a) {
     reference = mapped(readMappingMesh(a.reference), pr);
     in.reference = &reference;
   }
-  const double mapShare = viaReference ? 0.45 : 0.3;
+  const double mapShare = viaReference ? 0.45 : 0.3, alignEnd = a.targetSegments.empty() ? 0.95 : 0.75;
   in.source = &source;
   in.target = &target;
-  Progress align = progress.progress().sub(mapShare, 0.95);
+  Progress align = progress.progress().sub(mapShare, alignEnd);
   const ProjectionStudy study = runProjectionStudy(in, align);
   const SubsetProjection& first = study.subsets.front();
   if (!in.sourceCurves.empty())
@@ -102,16 +175,20 @@ int runProject(const ProjectArgs& a) {
       if (s.distances.empty())
         throw BadInputError(a.sourceCurves + ": no curve named like one of " + a.targetCurves + " (curves are matched by name)");
   io::WriteOptions write;
-  write.protectedInputs = {a.source, a.target, a.sourceLandmarks, a.targetLandmarks, a.targetCurves};
-  if (!a.sourceCurves.empty()) write.protectedInputs.push_back(a.sourceCurves);
-  if (viaReference) write.protectedInputs.insert(write.protectedInputs.end(), {a.reference, a.referenceLandmarks});
-  io::writeMarkups(first.projected, a.output, write);
+  write.protectedInputs = {a.source, a.target, a.sourceLandmarks, a.targetLandmarks};
+  for (const std::string* f : {&a.targetCurves, &a.sourceCurves, &a.reference, &a.referenceLandmarks, &a.targetSegments, &a.sourceLabel})
+    if (!f->empty()) write.protectedInputs.push_back(*f);
   nlohmann::json report = {{"curves", curvesJson(first)},
                            {"route", viaReference ? "reference" : "direct"},
                            {"landmarks", first.labels},
                            {"landmark_mismatch_after", first.route.landmarkMismatchAfter()},
                            {"projected", first.projected.size()},
                            {"warnings", study.warnings}};
+  if (!a.targetSegments.empty()) {
+    Progress segments = progress.progress().sub(alignEnd, 0.98);
+    report.update(projectSegmentFiles(a, first.route, write, segments));
+  }
+  if (!a.output.empty()) io::writeMarkups(first.projected, a.output, write);
   if (viaReference) report["reference"] = a.reference;
   if (!first.distances.empty()) report["average"] = toJson(first.average);
   if (study.subsets.size() > 1 && !in.sourceCurves.empty()) {
@@ -124,17 +201,7 @@ int runProject(const ProjectArgs& a) {
   report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!a.json.empty()) writeJson(report, a.json);
   for (const auto& w : study.warnings) std::cerr << "project: warning: " << w << "\n";
-  if (a.json != "-") {
-    std::cout << "projected " << first.projected.size() << " curves with " << first.labels.size() << " landmarks "
-              << (viaReference ? "through the reference " + a.reference : std::string("directly")) << " to " << a.output
-              << "\n";
-    for (const SubsetProjection& s : study.subsets) {
-      if (study.subsets.size() > 1) std::cout << "subset " << s.subset << ":\n";
-      for (const NamedDistance& d : s.distances)
-        std::cout << "  " << d.curve << ": max " << d.distance.max << " min " << d.distance.min << " mean "
-                  << d.distance.mean << " rms " << d.distance.rms << " mm\n";
-    }
-  }
+  if (a.json != "-") printSummary(a, study, report);
   return Success;
 }
 
@@ -148,8 +215,16 @@ void addProjectCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--source-landmarks", a->sourceLandmarks, "Source landmarks (.mrk.json or .csv)")->required();
   cmd->add_option("--target", a->target, "Target liver surface")->required();
   cmd->add_option("--target-landmarks", a->targetLandmarks, "Target landmarks, matched to the source's by label")->required();
-  cmd->add_option("--target-curves", a->targetCurves, "Curves on the target (.mrk.json)")->required();
-  cmd->add_option("--output", a->output, "Projected curves (.mrk.json), each keeping its name")->required();
+  cmd->add_option("--target-curves", a->targetCurves, "Curves on the target (.mrk.json)");
+  cmd->add_option("--output", a->output, "Projected curves (.mrk.json), each keeping its name (with --target-curves)");
+  cmd->add_option("--target-segments", a->targetSegments,
+                  "Segments over the target liver (.seg.nrrd or labelmap) to project onto the source liver");
+  cmd->add_option("--source-label", a->sourceLabel, "The source liver's voxels (labelmap or .seg.nrrd; nonzero = liver)");
+  cmd->add_option("--source-label-value", a->sourceLabelValue, "Only this label of --source-label is the liver (0 = any)")
+      ->capture_default_str();
+  cmd->add_option("--output-segments", a->outputSegments, "Projected segments (.seg.nrrd), on the source label's grid");
+  cmd->add_option("--segment-grid", a->segmentGrid, "Grid (mm) of the harmonic extension into the volume")
+      ->capture_default_str();
   cmd->add_option("--source-curves", a->sourceCurves, "The source's own curves, matched by name, for the distances");
   cmd->add_option("--landmark-subset", a->subsets,
                   "Comma-separated labels (or 1-based positions), e.g. 1,2,3,4,10, or 'all'; repeat to compare subsets "

@@ -10,10 +10,13 @@
 #include "TestData.h"
 #include "core/mapping/MappingTestMeshes.h"
 #include "io/MarkupsIO.h"
+#include "io/SegmentationIO.h"
 #include "io/ModelIO.h"
+#include "resection/LiverGrid.h"
 #include "resection/SurfaceGeodesic.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
+#include "scene/SegmentationNode.h"
 
 using namespace hepatica;
 using hepatica::test::cli;
@@ -215,4 +218,112 @@ TEST(ProjectCli, ReferenceRefusals) {
   // A subset the reference has is fine.
   EXPECT_EQ(cli(base + ref + " --landmark-subset 1,2,3,4,5").code, 0);
   EXPECT_TRUE(fs::exists(dir / "pc.mrk.json"));
+}
+
+namespace {
+
+PlacedMask voxelisedMesh(const TriMesh& m, double spacing) {
+  const Eigen::RowVector3d lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
+  PlacedMask g = gridCovering({lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]}, spacing, 4.0);
+  voxeliseSurface(toPolyData(m), g);
+  return g;
+}
+
+/// Writes `labels` (values 1..names.size()) as a .seg.nrrd with one segment per name.
+void writeLabels(const Mask& labels, const ImageGeometry& g, const std::vector<std::string>& names, const fs::path& p) {
+  std::vector<Segment> segs;
+  for (size_t k = 0; k < names.size(); ++k) {
+    Segment s;
+    s.id = names[k];
+    s.name = names[k];
+    s.labelValue = int(k + 1);
+    segs.push_back(s);
+  }
+  auto node = vtkSmartPointer<SegmentationNode>::Take(SegmentationNode::New());
+  node->setContent({imageFromMask(labels)}, segs, g);
+  io::writeSegmentation(*node, p.string());
+}
+
+/// The source liver's label and the target's four segments (split by planes
+/// in the shape's frame; the target of rotatedCopyCase is R * source).
+void segmentCase(const fs::path& dir) {
+  const TriMesh source = test::ellipsoid(12, 80, 60, 45);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  TriMesh target = source;
+  for (Eigen::Index i = 0; i < target.V.rows(); ++i) target.V.row(i) = (R * source.V.row(i).transpose()).transpose();
+  const PlacedMask liver = voxelisedMesh(source, 2.0);
+  writeLabels(liver.mask, liver.geometry, {"liver"}, dir / "source-liver.seg.nrrd");
+  PlacedMask t = voxelisedMesh(target, 2.0);
+  for (int z = 0; z < t.mask.nz; ++z)
+    for (int y = 0; y < t.mask.ny; ++y)
+      for (int x = 0; x < t.mask.nx; ++x)
+        if (t.mask.at(x, y, z)) {
+          const Vec3 p = t.position(x, y, z);
+          const Eigen::Vector3d q = R.transpose() * Eigen::Vector3d(p[0], p[1], p[2]);
+          t.mask.at(x, y, z) = uint8_t(1 + (q[0] > 15.3) + 2 * (q[2] > -5.5));
+        }
+  writeLabels(t.mask, t.geometry, {"Q1", "Q2", "Q3", "Q4"}, dir / "target-segments.seg.nrrd");
+}
+
+} // namespace
+
+TEST(ProjectCli, SegmentsOfARotatedCopyLandOnTheOriginal) {
+  const fs::path dir = test::tempDir("cli-project-segments");
+  const std::string base = rotatedCopyCase(dir).first;
+  segmentCase(dir);
+  const std::string segments = " --quiet --target-segments " + (dir / "target-segments.seg.nrrd").string() +
+                               " --source-label " + (dir / "source-liver.seg.nrrd").string() + " --output-segments " +
+                               (dir / "out.seg.nrrd").string();
+  // Segments and curves in one run, through a reference.
+  const auto r = cli(base + segments + referenceCase(dir) + " --json " + (dir / "r.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("projected 4 segments through the reference"), std::string::npos) << r.out;
+  std::ifstream in(dir / "r.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["segments"].size(), 4u) << j.dump();
+  double sum = 0;
+  for (const auto& s : j["segments"]) {
+    EXPECT_NEAR(s["volume_ml"].get<double>(), s["target_volume_ml"].get<double>(), 0.03 * s["target_volume_ml"].get<double>())
+        << s.dump();
+    sum += s["volume_ml"].get<double>();
+  }
+  EXPECT_NEAR(sum, j["source_liver_ml"].get<double>(), 1e-6);
+  EXPECT_EQ(j["segment_transfer"]["method"], "harmonic");
+  const auto out = io::readSegmentation((dir / "out.seg.nrrd").string());
+  ASSERT_EQ(out->segments().size(), 4u);
+  EXPECT_EQ(out->segments()[2].name, "Q3");
+  EXPECT_NEAR(out->volumeML(out->segments()[2].id), j["segments"][2]["volume_ml"].get<double>(), 1e-6);
+  EXPECT_TRUE(fs::exists(dir / "pc.mrk.json"));
+  // Segments only (no curves), directly.
+  const std::string onlySegments = "project --source " + (dir / "source.vtk").string() + " --source-landmarks " +
+                                   (dir / "sl.mrk.json").string() + " --target " + (dir / "target.vtk").string() +
+                                   " --target-landmarks " + (dir / "tl.mrk.json").string();
+  fs::remove(dir / "out.seg.nrrd");
+  const auto direct = cli(onlySegments + segments);
+  ASSERT_EQ(direct.code, 0) << direct.err;
+  EXPECT_TRUE(fs::exists(dir / "out.seg.nrrd"));
+}
+
+TEST(ProjectCli, SegmentRefusals) {
+  const fs::path dir = test::tempDir("cli-project-segments-bad");
+  const std::string base = rotatedCopyCase(dir).first + " --quiet";
+  segmentCase(dir);
+  auto bad = cli(base + " --target-segments " + (dir / "target-segments.seg.nrrd").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("needs --source-label and --output-segments"), std::string::npos) << bad.err;
+  // The source label 200 mm away from the source surface: a different frame.
+  auto moved = io::readSegmentation((dir / "source-liver.seg.nrrd").string());
+  ImageGeometry g = moved->geometry();
+  g.origin[0] += 200;
+  moved->setGeometry(g);
+  io::writeSegmentation(*moved, (dir / "moved.seg.nrrd").string());
+  bad = cli(base + " --target-segments " + (dir / "target-segments.seg.nrrd").string() + " --source-label " +
+            (dir / "moved.seg.nrrd").string() + " --output-segments " + (dir / "out.seg.nrrd").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("same frame"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "out.seg.nrrd"));
+  EXPECT_FALSE(fs::exists(dir / "pc.mrk.json")); // nothing written after a refusal
+  bad = cli("project --source a.vtk --source-landmarks b --target c.vtk --target-landmarks d");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("nothing to project"), std::string::npos) << bad.err;
 }

@@ -7,6 +7,8 @@
 #include "core/mapping/MappingTestMeshes.h"
 #include "resection/SurfaceGeodesic.h"
 #include "resection/projection/CurveProjection.h"
+#include "resection/projection/SegmentProjection.h"
+#include "scene/SegmentationNode.h"
 
 using namespace hepatica;
 
@@ -196,4 +198,118 @@ TEST(CurveProjection, ThroughADifferentlyTessellatedReference) {
   std::printf("via a re-tessellated reference: max %.2f mean %.2f mm\n", d.max, d.mean);
   EXPECT_LT(d.mean, 1.0);
   EXPECT_LT(d.max, 3.0);
+}
+
+namespace {
+
+/// Four unequal segments by planes in the body frame of the shape (q = R^T (x - t)).
+uint8_t quadrant(const Eigen::Vector3d& q) { return uint8_t(1 + (q[0] > 15.3) + 2 * (q[2] > -5.5)); } // off the voxel centres
+
+PlacedMask voxelised(const TriMesh& m, double spacing) {
+  const Eigen::RowVector3d lo = m.V.colwise().minCoeff(), hi = m.V.colwise().maxCoeff();
+  PlacedMask g = gridCovering({lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]}, spacing, 4.0);
+  voxeliseSurface(toPolyData(m), g);
+  return g;
+}
+
+/// The target's segments: each voxel of the voxelised target by quadrant() of its body-frame position.
+vtkSmartPointer<SegmentationNode> quadrantSegments(const TriMesh& target, const Rigid& toTarget) {
+  PlacedMask g = voxelised(target, 1.5);
+  Mask labels = g.mask;
+  for (int z = 0; z < labels.nz; ++z)
+    for (int y = 0; y < labels.ny; ++y)
+      for (int x = 0; x < labels.nx; ++x)
+        if (labels.at(x, y, z)) {
+          const Vec3 q = toTarget.inverse(g.position(x, y, z));
+          labels.at(x, y, z) = quadrant({q[0], q[1], q[2]});
+        }
+  std::vector<Segment> segs;
+  for (int k = 1; k <= 4; ++k) {
+    Segment s;
+    s.id = "S" + std::to_string(k);
+    s.name = "Q" + std::to_string(k);
+    s.labelValue = k;
+    segs.push_back(s);
+  }
+  auto node = vtkSmartPointer<SegmentationNode>::Take(SegmentationNode::New());
+  node->setName("quadrants");
+  node->setContent({imageFromMask(labels)}, segs, g.geometry);
+  return node;
+}
+
+struct SegmentCheck {
+  double agreement = 0;                   // source voxels with the analytic label
+  std::vector<double> expectedML;         // analytic labels on the source mask
+};
+
+SegmentCheck checkSegments(const SegmentProjectionResult& r, const PlacedMask& liver) {
+  auto labels = r.segments->layer(0);
+  const auto* got = static_cast<const uint8_t*>(labels->GetScalarPointer());
+  SegmentCheck c;
+  c.expectedML.assign(4, 0.0);
+  size_t same = 0, total = 0;
+  for (int z = 0; z < liver.mask.nz; ++z)
+    for (int y = 0; y < liver.mask.ny; ++y)
+      for (int x = 0; x < liver.mask.nx; ++x) {
+        if (!liver.mask.at(x, y, z)) continue;
+        const Vec3 p = liver.position(x, y, z);
+        const uint8_t want = quadrant({p[0], p[1], p[2]});
+        c.expectedML[want - 1] += liver.voxelML();
+        same += got[liver.mask.index(x, y, z)] == want;
+        ++total;
+      }
+  c.agreement = double(same) / double(total);
+  return c;
+}
+
+} // namespace
+
+TEST(SegmentProjection, SegmentsOfARotatedCopyLandOnThemselves) {
+  const TriMesh source = test::ellipsoid(14, 80, 60, 45);
+  const Rigid toTarget{Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix(), {40, -25, 10}};
+  const TriMesh target = toTarget.apply(source);
+  const std::vector<int> lm = axisExtremes(source);
+  const MappedLiver s = mapLiver(source), t = mapLiver(target);
+  const PlacedMask liver = voxelised(source, 2.0);
+  const auto segments = quadrantSegments(target, toTarget);
+  for (bool viaReference : {false, true}) {
+    const Rigid toReference{Eigen::AngleAxisd(-1.1, Eigen::Vector3d(1, -0.4, 0.5).normalized()).toRotationMatrix(), {-15, 60, 5}};
+    const MappedLiver r = mapLiver(toReference.apply(source));
+    const ProjectionRoute route = viaReference ? referenceRoute(s, lm, r, lm, t, lm) : directRoute(s, lm, t, lm);
+    const SegmentProjectionResult out = projectSegments(route, *segments, liver);
+    const SegmentCheck c = checkSegments(out, liver);
+    ASSERT_EQ(out.volumes.size(), 4u);
+    std::printf("%s: agreement %.4f, %d unknowns, %d iterations, %zu flooded, %.2f s\n",
+                viaReference ? "via reference" : "direct", c.agreement, out.harmonicUnknowns, out.solverIterations,
+                out.outsideTargetVoxels, out.seconds);
+    EXPECT_GT(c.agreement, 0.99);
+    EXPECT_GT(out.harmonicUnknowns, 1000);
+    for (size_t k = 0; k < 4; ++k) {
+      std::printf("  %s: projected %.1f ml, expected %.1f ml, target %.1f ml\n", out.volumes[k].name.c_str(),
+                  out.volumes[k].sourceML, c.expectedML[k], out.volumes[k].targetML);
+      EXPECT_EQ(out.volumes[k].name, "Q" + std::to_string(k + 1));
+      // Tolerances: the two livers are voxelised on different grids (2 and 1.5 mm).
+      EXPECT_NEAR(out.volumes[k].sourceML, c.expectedML[k], 0.03 * c.expectedML[k]);
+      EXPECT_NEAR(out.volumes[k].sourceML, out.volumes[k].targetML, 0.02 * out.volumes[k].targetML);
+    }
+    EXPECT_NEAR(out.sourceLiverML, countNonZero(liver.mask) * liver.voxelML(), 1e-9); // a partition of the liver
+  }
+}
+
+TEST(SegmentProjection, RefusesALabelInAnotherFrameAndEmptySegments) {
+  const TriMesh source = test::ellipsoid(10, 80, 60, 45);
+  const std::vector<int> lm = axisExtremes(source);
+  const MappedLiver s = mapLiver(source);
+  const ProjectionRoute route = directRoute(s, lm, s, lm);
+  const Rigid none{Eigen::Matrix3d::Identity(), {0, 0, 0}};
+  const auto segments = quadrantSegments(source, none);
+  const Rigid far{Eigen::Matrix3d::Identity(), {200, 0, 0}};
+  try {
+    projectSegments(route, *segments, voxelised(far.apply(source), 2.0));
+    FAIL() << "a label 200 mm away from its surface was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("same frame"), std::string::npos) << e.what();
+  }
+  auto empty = vtkSmartPointer<SegmentationNode>::Take(SegmentationNode::New());
+  EXPECT_THROW(projectSegments(route, *empty, voxelised(source, 2.0)), std::invalid_argument);
 }

@@ -145,6 +145,17 @@ Matrix3Xr projectTargetPoints(const ProjectionRoute& route, const Matrix3Xr& tar
   return pts;
 }
 
+Matrix3Xr pullBackSourcePoints(const ProjectionRoute& route, const Matrix3Xr& sourcePoints) {
+  if (route.legs.empty()) throw std::invalid_argument("projection: the route has no correspondence");
+  Matrix3Xr pts = sourcePoints;
+  for (auto leg = route.legs.rbegin(); leg != route.legs.rend(); ++leg) {
+    if (pts.rows() == 0) break;
+    const SphericalCorrespondence onTarget(leg->target, leg->targetSphere);
+    pts = transferPoints(pts, leg->source, leg->sourceSphere, onTarget);
+  }
+  return pts;
+}
+
 std::vector<std::vector<Vec3>> projectTargetCurves(const ProjectionRoute& route,
                                                    const std::vector<std::vector<Vec3>>& targetCurves) {
   std::vector<Vec3> all;

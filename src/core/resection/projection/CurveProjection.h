@@ -100,5 +100,9 @@ std::vector<std::vector<Vec3>> projectTargetCurves(const ProjectionRoute& route,
                                                    const std::vector<std::vector<Vec3>>& targetCurves);
 /// Arbitrary points (e.g. surface vertices) along the route, one row per point.
 Matrix3Xr projectTargetPoints(const ProjectionRoute& route, const Matrix3Xr& targetPoints);
+/// The inverse direction: points on (or near) the source surface to where
+/// they correspond on the target (legs taken backwards), e.g. to read the
+/// target's labels for each source vertex.
+Matrix3Xr pullBackSourcePoints(const ProjectionRoute& route, const Matrix3Xr& sourcePoints);
 
 } // namespace hepatica

@@ -48,7 +48,7 @@ void checkCurves(const ProjectionStudyInput& in, std::vector<std::string>& warni
       warnings.push_back(curve->name() + ": a point lies " + std::to_string(off) +
                          " mm from the target surface; snapped to the closest surface point");
   }
-  if (!any) throw std::invalid_argument("target curves: no curve with defined points");
+  if (!any && !in.targetCurves.empty()) throw std::invalid_argument("target curves: no curve with defined points");
 }
 
 /// Landmark vertices of the three livers for one subset, in one label order.

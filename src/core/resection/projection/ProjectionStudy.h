@@ -34,7 +34,7 @@ struct ProjectionStudyInput {
   /// Names used in messages (a file path in the CLI, a node name in the GUI).
   std::string sourceLandmarksName = "source landmarks", targetLandmarksName = "target landmarks",
               referenceLandmarksName = "reference landmarks";
-  std::vector<vtkSmartPointer<MarkupsNode>> targetCurves;
+  std::vector<vtkSmartPointer<MarkupsNode>> targetCurves; ///< may be empty (only the routes are wanted)
   std::vector<vtkSmartPointer<MarkupsNode>> sourceCurves; ///< optional, matched to the target's by name
   std::vector<LandmarkSubset> subsets; ///< empty: one subset, "all"
   double gamma = 10.0;
@@ -62,8 +62,8 @@ struct ProjectionStudy {
 };
 
 /// Throws std::invalid_argument for bad landmarks (naming the set and the
-/// label), different landmark counts, livers that are not genus 0, no curve
-/// with defined points. Progress: one equal share per subset.
+/// label), different landmark counts, livers that are not genus 0, curves
+/// given but none with defined points. Progress: one equal share per subset.
 ProjectionStudy runProjectionStudy(const ProjectionStudyInput& input, Progress& progress = noProgress());
 
 /// The paper's Figure 10: one group per curve, per subset two bars, the
