@@ -139,8 +139,14 @@ void ViewLayout::setPlacementMode(bool on) {
   for (ThreeDView* v : threeDViews()) v->setPlacementMode(on);
 }
 
-void ViewLayout::setPointMover(PointMover mover) {
-  mover_ = std::move(mover);
+void ViewLayout::addPointMover(PointMover mover) {
+  if (!mover) return;
+  movers_.push_back(std::move(mover));
+  mover_ = [this](MarkupsNode* node, int index, const Vec3& world, const std::string& view) {
+    for (const PointMover& m : movers_)
+      if (m(node, index, world, view)) return true;
+    return false;
+  };
   for (SliceView* v : sliceViews()) v->setPointMover(mover_);
   for (ThreeDView* v : threeDViews()) v->setPointMover(mover_);
 }

@@ -59,7 +59,8 @@ public:
 
   void setPlacementMode(bool on);
   /// How dragged control points follow the mouse in every view (PointMover.h).
-  void setPointMover(PointMover mover);
+  /// Movers are asked in the order added until one places the point.
+  void addPointMover(PointMover mover);
   /// Fits the slice views to the background volume and the 3D camera to the content.
   void resetViews();
 
@@ -80,7 +81,8 @@ private:
   ThreeDView* threeD2_ = nullptr;
   SliceCursor* cursor_;
   bool placementMode_ = false;
-  PointMover mover_;
+  std::vector<PointMover> movers_;
+  PointMover mover_; // asks movers_ in turn
   vtkSmartPointer<Scene> scene_;
   unsigned long layoutTag_ = 0;
   QString current_;

@@ -57,12 +57,14 @@ inline QMetaObject::Connection onPointPlaced(ModuleContext* context, QObject* re
   return {};
 }
 
-/// How dragged control points follow the mouse in every view (PointMover.h);
-/// an empty mover restores the default (the point goes where the mouse is).
-inline void setPointMover(ModuleContext* context,
+/// Adds a way dragged control points follow the mouse in every view
+/// (views/PointMover.h): return true when the mover placed the point itself,
+/// false to leave it to the next mover or the view (the point goes where the
+/// mouse is). Movers live as long as the views: check what they capture.
+inline void addPointMover(ModuleContext* context,
                           std::function<bool(MarkupsNode*, int, const Vec3&, const std::string&)> mover) {
 #ifdef HEPATICA_HAVE_VIEW_LAYOUT
-  if (available(context)) context->views()->setPointMover(std::move(mover));
+  if (available(context)) context->views()->addPointMover(std::move(mover));
 #else
   (void)context, (void)mover;
 #endif

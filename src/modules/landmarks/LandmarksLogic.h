@@ -50,7 +50,7 @@ public:
   /// Places or moves landmark `index` to the surface point nearest `lps`
   /// (world coordinates, as placeNext).
   bool place(MarkupsNode* node, int index, const Vec3& lps);
-  /// For the views' drags (views::setPointMover): re-snaps a dragged
+  /// For the views' drags (views::addPointMover): re-snaps a dragged
   /// landmark to its model's surface; false for points that are not
   /// template landmarks of a model (the view moves those itself). Joins the
   /// drag's open undo step.

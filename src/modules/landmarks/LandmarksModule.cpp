@@ -30,7 +30,7 @@ void LandmarksModule::setup(ModuleContext* context) {
   logic_ = std::make_unique<LandmarksLogic>(context->scene());
   // Dragged landmarks stay on their surface in every view, whichever module is shown.
   QPointer<LandmarksModule> self(this);
-  views::setPointMover(context, [self](MarkupsNode* node, int index, const Vec3& world, const std::string&) {
+  views::addPointMover(context, [self](MarkupsNode* node, int index, const Vec3& world, const std::string&) {
     return self && self->logic_ && self->logic_->moveDragged(node, index, world);
   });
 }

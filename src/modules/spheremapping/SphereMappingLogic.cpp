@@ -55,6 +55,9 @@ void addVertexDistortion(vtkPolyData* sphere, const TriMesh& mesh, const MapQual
   sphere->GetPointData()->AddArray(a);
 }
 
+// Landmark glyph diameter on a sphere, relative to the sphere's radius.
+constexpr double kSphereGlyphFraction = 0.05;
+
 // Centre and radius that put a sphere to the patient's left of a liver.
 struct Placement {
   double centre[3], radius;
@@ -217,7 +220,11 @@ SphereMappingNodes SphereMappingLogic::apply(const SphereMappingInput& in, const
     const std::string placement = m->referenceID(role::Transform);
     if (!placement.empty()) lm->setReference(role::Transform, placement);
     lm->setLocked(true); // they follow from the map; moving them would mean nothing
-    if (auto* d = MarkupsDisplayNode::SafeDownCast(lm->ensureDisplayNode())) d->setLabelsVisible(true);
+    if (auto* d = MarkupsDisplayNode::SafeDownCast(lm->ensureDisplayNode())) {
+      d->setLabelsVisible(true);
+      // Glyph sizes are world mm: scaled with the sphere as it is shown (a unit sphere without placement).
+      d->setGlyphSize(kSphereGlyphFraction * place.radius);
+    }
     lm->setReference(role::LandmarksOf, m->id());
     landmarksID = lm->id();
   };

@@ -12,6 +12,7 @@
 #include "DemoLivers.h"
 #include "LandmarksLogic.h"
 #include "SphereMappingLogic.h"
+#include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
@@ -139,6 +140,8 @@ TEST_F(SphereMappingTest, SeparateViewsShowEachSphereInItsOwn3DViewWithoutTransf
   EXPECT_EQ(views(sourceLm), slices);
   EXPECT_EQ(views(target), slices);
   EXPECT_EQ(views(reg), slices);
+  EXPECT_LT(MarkupsDisplayNode::SafeDownCast(l2->displayNode())->glyphSize(), 0.2)
+      << "glyphs sized for a unit sphere, not 4 mm ones that hide it";
   for (int i = 0; i < l2->pointCount(); ++i) {
     const Vec3& q = l2->point(i).position;
     EXPECT_NEAR(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]), 1.0, 1e-6);
