@@ -10,4 +10,9 @@ if(TARGET hepatica_gui)
             ${CMAKE_CURRENT_LIST_DIR}/TwoThreeDViewsTest.cpp
     LIBS hepatica_gui Qt6::Test
     GUI)
+  # Stacking of overlay volumes and segmentation fills (editing engineer).
+  hepatica_add_gtest(hepatica_test_slice_layers
+    SOURCES ${CMAKE_CURRENT_LIST_DIR}/GuiTestMain.cpp ${CMAKE_CURRENT_LIST_DIR}/SliceLayerOrderTest.cpp
+    LIBS hepatica_gui Qt6::Test
+    GUI)
 endif()

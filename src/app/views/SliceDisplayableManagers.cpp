@@ -108,6 +108,16 @@ ImageLayerProp::ImageLayerProp()
   actor->PickableOff();
 }
 
+double overlayZ(const Scene* scene, const Node* node) {
+  int rank = 0;
+  if (scene)
+    for (Node* n : scene->nodes()) {
+      if (n == node) break;
+      rank += VolumeNode::SafeDownCast(n) || SegmentationNode::SafeDownCast(n);
+    }
+  return std::min(layerZ::Foreground + 0.01 * rank, layerZ::SegmentOutline - 0.01);
+}
+
 // --- volumes ------------------------------------------------------------------
 
 namespace {
@@ -201,11 +211,10 @@ void SliceVolumeDisplayableManager::restack() {
   // The background is opaque at the bottom; others blend above it with their
   // display opacity, in scene order.
   VolumeNode* bg = background();
-  int k = 0;
   for (VolumeNode* v : order_) {
     ImageLayerProp* L = layers_.at(v).get();
     const bool isBg = v == bg;
-    L->actor->SetPosition(0, 0, isBg ? layerZ::Background : layerZ::Foreground + 0.01 * k++);
+    L->actor->SetPosition(0, 0, isBg ? layerZ::Background : overlayZ(view_->scene(), v));
     auto* d = v->volumeDisplay();
     L->property->SetOpacity(isBg || !d ? 1.0 : kForegroundBlend * d->opacity());
   }
@@ -314,6 +323,14 @@ void SliceSegmentationDisplayableManager::updateNode(Node* node) {
     LabelLayer& L = *e.layers[i];
     L.fill.layer.setInput(seg->layer(i), toWorld, *view_, true, 0);
     L.setSegments(*seg, i, *d);
+  }
+}
+
+void SliceSegmentationDisplayableManager::prepareRender() {
+  for (auto& [node, e] : entries_) {
+    const double z = overlayZ(view_->scene(), node);
+    // A segmentation's layers lie just above one another, below the next overlay.
+    for (size_t i = 0; i < e.layers.size(); ++i) e.layers[i]->fill.actor->SetPosition(0, 0, z + 0.001 * double(i));
   }
 }
 

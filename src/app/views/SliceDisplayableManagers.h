@@ -42,10 +42,16 @@ class SliceView;
 class VolumeNode;
 
 // Z order of the slice views' layers (world z; the camera looks down −z).
+// Foreground volumes and segmentation fills share [Foreground, SegmentOutline)
+// in scene order (overlayZ): a node added later draws over one added earlier.
 namespace layerZ {
 inline constexpr double Background = 0.0, Foreground = 0.05, SegmentFill = 0.2,
                         SegmentOutline = 0.3, ModelCut = 0.4, Markups = 0.5, Crosshair = 0.6;
 }
+
+/// World z of a foreground volume or a segmentation's fill: its rank among
+/// the scene's volumes and segmentations, in scene order.
+double overlayZ(const Scene* scene, const Node* node);
 
 /// One image resliced through the slice plane onto a fixed in-plane grid
 /// that covers the image; scrolling only changes ResliceAxes' translation.
@@ -91,6 +97,8 @@ public:
 
   VolumeNode* background() const;
   ImageLayerProp* layerOf(VolumeNode* volume) const;
+  /// Segmentations added or removed change the volumes' ranks too.
+  void prepareRender() override { restack(); }
 
 private:
   void restack();
@@ -109,6 +117,8 @@ public:
   void removeNode(Node* node) override;
   void updateNode(Node* node) override;
   void sliceChanged() override;
+  /// Places the fills in the scene order of the overlays (overlayZ).
+  void prepareRender() override;
 
 private:
   struct LabelLayer;
