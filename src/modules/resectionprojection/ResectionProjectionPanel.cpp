@@ -1,0 +1,282 @@
+#include "ResectionProjectionPanel.h"
+
+#include <algorithm>
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPixmap>
+#include <QPointer>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include "ResectionProjectionLogic.h"
+#include "common/NodeComboBox.h"
+#include "common/SceneObserver.h"
+#include "scene/MarkupsNode.h"
+#include "scene/ModelNode.h"
+#include "shell/ModuleContext.h"
+#include "shell/TaskRunner.h"
+
+namespace hepatica {
+
+namespace {
+
+bool isCurve(const MarkupsNode* n) {
+  return n->type() == MarkupsNode::Type::OpenCurve || n->type() == MarkupsNode::Type::ClosedCurve;
+}
+
+/// IDs of the checked items.
+std::vector<std::string> checkedIDs(const QListWidget* list) {
+  std::vector<std::string> out;
+  for (int i = 0; i < list->count(); ++i)
+    if (list->item(i)->checkState() == Qt::Checked) out.push_back(list->item(i)->data(Qt::UserRole).toString().toStdString());
+  return out;
+}
+
+QListWidget* curveList(const char* name, QWidget* parent) {
+  auto* list = new QListWidget(parent);
+  list->setObjectName(name);
+  list->setMaximumHeight(110);
+  return list;
+}
+
+} // namespace
+
+ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* logic, ModuleContext* context, QWidget* parent)
+    : QWidget(parent), logic_(logic), context_(context) {
+  Scene* scene = context->scene();
+  auto* layout = new QVBoxLayout(this);
+  auto* form = new QFormLayout;
+  const auto liver = [](const ModelNode* m) {
+    return !m->hasAttribute("mapping.sphereOf") && !m->hasAttribute("mapping.registeredOnto");
+  };
+  const auto pointList = [](const MarkupsNode* n) { return n->type() == MarkupsNode::Type::PointList; };
+  auto modelCombo = [&](const char* name) {
+    auto* c = new NodeComboBox<ModelNode>(scene, this);
+    c->setObjectName(name);
+    c->setFilter(liver);
+    return c;
+  };
+  auto landmarkCombo = [&](const char* name) {
+    auto* c = new NodeComboBox<MarkupsNode>(scene, this);
+    c->setObjectName(name);
+    c->setFilter(pointList);
+    return c;
+  };
+  sourceModel_ = modelCombo("sourceModelCombo");
+  targetModel_ = modelCombo("targetModelCombo");
+  referenceModel_ = modelCombo("referenceModelCombo");
+  sourceLandmarks_ = landmarkCombo("sourceLandmarksCombo");
+  targetLandmarks_ = landmarkCombo("targetLandmarksCombo");
+  referenceLandmarks_ = landmarkCombo("referenceLandmarksCombo");
+  useReference_ = new QCheckBox(tr("Through a reference liver"), this);
+  useReference_->setObjectName("useReferenceCheck");
+  targetCurves_ = curveList("targetCurvesList", this);
+  sourceCurves_ = curveList("sourceCurvesList", this);
+  subsets_ = new QLineEdit(QStringLiteral("all"), this);
+  subsets_->setObjectName("subsetsEdit");
+  subsets_->setPlaceholderText(tr("e.g. all; 1,2,3,4,10"));
+  subsets_->setToolTip(tr("Landmark subsets to compare, separated by ';': 'all' or labels / 1-based positions"));
+  gamma_ = new QDoubleSpinBox(this);
+  gamma_->setObjectName("gammaSpin");
+  gamma_->setRange(0.01, 1e4);
+  gamma_->setValue(10.0);
+  form->addRow(tr("Source liver:"), sourceModel_);
+  form->addRow(tr("Source landmarks:"), sourceLandmarks_);
+  form->addRow(tr("Target liver:"), targetModel_);
+  form->addRow(tr("Target landmarks:"), targetLandmarks_);
+  form->addRow(tr("Target curves:"), targetCurves_);
+  form->addRow(tr("Source's own curves:"), sourceCurves_);
+  form->addRow(useReference_);
+  form->addRow(tr("Reference liver:"), referenceModel_);
+  form->addRow(tr("Reference landmarks:"), referenceLandmarks_);
+  form->addRow(tr("Landmark subsets:"), subsets_);
+  form->addRow(tr("γ (landmark weight):"), gamma_);
+  layout->addLayout(form);
+  auto* buttons = new QHBoxLayout;
+  run_ = new QPushButton(tr("Run"), this);
+  run_->setObjectName("runButton");
+  cancel_ = new QPushButton(tr("Cancel"), this);
+  cancel_->setObjectName("cancelButton");
+  cancel_->setEnabled(false);
+  buttons->addWidget(run_);
+  buttons->addWidget(cancel_);
+  layout->addLayout(buttons);
+  table_ = new QTableWidget(0, 6, this);
+  table_->setObjectName("distanceTable");
+  table_->setHorizontalHeaderLabels({tr("Subset"), tr("Curve"), tr("Max (mm)"), tr("Min (mm)"), tr("Mean (mm)"), tr("RMS (mm)")});
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->verticalHeader()->hide();
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  layout->addWidget(table_, 1);
+  chart_ = new QLabel(this);
+  chart_->setObjectName("chartLabel");
+  chart_->setAlignment(Qt::AlignCenter);
+  chart_->setMinimumHeight(160);
+  layout->addWidget(chart_, 1);
+  saveChart_ = new QPushButton(tr("Save chart…"), this);
+  saveChart_->setObjectName("saveChartButton");
+  saveChart_->setEnabled(false);
+  layout->addWidget(saveChart_);
+  notes_ = new QLabel(this);
+  notes_->setObjectName("notesLabel");
+  notes_->setWordWrap(true);
+  layout->addWidget(notes_);
+
+  const auto referenceEnabled = [this](bool on) {
+    referenceModel_->setEnabled(on);
+    referenceLandmarks_->setEnabled(on);
+  };
+  referenceEnabled(false);
+  connect(useReference_, &QCheckBox::toggled, this, referenceEnabled);
+  connect(run_, &QPushButton::clicked, this, &ResectionProjectionPanel::run);
+  connect(cancel_, &QPushButton::clicked, context->tasks(), &TaskRunner::cancel);
+  connect(saveChart_, &QPushButton::clicked, this, &ResectionProjectionPanel::chooseChartFile);
+  connect(sourceModel_, &QComboBox::currentIndexChanged, this, [this] { pickLandmarksOf(sourceModel_, sourceLandmarks_); });
+  connect(targetModel_, &QComboBox::currentIndexChanged, this, [this] { pickLandmarksOf(targetModel_, targetLandmarks_); });
+  connect(referenceModel_, &QComboBox::currentIndexChanged, this,
+          [this] { pickLandmarksOf(referenceModel_, referenceLandmarks_); });
+  connect(context->tasks(), &TaskRunner::finished, this, [this](bool ok, const QString&, const QString& message) {
+    run_->setEnabled(true);
+    cancel_->setEnabled(false);
+    if (!ok) notes_->setText(message);
+  });
+  observer_ = std::make_unique<SceneObserver>(scene, [this](unsigned long event, Node* node) {
+    if (event == Scene::StartBatchProcessEvent || event == Scene::EndBatchProcessEvent) return;
+    if (!node || MarkupsNode::SafeDownCast(node)) refillCurves();
+  });
+  if (targetModel_->count() > 1) targetModel_->setCurrentIndex(1);
+  pickLandmarksOf(sourceModel_, sourceLandmarks_);
+  pickLandmarksOf(targetModel_, targetLandmarks_);
+  refillCurves();
+}
+
+ResectionProjectionPanel::~ResectionProjectionPanel() = default;
+
+void ResectionProjectionPanel::pickLandmarksOf(NodeComboBox<ModelNode>* model, NodeComboBox<MarkupsNode>* landmarks) {
+  ModelNode* m = model->currentNode();
+  if (!m) return;
+  for (auto* n : context_->scene()->nodesOfType<MarkupsNode>())
+    if (n->referenceID(role::LandmarksOf) == m->id()) return landmarks->setCurrentNode(n);
+}
+
+// Both lists show every curve; check states survive a refill. Projected
+// curves (our own output) are not offered as inputs.
+void ResectionProjectionPanel::refillCurves() {
+  for (QListWidget* list : {targetCurves_, sourceCurves_}) {
+    const std::vector<std::string> checked = checkedIDs(list);
+    QSignalBlocker block(list);
+    list->clear();
+    for (auto* n : context_->scene()->nodesOfType<MarkupsNode>()) {
+      if (!isCurve(n) || n->hasAttribute("projection.subset")) continue;
+      auto* item = new QListWidgetItem(QString::fromStdString(n->name()), list);
+      item->setData(Qt::UserRole, QString::fromStdString(n->id()));
+      item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
+      const bool on = std::find(checked.begin(), checked.end(), n->id()) != checked.end();
+      item->setCheckState(on ? Qt::Checked : Qt::Unchecked);
+    }
+  }
+}
+
+void ResectionProjectionPanel::run() {
+  ResectionProjectionParameters p;
+  auto id = [](auto* combo) { return combo->currentNode() ? combo->currentNode()->id() : std::string(); };
+  p.sourceModelID = id(sourceModel_);
+  p.targetModelID = id(targetModel_);
+  p.sourceLandmarksID = id(sourceLandmarks_);
+  p.targetLandmarksID = id(targetLandmarks_);
+  if (useReference_->isChecked()) {
+    p.referenceModelID = id(referenceModel_);
+    p.referenceLandmarksID = id(referenceLandmarks_);
+    if (p.referenceModelID.empty()) {
+      context_->showError(tr("Resection projection"), tr("Select the reference liver (or untick 'Through a reference liver')."));
+      return;
+    }
+  }
+  p.targetCurveIDs = checkedIDs(targetCurves_);
+  p.sourceCurveIDs = checkedIDs(sourceCurves_);
+  p.subsets = subsets_->text().toStdString();
+  p.gamma = gamma_->value();
+  std::shared_ptr<const ResectionProjectionInput> in;
+  try {
+    in = std::make_shared<const ResectionProjectionInput>(logic_->gather(p));
+  } catch (const std::exception& e) {
+    notes_->setText(QString::fromStdString(e.what()));
+    context_->showError(tr("Resection projection"), QString::fromStdString(e.what()));
+    return;
+  }
+  QPointer<ResectionProjectionPanel> self(this);
+  ResectionProjectionLogic* logic = logic_;
+  const bool started = context_->tasks()->run(tr("Resection projection"), [in, self, logic](Progress& progress) {
+    auto r = std::make_shared<const ResectionProjectionResult>(ResectionProjectionLogic::compute(*in, progress));
+    return TaskRunner::Apply([in, r, self, logic] {
+      logic->apply(*in, *r);
+      if (self) {
+        self->last_ = r;
+        self->showResult(*r);
+      }
+    });
+  });
+  if (!started) {
+    context_->showError(tr("Resection projection"), tr("Another operation is running; wait for it or cancel it."));
+    return;
+  }
+  notes_->clear();
+  run_->setEnabled(false);
+  cancel_->setEnabled(true);
+}
+
+void ResectionProjectionPanel::showResult(const ResectionProjectionResult& r) {
+  table_->setRowCount(int(r.table.size()));
+  for (size_t i = 0; i < r.table.size(); ++i) {
+    const ProjectionTableRow& row = r.table[i];
+    const double values[4] = {row.distance.max, row.distance.min, row.distance.mean, row.distance.rms};
+    table_->setItem(int(i), 0, new QTableWidgetItem(QString::fromStdString(row.subset)));
+    table_->setItem(int(i), 1, new QTableWidgetItem(QString::fromStdString(row.curve)));
+    for (int c = 0; c < 4; ++c) table_->setItem(int(i), 2 + c, new QTableWidgetItem(QString::number(values[c], 'f', 2)));
+  }
+  QPixmap pixmap;
+  if (!r.chartPng.empty()) pixmap.loadFromData(r.chartPng.data(), uint(r.chartPng.size()), "PNG");
+  chart_->setPixmap(pixmap.isNull() ? QPixmap()
+                                    : pixmap.scaledToWidth(std::min(pixmap.width(), std::max(320, width() - 20)),
+                                                           Qt::SmoothTransformation));
+  chart_->setText(pixmap.isNull() ? tr("Tick the source's own curves to compare the projection with them.") : QString());
+  saveChart_->setEnabled(!pixmap.isNull());
+  QStringList notes;
+  for (const auto& w : r.study.warnings) notes << tr("warning: ") + QString::fromStdString(w);
+  notes << tr("%1 curves projected %2 in %3 s")
+               .arg(r.study.subsets.empty() ? 0 : int(r.study.subsets.front().projected.size()))
+               .arg(r.study.throughReference ? tr("through the reference") : tr("directly"))
+               .arg(r.seconds, 0, 'f', 2);
+  notes_->setText(notes.join("\n"));
+  context_->showStatus(tr("Resection projection done in %1 s").arg(r.seconds, 0, 'f', 2));
+}
+
+bool ResectionProjectionPanel::saveChart(const QString& path) {
+  try {
+    if (!last_) throw std::invalid_argument("no chart yet: run the projection first");
+    ResectionProjectionLogic::saveChart(*last_, path.toStdString());
+  } catch (const std::exception& e) {
+    context_->showError(tr("Save chart"), QString::fromStdString(e.what()));
+    return false;
+  }
+  context_->showStatus(tr("Chart saved to %1").arg(path));
+  return true;
+}
+
+void ResectionProjectionPanel::chooseChartFile() {
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save chart"), QStringLiteral("projection-chart.png"),
+                                                    tr("PNG image (*.png);;SVG drawing (*.svg)"));
+  if (!path.isEmpty()) saveChart(path);
+}
+
+} // namespace hepatica

@@ -1,0 +1,67 @@
+#pragma once
+// Panel of the Resection Projection module: livers, landmarks, curves,
+// optional reference, landmark subsets and gamma; Run on the TaskRunner
+// (progress, cancel, scene untouched unless it succeeds); the Table-4-style
+// table and the Figure-10-style chart, with "Save chart" (PNG/SVG).
+#include <memory>
+
+#include <QWidget>
+
+class QCheckBox;
+class QDoubleSpinBox;
+class QLabel;
+class QLineEdit;
+class QListWidget;
+class QPushButton;
+class QTableWidget;
+
+namespace hepatica {
+
+class MarkupsNode;
+class ModelNode;
+class ModuleContext;
+class ResectionProjectionLogic;
+class SceneObserver;
+struct ResectionProjectionResult;
+template <class T> class NodeComboBox;
+
+class ResectionProjectionPanel : public QWidget {
+  Q_OBJECT
+public:
+  ResectionProjectionPanel(ResectionProjectionLogic* logic, ModuleContext* context, QWidget* parent = nullptr);
+  ~ResectionProjectionPanel() override;
+
+  /// Writes the last chart (.png or .svg); false (with a message) when there is none.
+  bool saveChart(const QString& path);
+
+private:
+  void run();
+  void showResult(const ResectionProjectionResult& r);
+  void refillCurves();
+  void pickLandmarksOf(NodeComboBox<ModelNode>* model, NodeComboBox<MarkupsNode>* landmarks);
+  void chooseChartFile();
+
+  ResectionProjectionLogic* logic_;
+  ModuleContext* context_;
+  NodeComboBox<ModelNode>* sourceModel_;
+  NodeComboBox<ModelNode>* targetModel_;
+  NodeComboBox<ModelNode>* referenceModel_;
+  NodeComboBox<MarkupsNode>* sourceLandmarks_;
+  NodeComboBox<MarkupsNode>* targetLandmarks_;
+  NodeComboBox<MarkupsNode>* referenceLandmarks_;
+  QCheckBox* useReference_;
+  QListWidget* targetCurves_;
+  QListWidget* sourceCurves_;
+  QLineEdit* subsets_;
+  QDoubleSpinBox* gamma_;
+  QPushButton* run_;
+  QPushButton* cancel_;
+  QTableWidget* table_;
+  QLabel* chart_;
+  QPushButton* saveChart_;
+  QLabel* notes_;
+  std::unique_ptr<SceneObserver> observer_;
+  std::shared_ptr<const ResectionProjectionResult> last_;
+};
+
+} // namespace hepatica

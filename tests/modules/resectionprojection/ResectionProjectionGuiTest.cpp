@@ -1,0 +1,160 @@
+// The Resection Projection module through the main window with the real
+// plugin (xvfb-run): a liver and its rotated copy with landmarks and curves;
+// Run on the task runner -> projected curves on the source (mean < 1 mm),
+// the table filled, the chart drawn; a cancelled run leaves the scene as it was.
+#include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QTest>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+
+#include "ProjectionScene.h"
+#include "TestData.h"
+#include "resection/projection/CurveProjection.h"
+#include "scene/UndoStack.h"
+#include "shell/MainWindow.h"
+#include "shell/TaskRunner.h"
+
+using namespace hepatica;
+
+namespace {
+
+// Only this module's plugin (a folder of its own): the test must not depend
+// on the other plugins of the build folder being up to date.
+QString moduleDir() {
+  static const QString dir = [] {
+    const std::filesystem::path d = test::tempDir("resectionprojection-plugin");
+    const std::filesystem::path plugin =
+        std::filesystem::path(HEPATICA_BINARY_DIR) / "lib/hepatica/modules/libhepatica-module-resectionprojection.so";
+    std::filesystem::copy_file(plugin, d / plugin.filename(), std::filesystem::copy_options::overwrite_existing);
+    return QString::fromStdString(d.string());
+  }();
+  return dir;
+}
+
+template <class T>
+T* inPanel(MainWindow& window, const char* name) {
+  QWidget* panel = window.modulePanel("Resection Projection");
+  return panel ? panel->findChild<T*>(name) : nullptr;
+}
+
+bool selectText(QComboBox* combo, const QString& text) {
+  const int i = combo ? combo->findText(text) : -1;
+  if (i >= 0) combo->setCurrentIndex(i);
+  return i >= 0;
+}
+
+void check(QListWidget* list, const std::vector<MarkupsNode*>& nodes) {
+  for (int i = 0; i < list->count(); ++i)
+    for (auto* n : nodes)
+      if (list->item(i)->data(Qt::UserRole).toString().toStdString() == n->id()) list->item(i)->setCheckState(Qt::Checked);
+}
+
+std::vector<Vec3> pointsOf(const MarkupsNode& n) {
+  std::vector<Vec3> out;
+  for (const auto& p : n.points()) out.push_back(p.position);
+  return out;
+}
+
+} // namespace
+
+TEST(ResectionProjectionGui, ProjectsCurvesFillsTheTableDrawsTheChartAndCancelChangesNothing) {
+  MainWindow window;
+  window.setNonInteractive(true);
+  window.loadModules({moduleDir()});
+  window.resize(1400, 900);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  Scene* scene = window.scene();
+  const test::ProjectionScene s = test::buildProjectionScene(scene, 20); // 4002 vertices
+  window.selectModule("Resection Projection");
+  QCoreApplication::processEvents();
+  ASSERT_TRUE(window.modulePanel("Resection Projection"));
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "sourceModelCombo"), "Source liver"));
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "targetModelCombo"), "Target liver"));
+  // The landmark lists of each liver are picked by their LandmarksOf reference.
+  EXPECT_EQ(inPanel<QComboBox>(window, "sourceLandmarksCombo")->currentText(), "Source liver landmarks");
+  EXPECT_EQ(inPanel<QComboBox>(window, "targetLandmarksCombo")->currentText(), "Target liver landmarks");
+  auto* targetCurves = inPanel<QListWidget>(window, "targetCurvesList");
+  auto* sourceCurves = inPanel<QListWidget>(window, "sourceCurvesList");
+  ASSERT_TRUE(targetCurves && sourceCurves);
+  EXPECT_EQ(targetCurves->count(), 4); // every curve is offered
+  check(targetCurves, s.targetCurves);
+  check(sourceCurves, s.sourceCurves);
+  inPanel<QLineEdit>(window, "subsetsEdit")->setText("all; 1,2,3,5");
+
+  // Cancel right after Run: the scene stays as it was.
+  const size_t nodes = scene->nodeCount(), steps = scene->undoStack().size();
+  auto* run = inPanel<QPushButton>(window, "runButton");
+  run->click();
+  ASSERT_TRUE(window.tasks()->busy());
+  inPanel<QPushButton>(window, "cancelButton")->click();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  EXPECT_EQ(scene->nodeCount(), nodes);
+  EXPECT_EQ(scene->undoStack().size(), steps);
+  EXPECT_EQ(inPanel<QTableWidget>(window, "distanceTable")->rowCount(), 0);
+  EXPECT_TRUE(run->isEnabled());
+
+  // A full run.
+  run->click();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  std::vector<MarkupsNode*> projected;
+  for (auto* n : scene->nodesOfType<MarkupsNode>())
+    if (n->hasAttribute("projection.subset")) projected.push_back(n);
+  ASSERT_EQ(projected.size(), 4u) << inPanel<QLabel>(window, "notesLabel")->text().toStdString();
+  for (auto* n : projected) {
+    const MarkupsNode* own = n->name() == "LHV" ? s.sourceCurves[0] : s.sourceCurves[1];
+    const double mean = curveDistance(pointsOf(*n), pointsOf(*own)).mean;
+    EXPECT_LT(mean, 1.0) << n->name() << " " << n->attribute("projection.subset");
+  }
+  auto* table = inPanel<QTableWidget>(window, "distanceTable");
+  ASSERT_EQ(table->rowCount(), 6); // (LHV, RHV, Average) x 2 subsets
+  EXPECT_EQ(table->item(2, 1)->text(), "Average");
+  EXPECT_EQ(table->item(5, 0)->text(), "1,2,3,5");
+  EXPECT_LT(table->item(2, 4)->text().toDouble(), 1.0);
+  auto* chart = inPanel<QLabel>(window, "chartLabel");
+  ASSERT_FALSE(chart->pixmap().isNull());
+  const QImage image = chart->pixmap().toImage();
+  EXPECT_GT(image.width(), 100);
+  // Non-empty: more than background and axis colours.
+  std::set<QRgb> colours;
+  for (int y = 0; y < image.height(); y += 3)
+    for (int x = 0; x < image.width(); x += 3) colours.insert(image.pixel(x, y));
+  EXPECT_GT(colours.size(), 5u);
+  EXPECT_TRUE(inPanel<QPushButton>(window, "saveChartButton")->isEnabled());
+  // The projected curves are outputs, not offered as inputs again.
+  EXPECT_EQ(targetCurves->count(), 4);
+}
+
+TEST(ResectionProjectionGui, ALiverWithoutLandmarksIsRefusedWithWhatToDo) {
+  MainWindow window;
+  window.setNonInteractive(true);
+  window.loadModules({moduleDir()});
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  Scene* scene = window.scene();
+  const test::ProjectionScene s = test::buildProjectionScene(scene, 8);
+  s.targetLandmarks->clearPoints();
+  window.selectModule("Resection Projection");
+  QCoreApplication::processEvents();
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "sourceModelCombo"), "Source liver"));
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "targetModelCombo"), "Target liver"));
+  check(inPanel<QListWidget>(window, "targetCurvesList"), s.targetCurves);
+  const size_t nodes = scene->nodeCount();
+  inPanel<QPushButton>(window, "runButton")->click();
+  QCoreApplication::processEvents();
+  EXPECT_FALSE(window.tasks()->busy());
+  EXPECT_EQ(scene->nodeCount(), nodes);
+  EXPECT_TRUE(inPanel<QLabel>(window, "notesLabel")->text().contains("Landmarks module")) 
+      << inPanel<QLabel>(window, "notesLabel")->text().toStdString();
+}
