@@ -157,12 +157,13 @@ const char* paramsFile = nullptr;  // --params: an extra variant "best + FILE"
 struct Outcome {
   Mask mask;
   double seconds = 0;
+  double modelGrowth = 0;
 };
 
 Outcome runVariant(const Variant& v, const Phantom& ph) {
   if (!v.regionGrowing) {
     auto r = segmentLiver(*ph.ct, ph.seeds, v.p);
-    return {std::move(r.mask), r.totalSeconds()};
+    return {std::move(r.mask), r.totalSeconds(), r.modelGrowth};
   }
   const auto t0 = std::chrono::steady_clock::now();
   const Volume<float> ct = volumeFromNode(*ph.ct);
@@ -305,9 +306,9 @@ int accuracy(bool quick, const char* only) {
                   (unsigned long long)c.seed, c.noise, c.sliceMM, m.voe, m.rvd, m.asd, m.rmsd, m.msd, m.scores.total,
                   r.seconds);
       if (explainErrors && ph.organs)
-        std::printf("    explain: %s;%s\n",
+        std::printf("    explain: %s;%s; adaptive model growth %.2f\n",
                     organBreakdown(r.mask, ref, static_cast<const uint8_t*>(ph.organs->layer(0)->GetScalarPointer())).c_str(),
-                    sliceRuns(r.mask, ref).c_str());
+                    sliceRuns(r.mask, ref).c_str(), r.modelGrowth);
       std::fflush(stdout);
     }
   }
@@ -367,7 +368,86 @@ std::vector<Vec3> automaticSeeds(const Mask& liver, const ImageGeometry& g) {
   return seeds;
 }
 
-int totalseg(const std::string& dir) {
+const char* pngDir = nullptr;  // --png DIR: overlays of the worst slices (--diagnose, --totalseg)
+
+void writeErrorSlices(const Volume<float>& ct, const Mask& seg, const Mask& ref, const std::string& dir,
+                      const std::string& prefix = "slice", bool printCounts = true);
+
+// TotalSegmentator label names of the structures next to the liver (the rest by number).
+std::string totalSegName(int label) {
+  static const std::map<int, const char*> names = {
+      {0, "background"}, {1, "spleen"}, {2, "kidney_right"}, {3, "kidney_left"}, {4, "gallbladder"},
+      {5, "liver"}, {6, "stomach"}, {7, "pancreas"}, {8, "adrenal_right"}, {9, "adrenal_left"},
+      {18, "small_bowel"}, {19, "duodenum"}, {20, "colon"}, {52, "aorta"}, {63, "ivc"},
+      {64, "portal_splenic_vein"}, {86, "autochthon_left"}, {87, "autochthon_right"}};
+  auto it = names.find(label);
+  return it != names.end() ? it->second : "label" + std::to_string(label);
+}
+
+// False positives of `seg` by the reference's multi-label map (which organ the
+// leak went into), largest first.
+std::string labelBreakdown(const Mask& seg, const Mask& ref, const Volume<float>& labels) {
+  std::map<int, size_t> fp;
+  size_t nfp = 0, nfn = 0;
+  for (size_t i = 0; i < ref.size(); ++i) {
+    if (seg.data[i] && !ref.data[i]) ++fp[int(labels.data[i])], ++nfp;
+    if (!seg.data[i] && ref.data[i]) ++nfn;
+  }
+  std::vector<std::pair<size_t, int>> v;
+  for (const auto& [k, n] : fp) v.push_back({n, k});
+  std::sort(v.rbegin(), v.rend());
+  std::string s = "FP " + std::to_string(nfp) + ":";
+  for (size_t k = 0; k < v.size() && k < 8; ++k) s += " " + totalSegName(v[k].second) + " " + std::to_string(v[k].first);
+  return s + "; FN " + std::to_string(nfn);
+}
+
+// `labels` resampled (nearest voxel by LPS position) onto the grid of `ct`; 0 outside.
+Volume<float> labelsOnGrid(const VolumeNode& labels, const VolumeNode& ct) {
+  const Volume<float> src = volumeFromNode(labels);
+  const Volume<float> grid = volumeFromNode(ct);
+  Volume<float> out(grid.nx, grid.ny, grid.nz, grid.spacing, 0.f);
+  const ImageGeometry& gs = labels.geometry();
+  const ImageGeometry& gc = ct.geometry();
+  for (int z = 0; z < out.nz; ++z)
+    for (int y = 0; y < out.ny; ++y)
+      for (int x = 0; x < out.nx; ++x) {
+        const Vec3 ijk = gs.physicalToIndex(gc.indexToPhysical({double(x), double(y), double(z)}));
+        const int i = int(std::lround(ijk[0])), j = int(std::lround(ijk[1])), k = int(std::lround(ijk[2]));
+        if (src.contains(i, j, k)) out.at(x, y, z) = src.at(i, j, k);
+      }
+  return out;
+}
+
+// What the seed model sees on a real CT: percentiles of the window mean and
+// deviation over the reference liver, and every seed's Gaussian.
+void printLiverStatistics(const Volume<float>& ct, const Mask& ref, const std::vector<Vec3>& seedsLPS,
+                          const ImageGeometry& g) {
+  const SeedModelParameters sp = LiverSegmentationParameters::best().seedModel;
+  const LocalStatistics st = localStatistics(ct, sp.window, 2);
+  std::vector<float> mu, sd, raw;
+  for (size_t i = 0; i < ref.size(); ++i)
+    if (ref.data[i]) mu.push_back(st.mean.data[i]), sd.push_back(st.stddev.data[i]), raw.push_back(ct.data[i]);
+  auto pct = [](std::vector<float> v, double q) {
+    if (v.empty()) return 0.f;
+    auto it = v.begin() + std::ptrdiff_t(q * double(v.size() - 1));
+    std::nth_element(v.begin(), it, v.end());
+    return *it;
+  };
+  for (const auto* v : {&raw, &mu, &sd})
+    std::printf("    liver %s: p5 %.1f p25 %.1f p50 %.1f p75 %.1f p95 %.1f\n",
+                v == &raw ? "HU" : v == &mu ? "window mean" : "window sd", pct(*v, 0.05), pct(*v, 0.25), pct(*v, 0.5),
+                pct(*v, 0.75), pct(*v, 0.95));
+  for (const auto& s : seedsLPS) {
+    const Vec3 ijk = g.physicalToIndex(s);
+    const std::array<int, 3> v{int(std::lround(ijk[0])), int(std::lround(ijk[1])), int(std::lround(ijk[2]))};
+    const SeedGaussian m = fitSeedGaussian(st, v, sp);
+    std::printf("    seed (%d %d %d): mean mu %.1f sd %.1f, std of mu %.2f, of sd %.2f, corr %.2f\n", v[0], v[1], v[2],
+                m.mean[0], m.mean[1], std::sqrt(m.covariance[0]), std::sqrt(m.covariance[3]),
+                m.covariance[1] / std::sqrt(m.covariance[0] * m.covariance[3]));
+  }
+}
+
+int totalseg(const std::string& dir, const char* only) {
   struct Pair {
     std::string ct, seg;
   };
@@ -378,19 +458,18 @@ int totalseg(const std::string& dir) {
   for (const auto& pr : pairs) {
     try {
       auto ct = io::readVolume(dir + "/" + pr.ct);
-      io::SegmentationReadOptions o;
-      o.labelValue = 5;
-      auto seg = io::readSegmentation(dir + "/" + pr.seg, o);
-      const auto& sp = ct->geometry().spacing;
-      Mask ref = referenceMask(*seg, {sp[0], sp[1], sp[2]});
-      if (ref.nx != ct->imageData()->GetDimensions()[0] || ref.nz != ct->imageData()->GetDimensions()[2]) {
-        std::printf("| %s | %s | grids differ | | | | | | | |\n", pr.ct.c_str(), pr.seg.c_str());
-        continue;
-      }
+      // The label map by physical position: the DICOM series and its NIfTI
+      // map store y in opposite orders (same extent), so indices differ.
+      const Volume<float> labels = labelsOnGrid(*io::readVolume(dir + "/" + pr.seg), *ct);
+      Mask ref(labels.nx, labels.ny, labels.nz, labels.spacing, 0);
+      for (size_t i = 0; i < ref.size(); ++i) ref.data[i] = labels.data[i] == 5.f;
       auto seeds = automaticSeeds(ref, ct->geometry());
-      for (auto& v : variants(nullptr)) {
-        if (v.name.find("without") != std::string::npos || v.name.find("F = 1") != std::string::npos ||
-            v.regionGrowing)
+      if (explainErrors) printLiverStatistics(volumeFromNode(*ct), ref, seeds, ct->geometry());
+      int variantIndex = -1;
+      for (auto& v : variants(only)) {
+        ++variantIndex;
+        if (!only && (v.name.find("without") != std::string::npos || v.name.find("F = 1") != std::string::npos ||
+                      v.regionGrowing))
           continue;
         v.p.computeSurface = false;
         try {
@@ -399,6 +478,16 @@ int totalseg(const std::string& dir) {
           std::printf("| %s | %s | %s | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f | %.2f |\n", pr.ct.c_str(),
                       pr.seg.c_str(), v.name.c_str(), m.voe, m.rvd, m.asd, m.rmsd, m.msd, m.scores.total,
                       r.totalSeconds());
+          if (explainErrors && labels.sameGrid(r.mask)) {
+            std::printf("    explain: %s\n", labelBreakdown(r.mask, ref, labels).c_str());
+            if (v.p.adaptiveModel.enabled) std::printf("    adaptive model: region growth %.2f\n", r.modelGrowth);
+            for (const auto& m : r.models)
+              std::printf("    model: mu %.1f +- %.1f, sigma %.1f +- %.1f\n", m.mean[0], std::sqrt(m.covariance[0]),
+                          m.mean[1], std::sqrt(m.covariance[3]));
+          }
+          if (pngDir)
+            writeErrorSlices(volumeFromNode(*ct), r.mask, ref, pngDir,
+                             pr.ct.substr(0, pr.ct.find('.')) + "_v" + std::to_string(variantIndex) + "_", false);
         } catch (const std::exception& e) {
           std::printf("| %s | %s | %s | error: %s |\n", pr.ct.c_str(), pr.seg.c_str(), v.name.c_str(), e.what());
         }
@@ -413,8 +502,8 @@ int totalseg(const std::string& dir) {
 
 // Per-slice error counts and PNGs (grey CT, red = false positive, blue =
 // false negative, green = reference border) of the worst slices.
-void writeErrorSlices(const Volume<float>& ct, const Mask& seg, const Mask& ref, const uint8_t* organ,
-                      const std::string& dir) {
+void writeErrorSlices(const Volume<float>& ct, const Mask& seg, const Mask& ref, const std::string& dir,
+                      const std::string& prefix, bool printCounts) {
   std::vector<std::pair<size_t, int>> err;
   for (int z = 0; z < ct.nz; ++z) {
     size_t fp = 0, fn = 0;
@@ -422,14 +511,15 @@ void writeErrorSlices(const Volume<float>& ct, const Mask& seg, const Mask& ref,
       fp += seg.data[i] && !ref.data[i];
       fn += !seg.data[i] && ref.data[i];
     }
-    if (fp + fn > 0) std::printf("z %d fp %zu fn %zu\n", z, fp, fn);
+    if (printCounts && fp + fn > 0) std::printf("z %d fp %zu fn %zu\n", z, fp, fn);
     err.push_back({fp + fn, z});
   }
   std::sort(err.rbegin(), err.rend());
   for (int k = 0; k < 6 && k < int(err.size()); ++k) {
     const int z = err[size_t(k)].second;
+    const int up = std::max(1, 384 / std::max(ct.nx, ct.ny));  // small (3 mm) CTs are drawn larger
     auto img = vtkSmartPointer<vtkImageData>::New();
-    img->SetDimensions(ct.nx, ct.ny, 1);
+    img->SetDimensions(ct.nx * up, ct.ny * up, 1);
     img->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
     auto* px = static_cast<uint8_t*>(img->GetScalarPointer());
     for (int y = 0; y < ct.ny; ++y)
@@ -441,11 +531,13 @@ void writeErrorSlices(const Volume<float>& ct, const Mask& seg, const Mask& ref,
         if (!seg.data[i] && ref.data[i]) c[0] = 0, c[1] = 0, c[2] = 255;
         if (seg.data[i] && ref.data[i]) c[0] = g / 2, c[1] = uint8_t(std::min(255, g / 2 + 60)), c[2] = g / 2;
         // PNG rows run top-down; flip so anterior (small y) is at the top.
-        std::copy(c, c + 3, px + 3 * (size_t(ct.ny - 1 - y) * ct.nx + x));
+        for (int v = 0; v < up; ++v)
+          for (int u = 0; u < up; ++u)
+            std::copy(c, c + 3, px + 3 * ((size_t(ct.ny - 1 - y) * up + v) * ct.nx * up + size_t(x) * up + u));
       }
     auto w = vtkSmartPointer<vtkPNGWriter>::New();
     w->SetInputData(img);
-    w->SetFileName((dir + "/slice" + std::to_string(z) + ".png").c_str());
+    w->SetFileName((dir + "/" + prefix + std::to_string(z) + ".png").c_str());
     w->Write();
   }
 }
@@ -487,6 +579,10 @@ int diagnose(int argc, char** argv, int at) {
   const auto m = evaluate(r.mask, ref);
   std::printf("VOE %.2f RVD %.2f ASD %.2f RMSD %.2f MSD %.1f score %.1f time %.2f s delta %.1f\n", m.voe, m.rvd, m.asd,
               m.rmsd, m.msd, m.scores.total, r.totalSeconds(), r.noiseSigma);
+  if (p.adaptiveModel.enabled) std::printf("adaptive model: region growth %.2f\n", r.modelGrowth);
+  for (const auto& g : r.models)
+    std::printf("model: mu %.1f +- %.1f, sigma %.1f +- %.1f\n", g.mean[0], std::sqrt(g.covariance[0]), g.mean[1],
+                std::sqrt(g.covariance[3]));
   std::map<int, size_t> fp, fn;
   size_t nfp = 0, nfn = 0;
   for (size_t i = 0; i < ref.size(); ++i) {
@@ -501,7 +597,7 @@ int diagnose(int argc, char** argv, int at) {
   for (const auto& t : r.timings) std::printf("  %s %.2f s\n", t.stage.c_str(), t.seconds);
   const Volume<float> ct = volumeFromNode(*ph.ct);
   for (int i = 1; i + 1 < argc; ++i)
-    if (!std::strcmp(argv[i], "--png")) writeErrorSlices(ct, r.mask, ref, organ, argv[i + 1]);
+    if (!std::strcmp(argv[i], "--png")) writeErrorSlices(ct, r.mask, ref, argv[i + 1]);
   return 0;
 }
 
@@ -515,10 +611,11 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--explain")) explainErrors = true;
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[i + 1];
     if (!std::strcmp(argv[i], "--params") && i + 1 < argc) paramsFile = argv[i + 1];
+    if (!std::strcmp(argv[i], "--png") && i + 1 < argc) pngDir = argv[i + 1];
   }
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--accuracy")) return accuracy(quick, only);
-    if (!std::strcmp(argv[i], "--totalseg") && i + 1 < argc) return totalseg(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--totalseg") && i + 1 < argc) return totalseg(argv[i + 1], only);
     if (!std::strcmp(argv[i], "--diagnose") && i + 3 < argc) return diagnose(argc, argv, i);
   }
   benchmark::Initialize(&argc, argv);

@@ -92,7 +92,7 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
   const auto& g = p.graphCut;
   const auto& q = p.postProcessing;
   j = nlohmann::json{
-      {"seedModel", {{"window", s.window}, {"covarianceFloor", s.covarianceFloor}, {"covarianceScale", s.covarianceScale}}},
+      {"seedModel", {{"window", s.window}, {"windowMM", s.windowMM}, {"covarianceFloor", s.covarianceFloor}, {"covarianceScale", s.covarianceScale}}},
       {"mrl", {{"iterations", p.mrl.iterations}}},
       {"anisotropy",
        {{"window", a.window}, {"kernelRadius", a.kernelRadius}, {"lambda", a.lambda},
@@ -125,7 +125,13 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"twoSided", p.refinement.twoSided}, {"localRadiusMM", p.refinement.localRadiusMM}}},
       {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}, {"stride", p.voiStride}}},
       {"seedCheck", {{"minHU", p.minSeedHU}, {"maxHU", p.maxSeedHU}}},
+      {"adaptiveModel",
+       {{"enabled", p.adaptiveModel.enabled}, {"iterations", p.adaptiveModel.iterations},
+        {"threshold", p.adaptiveModel.threshold}, {"spreadScale", p.adaptiveModel.spreadScale},
+        {"textureFromSeeds", p.adaptiveModel.textureFromSeeds}, {"minGrowth", p.adaptiveModel.minGrowth}}},
       {"compensateWindow", p.compensateWindow},
+      {"windowCompensation",
+       {{"gateSigmas", p.windowCompensation.gateSigmas}, {"gateWindow", p.windowCompensation.gateWindow}}},
       {"threads", p.threads},
       {"keepIntermediateMaps", p.keepIntermediateMaps},
       {"computeSurface", p.computeSurface},
@@ -148,6 +154,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
   if (!j.is_object()) throw std::invalid_argument("segmentation parameters must be a JSON object");
   readSection(j, "seedModel", [&](Reader& r) {
     r("window", p.seedModel.window);
+    r("windowMM", p.seedModel.windowMM);
     r("covarianceFloor", p.seedModel.covarianceFloor);
     r("covarianceScale", p.seedModel.covarianceScale);
   });
@@ -218,6 +225,18 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("twoSided", q.twoSided);
     r("localRadiusMM", q.localRadiusMM);
   });
+  readSection(j, "adaptiveModel", [&](Reader& r) {
+    r("enabled", p.adaptiveModel.enabled);
+    r("iterations", p.adaptiveModel.iterations);
+    r("threshold", p.adaptiveModel.threshold);
+    r("spreadScale", p.adaptiveModel.spreadScale);
+    r("textureFromSeeds", p.adaptiveModel.textureFromSeeds);
+    r("minGrowth", p.adaptiveModel.minGrowth);
+  });
+  readSection(j, "windowCompensation", [&](Reader& r) {
+    r("gateSigmas", p.windowCompensation.gateSigmas);
+    r("gateWindow", p.windowCompensation.gateWindow);
+  });
   readSection(j, "voi", [&](Reader& r) {
     r("threshold", p.voiThreshold);
     r("marginMM", p.voiMarginMM);
@@ -233,7 +252,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("passBand", p.surface.passBand);
     r("targetVertices", p.surface.targetVertices);
   });
-  Reader top{j, "", {"seedModel", "mrl", "anisotropy", "graphCut", "separation", "postProcessing", "refinement", "voi", "seedCheck", "surface"}};
+  Reader top{j, "", {"seedModel", "mrl", "anisotropy", "graphCut", "separation", "postProcessing", "refinement", "windowCompensation", "adaptiveModel", "voi", "seedCheck", "surface"}};
   top("compensateWindow", p.compensateWindow);
   top("threads", p.threads);
   top("keepIntermediateMaps", p.keepIntermediateMaps);
@@ -397,31 +416,69 @@ namespace {
 // The seed probability on the volume of interest, and the VOI: either from
 // the full-resolution map (voiStride 1, the first version) or from a strided
 // map, then at full resolution only inside the VOI.
+// The seeds' models, and the grown global model when enabled (on its own
+// stride-2 statistics when the VOI map is not strided).
+std::vector<SeedGaussian> liverModels(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
+                                      const LiverSegmentationParameters& p, int threads, LocalStatistics* coarse,
+                                      double& growth) {
+  auto models = fitSeedModels(ct, seeds, p.seedModel);
+  if (!p.adaptiveModel.enabled) return models;
+  const int stride = std::max(2, p.voiStride);
+  LocalStatistics st = localStatisticsStrided(ct, p.seedModel.window, stride, threads);
+  std::vector<std::array<int, 3>> cs;
+  for (const auto& s : seeds) cs.push_back({s[0] / stride, s[1] / stride, s[2] / stride});
+  AdaptiveModelInfo info;
+  const SeedGaussian global = growGlobalModel(st, cs, models, p.adaptiveModel, p.seedModel.covarianceFloor, &info);
+  growth = double(info.regionSamples) / double(std::max<size_t>(1, info.seedRegionSamples));
+  if (growth >= p.adaptiveModel.minGrowth) models.push_back(global);
+  if (coarse && stride == p.voiStride) *coarse = std::move(st);
+  return models;
+}
+
+Volume<float> probabilityOf(const LocalStatistics& st, const std::vector<SeedGaussian>& models) {
+  Volume<float> out(st.mean.nx, st.mean.ny, st.mean.nz, st.mean.spacing, 0.f);
+  for (size_t i = 0; i < out.size(); ++i) {
+    double best = 0;
+    for (const auto& m : models) best = std::max(best, m.normalisedDensity(st.mean.data[i], st.stddev.data[i]));
+    out.data[i] = float(best);
+  }
+  return out;
+}
+
+// The seed probability on the volume of interest, and the VOI: either from
+// the full-resolution map (voiStride 1, the first version) or from a strided
+// map, then at full resolution only inside it.
 Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
-                               const LiverSegmentationParameters& p, int threads, Box& voi, StageTimer& timer) {
+                               const LiverSegmentationParameters& p, int threads, Box& voi, StageTimer& timer,
+                               std::vector<SeedGaussian>& models, double& growth) {
+  const int window = p.seedModel.window;
   if (p.voiStride <= 1) {
     timer.begin("seed probability", 0.02);
-    Volume<float> prob = seedProbability(ct, seeds, p.seedModel, threads);
+    models = liverModels(ct, seeds, p, threads, nullptr, growth);
+    Volume<float> prob = seedProbability(ct, models, window, threads);
     timer.begin("volume of interest", 0.15);
     voi = volumeOfInterest(prob, seeds, p.voiThreshold, p.voiMarginMM);
     return crop(prob, voi);
   }
   timer.begin("volume of interest", 0.02);
-  const Volume<float> coarse = seedProbabilityStrided(ct, seeds, p.seedModel, p.voiStride, threads);
+  LocalStatistics st;
+  models = liverModels(ct, seeds, p, threads, &st, growth);
+  const Volume<float> coarse = st.mean.size() ? probabilityOf(st, models)
+                                              : seedProbabilityStrided(ct, models, window, p.voiStride, threads);
   voi = volumeOfInterestStrided(coarse, p.voiStride, {ct.nx, ct.ny, ct.nz}, ct.spacing, seeds, p.voiThreshold,
                                 p.voiMarginMM);
   timer.begin("seed probability", 0.1);
-  // On the cropped CT: the seed patches lie >= voiMarginMM inside the VOI,
-  // so the models are those of the full CT.
-  std::vector<std::array<int, 3>> local;
-  for (const auto& s : seeds) local.push_back({s[0] - voi.lo[0], s[1] - voi.lo[1], s[2] - voi.lo[2]});
-  return seedProbability(crop(ct, voi), local, p.seedModel, threads);
+  return seedProbability(crop(ct, voi), models, window, threads);
 }
 } // namespace
 
 LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometry& geometry,
-                                     const std::vector<Vec3>& seedsLPS, const LiverSegmentationParameters& p,
+                                     const std::vector<Vec3>& seedsLPS, const LiverSegmentationParameters& params,
                                      Progress& progress) {
+  // Every stage below sees the window in voxels for this CT's spacing.
+  LiverSegmentationParameters p = params;
+  p.seedModel.window = windowVoxels(params.seedModel, std::min(ct.spacing[0], ct.spacing[1]));
+  p.seedModel.windowMM = 0;
   LiverSegmentationResult r;
   StageTimer timer(r, progress);
   const int threads = resolveThreads(p.threads);
@@ -429,13 +486,15 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
   checkIsCT(ct);
   const auto seeds = seedVoxels(ct, geometry, seedsLPS, p);
 
-  Volume<float> probVoi = probabilityOnVoi(ct, seeds, p, threads, r.voi, timer);
+  Volume<float> probVoi = probabilityOnVoi(ct, seeds, p, threads, r.voi, timer, r.models, r.modelGrowth);
   const Box& voi = r.voi;
   Volume<float> ctVoi = crop(ct, voi);
   std::vector<std::array<int, 3>> seedsVoi;
   for (const auto& s : seeds) seedsVoi.push_back({s[0] - voi.lo[0], s[1] - voi.lo[1], s[2] - voi.lo[2]});
 
-  if (p.compensateWindow) dilateInPlane(probVoi, p.seedModel.window / 2, threads);
+  if (p.compensateWindow)
+    compensateWindow(probVoi, ctVoi, seedsVoi, p.seedModel.window / 2, p.seedModel.window, p.windowCompensation,
+                     threads);
 
   timer.begin("relaxation labeling", 0.2);
   Progress mrlProgress = progress.sub(0.2, 0.35);

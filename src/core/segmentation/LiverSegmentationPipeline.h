@@ -12,6 +12,7 @@
 
 #include "mesh/LabelSurface.h"
 #include "scene/ImageGeometry.h"
+#include "segmentation/AdaptiveSeedModel.h"
 #include "segmentation/AnatomicalPostProcessing.h"
 #include "segmentation/BoundaryRefinement.h"
 #include "segmentation/LiverGraphCut.h"
@@ -19,6 +20,7 @@
 #include "segmentation/MultiSliceRelaxationLabeling.h"
 #include "segmentation/SeedProbabilityModel.h"
 #include "segmentation/TouchingOrganSeparation.h"
+#include "segmentation/WindowCompensation.h"
 #include "segmentation/Volume.h"
 #include "util/Progress.h"
 
@@ -30,9 +32,13 @@ class VolumeNode;
 
 struct LiverSegmentationParameters {
   SeedModelParameters seedModel;
+  /// A global model grown from the seeds joins theirs (fourth round; not in the paper).
+  AdaptiveModelParameters adaptiveModel;
   /// Grey-dilate the seed probability in-plane by window/2 before the MRL
   /// (compensates the window's erosion at the liver border; not in the paper).
   bool compensateWindow = true;
+  /// The intensity gate of that dilation (fourth round; gateSigmas 0 = plain dilation).
+  WindowCompensationParameters windowCompensation;
   MRLParameters mrl;
   AnisotropyParameters anisotropy;
   GraphCutParameters graphCut;
@@ -86,6 +92,10 @@ struct LiverSegmentationResult {
   Mask graphCut;
   vtkSmartPointer<vtkPolyData> surface; ///< LPS mm, when computeSurface
   std::vector<StageTiming> timings;
+  /// The intensity models of P*: one per seed, then the grown global model (adaptiveModel).
+  std::vector<SeedGaussian> models;
+  /// The adaptive model's region over the seeds' own (0 = adaptiveModel off).
+  double modelGrowth = 0;
   double noiseSigma = 0;         ///< delta used by the graph cut (HU)
   size_t graphNodes = 0;
   double totalSeconds() const;

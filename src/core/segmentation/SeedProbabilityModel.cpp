@@ -40,6 +40,13 @@ struct Integral {
 };
 } // namespace
 
+int windowVoxels(const SeedModelParameters& p, double spacing) {
+  if (!(p.windowMM > 0)) return p.window;
+  if (!(spacing > 0)) throw std::invalid_argument("seed model: the in-plane spacing must be > 0");
+  const int half = int(std::lround((p.windowMM / spacing - 1.0) / 2.0));
+  return 2 * std::max(1, half) + 1;
+}
+
 void localStatisticsSlice(const float* in, int nx, int ny, int window, float* mean, float* stddev) {
   if (window < 1 || window % 2 == 0) throw std::invalid_argument("local statistics window must be odd and >= 1");
   const int r = window / 2;
@@ -119,8 +126,15 @@ LocalStatistics seedPatchStatistics(const Volume<float>& ct, const std::array<in
   return s;
 }
 
-std::vector<SeedGaussian> seedModels(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
-                                     const SeedModelParameters& params) {
+float maxDensity(const std::vector<SeedGaussian>& models, double mu, double sigma) {
+  double best = 0;
+  for (const auto& m : models) best = std::max(best, m.normalisedDensity(mu, sigma));
+  return float(best);
+}
+} // namespace
+
+std::vector<SeedGaussian> fitSeedModels(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
+                                        const SeedModelParameters& params) {
   if (seeds.empty()) throw std::invalid_argument("no seeds");
   std::vector<SeedGaussian> models;
   for (const auto& s : seeds) {
@@ -131,16 +145,41 @@ std::vector<SeedGaussian> seedModels(const Volume<float>& ct, const std::vector<
   return models;
 }
 
-float maxDensity(const std::vector<SeedGaussian>& models, double mu, double sigma) {
-  double best = 0;
-  for (const auto& m : models) best = std::max(best, m.normalisedDensity(mu, sigma));
-  return float(best);
-}
-} // namespace
-
 Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
                                      const SeedModelParameters& params, int stride, int threads) {
-  const auto models = seedModels(ct, seeds, params);
+  return seedProbabilityStrided(ct, fitSeedModels(ct, seeds, params), params.window, stride, threads);
+}
+
+LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int stride, int threads) {
+  stride = std::max(1, stride);
+  const int cx = (ct.nx + stride - 1) / stride, cy = (ct.ny + stride - 1) / stride, cz = (ct.nz + stride - 1) / stride;
+  const std::array<double, 3> sp{ct.spacing[0] * stride, ct.spacing[1] * stride, ct.spacing[2] * stride};
+  LocalStatistics out{Volume<float>(cx, cy, cz, sp, 0.f), Volume<float>(cx, cy, cz, sp, 0.f)};
+  parallelFor(0, cz, threads, [&](int k) {
+    const float* in = ct.slice(k * stride);
+    const double offset = in[0];
+    Integral I;
+    I.build(in, ct.nx, ct.ny, offset);
+    const int r = window / 2;
+    for (int j = 0; j < cy; ++j) {
+      const int y = j * stride, y0 = std::max(0, y - r), y1 = std::min(ct.ny, y + r + 1);
+      for (int i = 0; i < cx; ++i) {
+        const int x = i * stride, x0 = std::max(0, x - r), x1 = std::min(ct.nx, x + r + 1);
+        const double n = double(x1 - x0) * (y1 - y0);
+        const double m = I.box(I.s, x0, y0, x1, y1) / n;
+        const double var = std::max(0.0, I.box(I.s2, x0, y0, x1, y1) / n - m * m);
+        out.mean.at(i, j, k) = float(m + offset);
+        out.stddev.at(i, j, k) = float(std::sqrt(var));
+      }
+    }
+  });
+  return out;
+}
+
+Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<SeedGaussian>& models, int window,
+                                     int stride, int threads) {
+  if (models.empty()) throw std::invalid_argument("no seeds");
+  const SeedModelParameters params{window};
   stride = std::max(1, stride);
   const int cx = (ct.nx + stride - 1) / stride, cy = (ct.ny + stride - 1) / stride, cz = (ct.nz + stride - 1) / stride;
   Volume<float> out(cx, cy, cz, {ct.spacing[0] * stride, ct.spacing[1] * stride, ct.spacing[2] * stride}, 0.f);
@@ -169,7 +208,13 @@ Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<
 
 Volume<float> seedProbability(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
                               const SeedModelParameters& params, int threads, const Box* box) {
-  const auto models = seedModels(ct, seeds, params);
+  return seedProbability(ct, fitSeedModels(ct, seeds, params), params.window, threads, box);
+}
+
+Volume<float> seedProbability(const Volume<float>& ct, const std::vector<SeedGaussian>& models, int window,
+                              int threads, const Box* box) {
+  if (models.empty()) throw std::invalid_argument("no seeds");
+  const SeedModelParameters params{window};
   const Box b = box ? *box : Box::whole(ct);
   Volume<float> out(ct.nx, ct.ny, ct.nz, ct.spacing, 0.f);
   parallelFor(b.lo[2], b.hi[2], threads, [&](int z) {

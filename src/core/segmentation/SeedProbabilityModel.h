@@ -14,6 +14,10 @@ namespace hepatica {
 
 struct SeedModelParameters {
   int window = 9; ///< N, odd: the window of the local statistics and the seed patch
+  /// > 0: N is instead the odd voxel count nearest to windowMM / in-plane
+  /// spacing (at least 3), so the window covers the same tissue on a 3 mm CT
+  /// as on a 0.75 mm one (fourth round; 0 = N voxels whatever the spacing, the paper).
+  double windowMM = 0;
   /// Added to both variances of every seed's covariance, in HU^2 (units of
   /// [mu, sigma]). It keeps a flat (noise-free) patch from giving a singular
   /// covariance and widens over-confident models; 1 HU^2 is negligible
@@ -23,6 +27,9 @@ struct SeedModelParameters {
   /// tolerate the smooth parenchyma inhomogeneity the seeds did not sample.
   double covarianceScale = 1.0;
 };
+
+/// N for an in-plane spacing (mm): `window`, or the rule of windowMM.
+int windowVoxels(const SeedModelParameters& p, double inPlaneSpacingMM);
 
 /// Mean and (population) standard deviation over an in-plane window.
 struct LocalStatistics {
@@ -67,6 +74,21 @@ Volume<float> seedProbability(const Volume<float>& ct, const std::vector<std::ar
 /// there, at ~1/stride^2 the cost. Used to find the volume of interest.
 Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
                                      const SeedModelParameters& params, int stride, int threads = 2);
+
+/// The models of all seeds (each from its own N x N patch, on its slice).
+std::vector<SeedGaussian> fitSeedModels(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
+                                        const SeedModelParameters& params);
+
+/// P* = max over `models` of exp(-d^2/2) with the N x N (`window`) statistics;
+/// the seed overload above = this with fitSeedModels.
+Volume<float> seedProbability(const Volume<float>& ct, const std::vector<SeedGaussian>& models, int window,
+                              int threads = 2, const Box* box = nullptr);
+Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<SeedGaussian>& models, int window,
+                                     int stride, int threads = 2);
+
+/// The full-resolution window statistics sampled every `stride` voxels
+/// along x, y and z (the samples of seedProbabilityStrided).
+LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int stride, int threads = 2);
 
 /// In-plane grey dilation (max over a (2r+1) x (2r+1) square), in place.
 /// With r = N/2 it undoes the erosion the N x N window causes: a voxel whose

@@ -9,4 +9,6 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/BoundaryRefinement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/RegionGrowingBaseline.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LiverSegmentationPipeline.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/SeedCheck.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/SeedCheck.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/WindowCompensation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/AdaptiveSeedModel.cpp)

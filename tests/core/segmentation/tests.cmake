@@ -9,4 +9,6 @@ hepatica_add_gtest(test_segmentation SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/PhantomAccuracyTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SegmentationImprovementsTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/TouchingOrganSeparationTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/WindowCompensationTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/AdaptiveSeedModelTest.cpp
   LIBS hepatica_core ${OpenCV_LIBS})

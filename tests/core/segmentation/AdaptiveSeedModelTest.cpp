@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include "SegTestUtil.h"
+#include "segmentation/AdaptiveSeedModel.h"
+
+using namespace hepatica;
+using namespace segtest;
+
+namespace {
+// A "liver" slab whose level rises smoothly from 70 HU (x = 10) to 100 HU
+// (x = 110), as on a contrast CT, next to a 160 HU organ (y >= 40) and fat.
+Volume<float> gradientLiver() {
+  Volume<float> v(130, 60, 8, {1, 1, 1}, -100.f);
+  for (int z = 0; z < v.nz; ++z)
+    for (int y = 5; y < 55; ++y)
+      for (int x = 5; x < 120; ++x) v.at(x, y, z) = y >= 40 ? 160.f : float(70.0 + 30.0 * std::clamp((x - 10) / 100.0, 0.0, 1.0));
+  addNoise(v, 8.0, 3);
+  return v;
+}
+} // namespace
+
+TEST(AdaptiveSeedModel, GrowsAlongTheLiverAndStopsAtAnotherTissue) {
+  const Volume<float> ct = gradientLiver();
+  const std::array<int, 3> seed{16, 22, 4};
+  SeedModelParameters sp;
+  sp.covarianceScale = 4;
+  const auto models = fitSeedModels(ct, {seed}, sp);
+  const LocalStatistics coarse = localStatisticsStrided(ct, sp.window, 2, 2);
+  AdaptiveModelParameters ap;
+  ap.enabled = true;
+  AdaptiveModelInfo info;
+  const SeedGaussian g = growGlobalModel(coarse, {{seed[0] / 2, seed[1] / 2, seed[2] / 2}}, models, ap,
+                                         sp.covarianceFloor, &info);
+  const LocalStatistics full = localStatistics(ct, sp.window, 2);
+  auto at = [&](const SeedGaussian& m, int x, int y) { return m.normalisedDensity(full.mean.at(x, y, 4), full.stddev.at(x, y, 4)); };
+  // The seed's own model misses the far (100 HU) end; the grown one covers it.
+  EXPECT_LT(at(models[0], 100, 22), 0.05);
+  EXPECT_GT(at(g, 100, 22), 0.5);
+  EXPECT_GT(at(g, 16, 22), 0.5);
+  // It does not reach the 160 HU organ (well below the region threshold 0.1) or the fat.
+  EXPECT_LT(at(g, 60, 48), 0.02);
+  EXPECT_LT(at(g, 60, 2), 1e-3);
+  EXPECT_GE(info.refits, 2);
+  EXPECT_LE(info.refits, ap.iterations);
+  // The seeds' own model finds a fraction of the slab: the growth the pipeline's minGrowth tests.
+  EXPECT_GT(double(info.regionSamples), 2.0 * double(info.seedRegionSamples));
+}
+
+TEST(AdaptiveSeedModel, OnAHomogeneousLiverItIsTheLiversOwnSpread) {
+  Volume<float> ct = twoRegion(80, 60, 6, 100.f, -100.f, [](int x, int y, int) { return x > 5 && x < 75 && y > 5 && y < 55; });
+  addNoise(ct, 10.0, 5);
+  const std::array<int, 3> seed{40, 30, 3};
+  SeedModelParameters sp;
+  const auto models = fitSeedModels(ct, {seed}, sp);
+  const LocalStatistics coarse = localStatisticsStrided(ct, sp.window, 2, 2);
+  AdaptiveModelInfo info;
+  const SeedGaussian g =
+      growGlobalModel(coarse, {{20, 15, 1}}, models, AdaptiveModelParameters{}, sp.covarianceFloor, &info);
+  // Nothing to add where the seed already covers the liver.
+  EXPECT_LT(double(info.regionSamples), 1.1 * double(info.seedRegionSamples));
+  EXPECT_NEAR(g.mean[0], 100.0, 2.0);
+  EXPECT_NEAR(g.mean[1], 10.0, 1.5);
+  EXPECT_LT(std::sqrt(g.covariance[0]), 6.0);  // 10 HU noise: the 9x9 means spread ~1.1 HU (x 2 x 1.48 MAD)
+  EXPECT_THROW(growGlobalModel(coarse, {}, models, AdaptiveModelParameters{}, 1.0), std::invalid_argument);
+}
