@@ -4,6 +4,7 @@
 // dragged; dragging a control point over a surface in the 3D view.
 #include <cmath>
 
+#include <QTemporaryDir>
 #include <QTest>
 #include <gtest/gtest.h>
 #include <vtkActor.h>
@@ -13,6 +14,7 @@
 #include <vtkSphereSource.h>
 
 #include "ViewTestUtils.h"
+#include "io/SceneBundle.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/TransformNode.h"
@@ -125,6 +127,26 @@ TEST(TwoThreeDViews, LayoutsShowTwoRenderWindowsWithTheirOwnCamerasAndPerViewVis
   QApplication::processEvents();
   EXPECT_TRUE(left->isVisible() && right->isVisible());
   for (SliceView* v : layout.sliceViews()) EXPECT_FALSE(v->isVisible());
+  {
+    // Scene state: a saved scene opens in the two-view layout with its per-view visibility.
+    QTemporaryDir dir;
+    const std::string path = dir.filePath("dual.hepatica").toStdString();
+    io::saveScene(*scene, path);
+    vtkNew<Scene> back;
+    io::loadScene(*back, path);
+    ViewLayout reopened;
+    reopened.resize(800, 500);
+    reopened.show();
+    reopened.setScene(back);
+    QApplication::processEvents();
+    EXPECT_EQ(reopened.layoutName(), "dual3dOnly");
+    ASSERT_EQ(reopened.threeDViews().size(), 2u);
+    EXPECT_TRUE(reopened.threeDViews()[1]->isVisible());
+    auto* g = ModelNode::SafeDownCast(back->nodeByID(green->id()));
+    ASSERT_TRUE(g);
+    EXPECT_TRUE(g->displayNode()->visibleIn("3d2"));
+    EXPECT_FALSE(g->displayNode()->visibleIn("3d"));
+  }
   scene->setLayout("3dOnly");
   EXPECT_FALSE(right->isVisible());
   EXPECT_TRUE(left->isVisible());
