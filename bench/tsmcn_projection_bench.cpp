@@ -7,7 +7,8 @@
 //
 //   tsmcn_projection_bench --data ../shared/data/tsmcn-liver-meshes --out DIR
 //       [--pairs 60] [--seed 1] [--vertices 6000] [--gamma 1] [--sets a,b,...]
-//       [--reference-sets a,b,...|none] [--max-livers N] [--worst 5]
+//       [--reference-sets a,b,...|none] [--max-livers N] [--worst 5] [--pair A:B ...]
+//   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
 // The tarballs are unpacked into a temporary folder that is removed at exit.
 // Outputs in DIR: pairs.csv (one row per pair, route, set, curve), summary.json,
@@ -59,6 +60,7 @@ struct Options {
   int pairs = 60, seed = 1, vertices = 6000, maxLivers = 0, worst = 5;
   double gamma = 1.0; // FLASH at 10 (the CLI's default) failed to unfold most tsmcn pairs (docs/resection.md)
   std::vector<std::string> sets;          // empty: every set
+  std::string plotFrom;                   // --plot-from pairs.csv: only redraw the box plots of that run
   std::vector<std::string> only;          // --pair A:B (repeatable): these pairs instead of the seeded choice
   std::vector<std::string> referenceSets = {"proposed-11", "proposed-5", "extremal-6", "extremal-14"};
 };
@@ -441,11 +443,15 @@ plot::Figure boxPlot(const std::vector<Row>& rows, const std::vector<std::string
                      const std::vector<std::string>& routes) {
   plot::Figure fig;
   fig.title = "Projected vs own curve, mean symmetric distance per pair";
-  fig.columns = 2;
-  fig.panelWidth = std::max(480, 90 * int(sets.size() * routes.size()));
+  fig.columns = 1;
+  fig.panelWidth = std::max(480, 110 * int(sets.size() * routes.size()));
   fig.panelHeight = 360;
+  double top = 0;
+  for (const Row& r : rows)
+    if (r.error.empty()) top = std::max(top, r.d.mean);
   for (const char* curve : kCurveNames) {
     plot::Panel p;
+    p.yMax = 1.05 * top;
     p.title = std::string("falciform ") + curve;
     if (std::string(curve) == "ridge") p.title = "ridge";
     p.xLabel = "landmark set";
@@ -455,7 +461,7 @@ plot::Figure boxPlot(const std::vector<Row>& rows, const std::vector<std::string
     for (size_t s = 0; s < sets.size(); ++s)
       for (size_t r = 0; r < routes.size(); ++r) {
         plot::Distribution d;
-        d.name = routes[r];
+        d.name = s == 0 ? routes[r] : ""; // one legend entry per route
         d.category = int(s);
         d.values = column(rows, routes[r], sets[s], curve, &CurveDistance::mean);
         if (d.values.empty()) continue;
@@ -497,13 +503,51 @@ Options parse(int argc, char** argv) {
     else if (a == "--sets") o.sets = commaList(next());
     else if (a == "--reference-sets") o.referenceSets = commaList(next());
     else if (a == "--pair") o.only.push_back(next());
+    else if (a == "--plot-from") o.plotFrom = next();
     else throw std::invalid_argument("unknown option " + a);
   }
-  if (o.data.empty() || o.out.empty()) throw std::invalid_argument("--data DIR and --out DIR are required");
+  if (o.out.empty() || (o.data.empty() && o.plotFrom.empty()))
+    throw std::invalid_argument("--data DIR (or --plot-from pairs.csv) and --out DIR are required");
   return o;
 }
 
+/// Rows back from a pairs.csv of an earlier run (to redraw its figure).
+std::vector<Row> readCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::vector<Row> rows;
+  std::string line;
+  std::getline(in, line); // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream s(line);
+    for (std::string x; std::getline(s, x, ',');) f.push_back(x);
+    if (f.size() < 16) throw std::runtime_error(path + ": a row has " + std::to_string(f.size()) + " fields: " + line);
+    Row r{f[0], f[1], f[2], f[3], f[4]};
+    r.d = {std::stod(f[5]), std::stod(f[6]), std::stod(f[7]), std::stod(f[8])};
+    r.error = f.size() > 16 ? f[16] : "";
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+void writeBoxPlots(const std::vector<Row>& rows, const std::string& dir) {
+  std::vector<std::string> sets, routes;
+  for (const Row& r : rows) {
+    if (std::find(sets.begin(), sets.end(), r.set) == sets.end()) sets.push_back(r.set);
+    if (std::find(routes.begin(), routes.end(), r.route) == routes.end()) routes.push_back(r.route);
+  }
+  const plot::Figure fig = boxPlot(rows, sets, routes);
+  plot::writeFigure(fig, dir + "/boxplot.png");
+  plot::writeFigure(fig, dir + "/boxplot.svg");
+}
+
 int run(const Options& o) {
+  if (!o.plotFrom.empty()) {
+    writeBoxPlots(readCsv(o.plotFrom), o.out);
+    std::printf("wrote %s/boxplot.png and .svg from %s\n", o.out.c_str(), o.plotFrom.c_str());
+    return 0;
+  }
   const auto start = std::chrono::steady_clock::now();
   fs::create_directories(o.out);
   TempFolder tmp;
@@ -574,8 +618,8 @@ int run(const Options& o) {
         projectPair(a, b, &livers[ref], s, o, rows);
     }
     std::fprintf(stderr, "pair %zu/%zu %s -> %s: %.1f s\n", k + 1, all.size(), a.name.c_str(), b.name.c_str(), seconds(t0));
+    writeCsv(rows, o.out + "/pairs.csv"); // after every pair: a long run can be read while it goes on
   }
-  writeCsv(rows, o.out + "/pairs.csv");
 
   // 4. Distribution.
   json summary = {{"pairs", all.size()},
@@ -626,9 +670,7 @@ int run(const Options& o) {
                 lig[i]->mismatch);
   summary["seconds"] = seconds(start);
   io::writeTextFile(o.out + "/summary.json", summary.dump(2));
-  const plot::Figure fig = boxPlot(rows, setNames, routes);
-  plot::writeFigure(fig, o.out + "/boxplot.png");
-  plot::writeFigure(fig, o.out + "/boxplot.svg");
+  writeBoxPlots(rows, o.out);
   std::printf("\nwrote %s/{pairs.csv,livers.csv,summary.json,boxplot.png,boxplot.svg} in %.0f s\n", o.out.c_str(),
               seconds(start));
   return 0;
