@@ -124,7 +124,65 @@ std::vector<Vec3> portalStem(const PortalBranches& portal, PortalPart part, doub
   return out;
 }
 
+/// The main stem of the LPV: from the bifurcation along the heaviest child
+/// while that child holds at least 40 % of the subtree below (a split into
+/// comparable branches ends it), at most `maxLength` mm.
+std::vector<Vec3> leftMainStem(const PortalBranches& portal, double maxLength) {
+  const VesselSkeleton& s = portal.skeleton;
+  const auto summary = subtreeSummaries(s);
+  const auto children = s.children();
+  int v = -1;
+  for (int c : children[portal.bifurcation])
+    if (portal.part[c] == PortalPart::Left && (v < 0 || summary[c].mass > summary[v].mass)) v = c;
+  std::vector<Vec3> out;
+  double length = 0;
+  while (v >= 0 && length <= maxLength) {
+    out.push_back(s.points[v]);
+    const Vec3 d = sub(s.points[v], s.points[s.parent[v]]);
+    length += std::sqrt(dot(d, d));
+    int next = -1;
+    double total = 0;
+    for (int c : children[v]) {
+      total += summary[c].mass;
+      if (next < 0 || summary[c].mass > summary[next].mass) next = c;
+    }
+    if (next < 0 || summary[next].mass < 0.4 * total) break;
+    v = next;
+  }
+  return out;
+}
+
 } // namespace
+
+std::vector<Vec3> umbilicalPortion(const PortalBranches& portal, double minLength, double maxLength) {
+  const std::vector<Vec3> stem = leftMainStem(portal, maxLength);
+  if (stem.size() < 3) return {};
+  // Direction over ~10 mm windows: anterior (-y) dominating the left-right run.
+  auto anteriorAt = [&](size_t i) {
+    size_t j = i;
+    double l = 0;
+    while (j + 1 < stem.size() && l < 10) {
+      const Vec3 d = sub(stem[j + 1], stem[j]);
+      l += std::sqrt(dot(d, d));
+      ++j;
+    }
+    const Vec3 d = sub(stem[j], stem[i]);
+    return j > i && -d[1] > std::abs(d[0]);
+  };
+  size_t start = 0;
+  while (start + 1 < stem.size() && !anteriorAt(start)) ++start;
+  if (start + 1 >= stem.size()) return {};
+  // The portion ends where the stem stops running anteriorly (e.g. turns into a segment III branch).
+  size_t end = start;
+  while (end + 1 < stem.size() && anteriorAt(end + 1)) ++end;
+  std::vector<Vec3> portion(stem.begin() + long(start), stem.begin() + long(std::min(end + 2, stem.size())));
+  double length = 0;
+  for (size_t i = 1; i < portion.size(); ++i) {
+    const Vec3 d = sub(portion[i], portion[i - 1]);
+    length += std::sqrt(dot(d, d));
+  }
+  return length >= minLength ? portion : std::vector<Vec3>{};
+}
 
 CouinaudFrame couinaudFrame(const PortalBranches& portal, const HepaticVeins& hepatic, const SegmentOptions& options) {
   CouinaudFrame f;
@@ -174,6 +232,22 @@ CouinaudFrame couinaudFrame(const PortalBranches& portal, const HepaticVeins& he
   const Vec3 d = normalized(sub(meanOf(left), meanOf(right)));
   Vec3 n = {-d[2] * d[0], -d[2] * d[1], 1.0 - d[2] * d[2]};
   f.portalPlane = {f.bifurcation, normalized(n)};
+  if (options.umbilicalFissure) {
+    f.umbilicalPortion = umbilicalPortion(portal, options.umbilicalMinLengthMM);
+    if (!f.umbilicalPortion.empty()) {
+      // Vertical plane along the portion's main horizontal direction.
+      const Vec3 c = meanOf(f.umbilicalPortion);
+      Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+      for (const Vec3& p : f.umbilicalPortion) {
+        const Eigen::Vector2d d(p[0] - c[0], p[1] - c[1]);
+        cov += d * d.transpose();
+      }
+      const Eigen::Vector2d along = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
+      f.umbilicalPlane = {c, {-along[1], along[0], 0}};
+      orient(f.umbilicalPlane, {f.umbilicalPlane.point[0] + 100, f.umbilicalPlane.point[1], f.umbilicalPlane.point[2]});
+      f.umbilicalBoundary = true;
+    }
+  }
   return f;
 }
 
@@ -203,7 +277,7 @@ bool CouinaudFrame::inCaudateRegion(const Vec3& p) const {
 Sector CouinaudFrame::planarSector(const Vec3& p) const {
   if (inCaudateRegion(p)) return Sector::Caudate;
   if (veinPlane[MHV].signedDistance(p) >= 0)
-    return veinPlane[LHV].signedDistance(p) >= 0 ? Sector::LeftLateral : Sector::LeftMedial;
+    return leftLateral(p, veinPlane[LHV].signedDistance(p) >= 0) ? Sector::LeftLateral : Sector::LeftMedial;
   return veinPlane[RHV].signedDistance(p) >= 0 ? Sector::RightAnterior : Sector::RightPosterior;
 }
 
@@ -212,8 +286,7 @@ Sector CouinaudFrame::territorySector(const Vec3& p) const {
   const double a = angleAroundAxis(p, axisAt(p[2]));
   if (a < veinAngleAt(RHV, p[2])) return Sector::RightPosterior;
   if (a < veinAngleAt(MHV, p[2])) return Sector::RightAnterior;
-  if (a < veinAngleAt(LHV, p[2])) return Sector::LeftMedial;
-  return Sector::LeftLateral;
+  return leftLateral(p, a >= veinAngleAt(LHV, p[2])) ? Sector::LeftLateral : Sector::LeftMedial;
 }
 
 namespace {

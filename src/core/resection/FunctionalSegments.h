@@ -51,11 +51,21 @@ struct CouinaudFrame {
   std::array<std::vector<double>, 3> veinAngle;
   double z0 = 0, dz = 5;
   double caudateWidthFactor = 0.5;
+  /// Segment IV | II, III: the umbilical fissure (a vertical plane through the
+  /// umbilical portion of the left portal vein; normal towards the lateral
+  /// side) when that portion was found, else the left hepatic vein.
+  bool umbilicalBoundary = false;
+  Plane umbilicalPlane;
+  std::vector<Vec3> umbilicalPortion; ///< the left portal vein's points the plane was fitted to
 
   Sector planarSector(const Vec3& p) const;
   Sector territorySector(const Vec3& p) const;
   bool inCaudateRegion(const Vec3& p) const;
   bool superior(const Vec3& p) const { return portalPlane.signedDistance(p) >= 0; }
+  /// Left lateral (II, III) rather than left medial (IV), for a point left of the MHV boundary.
+  bool leftLateral(const Vec3& p, bool lateralOfLHV) const {
+    return umbilicalBoundary ? umbilicalPlane.signedDistance(p) >= 0 : lateralOfLHV;
+  }
   /// Segment 1-8 of a point by the planar rules.
   int planarSegment(const Vec3& p) const;
   double veinAngleAt(int vein, double z) const;
@@ -71,7 +81,19 @@ struct SegmentOptions {
   double caudateWidthFactor = 0.5;
   /// A portal subtree feeds one segment when this share of its vessel volume lies in that segment.
   double coherentSubtreeFraction = 0.7;
+  /// Separate IV from II/III by the umbilical fissure (the umbilical portion
+  /// of the left portal vein) instead of the left hepatic vein.
+  bool umbilicalFissure = true;
+  /// The umbilical portion: the stretch of the left portal vein's main stem
+  /// running anteriorly (more along y than x), at least this long (mm).
+  double umbilicalMinLengthMM = 10;
 };
+
+/// The umbilical portion of the left portal vein: its main stem (heaviest
+/// child from the bifurcation, up to `maxLength` mm) from the first point
+/// where it runs anteriorly to its end; empty when it never does so for
+/// `minLength` mm.
+std::vector<Vec3> umbilicalPortion(const PortalBranches& portal, double minLength = 10, double maxLength = 150);
 
 CouinaudFrame couinaudFrame(const PortalBranches& portal, const HepaticVeins& hepatic, const SegmentOptions& options = {});
 

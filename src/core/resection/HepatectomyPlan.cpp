@@ -56,6 +56,10 @@ HepatectomyPlan planHepatectomy(const HepatectomyInputs& in, const HepatectomyOp
   Progress segProgress = progress.sub(0.3, 0.8);
   plan.segments = computeFunctionalSegments(in.liver, plan.portal, plan.hepatic, options.segments, segProgress);
   plan.segmentSeconds = since(t);
+  if (options.segments.umbilicalFissure && !plan.segments.frame.umbilicalBoundary)
+    plan.warnings.push_back("left portal vein: no umbilical portion found (its main stem never runs anteriorly for " +
+                            std::to_string(int(options.segments.umbilicalMinLengthMM)) +
+                            " mm); segment IV is separated from II/III by the left hepatic vein");
   for (int s = 1; s <= 8; ++s)
     if (plan.segments.volumeML[s] <= 0) plan.warnings.push_back(std::string("segment ") + segmentName(s) + " is empty");
   t = Clock::now();

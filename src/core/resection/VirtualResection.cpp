@@ -8,6 +8,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "resection/ResectionPaths.h"
+
 namespace hepatica {
 
 namespace {
@@ -160,6 +162,39 @@ VirtualResection resectBySurface(const PlacedMask& liver, const ResectionSurface
     for (uint8_t& p : parts.data)
       if (p) p = uint8_t(3 - p);
   return finish(liver, std::move(parts), tumour, "the resection surface");
+}
+
+SegmentSplit splitBySegment(const VirtualResection& r, const PlacedMask& segments) {
+  if (!segments.mask.sameGrid(r.parts.mask)) throw std::invalid_argument("segments: not on the liver's voxel grid");
+  SegmentSplit out;
+  const double voxel = r.parts.voxelML();
+  for (size_t v = 0; v < r.parts.mask.size(); ++v) {
+    const int s = segments.mask.data[v], part = r.parts.mask.data[v];
+    if (s < 1 || s > 8 || part == 0) continue;
+    (part == 2 ? out.resectedML : out.remnantML)[size_t(s)] += voxel;
+  }
+  return out;
+}
+
+std::array<vtkSmartPointer<vtkPolyData>, 2> partSurfaces(const TriMesh& surface, const VirtualResection& r) {
+  const std::vector<int> part = vertexSegments(surface, r.parts);
+  std::array<std::vector<int>, 2> faces;
+  for (int f = 0; f < surface.faceCount(); ++f) {
+    int resected = 0, labelled = 0;
+    for (int c = 0; c < 3; ++c) {
+      const int p = part[size_t(surface.F(f, c))];
+      if (p) ++labelled, resected += p == 2 ? 1 : 0;
+    }
+    if (labelled == 0) continue;
+    faces[2 * resected > labelled ? 1 : 0].push_back(f);
+  }
+  std::array<vtkSmartPointer<vtkPolyData>, 2> out;
+  for (int k = 0; k < 2; ++k) {
+    Faces F(Eigen::Index(faces[k].size()), 3);
+    for (size_t i = 0; i < faces[k].size(); ++i) F.row(Eigen::Index(i)) = surface.F.row(faces[k][i]);
+    out[k] = toPolyData(surface.V, F);
+  }
+  return out;
 }
 
 } // namespace hepatica

@@ -9,6 +9,10 @@
 
 #include <Eigen/Dense>
 
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
+#include "mapping/TriMesh.h"
 #include "resection/FunctionalSegments.h"
 #include "resection/LiverGrid.h"
 
@@ -60,5 +64,18 @@ VirtualResection resectSegments(const PlacedMask& liver, const PlacedMask& segme
                                 const Mask* tumour = nullptr);
 VirtualResection resectBySurface(const PlacedMask& liver, const ResectionSurface& surface, ResectedSide side,
                                  const Mask* tumour = nullptr);
+
+/// Each functional segment's share of the resected part and of the remnant (ml; [s] for s = 1..8).
+struct SegmentSplit {
+  std::array<double, 9> resectedML{}, remnantML{};
+};
+/// `segments` on the liver's grid (labels 1-8, as FunctionalSegments::labels).
+SegmentSplit splitBySegment(const VirtualResection& r, const PlacedMask& segments);
+
+/// The liver surface cut into the remnant's and the resected part's pieces:
+/// every triangle goes to the part most of its vertices lie in (nearest
+/// labelled voxel within 3 voxels). [0] remnant, [1] resected; a part
+/// without triangles is an empty polydata.
+std::array<vtkSmartPointer<vtkPolyData>, 2> partSurfaces(const TriMesh& surface, const VirtualResection& r);
 
 } // namespace hepatica

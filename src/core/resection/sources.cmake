@@ -7,6 +7,9 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/FunctionalSegments.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ResectionPaths.cpp
   ${CMAKE_CURRENT_LIST_DIR}/HepatectomyPlan.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/PlanInputs.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ResectionReport.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/DrawnCurve.cpp
   ${CMAKE_CURRENT_LIST_DIR}/VirtualResection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceGeodesic.cpp
   ${CMAKE_CURRENT_LIST_DIR}/EdgeLabelCurves.cpp

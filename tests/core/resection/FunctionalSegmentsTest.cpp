@@ -238,3 +238,69 @@ TEST(HepatectomyPlan, VesselsOutsideTheLiverAreRefused) {
   HepatectomyInputs none{s.liver, empty, s.hepatic, nullptr};
   EXPECT_THROW(planHepatectomy(none), std::invalid_argument);
 }
+
+namespace {
+
+HepatectomyPlan umbilicalPlan(const test::UmbilicalLiver& s, SegmentMethod method, bool umbilical) {
+  HepatectomyInputs in;
+  in.liver = s.liver;
+  in.portal = s.portal;
+  in.hepatic = s.hepatic;
+  HepatectomyOptions o;
+  o.segments.method = method;
+  o.segments.umbilicalFissure = umbilical;
+  return planHepatectomy(in, o);
+}
+
+} // namespace
+
+TEST(FunctionalSegments, UmbilicalFissureSeparatesIVFromIIAndIII) {
+  const test::UmbilicalLiver s = test::makeUmbilicalLiver();
+  // The analytic fissure: the vertical plane through the umbilical portion, normal to the patient's left.
+  const Vec3 a = s.umbilicalStart, b = s.umbilicalEnd;
+  const double len = std::hypot(b[0] - a[0], b[1] - a[1]);
+  const Vec3 n{-(b[1] - a[1]) / len, (b[0] - a[0]) / len, 0};
+  const Plane fissure{a, n[0] > 0 ? n : Vec3{-n[0], -n[1], 0}};
+  for (SegmentMethod method : {SegmentMethod::Territory, SegmentMethod::Planar}) {
+    SCOPED_TRACE(toString(method));
+    const HepatectomyPlan p = umbilicalPlan(s, method, true);
+    const CouinaudFrame& f = p.segments.frame;
+    ASSERT_TRUE(f.umbilicalBoundary);
+    EXPECT_GT(f.umbilicalPlane.normal[0], 0.95) << "normal towards the lateral side";
+    EXPECT_LT(std::abs(f.umbilicalPlane.signedDistance(a)), 4.0);
+    EXPECT_LT(std::abs(f.umbilicalPlane.signedDistance(b)), 4.0);
+    const double cosine = f.umbilicalPlane.normal[0] * fissure.normal[0] + f.umbilicalPlane.normal[1] * fissure.normal[1];
+    EXPECT_LT(std::acos(std::min(1.0, cosine)) * 180 / M_PI, 6.0) << "tilt of the fitted fissure";
+    size_t checked = 0, agree = 0;
+    const PlacedMask& L = p.segments.labels;
+    for (int k = 0; k < L.mask.nz; ++k)
+      for (int j = 0; j < L.mask.ny; ++j)
+        for (int i = 0; i < L.mask.nx; ++i) {
+          const int label = L.mask.at(i, j, k);
+          if (label < 2 || label > 4) continue;
+          const double d = fissure.signedDistance(L.position(i, j, k));
+          if (std::abs(d) < 8.0) continue; // the fitted plane may tilt a few degrees over the liver's 140 mm
+          ++checked;
+          agree += (d > 0) == (label != 4) ? 1 : 0;
+        }
+    ASSERT_GT(checked, 10000u);
+    EXPECT_GT(double(agree) / double(checked), 0.99) << agree << " of " << checked;
+    // The left hepatic vein runs to the lateral tip: by the LHV rule II + III is much smaller.
+    const HepatectomyPlan byVein = umbilicalPlan(s, method, false);
+    EXPECT_FALSE(byVein.segments.frame.umbilicalBoundary);
+    const double lateral = p.segments.volumeML[2] + p.segments.volumeML[3];
+    const double lateralByVein = byVein.segments.volumeML[2] + byVein.segments.volumeML[3];
+    EXPECT_GT(lateral, lateralByVein + 50) << lateral << " vs " << lateralByVein << " ml";
+    EXPECT_GT(p.segments.volumeML[2], 10);
+    EXPECT_GT(p.segments.volumeML[3], 10);
+  }
+}
+
+TEST(FunctionalSegments, WithoutAnUmbilicalPortionTheLeftHepaticVeinDecidesWithAWarning) {
+  // The plain synthetic liver's LPV divides at once into IV, II and III: no stretch runs anteriorly.
+  const HepatectomyPlan& p = planar();
+  EXPECT_FALSE(p.segments.frame.umbilicalBoundary);
+  bool warned = false;
+  for (const std::string& w : p.warnings) warned |= w.find("umbilical portion") != std::string::npos;
+  EXPECT_TRUE(warned);
+}

@@ -95,3 +95,38 @@ inline SyntheticLiver makeSyntheticLiver(double spacing = 2.0) {
 }
 
 } // namespace hepatica::test
+
+namespace hepatica::test {
+
+/// The synthetic liver with an anatomical left portal vein: a transverse
+/// part running left from the bifurcation to `umbilicalStart`, then the
+/// umbilical portion running anteriorly to `umbilicalEnd`, with segment IV
+/// branches on its medial side and II/III branches on its lateral side;
+/// the left hepatic vein runs out to the lateral tip (as on the sksurgery
+/// patient), so the LHV boundary would leave II/III small.
+struct UmbilicalLiver : SyntheticLiver {
+  Vec3 umbilicalStart{30, -5, -10}, umbilicalEnd{32, -50, -14};
+};
+
+inline UmbilicalLiver makeUmbilicalLiver(double spacing = 2.0) {
+  UmbilicalLiver s;
+  static_cast<SyntheticLiver&>(s) = makeSyntheticLiver(spacing);
+  const Vec3 c = s.ivcAxis;
+  s.veinAngle[LHV] = 4.5;
+  s.hepaticTubes.back() = {{c[0], c[1], 40}, atAngle(c, 4.5, 75, 0), 3.5};
+  rasterise(s.hepaticTubes, s.liver, s.hepatic);
+  const Vec3 bif{0, -10, s.portalZ};
+  const Vec3 right = atAngle(c, 1.9, 16, s.portalZ);
+  const Vec3 &l = s.umbilicalStart, &u = s.umbilicalEnd;
+  const Vec3 mid{(l[0] + u[0]) / 2, (l[1] + u[1]) / 2, (l[2] + u[2]) / 2};
+  s.portalTubes = {{{0, -10, -85}, bif, 5.0}, {bif, right, 4.0}, {bif, l, 3.5}, {l, u, 3.5}, s.vii, s.vi,
+                   {right, atAngle(c, 3 * M_PI / 4, 50, 25), 2.5}, {right, atAngle(c, 3 * M_PI / 4, 50, -40), 2.5},
+                   {mid, {8, -45, 8}, 2.5},     // IV, medial of the umbilical portion
+                   {u, {10, -55, -30}, 2.5},    // IV
+                   {l, {70, 5, 20}, 2.5},       // II, lateral and superior
+                   {u, {65, -30, -30}, 2.5}};   // III, lateral and inferior
+  rasterise(s.portalTubes, s.liver, s.portal);
+  return s;
+}
+
+} // namespace hepatica::test

@@ -1,0 +1,28 @@
+#pragma once
+// A resection curve drawn by hand: control points clicked on (or near) the
+// liver surface are snapped onto it, and consecutive points are joined by
+// the shortest path along the surface (SurfaceGeodesic), so the whole curve
+// lies on the liver.
+#include <string>
+#include <vector>
+
+#include "landmarks/SurfaceLocator.h"
+#include "resection/SurfaceGeodesic.h"
+
+namespace hepatica {
+
+struct DrawnCurve {
+  std::vector<Vec3> anchors;       ///< the control points, on the surface
+  std::vector<double> snapDistance; ///< how far each control point was from the surface (mm)
+  std::vector<Vec3> path;          ///< the curve on the surface (the first point not repeated when closed)
+  double lengthMM = 0;
+  bool closed = false;             ///< closed only with three or more control points
+  std::vector<std::string> warnings;
+};
+
+/// Control points farther than `snapToleranceMM` from the surface are
+/// snapped with a warning naming the point (1-based) and the distance.
+DrawnCurve traceDrawnCurve(const SurfaceGraph& graph, const SurfaceLocator& surface, const std::vector<Vec3>& controlPoints,
+                           bool closed, double snapToleranceMM = 2.0);
+
+} // namespace hepatica

@@ -1,0 +1,233 @@
+// Resection module logic, headless: the plan from scene nodes (curves,
+// segments, replace, undo, refusals), drawn curves on a sphere, virtual
+// resection by plane / segments / curves and the report.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "ResectionLogic.h"
+#include "ResectionTestScene.h"
+#include "TestData.h"
+#include "landmarks/SurfaceLocator.h"
+#include "scene/MarkupsNode.h"
+#include "scene/UndoStack.h"
+
+using namespace hepatica;
+
+namespace {
+
+PlanParameters planOf(const test::LiverScene& s) {
+  PlanParameters p;
+  p.liverID = s.liverNode->id();
+  p.portalID = s.portalNode->id();
+  p.hepaticID = s.hepaticNode->id();
+  return p;
+}
+
+double distanceTo(const SurfaceLocator& surface, const Vec3& p) { return surface.closest(p).distance; }
+
+} // namespace
+
+TEST(ResectionLogic, PlanAddsFiveNamedCurvesAndEightSegmentsThatSumToTheLiver) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  const auto s = test::addSyntheticLiver(scene);
+  ResectionLogic logic(scene);
+  PlanResult r;
+  const PlanNodes ids = logic.runPlan(planOf(s), &r);
+  ASSERT_EQ(ids.curveIDs.size(), 5u);
+  std::set<std::string> names;
+  for (const auto& id : ids.curveIDs) {
+    auto* c = MarkupsNode::SafeDownCast(scene->nodeByID(id));
+    ASSERT_TRUE(c);
+    EXPECT_EQ(c->type(), MarkupsNode::Type::OpenCurve);
+    EXPECT_GT(c->pointCount(), 5);
+    names.insert(c->name());
+  }
+  EXPECT_EQ(names, (std::set<std::string>{"LHV", "MHV", "RHV", "LPV", "RPV"}));
+  auto* seg = SegmentationNode::SafeDownCast(scene->nodeByID(ids.segmentsID));
+  ASSERT_TRUE(seg);
+  ASSERT_EQ(seg->segments().size(), 8u);
+  std::set<Color> colours;
+  double sum = 0;
+  for (const Segment& g : seg->segments()) {
+    colours.insert(g.color);
+    EXPECT_GT(seg->volumeML(g.id), 10.0) << g.name;
+    sum += seg->volumeML(g.id);
+  }
+  EXPECT_EQ(colours.size(), 8u) << "distinct colours";
+  const double liverML = countNonZero(s.liver.liver.mask) * s.liver.liver.voxelML();
+  EXPECT_NEAR(sum, liverML, 1e-6 * liverML);
+  EXPECT_NEAR(r.report["liver_volume_ml"].get<double>(), liverML, 1e-6 * liverML);
+}
+
+TEST(ResectionLogic, ComputingAgainReplacesAndUndoRestores) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  const auto s = test::addSyntheticLiver(scene);
+  ResectionLogic logic(scene);
+  const size_t before = scene->nodeCount();
+  const PlanNodes first = logic.runPlan(planOf(s));
+  const size_t afterFirst = scene->nodeCount();
+  PlanParameters planar = planOf(s);
+  planar.method = SegmentMethod::Planar;
+  const PlanNodes second = logic.runPlan(planar);
+  EXPECT_EQ(scene->nodeCount(), afterFirst) << "the second result replaces the first";
+  EXPECT_FALSE(scene->nodeByID(first.segmentsID));
+  EXPECT_EQ(scene->nodeByID(second.segmentsID)->attribute(resection_attr::Segments), "planar");
+  ASSERT_TRUE(scene->undoStack().undo());
+  EXPECT_TRUE(scene->nodeByID(first.segmentsID)) << "undo brings the territory result back";
+  EXPECT_FALSE(scene->nodeByID(second.segmentsID));
+  ASSERT_TRUE(scene->undoStack().undo());
+  EXPECT_EQ(scene->nodeCount(), before);
+}
+
+TEST(ResectionLogic, RefusalsNameTheInputAndLeaveTheSceneAlone) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  const auto s = test::addSyntheticLiver(scene);
+  ResectionLogic logic(scene);
+  PlanParameters p = planOf(s);
+  p.portalID.clear();
+  EXPECT_THROW(logic.gatherPlan(p), std::invalid_argument);
+  // Vessels that do not reach the liver: the portal tree moved 300 mm away.
+  ImageGeometry far = s.liver.liver.geometry;
+  far.origin[0] += 300;
+  auto* moved = test::addMaskNode(scene, "Far portal", s.liver.portal, far, {1, 0, 1});
+  p = planOf(s);
+  p.portalID = moved->id();
+  const size_t before = scene->nodeCount();
+  try {
+    logic.runPlan(p);
+    FAIL() << "expected a refusal";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("portal veins"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(scene->nodeCount(), before);
+  // Cancelled: nothing added either.
+  Progress cancelled;
+  cancelled.cancel();
+  EXPECT_THROW(logic.runPlan(planOf(s), nullptr, cancelled), Cancelled);
+  EXPECT_EQ(scene->nodeCount(), before);
+}
+
+TEST(ResectionLogic, DrawnCurveFollowsTheSurfaceAndIsEditable) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  ModelNode* ball = test::addSphereModel(scene, "Ball", 50);
+  ResectionLogic logic(scene);
+  const DrawnCurveNodes ids = logic.newDrawnCurve(ball->id());
+  auto* points = MarkupsNode::SafeDownCast(scene->nodeByID(ids.pointsID));
+  auto* curve = MarkupsNode::SafeDownCast(scene->nodeByID(ids.curveID));
+  ASSERT_TRUE(points && curve);
+  EXPECT_TRUE(logic.addDrawnPoint(points, {50, 0, 0}).empty());
+  EXPECT_TRUE(logic.addDrawnPoint(points, {0, 50, 0}).empty());
+  // 10 mm outside: snapped with a warning.
+  const auto warnings = logic.addDrawnPoint(points, {0, 0, 60});
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("control point 3"), std::string::npos) << warnings[0];
+  EXPECT_NEAR(points->point(2).position[2], 50, 0.2) << "snapped onto the sphere";
+  SurfaceLocator surface(ball->polyData());
+  ASSERT_GT(curve->pointCount(), 20);
+  for (const ControlPoint& p : curve->points()) EXPECT_LT(distanceTo(surface, p.position), 1e-6);
+  // Two quarter great circles.
+  EXPECT_NEAR(curve->curveLength(), 2 * M_PI * 50 / 2, 0.03 * M_PI * 50);
+  logic.setDrawnClosed(points, true);
+  EXPECT_EQ(curve->type(), MarkupsNode::Type::ClosedCurve);
+  EXPECT_NEAR(curve->curveLength(), 3 * M_PI * 50 / 2, 0.03 * 1.5 * M_PI * 50);
+  logic.removeDrawnPoint(points, 2);
+  EXPECT_EQ(points->pointCount(), 2);
+  EXPECT_EQ(curve->type(), MarkupsNode::Type::OpenCurve) << "two points cannot close";
+  // A drag in a slice view (as SliceView does it: one undo step around the
+  // move) takes the point off the surface: the scene observer retraces.
+  scene->undoStack().beginStep("Move control point");
+  scene->undoStack().saveState(points);
+  points->setPointPosition(1, {0, -45, 0});
+  scene->undoStack().endStep();
+  EXPECT_NEAR(points->point(1).position[1], -50, 0.2);
+  EXPECT_NEAR(curve->point(curve->pointCount() - 1).position[1], -50, 0.5);
+  for (const ControlPoint& p : curve->points()) EXPECT_LT(distanceTo(surface, p.position), 1e-6);
+  // Undo of the drag restores both nodes together.
+  const Vec3 end = curve->point(curve->pointCount() - 1).position;
+  scene->undoStack().undo();
+  EXPECT_NEAR(points->point(1).position[1], 50, 0.2);
+  EXPECT_GT(std::abs(curve->point(curve->pointCount() - 1).position[1] - end[1]), 50);
+}
+
+TEST(ResectionLogic, PlaneThroughTheLiverSplitsTheKnownCap) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  const auto s = test::addSyntheticLiver(scene, 1.5);
+  ResectionLogic logic(scene);
+  const PlanNodes plan = logic.runPlan(planOf(s));
+  auto* plane = scene->addNew<MarkupsNode>("Cut");
+  plane->setType(MarkupsNode::Type::Plane);
+  plane->addPoint({40, 0, 0});
+  plane->addPoint({40, 10, 0});
+  plane->addPoint({40, 0, 10});
+  ResectionParameters p;
+  p.segmentsID = plan.segmentsID;
+  p.by = ResectBy::Plane;
+  p.planeID = plane->id();
+  ResectionResult r;
+  const ResectionNodes ids = logic.runResection(p, &r);
+  const double cap = test::ellipsoidCapML(40);
+  EXPECT_NEAR(r.resection.volumes.resectedML, cap, 0.02 * cap);
+  EXPECT_NEAR(r.resection.volumes.flrvPercent, 100 * (1 - cap / r.resection.volumes.liverML), 0.5);
+  EXPECT_TRUE(scene->nodeByID(ids.partsID));
+  ASSERT_TRUE(scene->nodeByID(ids.remnantModelID) && scene->nodeByID(ids.resectedModelID));
+  // Per segment: the resected part of each segment sums to the resected volume.
+  double resected = 0;
+  for (int k = 1; k <= 8; ++k) resected += r.split.resectedML[size_t(k)];
+  EXPECT_NEAR(resected, r.resection.volumes.resectedML, 1e-6);
+  // A plane outside the liver does not split it.
+  for (int i = 0; i < 3; ++i) {
+    Vec3 q = plane->point(i).position;
+    q[0] = 150;
+    plane->setPointPosition(i, q);
+  }
+  try {
+    logic.runResection(p);
+    FAIL() << "expected a refusal";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("does not split the liver"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ResectionLogic, SegmentRemovalAndReportMatchTheCliKeys) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  const auto s = test::addSyntheticLiver(scene);
+  ResectionLogic logic(scene);
+  PlanResult plan;
+  const PlanNodes ids = logic.runPlan(planOf(s), &plan);
+  ResectionParameters p;
+  p.segmentsID = ids.segmentsID;
+  p.removedSegments = {2, 3};
+  ResectionResult r;
+  logic.runResection(p, &r);
+  const double ii3 = plan.plan.segments.volumeML[2] + plan.plan.segments.volumeML[3];
+  EXPECT_NEAR(r.resection.volumes.resectedML, ii3, 1e-6);
+  const auto rows = ResectionLogic::volumeRows(r);
+  EXPECT_EQ(rows[1].name, "Segment II");
+  EXPECT_NEAR(rows[1].resectedML, plan.plan.segments.volumeML[2], 1e-6);
+  EXPECT_NEAR(rows[3].remnantML, plan.plan.segments.volumeML[4], 1e-6);
+  const auto dir = test::tempDir("resection-logic");
+  const std::string path = (dir / "report.json").string();
+  logic.saveReport(ids.segmentsID, path);
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  for (const char* key : {"liver_volume_ml", "segments", "paths", "method", "path_details", "portal_bifurcation_lps",
+                          "hepatic_confluence_lps", "grid_spacing_mm", "unreached_voxels", "warnings", "seconds"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  ASSERT_TRUE(j.contains("virtual_resection"));
+  EXPECT_EQ(j["virtual_resection"]["removed_segments"], nlohmann::json::array({"II", "III"}));
+  EXPECT_NEAR(j["virtual_resection"]["flrv_ml"].get<double>(), r.resection.volumes.flrvML, 1e-9);
+  EXPECT_EQ(j["segments"].size(), 8u);
+  // A surface through the MHV path: a right/left split (both parts non-empty).
+  ResectionParameters byCurve;
+  byCurve.segmentsID = ids.segmentsID;
+  byCurve.by = ResectBy::Curves;
+  for (const auto& id : ids.curveIDs)
+    if (scene->nodeByID(id)->name() == "MHV") byCurve.curveIDs.push_back(id);
+  ResectionResult rc;
+  logic.runResection(byCurve, &rc);
+  EXPECT_GT(rc.resection.volumes.resectedML, 0.2 * rc.resection.volumes.liverML);
+}
