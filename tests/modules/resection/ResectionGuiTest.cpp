@@ -12,10 +12,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 #include <set>
 
 #include "ResectionTestScene.h"
 #include "TestData.h"
+#include "io/ModelIO.h"
 #include "landmarks/SurfaceLocator.h"
 #include "resection/LiverGrid.h"
 #include "scene/MarkupsNode.h"
@@ -206,4 +208,53 @@ TEST(ResectionGui, ClicksOnTheThreeDSurfaceDrawACurveOnIt) {
   EXPECT_EQ(table->rowCount(), 2);
   EXPECT_EQ(curve->type(), MarkupsNode::Type::OpenCurve);
   draw->setChecked(false);
+}
+
+// The "done when" on the real patient, as a new user would: the
+// meshes loaded under their file names, inputs guessed, compute, remove II
+// and III with the tumours excluded, and the FLRV the CLI reports.
+TEST(ResectionGui, SksurgeryPatientFromMeshesToTheFLRV) {
+  HEPATICA_REQUIRE_SHARED(dir, "sksurgery-liver/patient_liver_models");
+  Window w;
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w.window));
+  Scene* scene = w.scene;
+  for (const char* name : {"liver", "portal_vein", "hepatic_veins", "liver_tumours"}) {
+    vtkSmartPointer<ModelNode> m = io::readModel((dir / (std::string(name) + ".vtk")).string());
+    m->setName(name);
+    scene->addNode(m);
+    m->ensureDisplayNode();
+  }
+  w.window.selectModule("Resection");
+  QCoreApplication::processEvents();
+  EXPECT_EQ(inPanel<QComboBox>(w.window, "liverCombo")->currentText(), "liver");
+  EXPECT_EQ(inPanel<QComboBox>(w.window, "portalCombo")->currentText(), "portal_vein");
+  EXPECT_EQ(inPanel<QComboBox>(w.window, "hepaticCombo")->currentText(), "hepatic_veins");
+  EXPECT_EQ(inPanel<QComboBox>(w.window, "tumourCombo")->currentText(), "liver_tumours");
+  EXPECT_TRUE(inPanel<QCheckBox>(w.window, "tumourCheck")->isChecked());
+  inPanel<QPushButton>(w.window, "computeButton")->click();
+  w.window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  SegmentationNode* segments = nullptr;
+  for (auto* s : scene->nodesOfType<SegmentationNode>())
+    if (s->hasAttribute("resection.segments")) segments = s;
+  ASSERT_TRUE(segments) << inPanel<QLabel>(w.window, "planStatusLabel")->text().toStdString();
+  inPanel<QComboBox>(w.window, "byCombo")->setCurrentIndex(0);
+  inPanel<QCheckBox>(w.window, "segmentCheck_II")->setChecked(true);
+  inPanel<QCheckBox>(w.window, "segmentCheck_III")->setChecked(true);
+  inPanel<QPushButton>(w.window, "resectButton")->click();
+  w.window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  const QString flrv = inPanel<QLabel>(w.window, "flrvLabel")->text();
+  std::cout << "[ patient ] " << flrv.toStdString() << "\n";
+  // hepatica-cli resection ... --remove-segments II,III --tumours liver_tumours.vtk (docs/resection.md): 71.2 %.
+  EXPECT_TRUE(flrv.contains("= 71.2 %")) << flrv.toStdString();
+  EXPECT_TRUE(flrv.contains("tumours 96.6 ml")) << flrv.toStdString();
+  if (!qEnvironmentVariableIsEmpty("HEPATICA_SCREENSHOT_DIR")) { // for looking at the result, not a check
+    scene->setLayout("3dOnly");
+    QCoreApplication::processEvents();
+    w.window.views()->resetViews();
+    w.window.views()->threeDView()->waitForSegmentSurfaces();
+    QCoreApplication::processEvents();
+    w.window.grab().save(qEnvironmentVariable("HEPATICA_SCREENSHOT_DIR") + "/resection-patient.png");
+  }
 }
