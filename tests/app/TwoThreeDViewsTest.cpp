@@ -63,17 +63,6 @@ double distance(const Vec3& a, const Vec3& b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
 
-// Widget position (logical px) of a world point in a 3D view.
-QPointF toWidget(ThreeDView& view, const Vec3& p) {
-  vtkRenderer* ren = view.renderer();
-  ren->SetWorldPoint(p[0], p[1], p[2], 1);
-  ren->WorldToDisplay();
-  double d[3];
-  ren->GetDisplayPoint(d);
-  const double dpr = view.devicePixelRatioF();
-  return {d[0] / dpr, view.height() - d[1] / dpr};
-}
-
 } // namespace
 
 TEST(TwoThreeDViews, LayoutsShowTwoRenderWindowsWithTheirOwnCamerasAndPerViewVisibility) {
@@ -261,7 +250,7 @@ TEST(ThreeDPointDrag, ControlPointSlidesOverTheSurfaceAndOneUndoRestoresIt) {
   view.setCameraPreset(ThreeDView::CameraPreset::Anterior);
   grab(view);
   const size_t steps = scene->undoStack().size();
-  const QPointF from = toWidget(view, start);
+  const QPointF from = view.worldToWidget(start);
   const QPointF to = from + QPointF(40, -25);
   sendMouse(&view, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
   sendMouse(&view, QEvent::MouseMove, from + QPointF(20, -10), Qt::NoButton, Qt::LeftButton);
@@ -270,7 +259,7 @@ TEST(ThreeDPointDrag, ControlPointSlidesOverTheSurfaceAndOneUndoRestoresIt) {
   const Vec3 moved = markups->point(0).position;
   EXPECT_NEAR(distance(moved, {0, 0, 0}), 30, 0.3) << "on the sphere's surface";
   EXPECT_GT(distance(moved, start), 10);
-  const QPointF shown = toWidget(view, moved);
+  const QPointF shown = view.worldToWidget(moved);
   EXPECT_NEAR(shown.x(), to.x(), 1.5);
   EXPECT_NEAR(shown.y(), to.y(), 1.5);
   double dir[3];

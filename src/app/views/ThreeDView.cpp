@@ -112,6 +112,16 @@ bool ThreeDView::pickSurface(const QPointF& pos, Vec3& lps) {
   return true;
 }
 
+QPointF ThreeDView::worldToWidget(const Vec3& lps) const {
+  vtkRenderer* ren = renderer();
+  ren->SetWorldPoint(lps[0], lps[1], lps[2], 1);
+  ren->WorldToDisplay();
+  double d[3];
+  ren->GetDisplayPoint(d);
+  const double dpr = devicePixelRatioF();
+  return {d[0] / dpr, height() - d[1] / dpr};
+}
+
 void ThreeDView::addSliceView(SliceView* view) {
   SlicePlane plane;
   plane.view = view;

@@ -51,6 +51,8 @@ public:
   bool placementMode() const { return placementMode_; }
   /// Surface point (models, segment surfaces) under a widget position.
   bool pickSurface(const QPointF& pos, Vec3& lps);
+  /// Widget position (logical px) where a world point is drawn.
+  QPointF worldToWidget(const Vec3& lps) const;
 
   /// How dragged control points follow the mouse (see PointMover.h).
   void setPointMover(PointMover mover) { mover_ = std::move(mover); }

@@ -67,15 +67,20 @@ ModelNode* addLiver(Scene* scene, const std::string& name, vtkPolyData* poly) {
   return m;
 }
 
-} // namespace
-
-TEST(RegistrationModulesGui, PlaceLandmarksOnTwoLiversAndMapThemThroughTheMainWindow) {
-  MainWindow window;
+// The main window with the real plugins, shown at a fixed size.
+bool showWithModules(MainWindow& window) {
   window.setNonInteractive(true);
   window.loadModules({moduleDir()});
   window.resize(1400, 900);
   window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  return QTest::qWaitForWindowExposed(&window);
+}
+
+} // namespace
+
+TEST(RegistrationModulesGui, PlaceLandmarksOnTwoLiversAndMapThemThroughTheMainWindow) {
+  MainWindow window;
+  ASSERT_TRUE(showWithModules(window));
   Scene* scene = window.scene();
   auto source = vtkSmartPointer<vtkPolyData>::New();
   source->DeepCopy(test::demoLiver().surface);
@@ -202,15 +207,6 @@ double distance(const Vec3& a, const Vec3& b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
 
-QPointF toWidget(ThreeDView* view, const Vec3& p) {
-  vtkRenderer* ren = view->renderer();
-  ren->SetWorldPoint(p[0], p[1], p[2], 1);
-  ren->WorldToDisplay();
-  double d[3];
-  ren->GetDisplayPoint(d);
-  const double dpr = view->devicePixelRatioF();
-  return {d[0] / dpr, view->height() - d[1] / dpr};
-}
 
 void drag(QWidget* w, QPointF from, QPointF to) {
   auto send = [w](QEvent::Type type, QPointF pos, Qt::MouseButton b, Qt::MouseButtons bs) {
@@ -227,11 +223,7 @@ void drag(QWidget* w, QPointF from, QPointF to) {
 
 TEST(RegistrationModulesGui, LandmarkPlacedByAnAxialClickDraggedInSliceAnd3DViewsLabelledInSlices) {
   MainWindow window;
-  window.setNonInteractive(true);
-  window.loadModules({moduleDir()});
-  window.resize(1400, 900);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(showWithModules(window));
   Scene* scene = window.scene();
   auto poly = vtkSmartPointer<vtkPolyData>::New();
   poly->DeepCopy(test::demoLiver().surface);
@@ -315,7 +307,7 @@ TEST(RegistrationModulesGui, LandmarkPlacedByAnAxialClickDraggedInSliceAnd3DView
   ThreeDView* view = window.views()->threeDView();
   view->resetCamera();
   view->renderNow();
-  const QPointF start = toWidget(view, lm->point(0).position);
+  const QPointF start = view->worldToWidget(lm->point(0).position);
   const QPointF centre(view->width() / 2.0, view->height() / 2.0);
   Vec3 onSurface;
   ASSERT_TRUE(view->pickSurface(centre, onSurface));
