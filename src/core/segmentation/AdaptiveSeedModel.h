@@ -20,7 +20,7 @@ struct AdaptiveModelParameters {
   double threshold = 0.1;   ///< region: P* > threshold, 26-connected to a seed
   /// The model's deviations are spreadScale x 1.4826 MAD of the region's
   /// features (the region is P*-truncated, so the plain MAD under-estimates).
-  double spreadScale = 2.0;
+  double spreadScale = 1.5;
   /// The sigma (texture) feature's variance is at most the widest seed
   /// model's: a region that grew across an organ border gains windows of high
   /// deviation, and capping their spread stops the growth there.
@@ -28,7 +28,7 @@ struct AdaptiveModelParameters {
   /// The global model is used only when its region holds at least this many
   /// times the samples of the seeds' own region: where the seeds already
   /// cover the liver (the phantoms) it would only widen P* into the borders.
-  double minGrowth = 1.0;
+  double minGrowth = 1.2;
 };
 
 struct AdaptiveModelInfo {

@@ -28,6 +28,7 @@ TEST(AdaptiveSeedModel, GrowsAlongTheLiverAndStopsAtAnotherTissue) {
   const LocalStatistics coarse = localStatisticsStrided(ct, sp.window, 2, 2);
   AdaptiveModelParameters ap;
   ap.enabled = true;
+  ap.spreadScale = 2.0;
   AdaptiveModelInfo info;
   const SeedGaussian g = growGlobalModel(coarse, {{seed[0] / 2, seed[1] / 2, seed[2] / 2}}, models, ap,
                                          sp.covarianceFloor, &info);
@@ -62,4 +63,58 @@ TEST(AdaptiveSeedModel, OnAHomogeneousLiverItIsTheLiversOwnSpread) {
   EXPECT_NEAR(g.mean[1], 10.0, 1.5);
   EXPECT_LT(std::sqrt(g.covariance[0]), 6.0);  // 10 HU noise: the 9x9 means spread ~1.1 HU (x 2 x 1.48 MAD)
   EXPECT_THROW(growGlobalModel(coarse, {}, models, AdaptiveModelParameters{}, 1.0), std::invalid_argument);
+}
+
+#include "segmentation/LiverSegmentationPipeline.h"
+
+namespace {
+// A liver ellipsoid whose level rises from 70 HU (posterior, small y) to
+// 70 + rise HU (anterior) inside a 30 HU body; both seeds in the 70 HU part.
+struct GradientAbdomen {
+  Volume<float> ct;
+  Mask liver;
+  ImageGeometry geometry;
+  std::vector<Vec3> seeds;
+  explicit GradientAbdomen(double rise = 35.0) {
+    const int nx = 96, ny = 96, nz = 30;
+    geometry.spacing = {1.0, 1.0, 2.0};
+    ct = Volume<float>(nx, ny, nz, {1.0, 1.0, 2.0}, -1000.f);
+    liver = Mask(nx, ny, nz, ct.spacing, 0);
+    for (int z = 0; z < nz; ++z)
+      for (int y = 0; y < ny; ++y)
+        for (int x = 0; x < nx; ++x) {
+          const double bx = (x - 48) / 46.0, by = (y - 48) / 46.0;
+          if (bx * bx + by * by > 1) continue;
+          const double lx = (x - 46) / 34.0, ly = (y - 48) / 34.0, lz = (z - 15) / 13.0;
+          const bool in = lx * lx + ly * ly + lz * lz <= 1;
+          ct.at(x, y, z) = in ? float(70.0 + rise * std::clamp((y - 24) / 48.0, 0.0, 1.0)) : 30.f;
+          liver.at(x, y, z) = in;
+        }
+    addNoise(ct, 8.0, 11);
+    seeds = {geometry.indexToPhysical({36, 24, 15}), geometry.indexToPhysical({56, 24, 15})};
+  }
+};
+} // namespace
+
+TEST(AdaptiveSeedModel, PipelineRecoversTheLiverTheSeedPatchesMiss) {
+  GradientAbdomen a;
+  auto off = LiverSegmentationParameters::best();
+  off.computeSurface = false;
+  off.adaptiveModel.enabled = false;
+  auto on = off;
+  on.adaptiveModel = LiverSegmentationParameters::best().adaptiveModel;
+  ASSERT_TRUE(on.adaptiveModel.enabled);
+  const auto r0 = segmentLiver(a.ct, a.geometry, a.seeds, off);
+  const auto r1 = segmentLiver(a.ct, a.geometry, a.seeds, on);
+  EXPECT_EQ(r0.models.size(), 2u);
+  EXPECT_EQ(r1.models.size(), 3u);
+  EXPECT_GT(r1.modelGrowth, 1.2);
+  const double v0 = voe(r0.mask, a.liver), v1 = voe(r1.mask, a.liver);
+  EXPECT_GT(v0, 20.0);
+  EXPECT_LT(v1, 10.0);
+  // Where the seeds already cover the liver the global model is left out.
+  const GradientAbdomen flat(0.0);
+  const auto r2 = segmentLiver(flat.ct, flat.geometry, flat.seeds, on);
+  EXPECT_LT(r2.modelGrowth, 1.2);
+  EXPECT_EQ(r2.models.size(), 2u);
 }

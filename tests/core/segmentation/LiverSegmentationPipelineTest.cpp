@@ -167,4 +167,7 @@ TEST(Pipeline, PaperPresetHasThePapersValues) {
   EXPECT_EQ(p.postProcessing.bottleneckRatio, 0.6);
   EXPECT_EQ(p.postProcessing.outerAngleDeg, 135.0);
   EXPECT_EQ(p.postProcessing.minArcPixels, 60.0);
+  EXPECT_FALSE(p.adaptiveModel.enabled);  // ours, fourth round
+  EXPECT_EQ(p.seedModel.windowMM, 0.0);
+  EXPECT_EQ(p.windowCompensation.gateSigmas, 0.0);
 }
