@@ -9,6 +9,7 @@
 
 #include "plot/FigureFile.h"
 #include "plot/PngWriter.h"
+#include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
@@ -170,15 +171,21 @@ ResectionProjectionNodes ResectionProjectionLogic::apply(const ResectionProjecti
   ResectionProjectionNodes ids;
   UndoStep step(scene_, "Resection projection");
   const std::string route = r.study.throughReference ? "through " + in.referenceName : std::string("direct");
-  for (const SubsetProjection& s : r.study.subsets)
-    for (const auto& curve : s.projected) {
+  // Colours of successive subsets (as in the chart: its "mean" bars), no point labels on outputs.
+  static const Color colours[] = {{0.0, 0.45, 0.70}, {0.0, 0.62, 0.45}, {0.80, 0.47, 0.65}, {0.84, 0.37, 0.0}};
+  for (size_t k = 0; k < r.study.subsets.size(); ++k)
+    for (const auto& curve : r.study.subsets[k].projected) {
+      const SubsetProjection& s = r.study.subsets[k];
       auto* n = scene_->addNew<MarkupsNode>(curve->name());
       n->setType(curve->type());
       for (const ControlPoint& p : curve->points()) n->addControlPoint(p);
       n->setAttribute("projection.subset", s.subset);
       n->setAttribute("projection.onto", in.sourceName);
       n->setAttribute("projection.route", route);
-      n->ensureDisplayNode();
+      if (auto* d = MarkupsDisplayNode::SafeDownCast(n->ensureDisplayNode())) {
+        d->setColor(colours[k % 4]);
+        d->setLabelsVisible(false);
+      }
       ids.curveIDs.push_back(n->id());
     }
   return ids;

@@ -1,6 +1,8 @@
 #include "ResectionProjectionPanel.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include <QCheckBox>
 #include <QDoubleSpinBox>
@@ -17,6 +19,7 @@
 #include <QSignalBlocker>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <vtkPolyData.h>
 
 #include "ResectionProjectionLogic.h"
 #include "common/NodeComboBox.h"
@@ -32,6 +35,30 @@ namespace {
 
 bool isCurve(const MarkupsNode* n) {
   return n->type() == MarkupsNode::Type::OpenCurve || n->type() == MarkupsNode::Type::ClosedCurve;
+}
+
+/// The liver model a curve lies on (its first points within 3 mm of the
+/// model's vertices), so that same-named curves of two livers can be told apart.
+const ModelNode* liverUnder(Scene* scene, const MarkupsNode& curve) {
+  const ModelNode* best = nullptr;
+  double bestDistance = 3.0;
+  for (const ModelNode* m : scene->nodesOfType<ModelNode>()) {
+    vtkPolyData* poly = m->polyData();
+    if (!poly || m->hasAttribute("mapping.sphereOf") || m->hasAttribute("mapping.registeredOnto")) continue;
+    double worst = 0;
+    for (int i = 0; i < std::min(curve.pointCount(), 3); ++i) {
+      const Vec3& p = curve.point(i).position;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (vtkIdType v = 0; v < poly->GetNumberOfPoints(); ++v) {
+        double q[3];
+        poly->GetPoint(v, q);
+        nearest = std::min(nearest, std::hypot(q[0] - p[0], q[1] - p[1], q[2] - p[2]));
+      }
+      worst = std::max(worst, nearest);
+    }
+    if (curve.pointCount() > 0 && worst < bestDistance) best = m, bestDistance = worst;
+  }
+  return best;
 }
 
 /// IDs of the checked items.
@@ -117,11 +144,12 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->verticalHeader()->hide();
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setMinimumHeight(150);
   layout->addWidget(table_, 1);
   chart_ = new QLabel(this);
   chart_->setObjectName("chartLabel");
   chart_->setAlignment(Qt::AlignCenter);
-  chart_->setMinimumHeight(160);
+  chart_->setMinimumHeight(200);
   layout->addWidget(chart_, 1);
   saveChart_ = new QPushButton(tr("Save chart…"), this);
   saveChart_->setObjectName("saveChartButton");
@@ -178,7 +206,10 @@ void ResectionProjectionPanel::refillCurves() {
     list->clear();
     for (auto* n : context_->scene()->nodesOfType<MarkupsNode>()) {
       if (!isCurve(n) || n->hasAttribute("projection.subset")) continue;
-      auto* item = new QListWidgetItem(QString::fromStdString(n->name()), list);
+      const ModelNode* liver = liverUnder(context_->scene(), *n);
+      const QString text = liver ? tr("%1 (on %2)").arg(QString::fromStdString(n->name()), QString::fromStdString(liver->name()))
+                              : QString::fromStdString(n->name());
+      auto* item = new QListWidgetItem(text, list);
       item->setData(Qt::UserRole, QString::fromStdString(n->id()));
       item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
       const bool on = std::find(checked.begin(), checked.end(), n->id()) != checked.end();

@@ -1,5 +1,6 @@
-// Hausdorff statistics of curves and the projection of a curve between a
-// liver-like surface and its rotated, moved copy (it must land on itself).
+// Hausdorff statistics of curves; the projection of curves between a
+// liver-like surface and its rotated, moved copy, directly and through a
+// reference liver (they must land on themselves); segments carried across.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -11,6 +12,23 @@
 #include "scene/SegmentationNode.h"
 
 using namespace hepatica;
+
+namespace {
+
+/// The six extreme vertices along the axes (the same ids on rigid copies).
+std::vector<int> axisExtremes(const TriMesh& m) {
+  std::vector<int> lm;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Index lo, hi;
+    m.V.col(a).minCoeff(&lo);
+    m.V.col(a).maxCoeff(&hi);
+    lm.push_back(int(lo));
+    lm.push_back(int(hi));
+  }
+  return lm;
+}
+
+} // namespace
 
 TEST(CurveDistance, ParallelSegmentsAndItself) {
   const std::vector<Vec3> a{{0, 0, 0}, {10, 0, 0}, {20, 0, 0}}, b{{0, 3, 0}, {20, 3, 0}};
@@ -38,15 +56,7 @@ TEST(CurveProjection, ACurveOnARotatedCopyLandsOnItself) {
   const Eigen::RowVector3d shift(40, -25, 10);
   TriMesh target = source;
   for (Eigen::Index i = 0; i < target.V.rows(); ++i) target.V.row(i) = (R * source.V.row(i).transpose()).transpose() + shift;
-  // Landmarks: the extreme vertices along the ellipsoid's axes (the same ids on both).
-  std::vector<int> lm;
-  for (int a = 0; a < 3; ++a) {
-    Eigen::Index lo, hi;
-    source.V.col(a).minCoeff(&lo);
-    source.V.col(a).maxCoeff(&hi);
-    lm.push_back(int(lo));
-    lm.push_back(int(hi));
-  }
+  const std::vector<int> lm = axisExtremes(source); // the same ids on both
   const LiverCorrespondence c = correspondLivers(source, lm, target, lm);
   const SurfaceGraph g(target);
   const std::vector<Vec3> onTarget = g.shortestPath({target.V(lm[0], 0), target.V(lm[0], 1), target.V(lm[0], 2)},
@@ -69,18 +79,7 @@ TEST(CurveProjection, AcrossDifferentTessellationsOfOneShape) {
   // Same ellipsoid, different meshes (1442 vs 1962 vertices): the projection
   // is only as exact as the two maps agree, so a tolerance of a few mm.
   const TriMesh source = test::ellipsoid(12, 80, 60, 45), target = test::ellipsoid(14, 80, 60, 45);
-  auto extremes = [](const TriMesh& m) {
-    std::vector<int> lm;
-    for (int a = 0; a < 3; ++a) {
-      Eigen::Index lo, hi;
-      m.V.col(a).minCoeff(&lo);
-      m.V.col(a).maxCoeff(&hi);
-      lm.push_back(int(lo));
-      lm.push_back(int(hi));
-    }
-    return lm;
-  };
-  const LiverCorrespondence c = correspondLivers(source, extremes(source), target, extremes(target));
+  const LiverCorrespondence c = correspondLivers(source, axisExtremes(source), target, axisExtremes(target));
   const SurfaceGraph g(target);
   const std::vector<Vec3> curve = g.shortestPath({80, 0, 0}, {0, 0, 45});
   const CurveDistance d = curveDistance(projectTargetCurve(c, curve), curve); // the shapes coincide
@@ -89,19 +88,6 @@ TEST(CurveProjection, AcrossDifferentTessellationsOfOneShape) {
 }
 
 namespace {
-
-/// The six extreme vertices along the axes (the same ids on rigid copies).
-std::vector<int> axisExtremes(const TriMesh& m) {
-  std::vector<int> lm;
-  for (int a = 0; a < 3; ++a) {
-    Eigen::Index lo, hi;
-    m.V.col(a).minCoeff(&lo);
-    m.V.col(a).maxCoeff(&hi);
-    lm.push_back(int(lo));
-    lm.push_back(int(hi));
-  }
-  return lm;
-}
 
 struct Rigid {
   Eigen::Matrix3d R;

@@ -86,7 +86,9 @@ TEST(ResectionProjectionGui, ProjectsCurvesFillsTheTableDrawsTheChartAndCancelCh
   auto* targetCurves = inPanel<QListWidget>(window, "targetCurvesList");
   auto* sourceCurves = inPanel<QListWidget>(window, "sourceCurvesList");
   ASSERT_TRUE(targetCurves && sourceCurves);
-  EXPECT_EQ(targetCurves->count(), 4); // every curve is offered
+  EXPECT_EQ(targetCurves->count(), 4); // every curve is offered, with the liver it lies on
+  EXPECT_EQ(targetCurves->item(0)->text(), "LHV (on Target liver)");
+  EXPECT_EQ(targetCurves->item(2)->text(), "LHV (on Source liver)");
   check(targetCurves, s.targetCurves);
   check(sourceCurves, s.sourceCurves);
   inPanel<QLineEdit>(window, "subsetsEdit")->setText("all; 1,2,3,5");
@@ -134,6 +136,8 @@ TEST(ResectionProjectionGui, ProjectsCurvesFillsTheTableDrawsTheChartAndCancelCh
   EXPECT_TRUE(inPanel<QPushButton>(window, "saveChartButton")->isEnabled());
   // The projected curves are outputs, not offered as inputs again.
   EXPECT_EQ(targetCurves->count(), 4);
+  if (!qEnvironmentVariableIsEmpty("HEPATICA_SCREENSHOT_DIR")) // for looking at the panel, not a check
+    window.grab().save(qEnvironmentVariable("HEPATICA_SCREENSHOT_DIR") + "/resection-projection.png");
 }
 
 TEST(ResectionProjectionGui, ALiverWithoutLandmarksIsRefusedWithWhatToDo) {
