@@ -137,6 +137,11 @@ struct Liver {
   std::vector<int> proposed;            // shape-model-11, in template order
   std::vector<int> extremal;            // extreme vertices: 6 axis directions, then 8 diagonals
   std::vector<int> onCurve[2];          // 5 points along each curve (ends, quartiles)
+  /// Where the ligament meets the ridge (the umbilical notch), derived from
+  /// one curve for projecting the other: [0] from the ridge alone (its most
+  /// concave point), [1] from the ligament alone (its inferior end).
+  int junction[2] = {-1, -1};
+  double notchToLigament = 0; // mm, for the record only: how near [0] comes to the ligament
   double prepareSeconds = 0;
 };
 
@@ -144,7 +149,7 @@ struct PreparationRecord {
   std::string name, status, reason;
   size_t inputVertices = 0, vertices = 0;
   int remeshRetries = 0; // other vertex counts tried because the conformal map folded
-  double ligamentLength = 0, ridgeLength = 0, ligamentSnap = 0, ridgeSnap = 0, seconds = 0;
+  double ligamentLength = 0, ridgeLength = 0, ligamentSnap = 0, ridgeSnap = 0, notchToLigament = 0, seconds = 0;
 };
 
 int closestVertex(const TriMesh& m, const Vec3& p) {
@@ -223,6 +228,17 @@ std::optional<Liver> prepareLiver(const LiverFiles& f, const Options& o, Prepara
     l.onCurve[c] = alongCurve(l.mesh, l.curves[c]);
   }
   rec.ligamentSnap = l.snapMax[0], rec.ridgeSnap = l.snapMax[1];
+  const Eigen::VectorXd concavity = surfaceConcavity(l.surface, 0.05 * (l.mesh.V.colwise().maxCoeff() - l.mesh.V.colwise().minCoeff()).norm());
+  double best = -1e300;
+  for (const Vec3& p : l.curves[1].points) {
+    const int v = closestVertex(l.mesh, p);
+    if (concavity[v] > best) best = concavity[v], l.junction[0] = v;
+  }
+  l.junction[1] = closestVertex(l.mesh, l.curves[0].points.back());
+  l.notchToLigament = 1e300;
+  const Vec3 notch{l.mesh.V(l.junction[0], 0), l.mesh.V(l.junction[0], 1), l.mesh.V(l.junction[0], 2)};
+  for (const Vec3& p : l.curves[0].points) l.notchToLigament = std::min(l.notchToLigament, dist(p, notch));
+  rec.notchToLigament = l.notchToLigament;
   for (const LandmarkProposal& p : proposeLandmarks(l.surface, *builtInLandmarkTemplate("shape-model-11")))
     l.proposed.push_back(p.vertex);
   l.extremal = extremalVertices(l.mesh, true);
@@ -267,6 +283,14 @@ std::vector<LandmarkSet> allSets() {
        [concat](const Liver& l, int c) {
          return concat(std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6), l.onCurve[1 - c]);
        }},
+      {"extremal+junction-7",
+       "extremal-6 and the ligament-ridge junction taken from the OTHER curve: for the ligament the ridge's most concave "
+       "point (the umbilical notch), for the ridge the ligament's inferior end",
+       [concat](const Liver& l, int c) {
+         return concat(std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6), {l.junction[c]});
+       }},
+      {"proposed+junction-12", "proposed-11 and the junction as in extremal+junction-7",
+       [concat](const Liver& l, int c) { return concat(l.proposed, {l.junction[c]}); }},
       {"proposed+extremal-17", "proposed-11 and extremal-6",
        [concat](const Liver& l, int) {
          return concat(l.proposed, std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6));
@@ -424,13 +448,13 @@ void writeCsv(const std::vector<Row>& rows, const std::string& path) {
 
 void writePreparationCsv(const std::vector<PreparationRecord>& recs, const std::string& path) {
   std::ostringstream s;
-  s << "liver,status,input_vertices,vertices,remesh_retries,ligament_mm,ridge_mm,ligament_snap_max_mm,ridge_snap_max_mm,seconds,reason\n";
+  s << "liver,status,input_vertices,vertices,remesh_retries,ligament_mm,ridge_mm,ligament_snap_max_mm,ridge_snap_max_mm,notch_to_ligament_mm,seconds,reason\n";
   for (const auto& r : recs) {
     std::string reason = r.reason;
     std::replace(reason.begin(), reason.end(), ',', ';');
     s << r.name << ',' << r.status << ',' << r.inputVertices << ',' << r.vertices << ',' << r.remeshRetries << ','
       << r.ligamentLength << ',' << r.ridgeLength << ','
-      << r.ligamentSnap << ',' << r.ridgeSnap << ',' << r.seconds << ',' << reason << '\n';
+      << r.ligamentSnap << ',' << r.ridgeSnap << ',' << r.notchToLigament << ',' << r.seconds << ',' << reason << '\n';
   }
   io::writeTextFile(path, s.str());
 }
