@@ -177,12 +177,13 @@ LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int 
 }
 
 Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<SeedGaussian>& models, int window,
-                                     int stride, int threads) {
+                                     int stride, int threads, Progress& progress) {
   if (models.empty()) throw std::invalid_argument("no seeds");
   const SeedModelParameters params{window};
   stride = std::max(1, stride);
   const int cx = (ct.nx + stride - 1) / stride, cy = (ct.ny + stride - 1) / stride, cz = (ct.nz + stride - 1) / stride;
   Volume<float> out(cx, cy, cz, {ct.spacing[0] * stride, ct.spacing[1] * stride, ct.spacing[2] * stride}, 0.f);
+  ProgressCounter slices(progress, size_t(cz), "seed probability (strided)");
   parallelFor(0, cz, threads, [&](int k) {
     // The integral images cost O(slice); the statistics are evaluated only
     // at the samples (same arithmetic as localStatisticsSlice).
@@ -202,6 +203,7 @@ Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<
         o[size_t(j) * cx + i] = maxDensity(models, float(m + offset), float(std::sqrt(var)));
       }
     }
+    slices.done();
   });
   return out;
 }
@@ -212,11 +214,12 @@ Volume<float> seedProbability(const Volume<float>& ct, const std::vector<std::ar
 }
 
 Volume<float> seedProbability(const Volume<float>& ct, const std::vector<SeedGaussian>& models, int window,
-                              int threads, const Box* box) {
+                              int threads, const Box* box, Progress& progress) {
   if (models.empty()) throw std::invalid_argument("no seeds");
   const SeedModelParameters params{window};
   const Box b = box ? *box : Box::whole(ct);
   Volume<float> out(ct.nx, ct.ny, ct.nz, ct.spacing, 0.f);
+  ProgressCounter slices(progress, size_t(std::max(0, b.hi[2] - b.lo[2])), "seed probability");
   parallelFor(b.lo[2], b.hi[2], threads, [&](int z) {
     std::vector<float> mean(ct.sliceSize()), sd(ct.sliceSize());
     localStatisticsSlice(ct.slice(z), ct.nx, ct.ny, params.window, mean.data(), sd.data());
@@ -226,6 +229,7 @@ Volume<float> seedProbability(const Volume<float>& ct, const std::vector<SeedGau
         const size_t i = size_t(y) * ct.nx + x;
         o[i] = maxDensity(models, mean[i], sd[i]);
       }
+    slices.done();
   });
   return out;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "segmentation/Volume.h"
+#include "util/Progress.h"
 
 namespace hepatica {
 
@@ -81,10 +82,11 @@ std::vector<SeedGaussian> fitSeedModels(const Volume<float>& ct, const std::vect
 
 /// P* = max over `models` of exp(-d^2/2) with the N x N (`window`) statistics;
 /// the seed overload above = this with fitSeedModels.
+/// Both report per slice; Cancelled stops them within one slice per thread.
 Volume<float> seedProbability(const Volume<float>& ct, const std::vector<SeedGaussian>& models, int window,
-                              int threads = 2, const Box* box = nullptr);
+                              int threads = 2, const Box* box = nullptr, Progress& progress = noProgress());
 Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<SeedGaussian>& models, int window,
-                                     int stride, int threads = 2);
+                                     int stride, int threads = 2, Progress& progress = noProgress());
 
 /// The full-resolution window statistics sampled every `stride` voxels
 /// along x, y and z (the samples of seedProbabilityStrided).

@@ -13,6 +13,7 @@
 #include "segmentation/AnatomicalPostProcessing.h"
 #include "segmentation/LiverGraphCut.h"
 #include "segmentation/MultiSliceRelaxationLabeling.h"
+#include "segmentation/SeedProbabilityModel.h"
 #include "util/Progress.h"
 
 using namespace hepatica;
@@ -127,4 +128,24 @@ TEST(StageCancellation, PostProcessingStopsInsideItsSliceLoops) {
   Mask r = ballMask();
   EXPECT_THROW(reapplyAnatomicalConstraints(r, params, 2, nullptr, reapply.progress), Cancelled);
   EXPECT_EQ(reapply.reports.load(), 3);
+}
+
+TEST(StageCancellation, SeedProbabilityStopsBetweenSlices) {
+  Volume<float> ct(kX, kY, kZ, {1, 1, 1}, 0.f);
+  const Volume<float> pr = ballProbability();
+  for (size_t i = 0; i < ct.size(); ++i) ct.data[i] = 60.f + 40.f * pr.data[i] + float((i * 7919) % 13);
+  const auto models = fitSeedModels(ct, {{24, 22, 15}}, SeedModelParameters{});
+  CountingProgress all;
+  seedProbability(ct, models, 9, 2, nullptr, all.progress);
+  EXPECT_EQ(all.reports.load(), kZ);
+  CountingProgress cancelled(5);
+  EXPECT_THROW(seedProbability(ct, models, 9, 2, nullptr, cancelled.progress), Cancelled);
+  EXPECT_EQ(cancelled.reports.load(), 5);
+
+  CountingProgress strided;
+  seedProbabilityStrided(ct, models, 9, 2, 2, strided.progress);
+  EXPECT_EQ(strided.reports.load(), kZ / 2);
+  CountingProgress stridedCancelled(3);
+  EXPECT_THROW(seedProbabilityStrided(ct, models, 9, 2, 2, stridedCancelled.progress), Cancelled);
+  EXPECT_EQ(stridedCancelled.reports.load(), 3);
 }
