@@ -74,6 +74,8 @@ public:
   /// Numeric factorisation of the free-free block of sum(elements) +
   /// diag(diagonal) (diagonal: per vertex, or empty). False when the matrix
   /// is not positive definite (degenerate triangles, too few constraints).
+  /// With factor reuse it may only assemble the values and return true; a
+  /// matrix that is not positive definite then shows as NaN in solve().
   bool factorize(const ElementMatrices& elements, const Eigen::VectorXd& diagonal = Eigen::VectorXd());
 
   /// Solution for every vertex (n x k): constrained rows are

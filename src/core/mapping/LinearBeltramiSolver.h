@@ -19,7 +19,8 @@ public:
   LinearBeltramiSolver(Eigen::VectorXcd domain, const Faces& faces, std::vector<int> constrained,
                        SparseBackend backend = SparseBackend::Auto, bool manyFactorizations = false);
 
-  /// False when the system is not positive definite (it "degenerates").
+  /// False when the system is not positive definite (it "degenerates"); with
+  /// factor reuse that may show only in solve() (non-finite entries).
   bool factorize(const Eigen::VectorXcd& mu);
   /// Image of every vertex; `targets` in the order of the constructor's
   /// `constrained`. Non-finite entries signal a degenerate solve.
