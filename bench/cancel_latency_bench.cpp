@@ -3,7 +3,7 @@
 // long stage, Cancel is pressed 30 % into the stage (its duration measured by
 // a first, uncancelled run) and the time until segmentLiver throws Cancelled
 // is measured; median of 5 per stage (docs/segmentation.md, "Cancel latency").
-// Run: ./bin/cancel_latency_bench [runs]
+// Run: ./bin/cancel_latency_bench [runs] [stage]   (stage: only that one, e.g. "graph cut")
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|\n");
   for (const std::string stage : {"volume of interest", "seed probability", "relaxation labeling", "anisotropy",
                                   "graph cut", "post-processing", "surface"}) {
-    if (!seconds.count(stage)) continue;
+    if (!seconds.count(stage) || (argc > 2 && stage != argv[2])) continue;
     const auto delay = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(0.3 * seconds[stage]));
     std::vector<double> lat;
     std::string all;

@@ -451,12 +451,13 @@ Volume<float> probabilityOf(const LocalStatistics& st, const std::vector<SeedGau
 // map, then at full resolution only inside it.
 Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
                                const LiverSegmentationParameters& p, int threads, Box& voi, StageTimer& timer,
-                               std::vector<SeedGaussian>& models, double& growth) {
+                               std::vector<SeedGaussian>& models, double& growth, Progress& progress) {
   const int window = p.seedModel.window;
   if (p.voiStride <= 1) {
     timer.begin("seed probability", 0.02);
     models = liverModels(ct, seeds, p, threads, nullptr, growth);
-    Volume<float> prob = seedProbability(ct, models, window, threads);
+    Progress sub = progress.sub(0.02, 0.15);
+    Volume<float> prob = seedProbability(ct, models, window, threads, nullptr, sub);
     timer.begin("volume of interest", 0.15);
     voi = volumeOfInterest(prob, seeds, p.voiThreshold, p.voiMarginMM);
     return crop(prob, voi);
@@ -464,12 +465,15 @@ Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::a
   timer.begin("volume of interest", 0.02);
   LocalStatistics st;
   models = liverModels(ct, seeds, p, threads, &st, growth);
+  Progress coarseProgress = progress.sub(0.02, 0.1);
   const Volume<float> coarse = st.mean.size() ? probabilityOf(st, models)
-                                              : seedProbabilityStrided(ct, models, window, p.voiStride, threads);
+                                              : seedProbabilityStrided(ct, models, window, p.voiStride, threads,
+                                                                       coarseProgress);
   voi = volumeOfInterestStrided(coarse, p.voiStride, {ct.nx, ct.ny, ct.nz}, ct.spacing, seeds, p.voiThreshold,
                                 p.voiMarginMM);
   timer.begin("seed probability", 0.1);
-  return seedProbability(crop(ct, voi), models, window, threads);
+  Progress sub = progress.sub(0.1, 0.2);
+  return seedProbability(crop(ct, voi), models, window, threads, nullptr, sub);
 }
 } // namespace
 
@@ -487,7 +491,7 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
   checkIsCT(ct);
   const auto seeds = seedVoxels(ct, geometry, seedsLPS, p);
 
-  Volume<float> probVoi = probabilityOnVoi(ct, seeds, p, threads, r.voi, timer, r.models, r.modelGrowth);
+  Volume<float> probVoi = probabilityOnVoi(ct, seeds, p, threads, r.voi, timer, r.models, r.modelGrowth, progress);
   const Box& voi = r.voi;
   Volume<float> ctVoi = crop(ct, voi);
   std::vector<std::array<int, 3>> seedsVoi;
