@@ -170,7 +170,7 @@ QWidget* ResectionPanel::buildDrawGroup() {
   points_->setSelectionBehavior(QAbstractItemView::SelectRows);
   points_->setSelectionMode(QAbstractItemView::SingleSelection);
   points_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  points_->setMaximumHeight(130);
+  points_->setMaximumHeight(100);
   v->addWidget(points_);
   drawStatus_ = new QLabel(box);
   drawStatus_->setObjectName("drawStatusLabel");
@@ -260,11 +260,13 @@ QWidget* ResectionPanel::buildResectGroup() {
   volumes_->horizontalHeader()->setStretchLastSection(true);
   volumes_->verticalHeader()->hide();
   volumes_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  v->addWidget(volumes_, 1);
+  volumes_->setMinimumHeight(180);
+  // The FLRV line above the table: the answer stays readable when the panel is short.
   flrv_ = new QLabel(box);
   flrv_->setObjectName("flrvLabel");
   flrv_->setWordWrap(true);
   v->addWidget(flrv_);
+  v->addWidget(volumes_, 1);
   auto enableBy = [this] {
     const int by = by_->currentIndex();
     for (QCheckBox* c : segmentChecks_) c->setEnabled(by == 0);
@@ -481,7 +483,7 @@ void ResectionPanel::showResection(const ResectionResult& r) {
     volumes_->setItem(int(i), 2, new QTableWidgetItem(ml(rows[i].resectedML)));
     volumes_->setItem(int(i), 3, new QTableWidgetItem(ml(rows[i].remnantML)));
   }
-  volumes_->resizeColumnToContents(0);
+  volumes_->resizeColumnsToContents();
   const ResectionVolumes& v = r.resection.volumes;
   flrv_->setText(tr("Resected %1 ml, remnant %2 ml; FLRV %3 ml = %4 % of the functional liver (tumours %5 ml excluded)")
                      .arg(ml(v.resectedML), ml(v.remnantML), ml(v.flrvML))
