@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <vtkImageData.h>
 #include <vtkPolyData.h>
 
 #include "plot/FigureFile.h"
@@ -13,6 +14,7 @@
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
+#include "scene/SegmentationNode.h"
 #include "scene/UndoStack.h"
 
 namespace hepatica {
@@ -100,8 +102,8 @@ ResectionProjectionInput ResectionProjectionLogic::gather(const ResectionProject
   const ModelNode *sm = model(p.sourceModelID), *tm = model(p.targetModelID), *rm = model(p.referenceModelID);
   if (sm && sm == tm) throw std::invalid_argument("source and target are the same liver");
   if (!(p.gamma > 0) || !std::isfinite(p.gamma)) throw std::invalid_argument("gamma must be a positive number");
-  if (p.targetCurveIDs.empty())
-    throw std::invalid_argument("select at least one target curve (a resection curve on the target liver)");
+  if (p.targetCurveIDs.empty() && p.targetSegmentsID.empty())
+    throw std::invalid_argument("select at least one target curve (a resection curve on the target liver) or the target's segments");
   ResectionProjectionInput in;
   in.parameters = p;
   in.source = meshOf(sm, "source");
@@ -130,6 +132,20 @@ ResectionProjectionInput ResectionProjectionLogic::gather(const ResectionProject
     s.referenceLandmarksName = "reference landmarks '" + markups(p.referenceLandmarksID)->name() + "'";
     checkCounts(s.referenceLandmarks, s.referenceLandmarksName, s.targetLandmarks, s.targetLandmarksName, s.subsets);
   }
+  if (p.targetSegmentsID.empty() != p.sourceLabelID.empty())
+    throw std::invalid_argument("segment projection needs both the target's segments and the source liver's label");
+  if (!p.targetSegmentsID.empty()) {
+    auto* segments = SegmentationNode::SafeDownCast(scene_->nodeByID(p.targetSegmentsID));
+    auto* label = SegmentationNode::SafeDownCast(scene_->nodeByID(p.sourceLabelID));
+    if (!segments || !label) throw std::invalid_argument("the selected segmentations are not in the scene");
+    if (segments == label) throw std::invalid_argument("the target's segments and the source liver's label are the same node");
+    if (segments->segments().empty())
+      throw std::invalid_argument("segmentation '" + segments->name() + "' has no segments: compute them in the Resection module first");
+    in.targetSegments = vtkSmartPointer<SegmentationNode>::Take(SegmentationNode::New());
+    in.targetSegments->copyFrom(*segments);
+    in.sourceLiver = maskFromSegmentation(*label, 0, "source liver label '" + label->name() + "'");
+    in.sourceLabelName = label->name();
+  }
   s.targetCurves = curveCopies(scene_, p.targetCurveIDs);
   s.sourceCurves = curveCopies(scene_, p.sourceCurveIDs);
   s.gamma = p.gamma;
@@ -152,12 +168,16 @@ ResectionProjectionResult ResectionProjectionLogic::compute(const ResectionProje
     reference = mapLiver(in.reference, pr, "reference liver '" + in.referenceName + "'");
     study.reference = &reference;
   }
-  Progress align = progress.sub(0.5, 0.95);
+  Progress align = progress.sub(0.5, in.targetSegments ? 0.8 : 0.95);
   ResectionProjectionResult r;
   r.study = runProjectionStudy(study, align);
   for (const SubsetProjection& s : r.study.subsets) {
     for (const NamedDistance& d : s.distances) r.table.push_back({s.subset, d.curve, d.distance});
     if (!s.distances.empty()) r.table.push_back({s.subset, "Average", s.average});
+  }
+  if (in.targetSegments) {
+    Progress segments = progress.sub(0.8, 0.99);
+    r.segments = projectSegments(r.study.subsets.front().route, *in.targetSegments, in.sourceLiver, {}, segments);
   }
   r.chart = subsetChart(r.study);
   if (!r.table.empty()) r.chartPng = plot::encodePng(r.chart);
@@ -188,6 +208,21 @@ ResectionProjectionNodes ResectionProjectionLogic::apply(const ResectionProjecti
       }
       ids.curveIDs.push_back(n->id());
     }
+  if (r.segments.segments) {
+    const SegmentationNode& out = *r.segments.segments;
+    auto* seg = scene_->addNew<SegmentationNode>(scene_->uniqueName(out.name()));
+    std::vector<vtkSmartPointer<vtkImageData>> layers;
+    for (int l = 0; l < out.layerCount(); ++l) {
+      layers.push_back(vtkSmartPointer<vtkImageData>::New());
+      layers.back()->DeepCopy(out.layer(l));
+    }
+    seg->setContent(layers, out.segments(), out.geometry());
+    const std::string id = seg->id();
+    seg->setAttribute("projection.onto", in.sourceName);
+    seg->setAttribute("projection.route", route);
+    seg->ensureDisplayNode();
+    ids.segmentsID = id;
+  }
   return ids;
 }
 

@@ -17,17 +17,22 @@
 
 #include "plot/Figure.h"
 #include "resection/projection/ProjectionStudy.h"
+#include "resection/projection/SegmentProjection.h"
 #include "util/Progress.h"
 
 namespace hepatica {
 
 class MarkupsNode;
 class Scene;
+class SegmentationNode;
 
 struct ResectionProjectionParameters {
   std::string sourceModelID, targetModelID, sourceLandmarksID, targetLandmarksID;
   std::string referenceModelID, referenceLandmarksID; ///< both empty: direct projection
   std::vector<std::string> targetCurveIDs, sourceCurveIDs; ///< source curves optional (for the distances)
+  /// Optional segment projection (first subset's route): segments over the
+  /// target liver, and the source liver's voxels (every segment of it).
+  std::string targetSegmentsID, sourceLabelID;
   /// Subsets separated by ';', each "all" or a comma list: "all; 1,2,3,4,10".
   std::string subsets = "all";
   double gamma = 10.0;
@@ -38,6 +43,9 @@ struct ResectionProjectionInput {
   std::string sourceName, targetName, referenceName;
   TriMesh source, target, reference; ///< reference empty when direct
   ProjectionStudyInput study;        ///< landmarks, curves (copies), subsets; liver pointers set by compute
+  vtkSmartPointer<SegmentationNode> targetSegments; ///< a copy; null without segment projection
+  PlacedMask sourceLiver;
+  std::string sourceLabelName;
 };
 
 /// One row of the table: a curve of a subset, or the subset's "Average".
@@ -51,11 +59,13 @@ struct ResectionProjectionResult {
   std::vector<ProjectionTableRow> table;
   plot::Figure chart;                   ///< Figure 10: mean and RMS per curve and subset
   std::vector<std::uint8_t> chartPng;  ///< the chart as PNG bytes (empty without source curves)
+  SegmentProjectionResult segments;    ///< segments.segments null without segment projection
   double seconds = 0;
 };
 
 struct ResectionProjectionNodes {
   std::vector<std::string> curveIDs; ///< projected curves, every subset in order
+  std::string segmentsID;            ///< the projected segmentation, if any
 };
 
 class ResectionProjectionLogic {
@@ -65,11 +75,12 @@ public:
   /// Throws std::invalid_argument with what to do first: a liver without
   /// landmarks (Landmarks module), landmark counts or labels that differ, a
   /// liver that is not closed genus 0 (Surface module), no target curve,
-  /// a subset entry that names no landmark.
+  /// a subset entry that names no landmark, only one of the two segment inputs.
   ResectionProjectionInput gather(const ResectionProjectionParameters& p) const;
   static ResectionProjectionResult compute(const ResectionProjectionInput& in, Progress& progress = noProgress());
   /// Adds every subset's projected curves (names kept; attributes
-  /// projection.subset, projection.onto, projection.route) in one undo step.
+  /// projection.subset, projection.onto, projection.route) and the projected
+  /// segmentation, in one undo step.
   ResectionProjectionNodes apply(const ResectionProjectionInput& in, const ResectionProjectionResult& r);
   ResectionProjectionNodes run(const ResectionProjectionParameters& p, ResectionProjectionResult* result = nullptr,
                                Progress& progress = noProgress());

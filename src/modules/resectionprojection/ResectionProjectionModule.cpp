@@ -19,7 +19,8 @@ QString ResectionProjectionModule::helpText() const {
             "distance, as the paper's Table 4; bar chart as its Figure 10).</p>"
             "<p>Both livers (and the reference) must be closed genus-0 surfaces (Surface module) with "
             "landmarks placed (Landmarks module; matched by label). Enter one or more landmark subsets "
-            "separated by ';', e.g. <i>all; 1,2,3,4,10</i>, and press <i>Run</i>.</p>");
+            "separated by ';', e.g. <i>all; 1,2,3,4,10</i>, and press <i>Run</i>. Optionally the target's "
+            "functional segments are carried onto the source liver's label (volumes per segment).</p>");
 }
 
 void ResectionProjectionModule::setup(ModuleContext* context) {

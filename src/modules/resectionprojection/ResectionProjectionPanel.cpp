@@ -26,6 +26,7 @@
 #include "common/SceneObserver.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
+#include "scene/SegmentationNode.h"
 #include "shell/ModuleContext.h"
 #include "shell/TaskRunner.h"
 
@@ -107,6 +108,12 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   referenceLandmarks_ = landmarkCombo("referenceLandmarksCombo");
   useReference_ = new QCheckBox(tr("Through a reference liver"), this);
   useReference_->setObjectName("useReferenceCheck");
+  projectSegments_ = new QCheckBox(tr("Project the target's segments"), this);
+  projectSegments_->setObjectName("projectSegmentsCheck");
+  targetSegments_ = new NodeComboBox<SegmentationNode>(scene, this);
+  targetSegments_->setObjectName("targetSegmentsCombo");
+  sourceLabel_ = new NodeComboBox<SegmentationNode>(scene, this);
+  sourceLabel_->setObjectName("sourceLabelCombo");
   targetCurves_ = curveList("targetCurvesList", this);
   sourceCurves_ = curveList("sourceCurvesList", this);
   subsets_ = new QLineEdit(QStringLiteral("all"), this);
@@ -126,6 +133,9 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   form->addRow(useReference_);
   form->addRow(tr("Reference liver:"), referenceModel_);
   form->addRow(tr("Reference landmarks:"), referenceLandmarks_);
+  form->addRow(projectSegments_);
+  form->addRow(tr("Target segments:"), targetSegments_);
+  form->addRow(tr("Source liver label:"), sourceLabel_);
   form->addRow(tr("Landmark subsets:"), subsets_);
   form->addRow(tr("γ (landmark weight):"), gamma_);
   layout->addLayout(form);
@@ -146,6 +156,14 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setMinimumHeight(150);
   layout->addWidget(table_, 1);
+  segmentTable_ = new QTableWidget(0, 3, this);
+  segmentTable_->setObjectName("segmentTable");
+  segmentTable_->setHorizontalHeaderLabels({tr("Segment"), tr("Projected (ml)"), tr("Target (ml)")});
+  segmentTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  segmentTable_->verticalHeader()->hide();
+  segmentTable_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  segmentTable_->hide();
+  layout->addWidget(segmentTable_);
   chart_ = new QLabel(this);
   chart_->setObjectName("chartLabel");
   chart_->setAlignment(Qt::AlignCenter);
@@ -166,6 +184,12 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   };
   referenceEnabled(false);
   connect(useReference_, &QCheckBox::toggled, this, referenceEnabled);
+  const auto segmentsEnabled = [this](bool on) {
+    targetSegments_->setEnabled(on);
+    sourceLabel_->setEnabled(on);
+  };
+  segmentsEnabled(false);
+  connect(projectSegments_, &QCheckBox::toggled, this, segmentsEnabled);
   connect(run_, &QPushButton::clicked, this, &ResectionProjectionPanel::run);
   connect(cancel_, &QPushButton::clicked, context->tasks(), &TaskRunner::cancel);
   connect(saveChart_, &QPushButton::clicked, this, &ResectionProjectionPanel::chooseChartFile);
@@ -233,6 +257,10 @@ void ResectionProjectionPanel::run() {
       return;
     }
   }
+  if (projectSegments_->isChecked()) {
+    p.targetSegmentsID = id(targetSegments_);
+    p.sourceLabelID = id(sourceLabel_);
+  }
   p.targetCurveIDs = checkedIDs(targetCurves_);
   p.sourceCurveIDs = checkedIDs(sourceCurves_);
   p.subsets = subsets_->text().toStdString();
@@ -274,6 +302,14 @@ void ResectionProjectionPanel::showResult(const ResectionProjectionResult& r) {
     table_->setItem(int(i), 0, new QTableWidgetItem(QString::fromStdString(row.subset)));
     table_->setItem(int(i), 1, new QTableWidgetItem(QString::fromStdString(row.curve)));
     for (int c = 0; c < 4; ++c) table_->setItem(int(i), 2 + c, new QTableWidgetItem(QString::number(values[c], 'f', 2)));
+  }
+  const auto& volumes = r.segments.volumes;
+  segmentTable_->setVisible(!volumes.empty());
+  segmentTable_->setRowCount(int(volumes.size()));
+  for (size_t i = 0; i < volumes.size(); ++i) {
+    segmentTable_->setItem(int(i), 0, new QTableWidgetItem(QString::fromStdString(volumes[i].name)));
+    segmentTable_->setItem(int(i), 1, new QTableWidgetItem(QString::number(volumes[i].sourceML, 'f', 1)));
+    segmentTable_->setItem(int(i), 2, new QTableWidgetItem(QString::number(volumes[i].targetML, 'f', 1)));
   }
   QPixmap pixmap;
   if (!r.chartPng.empty()) pixmap.loadFromData(r.chartPng.data(), uint(r.chartPng.size()), "PNG");

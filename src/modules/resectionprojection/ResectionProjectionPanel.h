@@ -22,6 +22,7 @@ class ModelNode;
 class ModuleContext;
 class ResectionProjectionLogic;
 class SceneObserver;
+class SegmentationNode;
 struct ResectionProjectionResult;
 template <class T> class NodeComboBox;
 
@@ -50,6 +51,10 @@ private:
   NodeComboBox<MarkupsNode>* targetLandmarks_;
   NodeComboBox<MarkupsNode>* referenceLandmarks_;
   QCheckBox* useReference_;
+  QCheckBox* projectSegments_;
+  NodeComboBox<SegmentationNode>* targetSegments_;
+  NodeComboBox<SegmentationNode>* sourceLabel_;
+  QTableWidget* segmentTable_;
   QListWidget* targetCurves_;
   QListWidget* sourceCurves_;
   QLineEdit* subsets_;

@@ -7,10 +7,13 @@
 #include <Eigen/Geometry>
 
 #include "core/mapping/MappingTestMeshes.h"
+#include "resection/LiverGrid.h"
 #include "resection/SurfaceGeodesic.h"
+#include "scene/SegmentationNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
+#include <vtkPolyData.h>
 
 namespace hepatica::test {
 
@@ -71,6 +74,58 @@ inline ProjectionScene buildProjectionScene(Scene* scene, int resolution = 12, b
   addCurves(tgt, "", s.targetCurves);
   addCurves(src, "", s.sourceCurves); // the source's own, same names
   return s;
+}
+
+inline PlacedMask voxelisedModel(const ModelNode* m, double spacing) {
+  double b[6];
+  m->polyData()->GetBounds(b);
+  PlacedMask g = gridCovering({b[0], b[1], b[2], b[3], b[4], b[5]}, spacing, 3.0);
+  voxeliseSurface(m->polyData(), g);
+  return g;
+}
+
+inline SegmentationNode* addSegmentation(Scene* scene, const std::string& name, const PlacedMask& labels,
+                                         const std::vector<std::string>& names) {
+  auto* n = scene->addNew<SegmentationNode>(name);
+  std::vector<Segment> segs;
+  for (size_t k = 0; k < names.size(); ++k) {
+    Segment sg;
+    sg.id = sg.name = names[k];
+    sg.labelValue = int(k + 1);
+    segs.push_back(sg);
+  }
+  n->setContent({imageFromMask(labels.mask)}, segs, labels.geometry);
+  return n;
+}
+
+/// "Target segments" (left | right of the plane x' = 10.5 in the shape's
+/// frame, on the target) and "Source liver label" (2 mm); `expectedLeftML`:
+/// the source voxels left of that plane.
+struct SegmentInputs {
+  SegmentationNode *segments = nullptr, *label = nullptr;
+  double expectedLeftML = 0, voxelML = 0;
+};
+
+inline SegmentInputs addSegmentInputs(Scene* scene, const ProjectionScene& s) {
+  const PlacedMask liver = voxelisedModel(s.source, 2.0);
+  PlacedMask t = voxelisedModel(s.target, 2.0);
+  const Eigen::Matrix3d R = projectionRotation();
+  for (int z = 0; z < t.mask.nz; ++z)
+    for (int y = 0; y < t.mask.ny; ++y)
+      for (int x = 0; x < t.mask.nx; ++x)
+        if (t.mask.at(x, y, z)) {
+          const Vec3 p = t.position(x, y, z);
+          const Eigen::Vector3d q = R.transpose() * (Eigen::Vector3d(p[0], p[1], p[2]) - Eigen::Vector3d(40, -25, 10));
+          t.mask.at(x, y, z) = uint8_t(q[0] > 10.5 ? 2 : 1);
+        }
+  SegmentInputs in;
+  for (int z = 0; z < liver.mask.nz; ++z)
+    for (int y = 0; y < liver.mask.ny; ++y)
+      for (int x = 0; x < liver.mask.nx; ++x)
+        in.expectedLeftML += liver.mask.at(x, y, z) && liver.position(x, y, z)[0] <= 10.5 ? liver.voxelML() : 0.0;
+  in.segments = addSegmentation(scene, "Target segments", t, {"left", "right"});
+  in.label = addSegmentation(scene, "Source liver label", liver, {"liver"});
+  return in;
 }
 
 } // namespace hepatica::test

@@ -19,6 +19,7 @@
 #include "ProjectionScene.h"
 #include "TestData.h"
 #include "resection/projection/CurveProjection.h"
+#include "scene/SegmentationNode.h"
 #include "scene/UndoStack.h"
 #include "shell/MainWindow.h"
 #include "shell/TaskRunner.h"
@@ -161,4 +162,36 @@ TEST(ResectionProjectionGui, ALiverWithoutLandmarksIsRefusedWithWhatToDo) {
   EXPECT_EQ(scene->nodeCount(), nodes);
   EXPECT_TRUE(inPanel<QLabel>(window, "notesLabel")->text().contains("Landmarks module")) 
       << inPanel<QLabel>(window, "notesLabel")->text().toStdString();
+}
+
+TEST(ResectionProjectionGui, ProjectsTheTargetsSegmentsOntoTheSourceLabel) {
+  MainWindow window;
+  window.setNonInteractive(true);
+  window.loadModules({moduleDir()});
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  Scene* scene = window.scene();
+  const test::ProjectionScene s = test::buildProjectionScene(scene, 12);
+  const test::SegmentInputs inputs = test::addSegmentInputs(scene, s);
+  window.selectModule("Resection Projection");
+  QCoreApplication::processEvents();
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "sourceModelCombo"), "Source liver"));
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "targetModelCombo"), "Target liver"));
+  inPanel<QCheckBox>(window, "projectSegmentsCheck")->setChecked(true);
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "targetSegmentsCombo"), "Target segments"));
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "sourceLabelCombo"), "Source liver label"));
+  check(inPanel<QListWidget>(window, "targetCurvesList"), s.targetCurves);
+  inPanel<QPushButton>(window, "runButton")->click();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  SegmentationNode* projected = nullptr;
+  for (auto* n : scene->nodesOfType<SegmentationNode>())
+    if (n->hasAttribute("projection.onto")) projected = n;
+  ASSERT_TRUE(projected) << inPanel<QLabel>(window, "notesLabel")->text().toStdString();
+  EXPECT_EQ(projected->attribute("projection.onto"), "Source liver");
+  auto* table = inPanel<QTableWidget>(window, "segmentTable");
+  ASSERT_TRUE(table && table->isVisible());
+  ASSERT_EQ(table->rowCount(), 2);
+  EXPECT_EQ(table->item(0, 0)->text(), "left");
+  EXPECT_NEAR(table->item(0, 1)->text().toDouble(), inputs.expectedLeftML, 0.03 * inputs.expectedLeftML);
 }

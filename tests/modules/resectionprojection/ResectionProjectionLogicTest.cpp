@@ -1,7 +1,7 @@
 // Resection Projection module logic on scene nodes: a curve of a rotated copy
 // lands on the source's own, names kept, table and chart filled, several
-// subsets and a reference route; bad input says what to run first; a
-// cancelled run changes nothing.
+// subsets and a reference route; segments carried onto the source liver;
+// bad input says what to run first; a cancelled run changes nothing.
 #include <filesystem>
 #include <fstream>
 
@@ -10,6 +10,7 @@
 #include "ProjectionScene.h"
 #include "ResectionProjectionLogic.h"
 #include "TestData.h"
+#include "scene/SegmentationNode.h"
 #include "scene/UndoStack.h"
 
 using namespace hepatica;
@@ -136,4 +137,25 @@ TEST_F(ResectionProjectionTest, CancelledComputationLeavesTheSceneUnchanged) {
   EXPECT_THROW(ResectionProjectionLogic::compute(in, progress), Cancelled);
   EXPECT_EQ(scene->nodeCount(), nodes);
   EXPECT_EQ(scene->undoStack().size(), steps);
+}
+
+TEST_F(ResectionProjectionTest, SegmentsOfTheTargetLandOnTheSourceLiver) {
+  const test::SegmentInputs inputs = test::addSegmentInputs(scene, s);
+  ResectionProjectionParameters p = parameters();
+  p.targetSegmentsID = inputs.segments->id();
+  p.sourceLabelID = inputs.label->id();
+  ResectionProjectionResult r;
+  const auto ids = ResectionProjectionLogic(scene).run(p, &r);
+  auto* out = SegmentationNode::SafeDownCast(scene->nodeByID(ids.segmentsID));
+  ASSERT_TRUE(out);
+  EXPECT_EQ(out->name(), "Target segments (projected)");
+  ASSERT_EQ(out->segments().size(), 2u);
+  EXPECT_EQ(out->segments()[0].name, "left");
+  EXPECT_NE(out->displayNode(), inputs.segments->displayNode());
+  EXPECT_NEAR(out->volumeML(out->segments()[0].id), inputs.expectedLeftML, 0.03 * inputs.expectedLeftML);
+  ASSERT_EQ(r.segments.volumes.size(), 2u);
+  EXPECT_NEAR(r.segments.volumes[1].sourceML, r.segments.volumes[1].targetML, 0.03 * r.segments.volumes[1].targetML);
+  // Only one of the two inputs: refused.
+  p.sourceLabelID.clear();
+  EXPECT_NE(errorOf(p).find("needs both"), std::string::npos) << errorOf(p);
 }
