@@ -1,6 +1,7 @@
 #include "resection/FunctionalSegments.h"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -97,10 +98,11 @@ std::vector<double> angleProfile(const HepaticVeins& h, int vein, double z0, dou
   return angle;
 }
 
-/// The stem of the LPV or RPV: from the bifurcation along the heaviest child
-/// until the branch divides (the second child holds a quarter of the
-/// volume) or `maxLength` mm.
-std::vector<Vec3> portalStem(const PortalBranches& portal, PortalPart part, double maxLength) {
+/// From the bifurcation along the heaviest child of the LPV or RPV, at most
+/// `maxLength` mm, until `ends(child masses, heaviest first)` says the stem
+/// divides there.
+std::vector<Vec3> followStem(const PortalBranches& portal, PortalPart part, double maxLength,
+                             const std::function<bool(const std::vector<double>&)>& ends) {
   const VesselSkeleton& s = portal.skeleton;
   const auto summary = subtreeSummaries(s);
   const auto children = s.children();
@@ -116,40 +118,33 @@ std::vector<Vec3> portalStem(const PortalBranches& portal, PortalPart part, doub
     std::vector<int> c = children[v];
     if (c.empty()) break;
     std::sort(c.begin(), c.end(), [&](int a, int b) { return summary[a].mass > summary[b].mass; });
-    double total = 0;
-    for (int w : c) total += summary[w].mass;
-    if (c.size() >= 2 && summary[c[1]].mass >= 0.25 * total) break;
+    std::vector<double> masses;
+    for (int w : c) masses.push_back(summary[w].mass);
+    if (ends(masses)) break;
     v = c[0];
   }
   return out;
 }
 
-/// The main stem of the LPV: from the bifurcation along the heaviest child
-/// while that child holds at least 40 % of the subtree below (a split into
-/// comparable branches ends it), at most `maxLength` mm.
-std::vector<Vec3> leftMainStem(const PortalBranches& portal, double maxLength) {
-  const VesselSkeleton& s = portal.skeleton;
-  const auto summary = subtreeSummaries(s);
-  const auto children = s.children();
-  int v = -1;
-  for (int c : children[portal.bifurcation])
-    if (portal.part[c] == PortalPart::Left && (v < 0 || summary[c].mass > summary[v].mass)) v = c;
-  std::vector<Vec3> out;
-  double length = 0;
-  while (v >= 0 && length <= maxLength) {
-    out.push_back(s.points[v]);
-    const Vec3 d = sub(s.points[v], s.points[s.parent[v]]);
-    length += std::sqrt(dot(d, d));
-    int next = -1;
+/// The stem of the LPV or RPV for the transverse plane: until the second
+/// child holds a quarter of the volume.
+std::vector<Vec3> portalStem(const PortalBranches& portal, PortalPart part, double maxLength) {
+  return followStem(portal, part, maxLength, [](const std::vector<double>& m) {
     double total = 0;
-    for (int c : children[v]) {
-      total += summary[c].mass;
-      if (next < 0 || summary[c].mass > summary[next].mass) next = c;
-    }
-    if (next < 0 || summary[next].mass < 0.4 * total) break;
-    v = next;
-  }
-  return out;
+    for (double x : m) total += x;
+    return m.size() >= 2 && m[1] >= 0.25 * total;
+  });
+}
+
+/// The main stem of the LPV (for its umbilical portion): while the heaviest
+/// child holds at least 40 % of the subtree below (a split into comparable
+/// branches ends it).
+std::vector<Vec3> leftMainStem(const PortalBranches& portal, double maxLength) {
+  return followStem(portal, PortalPart::Left, maxLength, [](const std::vector<double>& m) {
+    double total = 0;
+    for (double x : m) total += x;
+    return m[0] < 0.4 * total;
+  });
 }
 
 } // namespace
