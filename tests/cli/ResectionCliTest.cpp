@@ -94,6 +94,15 @@ TEST(ResectionCli, WritesPathsSegmentsAndTheReport) {
   EXPECT_NEAR(v["resected_ml"].get<double>(),
               j["segments"][1]["volume_ml"].get<double>() + j["segments"][2]["volume_ml"].get<double>(), 1e-6);
   EXPECT_NEAR(v["flrv_percent"].get<double>(), 100 * v["flrv_ml"].get<double>() / j["liver_volume_ml"].get<double>(), 1e-6);
+  ASSERT_EQ(v["segments_split"].size(), 8u);
+  EXPECT_NEAR(v["segments_split"][1]["resected_ml"].get<double>(), j["segments"][1]["volume_ml"].get<double>(), 1e-6);
+  EXPECT_NEAR(v["segments_split"][3]["remnant_ml"].get<double>(), j["segments"][3]["volume_ml"].get<double>(), 1e-6);
+  // The synthetic LPV divides at once (no umbilical portion): the LHV decides, said in the report.
+  EXPECT_EQ(j["left_boundary"], "left hepatic vein");
+  EXPECT_TRUE(j["umbilical_plane"].is_null());
+  bool warned = false;
+  for (const auto& w : j["warnings"]) warned |= w.get<std::string>().find("umbilical portion") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(ResectionCli, BadInputExitsWithTwoAndAReason) {
@@ -110,6 +119,9 @@ TEST(ResectionCli, BadInputExitsWithTwoAndAReason) {
   EXPECT_NE(r.err.find("missing branches"), std::string::npos) << r.err;
   r = cli(args(f.liver, f.portal, f.hepatic, out) + " --method curved");
   EXPECT_EQ(r.code, 2);
+  r = cli(args(f.liver, f.portal, f.hepatic, out) + " --left-boundary falciform");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--left-boundary"), std::string::npos) << r.err;
   r = cli(args(f.liver, f.portal, f.hepatic, out) + " --remove-segments IX");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("IX"), std::string::npos) << r.err;
