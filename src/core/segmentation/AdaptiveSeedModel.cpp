@@ -67,10 +67,14 @@ SeedGaussian growGlobalModel(const LocalStatistics& coarse, const std::vector<st
   if (!(floor > 0)) throw std::invalid_argument("the covariance floor must be > 0");
   std::vector<SeedGaussian> current = models;
   SeedGaussian global;
-  size_t previous = 0;
+  size_t previous = 0, seedRegion = 0, finalRegion = 0;
   int refits = 0;
-  for (int it = 0; it < std::max(1, params.iterations); ++it) {
+  for (int it = 0; it <= std::max(1, params.iterations); ++it) {
     const auto region = connectedRegion(coarse, coarseSeeds, current, params.threshold);
+    if (it == 0) seedRegion = region.size();
+    finalRegion = region.size();
+    // The last pass only measures the region of the last fit.
+    if (it == std::max(1, params.iterations)) break;
     if (it > 0 && double(region.size()) < 1.01 * double(previous)) break;
     previous = region.size();
     const auto m = robustLocationScale(coarse.mean, region);
@@ -92,8 +96,8 @@ SeedGaussian growGlobalModel(const LocalStatistics& coarse, const std::vector<st
   }
   if (info) {
     info->refits = refits;
-    info->seedRegionSamples = connectedRegion(coarse, coarseSeeds, models, params.threshold).size();
-    info->regionSamples = connectedRegion(coarse, coarseSeeds, current, params.threshold).size();
+    info->seedRegionSamples = seedRegion;
+    info->regionSamples = finalRegion;
   }
   return global;
 }
