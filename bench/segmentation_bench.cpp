@@ -8,7 +8,10 @@
 //  and the slice runs that hold them)
 // Real CT (TotalSegmentator examples; liver = label 5; seeds placed automatically
 // at the two deepest points of the reference liver):
-//   build-seg/bin/hepatica_bench_segmentation --totalseg ../shared/data/totalseg-ct
+//   build-seg/bin/hepatica_bench_segmentation --totalseg ../shared/data/totalseg-ct [--only NAME] [--params P.json]
+//     [--explain] [--png DIR]
+// (the label map is resampled onto the CT grid by LPS position; --explain: FP by
+//  TotalSegmentator label, liver statistics, the seed models; --png: worst slices)
 #include <benchmark/benchmark.h>
 
 #include <chrono>
