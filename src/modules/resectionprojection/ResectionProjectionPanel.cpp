@@ -23,6 +23,7 @@
 
 #include "ResectionProjectionLogic.h"
 #include "common/NodeComboBox.h"
+#include "common/PanelWidgets.h"
 #include "common/SceneObserver.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
@@ -139,15 +140,9 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   form->addRow(tr("Landmark subsets:"), subsets_);
   form->addRow(tr("γ (landmark weight):"), gamma_);
   layout->addLayout(form);
-  auto* buttons = new QHBoxLayout;
-  run_ = new QPushButton(tr("Run"), this);
-  run_->setObjectName("runButton");
-  cancel_ = new QPushButton(tr("Cancel"), this);
-  cancel_->setObjectName("cancelButton");
-  cancel_->setEnabled(false);
-  buttons->addWidget(run_);
-  buttons->addWidget(cancel_);
-  layout->addLayout(buttons);
+  const RunCancelButtons buttons = addRunCancelRow(this, layout, context->tasks());
+  run_ = buttons.run;
+  cancel_ = buttons.cancel;
   table_ = new QTableWidget(0, 6, this);
   table_->setObjectName("distanceTable");
   table_->setHorizontalHeaderLabels({tr("Subset"), tr("Curve"), tr("Max (mm)"), tr("Min (mm)"), tr("Mean (mm)"), tr("RMS (mm)")});
@@ -191,12 +186,11 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   segmentsEnabled(false);
   connect(projectSegments_, &QCheckBox::toggled, this, segmentsEnabled);
   connect(run_, &QPushButton::clicked, this, &ResectionProjectionPanel::run);
-  connect(cancel_, &QPushButton::clicked, context->tasks(), &TaskRunner::cancel);
   connect(saveChart_, &QPushButton::clicked, this, &ResectionProjectionPanel::chooseChartFile);
-  connect(sourceModel_, &QComboBox::currentIndexChanged, this, [this] { pickLandmarksOf(sourceModel_, sourceLandmarks_); });
-  connect(targetModel_, &QComboBox::currentIndexChanged, this, [this] { pickLandmarksOf(targetModel_, targetLandmarks_); });
+  connect(sourceModel_, &QComboBox::currentIndexChanged, this, [this] { selectLandmarksOf(context_->scene(), sourceModel_, sourceLandmarks_); });
+  connect(targetModel_, &QComboBox::currentIndexChanged, this, [this] { selectLandmarksOf(context_->scene(), targetModel_, targetLandmarks_); });
   connect(referenceModel_, &QComboBox::currentIndexChanged, this,
-          [this] { pickLandmarksOf(referenceModel_, referenceLandmarks_); });
+          [this] { selectLandmarksOf(context_->scene(), referenceModel_, referenceLandmarks_); });
   connect(context->tasks(), &TaskRunner::finished, this, [this](bool ok, const QString&, const QString& message) {
     run_->setEnabled(true);
     cancel_->setEnabled(false);
@@ -207,19 +201,12 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
     if (!node || MarkupsNode::SafeDownCast(node)) refillCurves();
   });
   if (targetModel_->count() > 1) targetModel_->setCurrentIndex(1);
-  pickLandmarksOf(sourceModel_, sourceLandmarks_);
-  pickLandmarksOf(targetModel_, targetLandmarks_);
+  selectLandmarksOf(context_->scene(), sourceModel_, sourceLandmarks_);
+  selectLandmarksOf(context_->scene(), targetModel_, targetLandmarks_);
   refillCurves();
 }
 
 ResectionProjectionPanel::~ResectionProjectionPanel() = default;
-
-void ResectionProjectionPanel::pickLandmarksOf(NodeComboBox<ModelNode>* model, NodeComboBox<MarkupsNode>* landmarks) {
-  ModelNode* m = model->currentNode();
-  if (!m) return;
-  for (auto* n : context_->scene()->nodesOfType<MarkupsNode>())
-    if (n->referenceID(role::LandmarksOf) == m->id()) return landmarks->setCurrentNode(n);
-}
 
 // Both lists show every curve; check states survive a refill. Projected
 // curves (our own output) are not offered as inputs.

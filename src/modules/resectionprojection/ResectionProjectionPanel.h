@@ -39,7 +39,6 @@ private:
   void run();
   void showResult(const ResectionProjectionResult& r);
   void refillCurves();
-  void pickLandmarksOf(NodeComboBox<ModelNode>* model, NodeComboBox<MarkupsNode>* landmarks);
   void chooseChartFile();
 
   ResectionProjectionLogic* logic_;

@@ -17,6 +17,7 @@
 #include "HistogramWidget.h"
 #include "SphereMappingLogic.h"
 #include "common/NodeComboBox.h"
+#include "common/PanelWidgets.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "shell/ModuleContext.h"
@@ -92,15 +93,9 @@ SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext*
   form->addRow(tr("Left | right 3D view:"), viewsRow);
   layout->addLayout(form);
 
-  auto* buttons = new QHBoxLayout;
-  run_ = new QPushButton(tr("Run"), this);
-  run_->setObjectName("runButton");
-  cancel_ = new QPushButton(tr("Cancel"), this);
-  cancel_->setObjectName("cancelButton");
-  cancel_->setEnabled(false);
-  buttons->addWidget(run_);
-  buttons->addWidget(cancel_);
-  layout->addLayout(buttons);
+  const RunCancelButtons buttons = addRunCancelRow(this, layout, context->tasks());
+  run_ = buttons.run;
+  cancel_ = buttons.cancel;
 
   histogramOf_ = new QComboBox(this);
   histogramOf_->addItems({tr("Source map"), tr("Target map")});
@@ -121,33 +116,25 @@ SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext*
   layout->addWidget(notes_);
 
   connect(run_, &QPushButton::clicked, this, &SphereMappingPanel::run);
-  connect(cancel_, &QPushButton::clicked, context->tasks(), &TaskRunner::cancel);
   connect(histogramOf_, &QComboBox::currentIndexChanged, this, &SphereMappingPanel::showHistogram);
   connect(leftView_, &QComboBox::currentIndexChanged, this, &SphereMappingPanel::showInViews);
   connect(rightView_, &QComboBox::currentIndexChanged, this, &SphereMappingPanel::showInViews);
   connect(sourceModel_, &QComboBox::currentIndexChanged, this,
-          [this] { pickLandmarksOf(sourceModel_, sourceLandmarks_); });
+          [this] { selectLandmarksOf(context_->scene(), sourceModel_, sourceLandmarks_); });
   connect(targetModel_, &QComboBox::currentIndexChanged, this,
-          [this] { pickLandmarksOf(targetModel_, targetLandmarks_); });
+          [this] { selectLandmarksOf(context_->scene(), targetModel_, targetLandmarks_); });
   connect(context->tasks(), &TaskRunner::finished, this, [this] {
     run_->setEnabled(true);
     cancel_->setEnabled(false);
   });
   if (targetModel_->count() > 1) targetModel_->setCurrentIndex(1);
-  pickLandmarksOf(sourceModel_, sourceLandmarks_);
-  pickLandmarksOf(targetModel_, targetLandmarks_);
+  selectLandmarksOf(context_->scene(), sourceModel_, sourceLandmarks_);
+  selectLandmarksOf(context_->scene(), targetModel_, targetLandmarks_);
 }
 
 SphereMappingPanel::~SphereMappingPanel() {
   delete histograms_;
   delete last_;
-}
-
-void SphereMappingPanel::pickLandmarksOf(NodeComboBox<ModelNode>* model, NodeComboBox<MarkupsNode>* landmarks) {
-  ModelNode* m = model->currentNode();
-  if (!m) return;
-  for (auto* n : context_->scene()->nodesOfType<MarkupsNode>())
-    if (n->referenceID(role::LandmarksOf) == m->id()) return landmarks->setCurrentNode(n);
 }
 
 void SphereMappingPanel::run() {

@@ -33,7 +33,6 @@ private:
   void showResult(const SphereMappingResult& r, const SphereMappingNodes& ids, bool separateViews);
   void showInViews();
   void showHistogram();
-  void pickLandmarksOf(NodeComboBox<ModelNode>* model, NodeComboBox<MarkupsNode>* landmarks);
 
   SphereMappingLogic* logic_;
   ModuleContext* context_;
