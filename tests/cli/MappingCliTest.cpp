@@ -12,6 +12,7 @@
 #include <vtkPolyData.h>
 
 #include "TestData.h"
+#include "cli/CliInputFiles.h"
 #include "core/mapping/MappingTestMeshes.h"
 #include "io/MarkupsIO.h"
 #include "io/ModelIO.h"
@@ -28,12 +29,6 @@ using hepatica::test::cli;
 using hepatica::test::slurp;
 
 namespace {
-std::string writeMesh(const TriMesh& m, const fs::path& path) {
-  auto node = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
-  node->setPolyData(toPolyData(m));
-  io::writeModel(*node, path.string());
-  return path.string();
-}
 
 // Landmarks at the extreme vertices of a mesh along fixed directions, labelled 1..6.
 std::string writeLandmarks(const TriMesh& m, const fs::path& path, const std::vector<std::string>& labels) {
@@ -62,7 +57,7 @@ TriMesh twisted(const TriMesh& m) {
 TEST(MappingCliTest, MapWritesSphereAndReport) {
   const fs::path dir = test::tempDir("map-cli");
   const TriMesh liver = test::liverLike(16);
-  const std::string mesh = writeMesh(liver, dir / "liver.vtp");
+  const std::string mesh = test::writeMeshFile(liver, dir / "liver.vtp");
   const std::string lm = writeLandmarks(liver, dir / "liver.mrk.json", {"1", "2", "3", "4", "5"});
   const CliRun r = cli("map --mesh " + mesh + " --landmarks " + lm + " --output " + (dir / "sphere.vtp").string() +
                        " --json " + (dir / "report.json").string() + " --quiet");
@@ -88,9 +83,9 @@ TEST(MappingCliTest, MapAlignsToTargetLandmarksOnTheSphere) {
   const TriMesh source = test::liverLike(16), target = twisted(source);
   const std::string labels[] = {"1", "2", "3", "4", "5", "6"};
   const std::vector<std::string> l(std::begin(labels), std::end(labels));
-  ASSERT_EQ(cli("map --mesh " + writeMesh(target, dir / "t.vtp") + " --landmarks " + writeLandmarks(target, dir / "t.mrk.json", l) +
+  ASSERT_EQ(cli("map --mesh " + test::writeMeshFile(target, dir / "t.vtp") + " --landmarks " + writeLandmarks(target, dir / "t.mrk.json", l) +
                 " --output " + (dir / "ts.vtp").string() + " --quiet").code, 0);
-  const CliRun r = cli("map --mesh " + writeMesh(source, dir / "s.vtp") + " --landmarks " + writeLandmarks(source, dir / "s.mrk.json", l) +
+  const CliRun r = cli("map --mesh " + test::writeMeshFile(source, dir / "s.vtp") + " --landmarks " + writeLandmarks(source, dir / "s.mrk.json", l) +
                        " --target-landmarks " + (dir / "ts.landmarks.mrk.json").string() + " --output " + (dir / "ss.vtp").string() +
                        " --json - --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -101,11 +96,11 @@ TEST(MappingCliTest, MapAlignsToTargetLandmarksOnTheSphere) {
 
 TEST(MappingCliTest, MapRefusesTorusAndOpenMesh) {
   const fs::path dir = test::tempDir("map-cli-bad");
-  CliRun r = cli("map --mesh " + writeMesh(test::torus(24, 12), dir / "torus.vtp") + " --output " + (dir / "o.vtp").string());
+  CliRun r = cli("map --mesh " + test::writeMeshFile(test::torus(24, 12), dir / "torus.vtp") + " --output " + (dir / "o.vtp").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("genus 1"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("surface --repair"), std::string::npos) << r.err;
-  r = cli("map --mesh " + writeMesh(test::openSphere(6), dir / "open.vtp") + " --output " + (dir / "o.vtp").string());
+  r = cli("map --mesh " + test::writeMeshFile(test::openSphere(6), dir / "open.vtp") + " --output " + (dir / "o.vtp").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("boundary edges"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "o.vtp"));
@@ -115,8 +110,8 @@ TEST(MappingCliTest, RegisterWritesOutputsAndAlignsLandmarks) {
   const fs::path dir = test::tempDir("register-cli");
   const TriMesh source = test::liverLike(16), target = twisted(source);
   const std::vector<std::string> labels{"1", "2", "3", "4", "5", "6"};
-  const std::string args = "register --source " + writeMesh(source, dir / "s.vtp") + " --source-landmarks " +
-                           writeLandmarks(source, dir / "s.mrk.json", labels) + " --target " + writeMesh(target, dir / "t.vtp") +
+  const std::string args = "register --source " + test::writeMeshFile(source, dir / "s.vtp") + " --source-landmarks " +
+                           writeLandmarks(source, dir / "s.mrk.json", labels) + " --target " + test::writeMeshFile(target, dir / "t.vtp") +
                            " --target-landmarks " + writeLandmarks(target, dir / "t.mrk.json", labels) + " --quiet";
   const CliRun r = cli(args + " --output-dir " + (dir / "out").string());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -137,8 +132,8 @@ TEST(MappingCliTest, RegisterWritesOutputsAndAlignsLandmarks) {
 TEST(MappingCliTest, RegisterRefusesBadLandmarkSets) {
   const fs::path dir = test::tempDir("register-cli-bad");
   const TriMesh source = test::liverLike(8);
-  const std::string base = "register --source " + writeMesh(source, dir / "s.vtp") + " --target " +
-                           writeMesh(source, dir / "t.vtp") + " --output-dir " + (dir / "out").string();
+  const std::string base = "register --source " + test::writeMeshFile(source, dir / "s.vtp") + " --target " +
+                           test::writeMeshFile(source, dir / "t.vtp") + " --output-dir " + (dir / "out").string();
   const std::string a = writeLandmarks(source, dir / "a.mrk.json", {"1", "2", "3", "4"});
   const std::string b = writeLandmarks(source, dir / "b.mrk.json", {"1", "2", "3", "X"});
   CliRun r = cli(base + " --source-landmarks " + a + " --target-landmarks " + b);
@@ -164,7 +159,7 @@ double binCountSum(const std::string& svg, int& bins) {
 TEST(MappingCliTest, MapWritesTheAngleDistortionHistogram) {
   const fs::path dir = test::tempDir("map-cli-plot");
   const TriMesh liver = test::liverLike(12);
-  const std::string mesh = writeMesh(liver, dir / "liver.vtp");
+  const std::string mesh = test::writeMeshFile(liver, dir / "liver.vtp");
   CliRun r = cli("map --quiet --mesh " + mesh + " --output " + (dir / "s.vtp").string() + " --distortion-plot " +
                  (dir / "angles.svg").string() + " --json " + (dir / "report.json").string());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -194,8 +189,8 @@ TEST(MappingCliTest, RegisterPlotsBothMaps) {
   const fs::path dir = test::tempDir("register-cli-plot");
   const TriMesh source = test::liverLike(16), target = twisted(source);
   const std::vector<std::string> labels{"1", "2", "3", "4", "5", "6"};
-  const CliRun r = cli("register --quiet --plots --source " + writeMesh(source, dir / "s.vtp") + " --source-landmarks " +
-                       writeLandmarks(source, dir / "s.mrk.json", labels) + " --target " + writeMesh(target, dir / "t.vtp") +
+  const CliRun r = cli("register --quiet --plots --source " + test::writeMeshFile(source, dir / "s.vtp") + " --source-landmarks " +
+                       writeLandmarks(source, dir / "s.mrk.json", labels) + " --target " + test::writeMeshFile(target, dir / "t.vtp") +
                        " --target-landmarks " + writeLandmarks(target, dir / "t.mrk.json", labels) + " --output-dir " +
                        (dir / "out").string());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -217,8 +212,8 @@ TEST(MappingCliTest, RegisterCoarseMeshIsFoldFree) {
   const fs::path dir = test::tempDir("register-cli-coarse");
   const TriMesh source = test::liverLike(10), target = twisted(source);
   const std::vector<std::string> labels{"1", "2", "3", "4", "5", "6"};
-  const CliRun r = cli("register --quiet --source " + writeMesh(source, dir / "s.vtp") + " --source-landmarks " +
-                       writeLandmarks(source, dir / "s.mrk.json", labels) + " --target " + writeMesh(target, dir / "t.vtp") +
+  const CliRun r = cli("register --quiet --source " + test::writeMeshFile(source, dir / "s.vtp") + " --source-landmarks " +
+                       writeLandmarks(source, dir / "s.mrk.json", labels) + " --target " + test::writeMeshFile(target, dir / "t.vtp") +
                        " --target-landmarks " + writeLandmarks(target, dir / "t.mrk.json", labels) + " --output-dir " +
                        (dir / "out").string());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -234,9 +229,9 @@ TEST(MappingCliTest, RegisterCoarseMeshIsFoldFree) {
 TEST(MappingCliTest, RegisterRefusesNonCorrespondingLandmarks) {
   const fs::path dir = test::tempDir("register-cli-folded");
   const TriMesh source = test::liverLike(8);
-  const CliRun r = cli("register --quiet --source " + writeMesh(source, dir / "s.vtp") + " --source-landmarks " +
+  const CliRun r = cli("register --quiet --source " + test::writeMeshFile(source, dir / "s.vtp") + " --source-landmarks " +
                        writeLandmarks(source, dir / "s.mrk.json", {"1", "2", "3", "4", "5", "6"}) + " --target " +
-                       writeMesh(source, dir / "t.vtp") + " --target-landmarks " +
+                       test::writeMeshFile(source, dir / "t.vtp") + " --target-landmarks " +
                        writeLandmarks(source, dir / "t.mrk.json", {"2", "1", "4", "3", "6", "5"}) + " --output-dir " +
                        (dir / "out").string());
   EXPECT_EQ(r.code, 2) << r.err;
@@ -258,13 +253,13 @@ TEST(MappingCliTest, MapRepairsLocalDefectsAndSaysSo) {
   TriMesh flat = clean;
   flat.V.row(flat.F(3, 2)) = 0.5 * (flat.V.row(flat.F(3, 0)) + flat.V.row(flat.F(3, 1)));
 
-  CliRun r = cli("map --quiet --mesh " + writeMesh(clean, dir / "clean.vtp") + " --output " + (dir / "c.vtp").string() +
+  CliRun r = cli("map --quiet --mesh " + test::writeMeshFile(clean, dir / "clean.vtp") + " --output " + (dir / "c.vtp").string() +
                  " --json -");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::parse(r.out)["repairs"].empty());
   EXPECT_EQ(r.err.find("needed cleaning"), std::string::npos) << r.err;
 
-  r = cli("map --quiet --mesh " + writeMesh(duplicated, dir / "dup.vtp") + " --output " + (dir / "o.vtp").string() + " --json -");
+  r = cli("map --quiet --mesh " + test::writeMeshFile(duplicated, dir / "dup.vtp") + " --output " + (dir / "o.vtp").string() + " --json -");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("dup.vtp needed cleaning (repaired: "), std::string::npos) << r.err;
   const auto report = nlohmann::json::parse(r.out);
@@ -272,7 +267,7 @@ TEST(MappingCliTest, MapRepairsLocalDefectsAndSaysSo) {
   EXPECT_EQ(report["faces"], clean.faceCount());
   EXPECT_EQ(report["flipped_triangles"], 0);
 
-  r = cli("map --quiet --mesh " + writeMesh(flat, dir / "flat.vtp") + " --output " + (dir / "f.vtp").string());
+  r = cli("map --quiet --mesh " + test::writeMeshFile(flat, dir / "flat.vtp") + " --output " + (dir / "f.vtp").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("flat.vtp: mesh has 1 degenerate (zero-area) triangles"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "f.vtp"));
@@ -288,7 +283,7 @@ TEST(MappingCliTest, MapRefusesTwoComponents) {
   two.V.bottomRows(a.V.rows()) = a.V.rowwise() + Eigen::RowVector3d(500, 0, 0);
   two.F.conservativeResize(2 * a.F.rows(), 3);
   two.F.bottomRows(a.F.rows()) = a.F.array() + int(a.V.rows());
-  const CliRun r = cli("map --quiet --mesh " + writeMesh(two, dir / "two.vtp") + " --output " + (dir / "o.vtp").string());
+  const CliRun r = cli("map --quiet --mesh " + test::writeMeshFile(two, dir / "two.vtp") + " --output " + (dir / "o.vtp").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("two.vtp"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("2 components"), std::string::npos) << r.err;
@@ -304,7 +299,7 @@ TEST(MappingCliTest, MapWarnsAboutLandmarksOffTheMesh) {
   Matrix3Xr pts(3, 3);
   pts << liver.V.row(0), liver.V.row(100), 1.5 * liver.V.row(200); // the blob is star-shaped about the origin
   writeLandmarkFile((dir / "lm.mrk.json").string(), "lm", {"a", "b", "far"}, pts);
-  const CliRun r = cli("map --quiet --mesh " + writeMesh(liver, dir / "l.vtp") + " --landmarks " + (dir / "lm.mrk.json").string() +
+  const CliRun r = cli("map --quiet --mesh " + test::writeMeshFile(liver, dir / "l.vtp") + " --landmarks " + (dir / "lm.mrk.json").string() +
                        " --output " + (dir / "o.vtp").string() + " --json -");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: landmark 'far' is"), std::string::npos) << r.err;

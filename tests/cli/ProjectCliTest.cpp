@@ -8,6 +8,7 @@
 
 #include "CliRunner.h"
 #include "TestData.h"
+#include "cli/CliInputFiles.h"
 #include "core/mapping/MappingTestMeshes.h"
 #include "io/MarkupsIO.h"
 #include "io/SegmentationIO.h"
@@ -25,11 +26,6 @@ using Nodes = std::vector<vtkSmartPointer<MarkupsNode>>;
 
 namespace {
 
-void writeMesh(const TriMesh& m, const fs::path& p) {
-  auto node = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
-  node->setPolyData(toPolyData(m));
-  io::writeModel(*node, p.string());
-}
 
 vtkSmartPointer<MarkupsNode> markups(const std::string& name, MarkupsNode::Type type, const std::vector<Vec3>& pts,
                                      const std::vector<std::string>& labels = {}) {
@@ -48,8 +44,8 @@ std::pair<std::string, size_t> rotatedCopyCase(const fs::path& dir) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
   TriMesh target = source;
   for (Eigen::Index i = 0; i < target.V.rows(); ++i) target.V.row(i) = (R * source.V.row(i).transpose()).transpose();
-  writeMesh(source, dir / "source.vtk");
-  writeMesh(target, dir / "target.vtk");
+  test::writeMeshFile(source, dir / "source.vtk");
+  test::writeMeshFile(target, dir / "target.vtk");
   std::vector<int> lm;
   for (int a = 0; a < 3; ++a) {
     Eigen::Index lo, hi;
@@ -85,7 +81,7 @@ std::string referenceCase(const fs::path& dir, size_t labelCount = 6) {
   TriMesh reference = source;
   for (Eigen::Index i = 0; i < reference.V.rows(); ++i)
     reference.V.row(i) = (R * source.V.row(i).transpose()).transpose() + Eigen::RowVector3d(-15, 60, 5);
-  writeMesh(reference, dir / "reference.vtk");
+  test::writeMeshFile(reference, dir / "reference.vtk");
   std::vector<Vec3> pts;
   std::vector<std::string> labels;
   for (int a = 0; a < 3; ++a) {

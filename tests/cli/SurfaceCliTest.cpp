@@ -12,6 +12,7 @@
 
 #include "SurfaceShapes.h"
 #include "TestData.h"
+#include "cli/CliInputFiles.h"
 #include "io/ModelIO.h"
 #include "io/SegmentationIO.h"
 #include "io/VolumeIO.h"
@@ -29,12 +30,6 @@ using hepatica::test::cli;
 using hepatica::test::slurp;
 
 namespace {
-std::string writeMesh(vtkPolyData* mesh, const fs::path& path) {
-  vtkNew<ModelNode> model;
-  model->setPolyData(mesh);
-  io::writeModel(*model, path.string());
-  return path.string();
-}
 
 vtkSmartPointer<vtkPolyData> holeySphere() {
   TriangleSoup s = soupFromPolyData(test::sphere(20, 48, 24));
@@ -75,7 +70,7 @@ TEST(SurfaceCli, Help) {
 
 TEST(SurfaceCli, DefectiveMeshIsRefusedWithoutRepair) {
   fs::path dir = test::tempDir("surface-refuse");
-  const std::string in = writeMesh(holeySphere(), dir / "holey.vtk");
+  const std::string in = test::writeMeshFile(holeySphere(), dir / "holey.vtk");
   CliRun r = cli("surface --quiet --input " + in + " --output " + (dir / "out.vtk").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("boundary edges"), std::string::npos) << r.err;
@@ -85,7 +80,7 @@ TEST(SurfaceCli, DefectiveMeshIsRefusedWithoutRepair) {
 
 TEST(SurfaceCli, RepairAndRemeshWithReport) {
   fs::path dir = test::tempDir("surface-repair");
-  const std::string in = writeMesh(holeySphere(), dir / "holey.obj");
+  const std::string in = test::writeMeshFile(holeySphere(), dir / "holey.obj");
   const fs::path out = dir / "out.vtp", json = dir / "r.json";
   CliRun r = cli("surface --quiet --repair --smooth 5 --vertices 3000 --input " + in + " --output " + out.string() +
                  " --json " + json.string());
@@ -107,7 +102,7 @@ TEST(SurfaceCli, RepairAndRemeshWithReport) {
 
 TEST(SurfaceCli, CleanMeshNeedsNoRepairAndEdgeLengthWorks) {
   fs::path dir = test::tempDir("surface-clean");
-  const std::string in = writeMesh(test::sphere(20, 48, 24), dir / "sphere.ply");
+  const std::string in = test::writeMeshFile(test::sphere(20, 48, 24), dir / "sphere.ply");
   CliRun r = cli("surface --quiet --edge-length 3 --input " + in + " --output " + (dir / "o.stl").string() +
                  " --json -");
   ASSERT_EQ(r.code, 0) << r.err;
@@ -140,7 +135,7 @@ TEST(SurfaceCli, LabelInputBecomesASurface) {
 
 TEST(SurfaceCli, TorusIsRefusedWithGenus) {
   fs::path dir = test::tempDir("surface-torus");
-  const std::string in = writeMesh(test::torus(), dir / "torus.vtk");
+  const std::string in = test::writeMeshFile(test::torus(), dir / "torus.vtk");
   CliRun r = cli("surface --quiet --repair --input " + in + " --output " + (dir / "o.vtk").string() + " --json " +
                  (dir / "r.json").string());
   EXPECT_EQ(r.code, 2);
@@ -152,7 +147,7 @@ TEST(SurfaceCli, TorusIsRefusedWithGenus) {
 
 TEST(SurfaceCli, BadArguments) {
   fs::path dir = test::tempDir("surface-bad");
-  const std::string in = writeMesh(test::sphere(), dir / "s.vtk");
+  const std::string in = test::writeMeshFile(test::sphere(), dir / "s.vtk");
   EXPECT_EQ(cli("surface --input " + in + " --output " + (dir / "o.vtk").string() + " --vertices -3").code, 2);
   EXPECT_EQ(cli("surface --input " + (dir / "missing.vtk").string() + " --output o.vtk").code, 2);
   EXPECT_EQ(cli("surface --input " + in + " --output " + (dir / "o.vtk").string() +
