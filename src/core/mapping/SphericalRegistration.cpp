@@ -10,8 +10,8 @@
 #include <vtkImplicitPolyDataDistance.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkStaticCellLocator.h>
 
+#include "landmarks/SurfaceLocator.h"
 #include "mapping/MappingGeometry.h"
 
 namespace hepatica {
@@ -139,25 +139,13 @@ vtkSmartPointer<vtkDataArray> transferCellData(vtkDataArray* in, const Registrat
 
 Matrix3Xr transferPoints(const Matrix3Xr& points, const TriMesh& source, const Matrix3Xr& sourceSphere,
                          const SphericalCorrespondence& target) {
-  auto poly = toPolyData(source);
-  auto cells = vtkSmartPointer<vtkStaticCellLocator>::New();
-  cells->SetDataSet(poly);
-  cells->BuildLocator();
+  const SurfaceLocator surface(toPolyData(source)); // cell ids = rows of source.F
   Matrix3Xr directions(points.rows(), 3);
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    double x[3] = {points(i, 0), points(i, 1), points(i, 2)}, closest[3], d2;
-    vtkIdType cell;
-    int sub;
-    cells->FindClosestPoint(x, closest, cell, sub, d2);
-    // Barycentric coordinates of the closest point in its triangle.
-    const Eigen::Vector3d a = source.V.row(source.F(cell, 0)), b = source.V.row(source.F(cell, 1)), c = source.V.row(source.F(cell, 2));
-    const Eigen::Vector3d q(closest[0], closest[1], closest[2]);
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    const double nn = n.squaredNorm();
-    Eigen::Vector3d bary(1.0 / 3, 1.0 / 3, 1.0 / 3);
-    if (nn > 0) bary << (c - b).cross(q - b).dot(n) / nn, (a - c).cross(q - c).dot(n) / nn, (b - a).cross(q - a).dot(n) / nn;
-    directions.row(i) = (bary[0] * sourceSphere.row(source.F(cell, 0)) + bary[1] * sourceSphere.row(source.F(cell, 1)) +
-                         bary[2] * sourceSphere.row(source.F(cell, 2))).normalized();
+    const SurfacePoint p = surface.closest({points(i, 0), points(i, 1), points(i, 2)});
+    const auto f = source.F.row(p.cell);
+    directions.row(i) = (p.bary[0] * sourceSphere.row(f[0]) + p.bary[1] * sourceSphere.row(f[1]) +
+                         p.bary[2] * sourceSphere.row(f[2])).normalized();
   }
   const std::vector<SphereSample> samples = target.locate(directions);
   Matrix3Xr out(points.rows(), 3);
