@@ -19,12 +19,6 @@ void nodeToWorld(const DisplayableNode* node, vtkMatrix4x4* out) {
   if (TransformNode* t = node ? node->parentTransform() : nullptr) t->matrixToWorld(out);
 }
 
-Vec3 nodePointToWorld(const DisplayableNode* node, const Vec3& local) {
-  vtkNew<vtkMatrix4x4> m;
-  nodeToWorld(node, m);
-  return transformPoint(m, local);
-}
-
 Vec3 worldPointToNode(const DisplayableNode* node, const Vec3& world) {
   vtkNew<vtkMatrix4x4> m;
   nodeToWorld(node, m);

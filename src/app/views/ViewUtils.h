@@ -25,9 +25,8 @@ inline Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * 
 /// Node-to-world matrix from the node's parent transform chain (identity
 /// when it has none).
 void nodeToWorld(const DisplayableNode* node, vtkMatrix4x4* out);
-/// A point of the node's own coordinates in world LPS, and back (control
-/// points are stored in the node's coordinates, views work in world LPS).
-Vec3 nodePointToWorld(const DisplayableNode* node, const Vec3& local);
+/// A world LPS point in the node's own coordinates (control points are
+/// stored in the node's coordinates, views work in world LPS).
 Vec3 worldPointToNode(const DisplayableNode* node, const Vec3& world);
 /// IJK -> world for an image node: nodeToWorld · geometry.ijkToLPS().
 vtkSmartPointer<vtkMatrix4x4> ijkToWorld(const DisplayableNode* node, const ImageGeometry& g);
