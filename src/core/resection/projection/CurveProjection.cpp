@@ -34,6 +34,12 @@ Matrix3Xr rows(const std::vector<Vec3>& pts) {
   return m;
 }
 
+/// Points on (or near) a leg's target surface onto its source surface.
+Matrix3Xr alongLeg(const LiverCorrespondence& leg, const Matrix3Xr& targetPoints) {
+  const SphericalCorrespondence onSource(leg.source, leg.sourceSphere);
+  return transferPoints(targetPoints, leg.target, leg.targetSphere, onSource);
+}
+
 } // namespace
 
 CurveDistance curveDistance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
@@ -100,9 +106,11 @@ LiverCorrespondence correspondLivers(const TriMesh& source, const std::vector<in
 }
 
 std::vector<Vec3> projectTargetCurve(const LiverCorrespondence& c, const std::vector<Vec3>& targetCurve) {
-  ProjectionRoute one;
-  one.legs.push_back(c);
-  return projectTargetCurves(one, {targetCurve}).front();
+  if (targetCurve.empty()) return {};
+  const Matrix3Xr moved = alongLeg(c, rows(targetCurve)); // no copy of the leg into a route
+  std::vector<Vec3> out(targetCurve.size());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = {moved(Eigen::Index(i), 0), moved(Eigen::Index(i), 1), moved(Eigen::Index(i), 2)};
+  return out;
 }
 
 double ProjectionRoute::landmarkMismatchAfter() const {
@@ -139,8 +147,7 @@ Matrix3Xr projectTargetPoints(const ProjectionRoute& route, const Matrix3Xr& tar
   Matrix3Xr pts = targetPoints;
   for (const LiverCorrespondence& leg : route.legs) {
     if (pts.rows() == 0) break;
-    const SphericalCorrespondence onSource(leg.source, leg.sourceSphere);
-    pts = transferPoints(pts, leg.target, leg.targetSphere, onSource);
+    pts = alongLeg(leg, pts);
   }
   return pts;
 }
