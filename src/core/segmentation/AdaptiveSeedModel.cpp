@@ -12,11 +12,7 @@ std::vector<size_t> connectedRegion(const LocalStatistics& s, const std::vector<
                                     const std::vector<SeedGaussian>& models, double t) {
   const Volume<float>& mu = s.mean;
   Mask state(mu.nx, mu.ny, mu.nz, mu.spacing, 0);  // 0 unknown, 1 in, 2 out
-  auto inside = [&](size_t i) {
-    double p = 0;
-    for (const auto& m : models) p = std::max(p, m.normalisedDensity(mu.data[i], s.stddev.data[i]));
-    return p > t;
-  };
+  auto inside = [&](size_t i) { return maxNormalisedDensity(models, mu.data[i], s.stddev.data[i]) > t; };
   std::vector<size_t> region, stack;
   for (const auto& sd : seeds) {
     if (!mu.contains(sd[0], sd[1], sd[2])) throw std::invalid_argument("seed outside the volume");

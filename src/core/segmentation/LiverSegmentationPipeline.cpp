@@ -438,11 +438,8 @@ std::vector<SeedGaussian> liverModels(const Volume<float>& ct, const std::vector
 
 Volume<float> probabilityOf(const LocalStatistics& st, const std::vector<SeedGaussian>& models) {
   Volume<float> out(st.mean.nx, st.mean.ny, st.mean.nz, st.mean.spacing, 0.f);
-  for (size_t i = 0; i < out.size(); ++i) {
-    double best = 0;
-    for (const auto& m : models) best = std::max(best, m.normalisedDensity(st.mean.data[i], st.stddev.data[i]));
-    out.data[i] = float(best);
-  }
+  for (size_t i = 0; i < out.size(); ++i)
+    out.data[i] = float(maxNormalisedDensity(models, st.mean.data[i], st.stddev.data[i]));
   return out;
 }
 

@@ -126,12 +126,13 @@ LocalStatistics seedPatchStatistics(const Volume<float>& ct, const std::array<in
   return s;
 }
 
-float maxDensity(const std::vector<SeedGaussian>& models, double mu, double sigma) {
+} // namespace
+
+double maxNormalisedDensity(const std::vector<SeedGaussian>& models, double mu, double sigma) {
   double best = 0;
   for (const auto& m : models) best = std::max(best, m.normalisedDensity(mu, sigma));
-  return float(best);
+  return best;
 }
-} // namespace
 
 std::vector<SeedGaussian> fitSeedModels(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
                                         const SeedModelParameters& params) {
@@ -200,7 +201,7 @@ Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<
         const double n = double(x1 - x0) * (y1 - y0);
         const double m = I.box(I.s, x0, y0, x1, y1) / n;
         const double var = std::max(0.0, I.box(I.s2, x0, y0, x1, y1) / n - m * m);
-        o[size_t(j) * cx + i] = maxDensity(models, float(m + offset), float(std::sqrt(var)));
+        o[size_t(j) * cx + i] = float(maxNormalisedDensity(models, float(m + offset), float(std::sqrt(var))));
       }
     }
     slices.done();
@@ -227,7 +228,7 @@ Volume<float> seedProbability(const Volume<float>& ct, const std::vector<SeedGau
     for (int y = b.lo[1]; y < b.hi[1]; ++y)
       for (int x = b.lo[0]; x < b.hi[0]; ++x) {
         const size_t i = size_t(y) * ct.nx + x;
-        o[i] = maxDensity(models, mean[i], sd[i]);
+        o[i] = float(maxNormalisedDensity(models, mean[i], sd[i]));
       }
     slices.done();
   });

@@ -49,6 +49,9 @@ struct SeedGaussian {
   double density(double mu, double sigma) const;
 };
 
+/// P* at one sample: the maximum of normalisedDensity over `models` (0 if none).
+double maxNormalisedDensity(const std::vector<SeedGaussian>& models, double mu, double sigma);
+
 /// Local statistics of one slice (`in` has nx*ny values) into mean/stddev.
 /// The window is clipped at the slice border (fewer samples there). Sums are
 /// in double after subtracting the slice's first value, so sigma keeps full
