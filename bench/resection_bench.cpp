@@ -87,29 +87,6 @@ void BM_SurfacePath12k(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(g.shortestPath({80, 0, 0}, {-56.6, 56.6, 0}));
 }
 
-/// Five 100-point curves projected between two 12k-vertex livers once their correspondence exists.
-void BM_ProjectFiveCurves12k(benchmark::State& state) {
-  const TriMesh source = test::ellipsoid(35, 80, 60, 45), target = test::ellipsoid(34, 85, 58, 44);
-  std::vector<int> ls, lt;
-  for (int a = 0; a < 3; ++a)
-    for (const TriMesh* m : {&source, &target}) {
-      Eigen::Index lo, hi;
-      m->V.col(a).minCoeff(&lo);
-      m->V.col(a).maxCoeff(&hi);
-      (m == &source ? ls : lt).push_back(int(lo));
-      (m == &source ? ls : lt).push_back(int(hi));
-    }
-  const LiverCorrespondence c = correspondLivers(source, ls, target, lt);
-  std::vector<std::vector<Vec3>> curves(5);
-  for (int k = 0; k < 5; ++k)
-    for (int i = 0; i < 100; ++i) {
-      const double t = M_PI * i / 99.0, phi = 2 * M_PI * k / 5;
-      curves[k].push_back({85 * std::sin(t) * std::cos(phi), 58 * std::sin(t) * std::sin(phi), 44 * std::cos(t)});
-    }
-  for (auto _ : state)
-    for (const auto& curve : curves) benchmark::DoNotOptimize(projectTargetCurve(c, curve));
-}
-
 /// Two 12k-vertex livers and a third as the reference, with the axis-extreme landmarks.
 struct ThreeLivers {
   MappedLiver source, target, reference;
@@ -143,6 +120,14 @@ const ThreeLivers& threeLivers() {
     return l;
   }();
   return t;
+}
+
+/// Five 100-point curves projected one by one between two 12k-vertex livers once their correspondence exists.
+void BM_ProjectFiveCurves12k(benchmark::State& state) {
+  const ThreeLivers& l = threeLivers();
+  const LiverCorrespondence c = directRoute(l.source, l.ls, l.target, l.lt).legs.front();
+  for (auto _ : state)
+    for (const auto& curve : l.curves) benchmark::DoNotOptimize(projectTargetCurve(c, curve));
 }
 
 /// The five curves in one batch (one set of locators per leg), direct.
