@@ -13,8 +13,6 @@
 #include <string>
 #include <vector>
 
-#include <vtkSmartPointer.h>
-
 #include "editing/SegmentEditing.h"
 #include "editing/VoxelChange.h"
 #include "scene/Node.h"
