@@ -22,8 +22,6 @@ namespace attr = resection_attr;
 
 namespace {
 
-const char* kClosed = "resection.closed"; // on control points: the user asked for a closed curve
-
 Color pathColour(const std::string& name) {
   if (name == "LHV") return {0.2, 0.5, 1.0};
   if (name == "MHV") return {0.1, 0.8, 0.9};
@@ -53,7 +51,7 @@ PlanSource sourceOf(Scene* scene, const std::string& id, const std::string& what
 }
 
 std::string anchorKey(const MarkupsNode& points) {
-  std::string key = points.attribute(kClosed, "0");
+  std::string key = points.attribute(attr::Closed, "0");
   char buf[96];
   for (const ControlPoint& p : points.points()) {
     std::snprintf(buf, sizeof buf, ";%.4f,%.4f,%.4f", p.position[0], p.position[1], p.position[2]);
@@ -265,7 +263,7 @@ std::vector<std::string> ResectionLogic::retrace(MarkupsNode* points) {
   std::vector<Vec3> anchors;
   for (const ControlPoint& p : points->points()) anchors.push_back(p.position);
   const DrawnCurve traced =
-      traceDrawnCurve(*surface.graph, *surface.locator, anchors, points->attribute(kClosed) == "1", snapTolerance_);
+      traceDrawnCurve(*surface.graph, *surface.locator, anchors, points->attribute(attr::Closed) == "1", snapTolerance_);
   retracing_ = true;
   {
     UndoStep step(scene_, "Trace resection curve");
@@ -317,7 +315,7 @@ std::vector<std::string> ResectionLogic::setDrawnClosed(MarkupsNode* points, boo
   UndoStep step(scene_, closed ? "Close curve" : "Open curve");
   step.save(points);
   retracing_ = true;
-  points->setAttribute(kClosed, closed ? "1" : "0");
+  points->setAttribute(attr::Closed, closed ? "1" : "0");
   retracing_ = false;
   return retrace(points);
 }

@@ -40,6 +40,7 @@ inline constexpr const char* PartsOf = "resection.partsOf";     ///< on resectio
 inline constexpr const char* DrawnCurve = "resection.drawnCurve"; ///< on control points: the curve node's ID
 inline constexpr const char* TracedFrom = "resection.tracedFrom"; ///< on a drawn curve: the control points it follows
 inline constexpr const char* Plane = "resection.plane";         ///< on a resection plane: the liver node's ID
+inline constexpr const char* Closed = "resection.closed";       ///< on control points: "1" when the user asked for a closed curve
 } // namespace resection_attr
 
 struct PlanParameters {

@@ -412,7 +412,7 @@ void ResectionPanel::refreshPoints() {
     points_->setItem(i, 0, new QTableWidgetItem(QString::fromStdString(p->point(i).label)));
     points_->setItem(i, 1, new QTableWidgetItem(QString("%1, %2, %3").arg(x[0], 0, 'f', 1).arg(x[1], 0, 'f', 1).arg(x[2], 0, 'f', 1)));
   }
-  closed_->setChecked(p && p->attribute("resection.closed") == "1");
+  closed_->setChecked(p && p->attribute(attr::Closed) == "1");
   closed_->setEnabled(p != nullptr);
   filling_ = false;
 }
