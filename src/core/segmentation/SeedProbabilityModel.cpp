@@ -38,6 +38,29 @@ struct Integral {
     return a[size_t(y1) * w + x1] - a[size_t(y0) * w + x1] - a[size_t(y1) * w + x0] + a[size_t(y0) * w + x0];
   }
 };
+
+// The window statistics of slice `stride k` at every `stride`-th voxel of x
+// and y: f(i, j, mean, stddev) for the cx x cy samples. The integral images
+// cost O(slice); the statistics are evaluated only at the samples (same
+// arithmetic as localStatisticsSlice).
+template <class F>
+void stridedSliceStatistics(const Volume<float>& ct, int window, int stride, int k, int cx, int cy, F&& f) {
+  const float* in = ct.slice(k * stride);
+  const double offset = in[0];
+  Integral I;
+  I.build(in, ct.nx, ct.ny, offset);
+  const int r = window / 2;
+  for (int j = 0; j < cy; ++j) {
+    const int y = j * stride, y0 = std::max(0, y - r), y1 = std::min(ct.ny, y + r + 1);
+    for (int i = 0; i < cx; ++i) {
+      const int x = i * stride, x0 = std::max(0, x - r), x1 = std::min(ct.nx, x + r + 1);
+      const double n = double(x1 - x0) * (y1 - y0);
+      const double m = I.box(I.s, x0, y0, x1, y1) / n;
+      const double var = std::max(0.0, I.box(I.s2, x0, y0, x1, y1) / n - m * m);
+      f(i, j, float(m + offset), float(std::sqrt(var)));
+    }
+  }
+}
 } // namespace
 
 int windowVoxels(const SeedModelParameters& p, double spacing) {
@@ -157,22 +180,10 @@ LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int 
   const std::array<double, 3> sp{ct.spacing[0] * stride, ct.spacing[1] * stride, ct.spacing[2] * stride};
   LocalStatistics out{Volume<float>(cx, cy, cz, sp, 0.f), Volume<float>(cx, cy, cz, sp, 0.f)};
   parallelFor(0, cz, threads, [&](int k) {
-    const float* in = ct.slice(k * stride);
-    const double offset = in[0];
-    Integral I;
-    I.build(in, ct.nx, ct.ny, offset);
-    const int r = window / 2;
-    for (int j = 0; j < cy; ++j) {
-      const int y = j * stride, y0 = std::max(0, y - r), y1 = std::min(ct.ny, y + r + 1);
-      for (int i = 0; i < cx; ++i) {
-        const int x = i * stride, x0 = std::max(0, x - r), x1 = std::min(ct.nx, x + r + 1);
-        const double n = double(x1 - x0) * (y1 - y0);
-        const double m = I.box(I.s, x0, y0, x1, y1) / n;
-        const double var = std::max(0.0, I.box(I.s2, x0, y0, x1, y1) / n - m * m);
-        out.mean.at(i, j, k) = float(m + offset);
-        out.stddev.at(i, j, k) = float(std::sqrt(var));
-      }
-    }
+    stridedSliceStatistics(ct, window, stride, k, cx, cy, [&](int i, int j, float m, float sd) {
+      out.mean.at(i, j, k) = m;
+      out.stddev.at(i, j, k) = sd;
+    });
   });
   return out;
 }
@@ -180,30 +191,15 @@ LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int 
 Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<SeedGaussian>& models, int window,
                                      int stride, int threads, Progress& progress) {
   if (models.empty()) throw std::invalid_argument("no seeds");
-  const SeedModelParameters params{window};
   stride = std::max(1, stride);
   const int cx = (ct.nx + stride - 1) / stride, cy = (ct.ny + stride - 1) / stride, cz = (ct.nz + stride - 1) / stride;
   Volume<float> out(cx, cy, cz, {ct.spacing[0] * stride, ct.spacing[1] * stride, ct.spacing[2] * stride}, 0.f);
   ProgressCounter slices(progress, size_t(cz), "seed probability (strided)");
   parallelFor(0, cz, threads, [&](int k) {
-    // The integral images cost O(slice); the statistics are evaluated only
-    // at the samples (same arithmetic as localStatisticsSlice).
-    const float* in = ct.slice(k * stride);
-    const double offset = in[0];
-    Integral I;
-    I.build(in, ct.nx, ct.ny, offset);
-    const int r = params.window / 2;
     float* o = out.slice(k);
-    for (int j = 0; j < cy; ++j) {
-      const int y = j * stride, y0 = std::max(0, y - r), y1 = std::min(ct.ny, y + r + 1);
-      for (int i = 0; i < cx; ++i) {
-        const int x = i * stride, x0 = std::max(0, x - r), x1 = std::min(ct.nx, x + r + 1);
-        const double n = double(x1 - x0) * (y1 - y0);
-        const double m = I.box(I.s, x0, y0, x1, y1) / n;
-        const double var = std::max(0.0, I.box(I.s2, x0, y0, x1, y1) / n - m * m);
-        o[size_t(j) * cx + i] = float(maxNormalisedDensity(models, float(m + offset), float(std::sqrt(var))));
-      }
-    }
+    stridedSliceStatistics(ct, window, stride, k, cx, cy, [&](int i, int j, float m, float sd) {
+      o[size_t(j) * cx + i] = float(maxNormalisedDensity(models, m, sd));
+    });
     slices.done();
   });
   return out;
