@@ -300,12 +300,10 @@ void ResectionPanel::guessInputs() {
   if (pick(tumour_, {"tumour", "tumor", "lesion"})) useTumour_->setChecked(true);
 }
 
-bool ResectionPanel::startTask(QPushButton* b) {
+void ResectionPanel::startTask() {
   compute_->setEnabled(false);
   resect_->setEnabled(false);
   cancel_->setEnabled(true);
-  (void)b;
-  return true;
 }
 
 void ResectionPanel::computePlan() {
@@ -340,7 +338,7 @@ void ResectionPanel::computePlan() {
   });
   if (!started) return context_->showError(tr("Resection"), tr("Another operation is running; wait for it or cancel it."));
   planStatus_->setText(tr("Computing…"));
-  startTask(compute_);
+  startTask();
 }
 
 void ResectionPanel::showPlan(const PlanResult& r) {
@@ -471,7 +469,7 @@ void ResectionPanel::resect() {
     });
   });
   if (!started) return context_->showError(tr("Virtual resection"), tr("Another operation is running; wait for it or cancel it."));
-  startTask(resect_);
+  startTask();
 }
 
 void ResectionPanel::showResection(const ResectionResult& r) {

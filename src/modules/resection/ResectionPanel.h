@@ -57,7 +57,7 @@ private:
   void showResection(const ResectionResult& r);
   void saveReport();
   void onSceneEvent(unsigned long event, Node* node);
-  bool startTask(QPushButton* button);
+  void startTask(); ///< disables Compute and Resect, enables Cancel, until the task finishes
 
   ResectionLogic* logic_;
   ModuleContext* context_;
