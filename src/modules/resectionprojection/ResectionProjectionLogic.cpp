@@ -229,9 +229,10 @@ ResectionProjectionNodes ResectionProjectionLogic::apply(const ResectionProjecti
 ResectionProjectionNodes ResectionProjectionLogic::run(const ResectionProjectionParameters& p,
                                                        ResectionProjectionResult* result, Progress& progress) {
   const ResectionProjectionInput in = gather(p);
-  const ResectionProjectionResult r = compute(in, progress);
-  if (result) *result = r;
-  return apply(in, r);
+  ResectionProjectionResult r = compute(in, progress);
+  const ResectionProjectionNodes ids = apply(in, r);
+  if (result) *result = std::move(r);
+  return ids;
 }
 
 void ResectionProjectionLogic::saveChart(const ResectionProjectionResult& r, const std::string& path) {
