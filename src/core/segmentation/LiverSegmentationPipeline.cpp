@@ -414,9 +414,6 @@ Box volumeOfInterestStrided(const Volume<float>& coarse, int stride, const std::
 }
 
 namespace {
-// The seed probability on the volume of interest, and the VOI: either from
-// the full-resolution map (voiStride 1, the first version) or from a strided
-// map, then at full resolution only inside the VOI.
 // The seeds' models, and the grown global model when enabled (on its own
 // stride-2 statistics when the VOI map is not strided).
 std::vector<SeedGaussian> liverModels(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
