@@ -226,13 +226,16 @@ struct PlaneProblem {
 // just below 1 is a sliver in the plane; the inverse stereographic
 // projection is not affine, so its image on the sphere can still turn over
 // (a coarse liver, 1,002 vertices, kept one such face at |mu| = 0.9991).
-int folds(const PlaneProblem& p, const Eigen::VectorXcd& z) {
-  const int planar = countOverlaps(beltramiCoefficient(p.domain, p.faces, z));
+// `mu`: the map's Beltrami coefficient, when the caller has it already.
+int folds(const PlaneProblem& p, const Eigen::VectorXcd& z, const Eigen::VectorXcd& mu) {
+  const int planar = countOverlaps(mu);
   if (planar > 0) return planar;
   Matrix3Xr S = sphereFromNorthPlane(z);
   normalizeRows(S);
   return countFlipped(S, p.sphereFaces, p.orientation);
 }
+
+int folds(const PlaneProblem& p, const Eigen::VectorXcd& z) { return folds(p, z, beltramiCoefficient(p.domain, p.faces, z)); }
 
 void add(SolveStats& sum, const SolveStats& s) {
   sum.factorizations += s.factorizations;
@@ -344,7 +347,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   } tally{solves, hard, soft};
   MuSmoother smoother(p, o.backend);
   Eigen::VectorXcd mu = beltramiCoefficient(p.domain, p.faces, map);
-  out.initialOverlaps = out.overlaps = folds(p, map);
+  out.initialOverlaps = out.overlaps = folds(p, map, mu);
   double tau = 0.01;
   const double blend = std::exp(-std::sqrt(o.gamma) / 4.0); // 1 at gamma = 0, 0 as gamma grows
   // Exact landmarks by continuation: move the landmarks towards their targets
@@ -391,7 +394,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
     ++out.iterations;
     if (exactMap.size() == 0) break;
     const Eigen::VectorXcd exactMu = beltramiCoefficient(p.domain, p.faces, exactMap);
-    if (o.exactLandmarks && folds(p, exactMap) == 0) {
+    if (o.exactLandmarks && folds(p, exactMap, exactMu) == 0) {
       out.map = exactMap, out.exact = true, out.overlaps = 0;
       return out;
     }
@@ -401,7 +404,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
     if (next.size() == 0) break;
     map = next;
     mu = beltramiCoefficient(p.domain, p.faces, map);
-    out.overlaps = folds(p, map);
+    out.overlaps = folds(p, map, mu);
   }
   out.map = map;
   if (out.overlaps == 0) tryExact(map, 24);
