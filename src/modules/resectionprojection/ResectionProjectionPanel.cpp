@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include <QCheckBox>
 #include <QDoubleSpinBox>
@@ -211,19 +213,23 @@ ResectionProjectionPanel::~ResectionProjectionPanel() = default;
 // Both lists show every curve; check states survive a refill. Projected
 // curves (our own output) are not offered as inputs.
 void ResectionProjectionPanel::refillCurves() {
+  // The entries (and the liver each curve lies on, a search over every vertex) once for both lists.
+  std::vector<std::pair<std::string, QString>> entries; // id, text
+  for (auto* n : context_->scene()->nodesOfType<MarkupsNode>()) {
+    if (!isCurve(n) || n->hasAttribute("projection.subset")) continue;
+    const ModelNode* liver = liverUnder(context_->scene(), *n);
+    entries.emplace_back(n->id(), liver ? tr("%1 (on %2)").arg(QString::fromStdString(n->name()), QString::fromStdString(liver->name()))
+                                        : QString::fromStdString(n->name()));
+  }
   for (QListWidget* list : {targetCurves_, sourceCurves_}) {
     const std::vector<std::string> checked = checkedIDs(list);
     QSignalBlocker block(list);
     list->clear();
-    for (auto* n : context_->scene()->nodesOfType<MarkupsNode>()) {
-      if (!isCurve(n) || n->hasAttribute("projection.subset")) continue;
-      const ModelNode* liver = liverUnder(context_->scene(), *n);
-      const QString text = liver ? tr("%1 (on %2)").arg(QString::fromStdString(n->name()), QString::fromStdString(liver->name()))
-                              : QString::fromStdString(n->name());
+    for (const auto& [id, text] : entries) {
       auto* item = new QListWidgetItem(text, list);
-      item->setData(Qt::UserRole, QString::fromStdString(n->id()));
+      item->setData(Qt::UserRole, QString::fromStdString(id));
       item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
-      const bool on = std::find(checked.begin(), checked.end(), n->id()) != checked.end();
+      const bool on = std::find(checked.begin(), checked.end(), id) != checked.end();
       item->setCheckState(on ? Qt::Checked : Qt::Unchecked);
     }
   }
