@@ -467,7 +467,8 @@ int totalseg(const std::string& dir, const char* only) {
       Mask ref(labels.nx, labels.ny, labels.nz, labels.spacing, 0);
       for (size_t i = 0; i < ref.size(); ++i) ref.data[i] = labels.data[i] == 5.f;
       auto seeds = automaticSeeds(ref, ct->geometry());
-      if (explainErrors) printLiverStatistics(volumeFromNode(*ct), ref, seeds, ct->geometry());
+      const Volume<float> ctVolume = (explainErrors || pngDir) ? volumeFromNode(*ct) : Volume<float>();
+      if (explainErrors) printLiverStatistics(ctVolume, ref, seeds, ct->geometry());
       int variantIndex = -1;
       for (auto& v : variants(only)) {
         ++variantIndex;
@@ -489,7 +490,7 @@ int totalseg(const std::string& dir, const char* only) {
                           m.mean[1], std::sqrt(m.covariance[3]));
           }
           if (pngDir)
-            writeErrorSlices(volumeFromNode(*ct), r.mask, ref, pngDir,
+            writeErrorSlices(ctVolume, r.mask, ref, pngDir,
                              pr.ct.substr(0, pr.ct.find('.')) + "_v" + std::to_string(variantIndex) + "_", false);
         } catch (const std::exception& e) {
           std::printf("| %s | %s | %s | error: %s |\n", pr.ct.c_str(), pr.seg.c_str(), v.name.c_str(), e.what());
