@@ -280,44 +280,39 @@ std::vector<std::string> ResectionLogic::retrace(MarkupsNode* points) {
   return traced.warnings;
 }
 
-std::vector<std::string> ResectionLogic::addDrawnPoint(MarkupsNode* points, const Vec3& lps) {
-  if (!drawnCurve(points)) throw std::invalid_argument("not the control points of a drawn resection curve");
-  UndoStep step(scene_, "Add curve point");
+std::vector<std::string> ResectionLogic::editDrawn(MarkupsNode* points, const char* what, const std::function<void()>& edit) {
+  UndoStep step(scene_, what);
   step.save(points);
   retracing_ = true; // one trace for the whole edit
-  points->addPoint(lps);
+  try {
+    edit();
+  } catch (...) {
+    retracing_ = false;
+    throw;
+  }
   retracing_ = false;
   return retrace(points);
+}
+
+std::vector<std::string> ResectionLogic::addDrawnPoint(MarkupsNode* points, const Vec3& lps) {
+  if (!drawnCurve(points)) throw std::invalid_argument("not the control points of a drawn resection curve");
+  return editDrawn(points, "Add curve point", [&] { points->addPoint(lps); });
 }
 
 std::vector<std::string> ResectionLogic::moveDrawnPoint(MarkupsNode* points, int index, const Vec3& lps) {
   if (!drawnCurve(points) || index < 0 || index >= points->pointCount()) return {};
-  UndoStep step(scene_, "Move curve point");
-  step.save(points);
-  retracing_ = true;
-  points->setPointPosition(index, lps);
-  retracing_ = false;
-  return retrace(points);
+  return editDrawn(points, "Move curve point", [&] { points->setPointPosition(index, lps); });
 }
 
 std::vector<std::string> ResectionLogic::removeDrawnPoint(MarkupsNode* points, int index) {
   if (!drawnCurve(points) || index < 0 || index >= points->pointCount()) return {};
-  UndoStep step(scene_, "Delete curve point");
-  step.save(points);
-  retracing_ = true;
-  points->removePoint(index);
-  retracing_ = false;
-  return retrace(points);
+  return editDrawn(points, "Delete curve point", [&] { points->removePoint(index); });
 }
 
 std::vector<std::string> ResectionLogic::setDrawnClosed(MarkupsNode* points, bool closed) {
   if (!drawnCurve(points)) return {};
-  UndoStep step(scene_, closed ? "Close curve" : "Open curve");
-  step.save(points);
-  retracing_ = true;
-  points->setAttribute(attr::Closed, closed ? "1" : "0");
-  retracing_ = false;
-  return retrace(points);
+  return editDrawn(points, closed ? "Close curve" : "Open curve",
+                   [&] { points->setAttribute(attr::Closed, closed ? "1" : "0"); });
 }
 
 void ResectionLogic::onSceneEvent(unsigned long event, Node* node) {

@@ -8,6 +8,7 @@
 //   gather*()  - GUI thread: copies what is needed out of the scene (throws std::invalid_argument)
 //   compute*() - any thread (Progress, Cancelled)
 //   apply*()   - GUI thread: replaces the previous result nodes, one undo step
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -166,6 +167,8 @@ private:
   struct Surface;
   const Surface& surfaceOf(Node* liver) const;
   void onSceneEvent(unsigned long event, Node* node);
+  /// One undo step `what`: `edit` changes the control points untraced, then one retrace.
+  std::vector<std::string> editDrawn(MarkupsNode* points, const char* what, const std::function<void()>& edit);
 
   Scene* scene_;
   double snapTolerance_ = 2.0;
