@@ -4,20 +4,30 @@
 
 namespace hepatica {
 
+SnappedPoints snapPointsToSurface(const SurfaceLocator& surface, const std::vector<Vec3>& points, double toleranceMM,
+                                  const std::string& what, const std::string& action) {
+  SnappedPoints out;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const SurfacePoint s = surface.closest(points[i]);
+    out.positions.push_back(s.position);
+    out.distance.push_back(s.distance);
+    if (s.distance > toleranceMM) {
+      char text[160];
+      std::snprintf(text, sizeof text, " %zu was %.1f mm off the liver surface (tolerance %.1f mm): ", i + 1, s.distance,
+                    toleranceMM);
+      out.warnings.push_back(what + text + action);
+    }
+  }
+  return out;
+}
+
 DrawnCurve traceDrawnCurve(const SurfaceGraph& graph, const SurfaceLocator& surface, const std::vector<Vec3>& controlPoints,
                            bool closed, double snapToleranceMM) {
   DrawnCurve c;
-  for (size_t i = 0; i < controlPoints.size(); ++i) {
-    const SurfacePoint s = surface.closest(controlPoints[i]);
-    c.anchors.push_back(s.position);
-    c.snapDistance.push_back(s.distance);
-    if (s.distance > snapToleranceMM) {
-      char text[160];
-      std::snprintf(text, sizeof text, "control point %zu was %.1f mm off the liver surface (tolerance %.1f mm): snapped onto it",
-                    i + 1, s.distance, snapToleranceMM);
-      c.warnings.push_back(text);
-    }
-  }
+  SnappedPoints snapped = snapPointsToSurface(surface, controlPoints, snapToleranceMM);
+  c.anchors = std::move(snapped.positions);
+  c.snapDistance = std::move(snapped.distance);
+  c.warnings = std::move(snapped.warnings);
   c.closed = closed && c.anchors.size() >= 3;
   if (closed && !c.closed && !c.anchors.empty())
     c.warnings.push_back("a closed curve needs at least three control points: left open");

@@ -20,6 +20,17 @@ struct DrawnCurve {
   std::vector<std::string> warnings;
 };
 
+struct SnappedPoints {
+  std::vector<Vec3> positions;      ///< each point's closest surface point
+  std::vector<double> distance;     ///< how far it was from the surface (mm)
+  std::vector<std::string> warnings;
+};
+
+/// Warns for each point farther than `toleranceMM`, naming it as
+/// "<what> <1-based index>", giving the distance and ending in `action`.
+SnappedPoints snapPointsToSurface(const SurfaceLocator& surface, const std::vector<Vec3>& points, double toleranceMM,
+                                  const std::string& what = "control point", const std::string& action = "snapped onto it");
+
 /// Control points farther than `snapToleranceMM` from the surface are
 /// snapped with a warning naming the point (1-based) and the distance.
 DrawnCurve traceDrawnCurve(const SurfaceGraph& graph, const SurfaceLocator& surface, const std::vector<Vec3>& controlPoints,

@@ -14,6 +14,8 @@ namespace hepatica {
 
 namespace {
 
+constexpr double kMaxSlope = 5; // between two interpolated points, across the fitted plane (79 degrees)
+
 double tps(double r2) { return r2 > 0 ? 0.5 * r2 * std::log(r2) : 0.0; } // r^2 log r
 
 Vec3 cross(const Vec3& a, const Vec3& b) {
@@ -54,7 +56,14 @@ VirtualResection finish(const PlacedMask& liver, Mask parts, const Mask* tumour,
 ResectionSurface ResectionSurface::fromPlane(const Plane& plane) {
   ResectionSurface s;
   s.plane_ = plane;
+  s.setAxes();
   return s;
+}
+
+void ResectionSurface::setAxes() {
+  const Vec3& n = plane_.normal;
+  u_ = unit(cross(std::abs(n[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}, n));
+  v_ = cross(n, u_);
 }
 
 ResectionSurface ResectionSurface::fromPoints(const std::vector<Vec3>& all, double smoothing, int maxPoints) {
@@ -62,11 +71,21 @@ ResectionSurface ResectionSurface::fromPoints(const std::vector<Vec3>& all, doub
   std::vector<Vec3> pts;
   const size_t step = std::max<size_t>(1, all.size() / size_t(std::max(maxPoints, 3)));
   for (size_t i = 0; i < all.size(); i += step) pts.push_back(all[i]);
+  return fit(pts, smoothing, nullptr);
+}
+
+ResectionSurface ResectionSurface::throughPoints(const std::vector<Vec3>& points, const Vec3& orientation) {
+  if (points.size() < 3) throw std::invalid_argument("resection surface: needs at least three handles");
+  return fit(points, 0.0, &orientation);
+}
+
+ResectionSurface ResectionSurface::fit(const std::vector<Vec3>& pts, double smoothing, const Vec3* orientation) {
   ResectionSurface s;
   s.plane_ = fitPlane(pts);
-  const Vec3& n = s.plane_.normal;
-  s.u_ = unit(cross(std::abs(n[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0}, n));
-  s.v_ = cross(n, s.u_);
+  Vec3& n = s.plane_.normal;
+  if (orientation && n[0] * (*orientation)[0] + n[1] * (*orientation)[1] + n[2] * (*orientation)[2] < 0)
+    n = {-n[0], -n[1], -n[2]};
+  s.setAxes();
   const int m = int(pts.size());
   Eigen::MatrixX2d c(m, 2);
   Eigen::VectorXd h(m);
@@ -79,11 +98,18 @@ ResectionSurface ResectionSurface::fromPoints(const std::vector<Vec3>& all, doub
   const Eigen::MatrixX2d centred = c.rowwise() - c.colwise().mean();
   const Eigen::Matrix2d cov = centred.transpose() * centred / m;
   if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues()[0] < 1e-6 * (cov.trace() + 1e-12))
-    throw std::invalid_argument("resection surface: the curve points lie on a line");
+    throw std::invalid_argument("resection surface: the points lie on a line");
   if (m < 6) return s; // the plane is all a handful of points can define
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(m + 3, m + 3);
   for (int i = 0; i < m; ++i) {
-    for (int j = 0; j < m; ++j) A(i, j) = tps((c.row(i) - c.row(j)).squaredNorm());
+    for (int j = 0; j < m; ++j) {
+      const double r2 = (c.row(i) - c.row(j)).squaredNorm(), dh = h[i] - h[j];
+      // Interpolating two points nearly above one another needs a wall between them.
+      if (j > i && smoothing == 0 && dh * dh > kMaxSlope * kMaxSlope * r2)
+        throw std::invalid_argument("resection surface: points " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
+                                    " lie almost on one line across the surface (it would fold): move one of them sideways");
+      A(i, j) = tps(r2);
+    }
     A(i, i) += smoothing;
     A(i, m) = A(m, i) = 1;
     A(i, m + 1) = A(m + 1, i) = c(i, 0);
@@ -98,15 +124,26 @@ ResectionSurface ResectionSurface::fromPoints(const std::vector<Vec3>& all, doub
   return s;
 }
 
+double ResectionSurface::offset(double a, double b) const {
+  if (weights_.size() == 0) return 0;
+  double f = affine_[0] + affine_[1] * a + affine_[2] * b;
+  for (int i = 0; i < centres_.rows(); ++i)
+    f += weights_[i] * tps((centres_(i, 0) - a) * (centres_(i, 0) - a) + (centres_(i, 1) - b) * (centres_(i, 1) - b));
+  return f;
+}
+
 double ResectionSurface::height(const Vec3& p) const {
   const double w = plane_.signedDistance(p);
   if (weights_.size() == 0) return w;
   const Vec3 d{p[0] - plane_.point[0], p[1] - plane_.point[1], p[2] - plane_.point[2]};
-  const double a = d[0] * u_[0] + d[1] * u_[1] + d[2] * u_[2], b = d[0] * v_[0] + d[1] * v_[1] + d[2] * v_[2];
-  double f = affine_[0] + affine_[1] * a + affine_[2] * b;
-  for (int i = 0; i < centres_.rows(); ++i)
-    f += weights_[i] * tps((centres_(i, 0) - a) * (centres_(i, 0) - a) + (centres_(i, 1) - b) * (centres_(i, 1) - b));
-  return w - f;
+  return w - offset(d[0] * u_[0] + d[1] * u_[1] + d[2] * u_[2], d[0] * v_[0] + d[1] * v_[1] + d[2] * v_[2]);
+}
+
+Vec3 ResectionSurface::pointAt(double a, double b) const {
+  const double w = offset(a, b);
+  Vec3 p;
+  for (int k = 0; k < 3; ++k) p[k] = plane_.point[k] + a * u_[k] + b * v_[k] + w * plane_.normal[k];
+  return p;
 }
 
 std::vector<int> parseSegmentList(const std::string& text) {

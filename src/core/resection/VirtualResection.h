@@ -40,11 +40,25 @@ public:
   static ResectionSurface fromPlane(const Plane& plane);
   /// Throws std::invalid_argument for fewer than three points or points on a line.
   static ResectionSurface fromPoints(const std::vector<Vec3>& points, double smoothing = 1.0, int maxPoints = 400);
+  /// Through every point exactly (the handles of a bendable surface), with
+  /// the fitted plane's normal turned to the side of `orientation`, so
+  /// "the side the normal points to" stays that side while the surface bends.
+  /// Also throws when two points lie on one normal line (the surface would fold).
+  static ResectionSurface throughPoints(const std::vector<Vec3>& points, const Vec3& orientation);
   /// Signed height above the surface along the fitted plane's normal (mm).
   double height(const Vec3& p) const;
   const Plane& plane() const { return plane_; }
+  /// In-plane axes of the fitted plane (u × v = normal).
+  const Vec3& u() const { return u_; }
+  const Vec3& v() const { return v_; }
+  /// The surface point over plane coordinates (a, b) along u and v from plane().point.
+  Vec3 pointAt(double a, double b) const;
 
 private:
+  static ResectionSurface fit(const std::vector<Vec3>& points, double smoothing, const Vec3* orientation);
+  void setAxes();
+  double offset(double a, double b) const; ///< the spline's height over the plane at (a, b)
+
   Plane plane_;
   Vec3 u_{}, v_{};
   Eigen::MatrixX2d centres_;

@@ -11,6 +11,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/ResectionReport.cpp
   ${CMAKE_CURRENT_LIST_DIR}/DrawnCurve.cpp
   ${CMAKE_CURRENT_LIST_DIR}/VirtualResection.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/BendableResectionSurface.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceGeodesic.cpp
   ${CMAKE_CURRENT_LIST_DIR}/EdgeLabelCurves.cpp
   ${CMAKE_CURRENT_LIST_DIR}/CurveSnapping.cpp

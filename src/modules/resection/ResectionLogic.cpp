@@ -7,7 +7,11 @@
 
 #include <vtkImageData.h>
 
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+
 #include "io/TextFile.h"
+#include "resection/BendableResectionSurface.h"
 #include "mesh/LabelSurface.h"
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
@@ -30,28 +34,43 @@ Color pathColour(const std::string& name) {
   return {1.0, 0.25, 0.2}; // RPV
 }
 
-PlanSource sourceOf(Scene* scene, const std::string& id, const std::string& what) {
+bool hasLabelledVoxel(const SegmentationNode& seg) {
+  for (int i = 0; i < seg.layerCount(); ++i)
+    if (vtkDataArray* a = seg.layer(i) ? seg.layer(i)->GetPointData()->GetScalars() : nullptr; a && a->GetRange()[1] > 0)
+      return true;
+  return false;
+}
+
+/// The node of an input, refused as sourceOf would refuse it, without copying its data.
+Node* usableSource(Scene* scene, const std::string& id, const std::string& what) {
   Node* node = id.empty() ? nullptr : scene->nodeByID(id);
   if (!node) throw std::invalid_argument(what + ": choose a model or a segmentation");
-  PlanSource s{node->name(), nullptr, {}};
   if (auto* m = ModelNode::SafeDownCast(node)) {
     if (!m->polyData() || m->polyData()->GetNumberOfPolys() == 0)
       throw std::invalid_argument(what + " '" + node->name() + "': the model has no polygons");
-    s.mesh = vtkSmartPointer<vtkPolyData>::New();
-    s.mesh->DeepCopy(m->polyData());
-    return s;
+    return node;
   }
   if (auto* seg = SegmentationNode::SafeDownCast(node)) {
-    s.mask = maskFromSegmentation(*seg, 0, what + " '" + node->name() + "'");
-    if (countNonZero(s.mask.mask) == 0)
-      throw std::invalid_argument(what + " '" + node->name() + "': the segmentation is empty");
-    return s;
+    if (!hasLabelledVoxel(*seg)) throw std::invalid_argument(what + " '" + node->name() + "': the segmentation is empty");
+    return node;
   }
   throw std::invalid_argument(what + " '" + node->name() + "': neither a model nor a segmentation");
 }
 
+PlanSource sourceOf(Scene* scene, const std::string& id, const std::string& what) {
+  Node* node = usableSource(scene, id, what);
+  PlanSource s{node->name(), nullptr, {}};
+  if (auto* m = ModelNode::SafeDownCast(node)) {
+    s.mesh = vtkSmartPointer<vtkPolyData>::New();
+    s.mesh->DeepCopy(m->polyData());
+  } else {
+    s.mask = maskFromSegmentation(*SegmentationNode::SafeDownCast(node), 0, what + " '" + node->name() + "'");
+  }
+  return s;
+}
+
 std::string anchorKey(const MarkupsNode& points) {
-  std::string key = points.attribute(attr::Closed, "0");
+  std::string key = points.attribute(attr::Closed, "0") + points.attribute(attr::SurfaceNormal);
   char buf[96];
   for (const ControlPoint& p : points.points()) {
     std::snprintf(buf, sizeof buf, ";%.4f,%.4f,%.4f", p.position[0], p.position[1], p.position[2]);
@@ -85,6 +104,7 @@ void setCurvePoints(MarkupsNode& curve, const std::vector<Vec3>& points) {
 struct ResectionLogic::Surface {
   vtkMTimeType mtime = 0;
   TriMesh mesh;
+  Bounds bounds{};
   std::unique_ptr<SurfaceGraph> graph;
   std::unique_ptr<SurfaceLocator> locator;
 };
@@ -120,7 +140,7 @@ PlanInput ResectionLogic::gatherPlan(const PlanParameters& p) const {
   in.liver = sourceOf(scene_, p.liverID, "liver");
   in.portal = sourceOf(scene_, p.portalID, "portal veins");
   in.hepatic = sourceOf(scene_, p.hepaticID, "hepatic veins");
-  if (!p.tumourID.empty()) sourceOf(scene_, p.tumourID, "tumours"); // refuse an unusable tumour now, not at resection
+  if (!p.tumourID.empty()) usableSource(scene_, p.tumourID, "tumours"); // refuse an unusable tumour now, not at resection
   in.liverName = in.liver.name;
   return in;
 }
@@ -202,6 +222,22 @@ PlanNodes ResectionLogic::runPlan(const PlanParameters& p, PlanResult* result, P
   return ids;
 }
 
+namespace {
+
+Plane planeOf(const MarkupsNode& m) {
+  if (m.type() != MarkupsNode::Type::Plane || m.pointCount() < 3)
+    throw std::invalid_argument("resection plane '" + m.name() + "': needs three control points");
+  const Vec3 &a = m.point(0).position, &b = m.point(1).position, &c = m.point(2).position;
+  const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (len < 1e-9) throw std::invalid_argument("resection plane '" + m.name() + "': its three points lie on a line");
+  for (double& x : n) x /= len;
+  return {a, n};
+}
+
+} // namespace
+
 // --- drawn curves and planes --------------------------------------------------
 
 const ResectionLogic::Surface& ResectionLogic::surfaceOf(Node* liver) const {
@@ -213,6 +249,10 @@ const ResectionLogic::Surface& ResectionLogic::surfaceOf(Node* liver) const {
   auto s = std::make_shared<Surface>();
   s->mtime = mtime;
   s->mesh = fromPolyData(liverSurfacePolyData(liver));
+  for (int a = 0; a < 3; ++a) {
+    s->bounds[size_t(2 * a)] = s->mesh.vertexCount() ? s->mesh.V.col(a).minCoeff() : 0.0;
+    s->bounds[size_t(2 * a + 1)] = s->mesh.vertexCount() ? s->mesh.V.col(a).maxCoeff() : 0.0;
+  }
   s->graph = std::make_unique<SurfaceGraph>(s->mesh, 3);
   s->locator = std::make_unique<SurfaceLocator>(toPolyData(s->mesh));
   cached = s;
@@ -316,6 +356,16 @@ std::vector<std::string> ResectionLogic::setDrawnClosed(MarkupsNode* points, boo
 }
 
 void ResectionLogic::onSceneEvent(unsigned long event, Node* node) {
+  if (event == Scene::NodeRemovedEvent && node) surfaces_.erase(node->id());
+  if (event == Scene::NodeModifiedEvent && !retracing_ && node && node->hasAttribute(attr::SurfaceModel)) {
+    try {
+      lastWarnings_.clear();
+      rebuildSurface(MarkupsNode::SafeDownCast(node));
+    } catch (const std::exception& e) {
+      lastWarnings_ = {e.what()};
+    }
+    return;
+  }
   if (event != Scene::NodeModifiedEvent || retracing_ || !node || !node->hasAttribute(attr::DrawnCurve)) return;
   auto* points = MarkupsNode::SafeDownCast(node);
   MarkupsNode* curve = drawnCurve(points);
@@ -328,42 +378,169 @@ void ResectionLogic::onSceneEvent(unsigned long event, Node* node) {
   }
 }
 
+namespace {
+
+Vec3 centreOf(const TriMesh& mesh) {
+  Vec3 c{0, 0, 0};
+  for (int v = 0; v < mesh.vertexCount(); ++v)
+    for (int a = 0; a < 3; ++a) c[a] += mesh.V(v, a) / mesh.vertexCount();
+  return c;
+}
+
+/// The plane's three control points: `point`, then 30 mm along two in-plane
+/// axes ordered so that their cross product is `normal`.
+void setPlanePoints(MarkupsNode& plane, const Vec3& point, const Vec3& normal) {
+  const ResectionSurface frame = ResectionSurface::fromPlane({point, normal});
+  const Vec3 &u = frame.u(), &v = frame.v();
+  const std::array<Vec3, 3> p{point, Vec3{point[0] + 30 * u[0], point[1] + 30 * u[1], point[2] + 30 * u[2]},
+                              Vec3{point[0] + 30 * v[0], point[1] + 30 * v[1], point[2] + 30 * v[2]}};
+  ModifyScope batch(&plane);
+  while (plane.pointCount() > 3) plane.removePoint(plane.pointCount() - 1);
+  for (int i = 0; i < 3; ++i) {
+    if (i < plane.pointCount()) plane.setPointPosition(i, p[size_t(i)]);
+    else plane.addPoint(p[size_t(i)]);
+  }
+}
+
+Vec3 parseVec3(const std::string& text) {
+  Vec3 v{1, 0, 0};
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf", &v[0], &v[1], &v[2]) != 3) return {1, 0, 0};
+  return v;
+}
+
+std::string formatVec3(const Vec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g", v[0], v[1], v[2]);
+  return buf;
+}
+
+std::vector<Vec3> positionsOf(const MarkupsNode& m) {
+  std::vector<Vec3> out;
+  for (const ControlPoint& p : m.points()) out.push_back(p.position);
+  return out;
+}
+
+} // namespace
+
 std::string ResectionLogic::newResectionPlane(const std::string& liverID) {
   Node* liver = scene_->nodeByID(liverID);
   const Surface& s = surfaceOf(liver);
-  Vec3 c{0, 0, 0};
-  for (int v = 0; v < s.mesh.vertexCount(); ++v)
-    for (int a = 0; a < 3; ++a) c[a] += s.mesh.V(v, a) / s.mesh.vertexCount();
   UndoStep step(scene_, "New resection plane");
   auto* plane = scene_->addNew<MarkupsNode>(scene_->uniqueName("Resection plane"));
   plane->setType(MarkupsNode::Type::Plane);
   plane->setLabelFormat("%N-%d");
   // Through the centre, spanned by the posterior and superior axes: normal along x (left-right).
-  plane->addPoint(c);
-  plane->addPoint({c[0], c[1] + 30, c[2]});
-  plane->addPoint({c[0], c[1], c[2] + 30});
+  setPlanePoints(*plane, centreOf(s.mesh), {1, 0, 0});
   plane->setAttribute(attr::Plane, liverID);
   MarkupsDisplayNode::SafeDownCast(plane->ensureDisplayNode())->setColor({0.3, 0.9, 0.4});
   return plane->id();
 }
 
-// --- virtual resection --------------------------------------------------------
-
-namespace {
-
-Plane planeOf(const MarkupsNode& m) {
-  if (m.type() != MarkupsNode::Type::Plane || m.pointCount() < 3)
-    throw std::invalid_argument("resection plane '" + m.name() + "': needs three control points");
-  const Vec3 &a = m.point(0).position, &b = m.point(1).position, &c = m.point(2).position;
-  const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  Vec3 n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  if (len < 1e-9) throw std::invalid_argument("resection plane '" + m.name() + "': its three points lie on a line");
-  for (double& x : n) x /= len;
-  return {a, n};
+std::string ResectionLogic::placeResectionPlane(const std::string& liverID, const std::string& planeID, const Vec3& point,
+                                                Vec3 normal) {
+  const double len = std::sqrt(normal[0] * normal[0] + normal[1] * normal[1] + normal[2] * normal[2]);
+  if (!(len > 1e-12)) throw std::invalid_argument("resection plane: the view gave no direction for the normal");
+  for (double& x : normal) x /= len;
+  UndoStep step(scene_, "Place resection plane");
+  auto* plane = MarkupsNode::SafeDownCast(planeID.empty() ? nullptr : scene_->nodeByID(planeID));
+  if (!plane || plane->type() != MarkupsNode::Type::Plane) plane = MarkupsNode::SafeDownCast(scene_->nodeByID(newResectionPlane(liverID)));
+  step.save(plane);
+  setPlanePoints(*plane, point, normal);
+  return plane->id();
 }
 
-} // namespace
+// --- bendable resection surface -------------------------------------------------
+
+SurfaceNodes ResectionLogic::newResectionSurface(const std::string& liverID, const std::string& planeID, int n) {
+  Node* liver = scene_->nodeByID(liverID);
+  const Surface& s = surfaceOf(liver);
+  Plane plane{centreOf(s.mesh), {1, 0, 0}};
+  if (!planeID.empty()) {
+    auto* p = MarkupsNode::SafeDownCast(scene_->nodeByID(planeID));
+    if (!p) throw std::invalid_argument("the resection plane is no longer in the scene");
+    plane = planeOf(*p);
+  }
+  const std::vector<Vec3> handles = handleGridOnPlane(plane, s.mesh, n);
+  UndoStep step(scene_, "New resection surface");
+  auto* model = scene_->addNew<ModelNode>(scene_->uniqueName("Resection surface"));
+  model->setAttribute(attr::Liver, liverID);
+  DisplayNode* md = model->ensureDisplayNode();
+  md->setColor({0.95, 0.75, 0.2});
+  md->setOpacity(0.6);
+  auto* points = scene_->addNew<MarkupsNode>(model->name() + " handles");
+  points->setType(MarkupsNode::Type::PointList);
+  points->setLabelFormat("%d");
+  points->setAttribute(attr::Liver, liverID);
+  points->setAttribute(attr::SurfaceNormal, formatVec3(plane.normal));
+  {
+    ModifyScope batch(points);
+    for (const Vec3& h : handles) points->addPoint(h);
+  }
+  auto* pd = MarkupsDisplayNode::SafeDownCast(points->ensureDisplayNode());
+  pd->setColor({0.95, 0.75, 0.2});
+  pd->setGlyphSize(3.0);
+  points->setAttribute(attr::SurfaceModel, model->id()); // last: from now on the observer keeps the model up to date
+  rebuildSurface(points);
+  return {points->id(), model->id()};
+}
+
+MarkupsNode* ResectionLogic::surfaceHandles(Node* node) const {
+  if (!node) return nullptr;
+  if (node->hasAttribute(attr::SurfaceModel)) return MarkupsNode::SafeDownCast(node);
+  for (auto* p : scene_->nodesOfType<MarkupsNode>())
+    if (p->attribute(attr::SurfaceModel) == node->id()) return p;
+  return nullptr;
+}
+
+void ResectionLogic::rebuildSurface(MarkupsNode* handles) {
+  auto* model = handles ? ModelNode::SafeDownCast(scene_->nodeByID(handles->attribute(attr::SurfaceModel))) : nullptr;
+  if (!model) return;
+  const std::string key = anchorKey(*handles);
+  if (model->attribute(attr::BuiltFrom) == key && model->polyData()) return;
+  const Surface& s = surfaceOf(scene_->nodeByID(handles->attribute(attr::Liver)));
+  const ResectionSurface surface =
+      ResectionSurface::throughPoints(positionsOf(*handles), parseVec3(handles->attribute(attr::SurfaceNormal)));
+  vtkSmartPointer<vtkPolyData> mesh = resectionSurfaceMesh(surface, s.bounds);
+  UndoStep step(scene_, "Bend resection surface");
+  step.save(model);
+  ModifyScope batch(model);
+  model->setPolyData(mesh);
+  model->setAttribute(attr::BuiltFrom, key);
+}
+
+// --- curves from elsewhere ------------------------------------------------------
+
+std::vector<std::string> ResectionLogic::curveSnap(const MarkupsNode& curve, const std::string& liverID,
+                                                   const std::string& action, std::vector<Vec3>* snapped) const {
+  const Surface& s = surfaceOf(scene_->nodeByID(liverID));
+  SnappedPoints r = snapPointsToSurface(*s.locator, positionsOf(curve), snapTolerance_, "curve '" + curve.name() + "': point",
+                                        action);
+  if (snapped) *snapped = std::move(r.positions);
+  return r.warnings;
+}
+
+std::vector<std::string> ResectionLogic::checkCurveOnSurface(const MarkupsNode& curve, const std::string& liverID) const {
+  return curveSnap(curve, liverID, "snap the curve onto the liver (Snap) before resecting along it", nullptr);
+}
+
+std::vector<std::string> ResectionLogic::snapCurve(MarkupsNode* curve, const std::string& liverID) {
+  if (!curve || curve->pointCount() == 0) throw std::invalid_argument("choose a curve with points to snap");
+  std::vector<Vec3> snapped;
+  const std::vector<std::string> warnings = curveSnap(*curve, liverID, "snapped onto it", &snapped);
+  if (drawnCurve(curve)) return warnings; // a drawn curve is on the surface by construction
+  UndoStep step(scene_, "Snap curve onto the liver");
+  step.save(curve);
+  const bool locked = curve->locked();
+  ModifyScope batch(curve);
+  curve->setLocked(false);
+  for (size_t i = 0; i < snapped.size(); ++i) curve->setPointPosition(int(i), snapped[i]);
+  curve->setLocked(locked);
+  return warnings;
+}
+
+// --- virtual resection --------------------------------------------------------
+
+
 
 ResectionInput ResectionLogic::gatherResection(const ResectionParameters& p) const {
   auto* seg = SegmentationNode::SafeDownCast(p.segmentsID.empty() ? nullptr : scene_->nodeByID(p.segmentsID));
@@ -371,9 +548,12 @@ ResectionInput ResectionLogic::gatherResection(const ResectionParameters& p) con
     throw std::invalid_argument("compute the functional segments first (no segments chosen)");
   ResectionInput in;
   in.parameters = p;
-  in.segments = maskFromSegmentation(*seg, 0, seg->name());
-  // Labels 1-8 rather than the union: read each segment's mask.
-  std::fill(in.segments.mask.data.begin(), in.segments.mask.data.end(), 0);
+  // Labels 1-8 from each segment's mask; the liver is their union.
+  if (!seg->hasGrid()) throw std::invalid_argument(seg->name() + ": segmentation has no voxel grid");
+  int dims[3];
+  seg->dimensions(dims);
+  in.segments.geometry = seg->geometry();
+  in.segments.mask = Mask(dims[0], dims[1], dims[2], in.segments.geometry.spacing, 0);
   for (const Segment& s : seg->segments()) {
     int k = 0;
     for (int i = 1; i <= 8; ++i)
@@ -394,9 +574,9 @@ ResectionInput ResectionLogic::gatherResection(const ResectionParameters& p) con
     in.tumour = onPlanGrid(sourceOf(scene_, tumourID, "tumours"), in.liver);
   }
   Node* liver = scene_->nodeByID(seg->attribute(attr::Liver));
-  in.surface = vtkSmartPointer<vtkPolyData>::New();
-  if (liver) in.surface->DeepCopy(liverSurfacePolyData(liver));
-  in.choice.by = p.by == ResectBy::Segments ? "segments" : p.by == ResectBy::Plane ? "plane" : "curves";
+  if (liver) in.surface = surfaceOf(liver).mesh;
+  static const char* byName[] = {"segments", "plane", "curves", "surface"};
+  in.choice.by = byName[int(p.by)];
   if (p.by == ResectBy::Segments) {
     if (p.removedSegments.empty()) throw std::invalid_argument("choose the segments to remove");
     in.choice.removedSegments = p.removedSegments;
@@ -405,6 +585,13 @@ ResectionInput ResectionLogic::gatherResection(const ResectionParameters& p) con
     if (!plane) throw std::invalid_argument("choose a resection plane (or create one)");
     in.plane = planeOf(*plane);
     in.choice.sources = {plane->name()};
+  } else if (p.by == ResectBy::Surface) {
+    MarkupsNode* handles = surfaceHandles(p.surfaceID.empty() ? nullptr : scene_->nodeByID(p.surfaceID));
+    if (!handles) throw std::invalid_argument("choose a resection surface (or create one with New surface)");
+    in.curvePoints = positionsOf(*handles);
+    in.surfaceNormal = parseVec3(handles->attribute(attr::SurfaceNormal));
+    Node* model = scene_->nodeByID(handles->attribute(attr::SurfaceModel));
+    in.choice.sources = {model ? model->name() : handles->name()};
   } else {
     if (p.curveIDs.empty()) throw std::invalid_argument("choose the curves the resection follows");
     for (const std::string& id : p.curveIDs) {
@@ -412,6 +599,10 @@ ResectionInput ResectionLogic::gatherResection(const ResectionParameters& p) con
       if (!c || c->pointCount() == 0) throw std::invalid_argument("a chosen curve is missing or has no points");
       in.choice.sources.push_back(c->name());
       for (const ControlPoint& q : c->points()) in.curvePoints.push_back(q.position);
+      if (liver && !drawnCurve(c) && !c->hasAttribute(attr::Path)) {
+        const std::vector<std::string> w = checkCurveOnSurface(*c, liver->id());
+        in.warnings.insert(in.warnings.end(), w.begin(), w.end());
+      }
     }
   }
   in.planReport = nlohmann::json::parse(seg->attribute(attr::Report, "{}"), nullptr, false);
@@ -427,9 +618,12 @@ ResectionResult ResectionLogic::computeResection(const ResectionInput& in, Progr
   if (p.by == ResectBy::Segments) {
     r.resection = resectSegments(in.liver, in.segments, p.removedSegments, tumour);
   } else {
-    const ResectionSurface surface = p.by == ResectBy::Plane ? ResectionSurface::fromPlane(in.plane)
-                                                             : ResectionSurface::fromPoints(in.curvePoints);
-    const std::string what = p.by == ResectBy::Plane ? "the plane '" + in.choice.sources.front() + "'" : "the curves";
+    const ResectionSurface surface = p.by == ResectBy::Plane     ? ResectionSurface::fromPlane(in.plane)
+                                     : p.by == ResectBy::Surface ? ResectionSurface::throughPoints(in.curvePoints, in.surfaceNormal)
+                                                                 : ResectionSurface::fromPoints(in.curvePoints);
+    const std::string what = p.by == ResectBy::Plane     ? "the plane '" + in.choice.sources.front() + "'"
+                             : p.by == ResectBy::Surface ? "the surface '" + in.choice.sources.front() + "'"
+                                                         : "the curves";
     try {
       r.resection = resectBySurface(in.liver, surface, p.side, tumour);
     } catch (const std::invalid_argument& e) {
@@ -438,7 +632,7 @@ ResectionResult ResectionLogic::computeResection(const ResectionInput& in, Progr
   }
   progress.report(0.6, "volumes per segment and part surfaces");
   r.split = splitBySegment(r.resection, in.segments);
-  if (in.surface && in.surface->GetNumberOfPolys() > 0) r.surfaces = partSurfaces(fromPolyData(in.surface), r.resection);
+  if (in.surface.faceCount() > 0) r.surfaces = partSurfaces(in.surface, r.resection);
   r.report = in.planReport;
   r.report["virtual_resection"] = virtualResectionReport(r.resection, in.choice, &in.segments);
   progress.report(1.0);

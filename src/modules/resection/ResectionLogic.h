@@ -42,6 +42,9 @@ inline constexpr const char* DrawnCurve = "resection.drawnCurve"; ///< on contro
 inline constexpr const char* TracedFrom = "resection.tracedFrom"; ///< on a drawn curve: the control points it follows
 inline constexpr const char* Plane = "resection.plane";         ///< on a resection plane: the liver node's ID
 inline constexpr const char* Closed = "resection.closed";       ///< on control points: "1" when the user asked for a closed curve
+inline constexpr const char* SurfaceModel = "resection.surfaceModel"; ///< on bendable-surface handles: the model node's ID
+inline constexpr const char* SurfaceNormal = "resection.surfaceNormal"; ///< on the handles: "x,y,z", the side called positive
+inline constexpr const char* BuiltFrom = "resection.builtFrom";  ///< on a surface model: the handle positions it shows
 } // namespace resection_attr
 
 struct PlanParameters {
@@ -69,7 +72,7 @@ struct PlanNodes {
   std::string segmentsID;
 };
 
-enum class ResectBy { Segments, Plane, Curves };
+enum class ResectBy { Segments, Plane, Curves, Surface };
 
 struct ResectionParameters {
   std::string segmentsID; ///< the functional segments (their union is the liver)
@@ -77,6 +80,7 @@ struct ResectionParameters {
   std::vector<int> removedSegments;    ///< 1-8
   std::string planeID;                 ///< a Plane markups node
   std::vector<std::string> curveIDs;   ///< curves (paths or drawn) the resection surface passes through
+  std::string surfaceID;               ///< ResectBy::Surface: the handles (or the model) of a bendable surface
   ResectedSide side = ResectedSide::Smaller;
 };
 
@@ -84,9 +88,11 @@ struct ResectionInput {
   ResectionParameters parameters;
   PlacedMask liver, segments;
   Mask tumour; ///< empty when the plan has no tumour
-  vtkSmartPointer<vtkPolyData> surface; ///< the liver's (for the parts' surfaces); may be empty
+  TriMesh surface;                      ///< the liver's (for the parts' surfaces); may be empty
   Plane plane;                          ///< ResectBy::Plane
-  std::vector<Vec3> curvePoints;        ///< ResectBy::Curves: every point of the chosen curves
+  std::vector<Vec3> curvePoints;        ///< ResectBy::Curves: every point of the chosen curves; Surface: the handles
+  Vec3 surfaceNormal{1, 0, 0};          ///< ResectBy::Surface: the side called positive
+  std::vector<std::string> warnings;    ///< chosen curves off the liver surface (not snapped)
   ResectionChoice choice;
   nlohmann::json planReport;            ///< as stored with the segments
 };
@@ -110,6 +116,10 @@ struct VolumeRow {
 
 struct DrawnCurveNodes {
   std::string pointsID, curveID;
+};
+
+struct SurfaceNodes {
+  std::string handlesID, modelID;
 };
 
 class ResectionLogic {
@@ -147,9 +157,35 @@ public:
   /// A resection plane (3 control points) through the liver's centre, normal
   /// along the patient's left-right axis.
   std::string newResectionPlane(const std::string& liverID);
+  /// Moves `planeID` (a new plane when empty or gone) so that it passes
+  /// through `point` with `normal`; one undo step. Returns the plane's ID.
+  std::string placeResectionPlane(const std::string& liverID, const std::string& planeID, const Vec3& point, Vec3 normal);
+
+  // --- bendable resection surface ---------------------------------------------
+  /// `n` x `n` handles on the plane `planeID` (the default plane of
+  /// newResectionPlane when empty) over `liverID`, and the model of the
+  /// spline through them, clipped to the liver's bounding box; one undo step.
+  SurfaceNodes newResectionSurface(const std::string& liverID, const std::string& planeID = {}, int n = 3);
+  /// The handles of a bendable surface, given the handles or the model.
+  MarkupsNode* surfaceHandles(Node* node) const;
+  /// Rebuilds the model from the handles (the scene observer calls this
+  /// when they move: a drag in the views is one undo step with it). Throws
+  /// std::invalid_argument when the handles fold the surface.
+  void rebuildSurface(MarkupsNode* handles);
+
+  // --- curves from elsewhere (e.g. a loaded .mrk.json) ------------------------
+  /// Warnings for the points of `curve` farther than the tolerance from
+  /// `liverID`'s surface, naming the curve, the point and the distance.
+  std::vector<std::string> checkCurveOnSurface(const MarkupsNode& curve, const std::string& liverID) const;
+  /// Moves every control point of `curve` onto the surface (one undo step);
+  /// returns the warnings for those moved farther than the tolerance.
+  std::vector<std::string> snapCurve(MarkupsNode* curve, const std::string& liverID);
+
   /// Warnings of the last automatic retrace (slice-view drags).
   const std::vector<std::string>& lastWarnings() const { return lastWarnings_; }
   double snapToleranceMM() const { return snapTolerance_; }
+  /// Livers whose surface (mesh, path graph, locator) is cached; a removed node's entry goes with it.
+  size_t cachedSurfaceCount() const { return surfaces_.size(); }
   void setSnapToleranceMM(double mm) { snapTolerance_ = mm; }
 
   // --- virtual resection ------------------------------------------------------
@@ -166,6 +202,9 @@ public:
 private:
   struct Surface;
   const Surface& surfaceOf(Node* liver) const;
+  /// Names the curve in each snapping warning; `action` ends each one.
+  std::vector<std::string> curveSnap(const MarkupsNode& curve, const std::string& liverID, const std::string& action,
+                                     std::vector<Vec3>* snapped) const;
   void onSceneEvent(unsigned long event, Node* node);
   /// One undo step `what`: `edit` changes the control points untraced, then one retrace.
   std::vector<std::string> editDrawn(MarkupsNode* points, const char* what, const std::function<void()>& edit);

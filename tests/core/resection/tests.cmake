@@ -3,6 +3,7 @@ hepatica_add_gtest(test_resection SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/FunctionalSegmentsTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceCurvesTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/VirtualResectionTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/BendableSurfaceTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/PatientResectionTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ProjectionTest.cpp
   LIBS hepatica_core)

@@ -231,3 +231,184 @@ TEST(ResectionLogic, SegmentRemovalAndReportMatchTheCliKeys) {
   logic.runResection(byCurve, &rc);
   EXPECT_GT(rc.resection.volumes.resectedML, 0.2 * rc.resection.volumes.liverML);
 }
+
+namespace {
+
+ModelNode* modelOf(Scene* scene, const SurfaceNodes& ids) { return ModelNode::SafeDownCast(scene->nodeByID(ids.modelID)); }
+
+/// Largest distance from a handle to the model's vertices' nearest one.
+double farthestHandleFromModel(const MarkupsNode& handles, vtkPolyData* model) {
+  SurfaceLocator onModel(model);
+  double worst = 0;
+  for (const ControlPoint& h : handles.points()) worst = std::max(worst, onModel.closest(h.position).distance);
+  return worst;
+}
+
+/// A slice-view drag as the view does it: one undo step around the moves.
+void drag(Scene* scene, MarkupsNode* node, int index, const std::vector<Vec3>& path) {
+  scene->undoStack().beginStep("Move control point");
+  scene->undoStack().saveState(node);
+  for (const Vec3& p : path) node->setPointPosition(index, p);
+  scene->undoStack().endStep();
+}
+
+} // namespace
+
+TEST(ResectionLogic, BendableSurfaceThroughItsHandlesSplitsKnownVolumes) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  const auto s = test::addSyntheticLiver(scene, 1.5);
+  ResectionLogic logic(scene);
+  const PlanNodes plan = logic.runPlan(planOf(s));
+  const SurfaceNodes ids = logic.newResectionSurface(s.liverNode->id());
+  auto* handles = MarkupsNode::SafeDownCast(scene->nodeByID(ids.handlesID));
+  ModelNode* model = modelOf(scene, ids);
+  ASSERT_TRUE(handles && model);
+  EXPECT_EQ(handles->pointCount(), 9);
+  EXPECT_EQ(logic.surfaceHandles(model), handles);
+  ASSERT_GT(model->polyData()->GetNumberOfPolys(), 100);
+  EXPECT_LT(farthestHandleFromModel(*handles, model->polyData()), 0.5);
+  double b[6];
+  model->polyData()->GetBounds(b);
+  EXPECT_GT(b[2], -70 - 2 - 1e-6); // clipped to the liver's bounding box (semi-axes 100, 70, 60 mm) + 2 mm
+  EXPECT_LT(b[5], 60 + 2 + 1e-6);
+
+  // Flat: the default plane's result, voxel for voxel.
+  ResectionParameters bySurface;
+  bySurface.segmentsID = plan.segmentsID;
+  bySurface.by = ResectBy::Surface;
+  bySurface.surfaceID = ids.modelID; // the model names the surface as well as its handles
+  bySurface.side = ResectedSide::Positive;
+  ResectionResult flat, planar;
+  logic.runResection(bySurface, &flat);
+  ResectionParameters byPlane = bySurface;
+  byPlane.by = ResectBy::Plane;
+  byPlane.planeID = logic.newResectionPlane(s.liverNode->id());
+  logic.runResection(byPlane, &planar);
+  EXPECT_EQ(flat.resection.parts.mask.data, planar.resection.parts.mask.data);
+  EXPECT_EQ(flat.report["virtual_resection"]["by"], "surface");
+
+  // Every handle dragged to x = 40 (one step each): the analytic cap x >= 40.
+  const size_t steps = scene->undoStack().size();
+  for (int i = 0; i < handles->pointCount(); ++i) {
+    Vec3 q = handles->point(i).position;
+    q[0] = 40;
+    drag(scene, handles, i, {q});
+  }
+  EXPECT_EQ(scene->undoStack().size(), steps + 9) << "one undo step per drag, the model's update included";
+  ResectionResult cap;
+  logic.runResection(bySurface, &cap);
+  EXPECT_NEAR(cap.resection.volumes.resectedML, test::ellipsoidCapML(40), 0.02 * test::ellipsoidCapML(40));
+
+  // Bend: the centre handle 25 mm further out; the model follows it, the cut shrinks.
+  const Vec3 centre = handles->point(4).position;
+  drag(scene, handles, 4, {{centre[0] + 10, centre[1], centre[2]}, {centre[0] + 25, centre[1], centre[2]}});
+  EXPECT_LT(farthestHandleFromModel(*handles, model->polyData()), 0.5);
+  ResectionResult bent;
+  logic.runResection(bySurface, &bent);
+  EXPECT_LT(bent.resection.volumes.resectedML, cap.resection.volumes.resectedML - 5);
+  // Undo of the drag restores the handle and the model together.
+  scene->undoStack().undo(); // the resection
+  scene->undoStack().undo(); // the drag
+  EXPECT_NEAR(handles->point(4).position[0], 40, 1e-9);
+  model->polyData()->GetBounds(b);
+  EXPECT_NEAR(b[0], 40, 1e-6);
+  EXPECT_NEAR(b[1], 40, 1e-6);
+
+  // Two handles on one line across the surface: refused, the model stays.
+  const vtkIdType before = model->polyData()->GetNumberOfPoints();
+  Vec3 q = handles->point(4).position;
+  q[0] += 30;
+  handles->setPointPosition(3, {q[0], handles->point(4).position[1], handles->point(4).position[2]});
+  EXPECT_FALSE(logic.lastWarnings().empty());
+  EXPECT_NE(logic.lastWarnings().front().find("fold"), std::string::npos) << logic.lastWarnings().front();
+  EXPECT_EQ(model->polyData()->GetNumberOfPoints(), before);
+}
+
+TEST(ResectionLogic, PlacingThePlaneAtAPointUsesTheViewNormal) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  const auto s = test::addSyntheticLiver(scene, 1.5);
+  ResectionLogic logic(scene);
+  const PlanNodes plan = logic.runPlan(planOf(s));
+  // A sagittal click at x = 40: normal +x; no plane yet, so one is made.
+  const std::string planeID = logic.placeResectionPlane(s.liverNode->id(), "", {40, 5, -3}, {2, 0, 0});
+  auto* plane = MarkupsNode::SafeDownCast(scene->nodeByID(planeID));
+  ASSERT_TRUE(plane);
+  for (const ControlPoint& p : plane->points()) EXPECT_NEAR(p.position[0], 40, 1e-9);
+  EXPECT_NEAR(plane->point(0).position[1], 5, 1e-9);
+  ResectionParameters p;
+  p.segmentsID = plan.segmentsID;
+  p.by = ResectBy::Plane;
+  p.planeID = planeID;
+  p.side = ResectedSide::Positive;
+  ResectionResult r;
+  logic.runResection(p, &r);
+  EXPECT_NEAR(r.resection.volumes.resectedML, test::ellipsoidCapML(40), 0.02 * test::ellipsoidCapML(40));
+  // An axial click moves that plane (one undo step): horizontal through z = 20.
+  const size_t steps = scene->undoStack().size();
+  EXPECT_EQ(logic.placeResectionPlane(s.liverNode->id(), planeID, {0, 0, 20}, {0, 0, 1}), planeID);
+  EXPECT_EQ(scene->undoStack().size(), steps + 1);
+  for (const ControlPoint& q : plane->points()) EXPECT_NEAR(q.position[2], 20, 1e-9);
+  logic.runResection(p, &r);
+  EXPECT_GT(r.resection.volumes.resectedML, 0); // the upper part
+  scene->undoStack().undo();
+  scene->undoStack().undo();
+  for (const ControlPoint& q : plane->points()) EXPECT_NEAR(q.position[0], 40, 1e-9);
+  EXPECT_THROW(logic.placeResectionPlane(s.liverNode->id(), planeID, {0, 0, 0}, {0, 0, 0}), std::invalid_argument);
+  for (const ControlPoint& q : plane->points()) EXPECT_NEAR(q.position[0], 40, 1e-9);
+}
+
+TEST(ResectionLogic, ImportedCurvesAreCheckedAndSnappedOntoTheLiver) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  ModelNode* ball = test::addSphereModel(scene, "Ball", 50);
+  ResectionLogic logic(scene);
+  auto* curve = scene->addNew<MarkupsNode>("Imported cut");
+  curve->setType(MarkupsNode::Type::OpenCurve);
+  for (const Vec3& p : std::vector<Vec3>{{50, 0, 0}, {0, 50, 0}, {-50, 0, 0}, {0, 0, 60}}) curve->addPoint(p);
+  const std::vector<std::string> found = logic.checkCurveOnSurface(*curve, ball->id());
+  ASSERT_EQ(found.size(), 1u);
+  for (const char* part : {"Imported cut", "point 4", "10.0 mm"}) EXPECT_NE(found[0].find(part), std::string::npos) << found[0];
+  EXPECT_NEAR(curve->point(3).position[2], 60, 1e-12) << "checking does not move anything";
+  const size_t steps = scene->undoStack().size();
+  const std::vector<std::string> snapped = logic.snapCurve(curve, ball->id());
+  ASSERT_EQ(snapped.size(), 1u);
+  EXPECT_NE(snapped[0].find("snapped onto it"), std::string::npos) << snapped[0];
+  EXPECT_EQ(scene->undoStack().size(), steps + 1);
+  SurfaceLocator surface(ball->polyData());
+  for (const ControlPoint& p : curve->points()) EXPECT_LT(distanceTo(surface, p.position), 1e-6);
+  EXPECT_NEAR(curve->point(3).position[2], 50, 0.2);
+  EXPECT_TRUE(logic.checkCurveOnSurface(*curve, ball->id()).empty());
+  scene->undoStack().undo();
+  EXPECT_NEAR(curve->point(3).position[2], 60, 1e-12);
+}
+
+TEST(ResectionLogic, ACurveOffTheLiverChosenForResectionIsReported) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  const auto s = test::addSyntheticLiver(scene);
+  ResectionLogic logic(scene);
+  const PlanNodes plan = logic.runPlan(planOf(s));
+  auto* curve = scene->addNew<MarkupsNode>("Loaded curve");
+  curve->setType(MarkupsNode::Type::OpenCurve);
+  for (const Vec3& p : std::vector<Vec3>{{40, -60, 0}, {40, 0, 48}, {40, 60, 0}, {40, 0, -80}}) curve->addPoint(p);
+  ResectionParameters p;
+  p.segmentsID = plan.segmentsID;
+  p.by = ResectBy::Curves;
+  p.curveIDs = {curve->id()};
+  const ResectionInput in = logic.gatherResection(p);
+  ASSERT_FALSE(in.warnings.empty());
+  EXPECT_NE(in.warnings.back().find("curve 'Loaded curve': point 4"), std::string::npos) << in.warnings.back();
+  // The paths (derived from the surface) are not checked.
+  p.curveIDs = plan.curveIDs;
+  EXPECT_TRUE(logic.gatherResection(p).warnings.empty());
+}
+
+TEST(ResectionLogic, RemovingALiverDropsItsCachedSurface) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  ModelNode* ball = test::addSphereModel(scene, "Ball", 50);
+  ModelNode* other = test::addSphereModel(scene, "Other", 30);
+  ResectionLogic logic(scene);
+  logic.newDrawnCurve(ball->id());
+  logic.newResectionPlane(other->id());
+  EXPECT_EQ(logic.cachedSurfaceCount(), 2u);
+  scene->removeNode(ball);
+  EXPECT_EQ(logic.cachedSurfaceCount(), 1u);
+}
