@@ -61,6 +61,7 @@ void flash(benchmark::State& state) {
   }
   FlashOptions o;
   o.factorReuse.enabled = state.range(1) != 0;
+  o.localRepair = state.range(1) == 2;
   FlashResult r;
   for (auto _ : state) {
     r = flashMap(source, s1.sphere, lm, targets, o);
@@ -80,8 +81,10 @@ void flash(benchmark::State& state) {
   state.counters["cg_max_residual"] = r.solves.maxRelativeResidual;
   state.counters["cpu_factor"] = r.solves.factorSeconds;
   state.counters["cpu_solve"] = r.solves.solveSeconds;
+  state.counters["patches"] = r.patches;
+  state.counters["largest_patch"] = r.largestPatch;
   for (const auto& [name, s] : r.stageCpuSeconds) state.counters["cpu_" + name] = s;
-  state.SetLabel(o.factorReuse.enabled ? "factor reuse + CG" : "factorise every solve");
+  state.SetLabel(o.localRepair ? "local repair" : o.factorReuse.enabled ? "whole sphere, factor reuse + CG" : "whole sphere, factorise every solve");
 }
 
 } // namespace
@@ -89,11 +92,13 @@ void flash(benchmark::State& state) {
 BENCHMARK(conformal)
     ->ArgsProduct({{10000, 50000, 200000},
                    {int(SparseBackend::Auto), int(SparseBackend::CholmodSupernodal), int(SparseBackend::CholmodSimplicial),
-                    int(SparseBackend::EigenLDLT)}})
+                    int(SparseBackend::EigenLDLT), int(SparseBackend::CholmodTwoThreads)}})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime() // CPU of every thread (CHOLMOD's OpenMP workers included)
     ->UseRealTime();
-// Second argument: factor reuse (CG preconditioned by an earlier factor) off / on.
-BENCHMARK(flash)->ArgsProduct({{10000, 50000}, {0, 1}})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(3);
+// Second argument: the bijectivity loop on the whole sphere factorising every
+// solve (0) or with factor reuse, CG preconditioned by an earlier factor (1);
+// 2: local repair on patches (the default).
+BENCHMARK(flash)->ArgsProduct({{10000, 50000}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(3);
 
 BENCHMARK_MAIN();

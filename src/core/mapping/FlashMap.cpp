@@ -215,6 +215,7 @@ struct PlaneProblem {
   Eigen::VectorXcd domain;      // the aligned conformal map, projected
   Faces faces;                  // without the north triangle
   std::vector<int> boundary;    // pinned: the north triangle (and any vertex outside it)
+  Eigen::VectorXcd boundaryValues; // their images (the domain's positions, or a patch's surroundings)
   std::vector<int> landmarks;   // not pinned
   Eigen::VectorXcd lmTargets;   // in the plane
   Faces sphereFaces;            // all faces, the north triangle included
@@ -329,12 +330,14 @@ bool canStillArrive(double reached, double step, int solves) {
   return reached >= 1.0;
 }
 
+// `shortcut`: try the continuation from the domain (mu = 0) first; only for
+// the whole plane, whose boundary values are the domain's.
 LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const FlashOptions& o, Progress& progress,
-                            SolveStats& solves) {
+                            SolveStats& solves, bool shortcut = true) {
   LoopOutcome out;
   std::vector<int> hardIds = p.boundary;
   hardIds.insert(hardIds.end(), p.landmarks.begin(), p.landmarks.end());
-  const Eigen::VectorXcd bdyTargets = gather(p.domain, p.boundary);
+  const Eigen::VectorXcd& bdyTargets = p.boundaryValues;
   Eigen::VectorXcd hardTargets(bdyTargets.size() + p.lmTargets.size());
   hardTargets << bdyTargets, p.lmTargets;
   LinearBeltramiSolver hard(p.domain, p.faces, hardIds, o.backend), soft(p.domain, p.faces, p.boundary, o.backend);
@@ -381,7 +384,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   // (bijective, mu = 0) to the hard landmarks, the gamma -> infinity limit
   // of eq. 13; usually a handful of solves instead of the loop's two per
   // iteration. The loop remains the fallback.
-  if (out.overlaps > 0 && o.exactLandmarks && tryExact(p.domain, 6)) {
+  if (shortcut && out.overlaps > 0 && o.exactLandmarks && tryExact(p.domain, 6)) {
     out.continuation = true;
     return out;
   }
@@ -408,6 +411,170 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   }
   out.map = map;
   if (out.overlaps == 0) tryExact(map, 24);
+  return out;
+}
+
+// Vertex -> incident faces (compressed rows).
+struct VertexFaces {
+  std::vector<int> start, faces;
+  VertexFaces(const Faces& F, int n) : start(size_t(n) + 1, 0), faces(size_t(3 * F.rows())) {
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) ++start[size_t(F(f, k)) + 1];
+    for (int v = 0; v < n; ++v) start[size_t(v) + 1] += start[size_t(v)];
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) faces[size_t(next[size_t(F(f, k))]++)] = int(f);
+  }
+};
+
+// The seeds and every vertex within `rings` edges of one.
+std::vector<int> rings(const Faces& F, const VertexFaces& vf, const std::vector<int>& seeds, int count) {
+  std::vector<char> seen(vf.start.size() - 1, 0);
+  std::vector<int> all, frontier, next;
+  for (int v : seeds)
+    if (!seen[size_t(v)]) seen[size_t(v)] = 1, all.push_back(v), frontier.push_back(v);
+  for (int r = 0; r < count && !frontier.empty(); ++r, frontier.swap(next)) {
+    next.clear();
+    for (int v : frontier)
+      for (int i = vf.start[size_t(v)]; i < vf.start[size_t(v) + 1]; ++i)
+        for (int k = 0; k < 3; ++k) {
+          const int u = F(vf.faces[size_t(i)], k);
+          if (!seen[size_t(u)]) seen[size_t(u)] = 1, all.push_back(u), next.push_back(u);
+        }
+  }
+  return all;
+}
+
+// Corners of the faces a planar map folds: |mu| >= 1 in the plane or turned
+// over on the sphere (see folds()).
+std::vector<int> foldedVertices(const PlaneProblem& p, const Eigen::VectorXcd& z) {
+  std::vector<int> out;
+  const Eigen::VectorXcd mu = beltramiCoefficient(p.domain, p.faces, z);
+  for (Eigen::Index f = 0; f < mu.size(); ++f)
+    if (!(std::abs(mu[f]) < 1.0))
+      for (int k = 0; k < 3; ++k) out.push_back(p.faces(f, k));
+  Matrix3Xr S = sphereFromNorthPlane(z);
+  normalizeRows(S);
+  const Eigen::VectorXd side = sphereOrientation(S, p.sphereFaces);
+  for (Eigen::Index f = 0; f < side.size(); ++f)
+    if (!(side[f] * p.orientation > 0.0))
+      for (int k = 0; k < 3; ++k) out.push_back(p.sphereFaces(f, k));
+  return out;
+}
+
+// A sub-problem of the plane: the `moving` vertices (pinned ones excepted)
+// are free, the other corners of their faces hold the current map.
+struct Patch {
+  PlaneProblem problem;
+  std::vector<int> global; // local vertex -> plane vertex; the first `freeCount` are free
+  int freeCount = 0;
+};
+
+Patch makePatch(const PlaneProblem& p, const VertexFaces& vf, const std::vector<char>& pinned,
+                const std::vector<int>& moving, const Eigen::VectorXcd& current) {
+  Patch patch;
+  std::vector<int> local(pinned.size(), -1);
+  for (int v : moving)
+    if (!pinned[size_t(v)] && local[size_t(v)] < 0) local[size_t(v)] = int(patch.global.size()), patch.global.push_back(v);
+  patch.freeCount = int(patch.global.size());
+  std::vector<int> faces;
+  for (int i = 0; i < patch.freeCount; ++i) {
+    const int v = patch.global[size_t(i)];
+    for (int j = vf.start[size_t(v)]; j < vf.start[size_t(v) + 1]; ++j) faces.push_back(vf.faces[size_t(j)]);
+  }
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  PlaneProblem& q = patch.problem;
+  q.faces.resize(Eigen::Index(faces.size()), 3);
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int u = p.faces(faces[i], k);
+      if (local[size_t(u)] < 0) local[size_t(u)] = int(patch.global.size()), patch.global.push_back(u);
+      q.faces(Eigen::Index(i), k) = local[size_t(u)];
+    }
+  const Eigen::Index m = Eigen::Index(patch.global.size());
+  q.domain.resize(m);
+  for (Eigen::Index l = 0; l < m; ++l) q.domain[l] = p.domain[patch.global[size_t(l)]];
+  for (Eigen::Index l = patch.freeCount; l < m; ++l) q.boundary.push_back(int(l));
+  q.boundaryValues.resize(m - patch.freeCount);
+  for (Eigen::Index l = patch.freeCount; l < m; ++l) q.boundaryValues[l - patch.freeCount] = current[patch.global[size_t(l)]];
+  std::vector<Complex> targets;
+  for (size_t i = 0; i < p.landmarks.size(); ++i) {
+    const int l = local[size_t(p.landmarks[i])];
+    if (l >= 0 && l < patch.freeCount) q.landmarks.push_back(l), targets.push_back(p.lmTargets[Eigen::Index(i)]);
+  }
+  q.lmTargets = Eigen::Map<Eigen::VectorXcd>(targets.data(), Eigen::Index(targets.size()));
+  q.sphereFaces = q.faces;
+  q.orientation = p.orientation;
+  return patch;
+}
+
+struct LocalOutcome {
+  Eigen::VectorXcd map;
+  bool done = false; // fold-free, and the landmarks exact when asked for
+  int initialOverlaps = 0, patches = 0, iterations = 0, largestPatch = 0;
+};
+
+// Steps 4-5 on patches instead of the whole plane: the harmonic map folds
+// only near the landmarks, so the loop runs on the faces within a few rings
+// of the folds (growing when it does not succeed there), with everything
+// else held; then the continuation to the hard landmarks on a disk around
+// each landmark whose radius grows with the distance it still has to move.
+// Each solve is a small system instead of the whole sphere's.
+LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const FlashOptions& o, Progress& progress,
+                         SolveStats& solves) {
+  LocalOutcome out;
+  const int n = int(p.domain.size());
+  const VertexFaces vf(p.faces, n);
+  std::vector<char> pinned(size_t(n), 0);
+  for (int v : p.boundary) pinned[size_t(v)] = 1;
+  const size_t maxPatch = size_t(n) / 2; // beyond that the global loop is as cheap
+  out.initialOverlaps = folds(p, current);
+  auto run = [&](const std::vector<int>& moving, LoopOutcome& lo) {
+    const Patch patch = makePatch(p, vf, pinned, moving, current);
+    if (patch.freeCount == 0) return false;
+    Eigen::VectorXcd start(Eigen::Index(patch.global.size()));
+    for (size_t l = 0; l < patch.global.size(); ++l) start[Eigen::Index(l)] = current[patch.global[l]];
+    lo = bijectivityLoop(patch.problem, start, o, progress, solves, false);
+    ++out.patches;
+    out.iterations += lo.iterations;
+    out.largestPatch = std::max(out.largestPatch, patch.freeCount);
+    if (lo.overlaps > 0) return false;
+    for (int l = 0; l < patch.freeCount; ++l) current[patch.global[size_t(l)]] = lo.map[l];
+    return true;
+  };
+  int ringCount = std::max(1, o.patchRings);
+  for (std::vector<int> seeds = foldedVertices(p, current); !seeds.empty(); seeds = foldedVertices(p, current)) {
+    const std::vector<int> moving = rings(p.faces, vf, seeds, ringCount);
+    if (moving.size() > maxPatch || out.patches == 30) return out; // (folds between pinned vertices never go)
+    LoopOutcome lo;
+    if (!run(moving, lo)) ringCount *= 2;
+  }
+  if (o.exactLandmarks) {
+    double scale = 1.0;
+    for (int attempt = 0;; ++attempt) {
+      std::vector<int> moving;
+      for (size_t i = 0; i < p.landmarks.size(); ++i) {
+        const int v = p.landmarks[i];
+        const double offset = std::abs(current[v] - p.lmTargets[Eigen::Index(i)]);
+        if (offset == 0.0) continue;
+        double edge = 0.0;
+        int count = 0;
+        for (int j = vf.start[size_t(v)]; j < vf.start[size_t(v) + 1]; ++j)
+          for (int k = 0; k < 3; ++k) edge += std::abs(current[p.faces(vf.faces[size_t(j)], k)] - current[v]), ++count;
+        edge = count > 0 ? edge * 1.5 / count : offset; // each neighbour is counted twice, v itself once per face
+        const int r = ringCount + int(std::ceil(scale * o.landmarkPatchRadius * offset / edge));
+        const std::vector<int> disk = rings(p.faces, vf, {v}, r);
+        moving.insert(moving.end(), disk.begin(), disk.end());
+      }
+      if (moving.empty()) break;
+      if (moving.size() > maxPatch || attempt == 4) return out;
+      LoopOutcome lo;
+      if (!run(moving, lo) || !lo.exact) scale *= 2.0;
+    }
+  }
+  out.map = std::move(current);
+  out.done = true;
   return out;
 }
 
@@ -485,6 +652,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   p.domain = frame.z;
   p.faces = withoutFace(source.F, frame.north);
   p.boundary = frame.pinned;
+  p.boundaryValues = gather(p.domain, p.boundary);
   p.landmarks = landmarks;
   p.lmTargets = frame.w;
   p.sphereFaces = source.F;
@@ -492,7 +660,19 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   const Eigen::VectorXcd harmonic = harmonicWithLandmarks(p, o.gamma, o.backend, r.solves);
   stage("harmonic");
   // 4-5. restore bijectivity, match landmarks exactly
-  const LoopOutcome loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
+  LoopOutcome loop;
+  const LocalOutcome local = o.localRepair ? localRepair(p, harmonic, o, progress, r.solves) : LocalOutcome{};
+  if (local.done) {
+    loop.map = local.map;
+    loop.initialOverlaps = local.initialOverlaps;
+    loop.iterations = local.iterations;
+    loop.exact = o.exactLandmarks;
+    r.patches = local.patches;
+    r.largestPatch = local.largestPatch;
+  } else {
+    if (o.localRepair) r.notes.push_back("local repair did not succeed; bijectivity loop on the whole sphere");
+    loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
+  }
   r.initialOverlaps = loop.initialOverlaps;
   r.iterations = loop.iterations;
   r.exactLandmarks = loop.exact;

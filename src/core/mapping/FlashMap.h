@@ -42,6 +42,12 @@ struct FlashOptions {
   /// a relative residual of 1e-12 (docs/mapping.md: the same maps as direct
   /// solves); `enabled = false` factorises for every solve.
   FactorReuse factorReuse = FactorReuse{true, 1e-12, 40, 12};
+  /// Steps 4-5 on patches around the folds and the landmarks, the rest of
+  /// the map held (docs/mapping.md); the loop on the whole sphere when a
+  /// patch would grow beyond half of it.
+  bool localRepair = true;
+  int patchRings = 4;              // first patch: the folds and this many rings of vertices around them
+  double landmarkPatchRadius = 3.0; // disk around a landmark, in units of the distance it still has to move
 };
 
 struct FlashResult {
@@ -54,6 +60,8 @@ struct FlashResult {
   int flippedTriangles = 0;
   bool exactLandmarks = false;    // step 5 was kept
   bool poleFixApplied = false;
+  int patches = 0;                // local systems solved by the local repair (0: the whole-sphere loop)
+  int largestPatch = 0;           // free vertices of the largest
   std::vector<std::string> notes;
   double seconds = 0.0;
   SolveStats solves;              // of every sparse system FLASH solved

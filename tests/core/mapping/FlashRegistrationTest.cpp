@@ -1,5 +1,6 @@
 // FLASH landmark alignment, point location on the sphere and registration
 // through the sphere on generated shapes with known answers.
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -68,6 +69,55 @@ TEST(FlashMapTest, BringsLandmarksTogetherWithoutFolds) {
   RecordProperty("angle_distortion_mean_deg", std::to_string(angle));
   std::printf("FLASH: mismatch %.4g -> %.4g -> %.3g (mean edge %.4g), %d iterations, angle distortion %.3f deg, %.3f s\n",
               r.before.mean, r.afterSimilarity.mean, r.after.mean, edge, r.iterations, angle, r.seconds);
+}
+
+// The default repairs the folds and moves the landmarks on patches, the rest
+// of the harmonic map held: every system is smaller than half the mesh, and
+// the map is as good as the whole-sphere loop's (bijective, exact landmarks,
+// angle distortion no larger).
+TEST(FlashMapTest, LocalRepairSolvesSmallSystemsAndKeepsTheQuality) {
+  const TriMesh source = test::liverLike(24);
+  const TriMesh target = twisted(source, 0.009);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  const std::vector<int> lm = extremeVertices(source);
+  const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
+  FlashOptions whole;
+  whole.localRepair = false;
+  const FlashResult a = flashMap(source, s1.sphere, lm, targets, whole);
+  const FlashResult b = flashMap(source, s1.sphere, lm, targets);
+  ASSERT_GT(b.initialOverlaps, 0) << "the test needs a harmonic map that folds";
+  EXPECT_EQ(a.patches, 0);
+  EXPECT_GT(b.patches, 0);
+  EXPECT_GT(b.largestPatch, 0);
+  EXPECT_LT(b.largestPatch, source.vertexCount() / 2);
+  EXPECT_EQ(b.flippedTriangles, 0);
+  EXPECT_EQ(evaluateMap(source, b.sphere).flippedTriangles, 0);
+  EXPECT_TRUE(b.exactLandmarks);
+  const double edge = meanEdgeLength(b.sphere, source.F);
+  EXPECT_LT(b.after.mean, 0.01 * edge);
+  const double angleWhole = evaluateMap(source, a.sphere).angleDistortionMean;
+  const double angleLocal = evaluateMap(source, b.sphere).angleDistortionMean;
+  EXPECT_LE(angleLocal, angleWhole);
+  std::printf("local repair: %d patches (largest %d free vertices of %d), angle distortion %.3f deg (whole sphere %.3f), "
+              "factorisations %d (whole sphere %d)\n",
+              b.patches, b.largestPatch, source.vertexCount(), angleLocal, angleWhole, b.solves.factorizations,
+              a.solves.factorizations);
+}
+
+// A patch that would cover more than half the sphere is not worth it: the
+// loop runs on the whole sphere instead, and says so.
+TEST(FlashMapTest, LocalRepairFallsBackToTheWholeSphere) {
+  const TriMesh source = test::liverLike(10);
+  const TriMesh target = twisted(source, 0.008);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  FlashOptions o;
+  o.patchRings = 1000;
+  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
+  EXPECT_EQ(r.patches, 0);
+  EXPECT_NE(std::find(r.notes.begin(), r.notes.end(), "local repair did not succeed; bijectivity loop on the whole sphere"),
+            r.notes.end());
+  EXPECT_EQ(r.flippedTriangles, 0);
+  EXPECT_LT(r.after.mean, 0.01 * meanEdgeLength(r.sphere, source.F));
 }
 
 // A coarse mesh (1,002 vertices) once left a sliver with |mu| = 0.9991 in the
@@ -193,8 +243,8 @@ TEST(SphericalRegistrationTest, RotatedScaledCopyGivesIdentity) {
   EXPECT_LT((moved - rowsOf(target.V, {3, 50, 400})).rowwise().norm().maxCoeff(), 0.01 * edge);
 }
 
-// The loop's solves by conjugate gradients preconditioned with an earlier
-// factor (the default) give the map of a factorisation per solve: the same
+// The whole-sphere loop's solves by conjugate gradients preconditioned with
+// an earlier factor give the map of a factorisation per solve: the same
 // decisions (iterations, exact landmarks, pole fix) and vertices within
 // rounding of the 1e-12 residual.
 TEST(FlashMapTest, FactorReuseGivesTheSameMapAsFactorisingEverySolve) {
@@ -202,10 +252,12 @@ TEST(FlashMapTest, FactorReuseGivesTheSameMapAsFactorisingEverySolve) {
   const TriMesh target = twisted(source, 0.009);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
   const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
-  FlashOptions direct;
+  FlashOptions reuse;
+  reuse.localRepair = false;
+  FlashOptions direct = reuse;
   direct.factorReuse.enabled = false;
   const FlashResult a = flashMap(source, s1.sphere, extremeVertices(source), targets, direct);
-  const FlashResult b = flashMap(source, s1.sphere, extremeVertices(source), targets);
+  const FlashResult b = flashMap(source, s1.sphere, extremeVertices(source), targets, reuse);
   ASSERT_GT(b.solves.iterativeSolves, 0) << "the default must use factor reuse";
   EXPECT_LT(b.solves.factorizations, a.solves.factorizations);
   EXPECT_EQ(a.solves.iterativeSolves, 0);
