@@ -350,10 +350,11 @@ void propagate(const SliceComponents& prev, SliceComponents& cur, double ts) {
   }
 }
 
-void applyKept(Mask& m, int z, const SliceComponents& s) {
+// ORs the kept components of slice z into `m` (walks add to each other's result).
+void addKept(Mask& m, int z, const SliceComponents& s) {
   uint8_t* d = m.slice(z);
   const int* l = s.labels.ptr<int>();
-  for (size_t i = 0; i < m.sliceSize(); ++i) d[i] = s.kept[size_t(l[i])] ? 1 : 0;
+  for (size_t i = 0; i < m.sliceSize(); ++i) d[i] |= s.kept[size_t(l[i])];
 }
 } // namespace
 
@@ -361,16 +362,14 @@ namespace {
 // One walk of §2.6.2 from slice `start` (whose components `first` marks as
 // kept) up and down, writing the kept voxels into `out`.
 void interSliceWalk(const Mask& mask, int start, const SliceComponents& first, double ts, Mask& out) {
-  applyKept(out, start, first);
+  addKept(out, start, first);
   for (int dir = -1; dir <= 1; dir += 2) {
     SliceComponents prev = first;
     for (int z = start + dir; z >= 0 && z < mask.nz; z += dir) {
       SliceComponents cur = components(const_cast<Mask&>(mask), z);
       propagate(prev, cur, ts);
       if (std::none_of(cur.kept.begin(), cur.kept.end(), [](uint8_t k) { return k; })) break;
-      uint8_t* o = out.slice(z);
-      const int* l = cur.labels.ptr<int>();
-      for (size_t i = 0; i < out.sliceSize(); ++i) o[i] |= cur.kept[size_t(l[i])];
+      addKept(out, z, cur);
       prev = std::move(cur);
     }
   }
@@ -392,11 +391,18 @@ void interSliceConstraint(Mask& mask, const PostProcessingParameters& p, const s
   // Our addition: a walk also starts at every seed, from the component that
   // holds it: a slice where the liver shrank below T_s (a cut, a tumour)
   // no longer drops everything beyond it on the seeds' side.
+  // A walk's result grows with its start set, so a seed in a component some
+  // walk already started from (the largest slice's, another seed's) adds nothing.
+  std::vector<std::pair<int, int>> started;  // (slice, component label)
   if (seeds && p.interSliceFromSeeds)
     for (const auto& s : *seeds) {
       if (!mask.contains(s[0], s[1], s[2]) || !mask.at(s[0], s[1], s[2])) continue;
       SliceComponents c = components(mask, s[2]);
-      c.kept[size_t(c.labels.at<int>(s[1], s[0]))] = 1;
+      const int label = c.labels.at<int>(s[1], s[0]);
+      const std::pair<int, int> key{s[2], label};
+      if (s[2] == start || std::find(started.begin(), started.end(), key) != started.end()) continue;
+      started.push_back(key);
+      c.kept[size_t(label)] = 1;
       interSliceWalk(mask, s[2], c, ts, out);
     }
   mask = std::move(out);

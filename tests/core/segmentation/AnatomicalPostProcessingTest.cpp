@@ -103,3 +103,21 @@ TEST(PostProcessing, HoleSizeLimitKeepsLargeHolesOpen) {
   EXPECT_EQ(s.at<uint8_t>(50, 62), 0);
   EXPECT_EQ(s.at<uint8_t>(1, 1), 0);
 }
+
+TEST(PostProcessing, SeedWalkAddsToThePiecesEarlierWalksKeptOnItsSlice) {
+  // Slices 0-3: the large section (the first walk's start); from slice 4 on a
+  // smaller section continues it. From slice 6 on a second piece appears
+  // beside it, overlapping nothing below: only the walk from the seed in it
+  // keeps it. On slice 6 both pieces must survive.
+  auto inDisc = [](int x, int y, int cx, int cy, int r) { return (x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r; };
+  Mask m = maskOf(70, 60, 9, [&](int x, int y, int z) {
+    if (z < 4) return inDisc(x, y, 22, 30, 16);
+    return inDisc(x, y, 22, 30, 10) || (z >= 6 && inDisc(x, y, 52, 30, 6));
+  });
+  PostProcessingParameters p;
+  p.interSliceFromSeeds = true;
+  const std::vector<std::array<int, 3>> seeds{{52, 30, 6}, {52, 31, 6}};  // the same piece twice
+  interSliceConstraint(m, p, &seeds);
+  for (int z = 0; z < 9; ++z) EXPECT_EQ(m.at(22, 30, z), 1) << "first walk's piece, slice " << z;
+  for (int z = 6; z < 9; ++z) EXPECT_EQ(m.at(52, 30, z), 1) << "seed's piece, slice " << z;
+}
