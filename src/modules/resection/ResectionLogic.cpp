@@ -508,6 +508,18 @@ void ResectionLogic::rebuildSurface(MarkupsNode* handles) {
   model->setAttribute(attr::BuiltFrom, key);
 }
 
+bool ResectionLogic::holdHandleOnOwnSurface(MarkupsNode* node, int index, const Vec3& world, const std::string& view) const {
+  if (!node || !node->hasAttribute(attr::SurfaceModel) || index < 0 || index >= node->pointCount()) return false;
+  if (view == "axial" || view == "sagittal" || view == "coronal") return false; // slice views: on the slice plane
+  try {
+    const ResectionSurface surface =
+        ResectionSurface::throughPoints(positionsOf(*node), parseVec3(node->attribute(attr::SurfaceNormal)));
+    return std::abs(surface.height(world)) < 0.5;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
 // --- curves from elsewhere ------------------------------------------------------
 
 std::vector<std::string> ResectionLogic::curveSnap(const MarkupsNode& curve, const std::string& liverID,

@@ -172,6 +172,11 @@ public:
   /// when they move: a drag in the views is one undo step with it). Throws
   /// std::invalid_argument when the handles fold the surface.
   void rebuildSurface(MarkupsNode* handles);
+  /// For the views' drags (views::addPointMover): in a 3D view a handle
+  /// picked onto its own surface stays where it is (the surface passes
+  /// through it; following the pick would only slide it along itself);
+  /// true when it did so, false to let the view place the point.
+  bool holdHandleOnOwnSurface(MarkupsNode* node, int index, const Vec3& world, const std::string& view) const;
 
   // --- curves from elsewhere (e.g. a loaded .mrk.json) ------------------------
   /// Warnings for the points of `curve` farther than the tolerance from

@@ -2,7 +2,10 @@
 
 #include "ResectionLogic.h"
 #include "ResectionPanel.h"
+#include <QPointer>
+
 #include "common/ModuleIcon.h"
+#include "common/ViewsAdapter.h"
 #include "shell/ModuleContext.h"
 
 namespace hepatica {
@@ -24,9 +27,13 @@ QString ResectionModule::helpText() const {
             "3D (or in a slice view: snapped onto the surface, with a warning when farther than the tolerance). "
             "The curve between them follows the surface. Drag points in the slice views, select one in the "
             "table to delete it or to move it with the next click; <i>Closed</i> closes the curve. "
-            "<i>New plane</i> adds a resection plane whose three points you drag in the slice views.</p>"
-            "<p><b>Virtual resection:</b> remove checked segments, the side of a plane, or the side of a smooth "
-            "surface through chosen curves (the smaller side unless you pick one). The table gives the volumes "
+            "<i>New plane</i> adds a resection plane whose three points you drag in the slice views; with "
+            "<i>Place plane</i> on, a click on the liver puts the plane through that point, parallel to the slice "
+            "(in a slice view) or to the screen (in 3D). <i>New surface</i> turns the plane into a bendable "
+            "surface: drag its 3 × 3 handles in the slice views or in 3D and the surface follows. Curves loaded "
+            "from files can be snapped onto the liver (<i>Snap</i>); they are checked when chosen.</p>"
+            "<p><b>Virtual resection:</b> remove checked segments, the side of a plane, of a bendable surface, or "
+            "of a smooth surface through chosen curves (the smaller side unless you pick one). The table gives the volumes "
             "per segment and part and the future liver remnant volume (tumours excluded); <i>Save report</i> "
             "writes the JSON of <tt>hepatica-cli resection --json</tt>.</p>");
 }
@@ -34,6 +41,10 @@ QString ResectionModule::helpText() const {
 void ResectionModule::setup(ModuleContext* context) {
   context_ = context;
   logic_ = std::make_unique<ResectionLogic>(context->scene());
+  QPointer<ResectionModule> self(this);
+  views::addPointMover(context, [self](MarkupsNode* node, int index, const Vec3& world, const std::string& view) {
+    return self && self->logic_ && self->logic_->holdHandleOnOwnSurface(node, index, world, view);
+  });
 }
 
 QWidget* ResectionModule::createPanel(QWidget* parent) {

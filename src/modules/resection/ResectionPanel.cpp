@@ -29,6 +29,14 @@
 #include "shell/ModuleContext.h"
 #include "shell/TaskRunner.h"
 
+#ifdef HEPATICA_HAVE_VIEW_LAYOUT
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
+
+#include "views/SliceView.h"
+#include "views/ThreeDView.h"
+#endif
+
 namespace hepatica {
 
 namespace attr = resection_attr;
@@ -51,6 +59,29 @@ bool isInputNode(const DisplayableNode* n) {
 
 QString ml(double v) { return QString::number(v, 'f', 1); }
 
+/// The plane a click in `view` places is parallel to what the view shows:
+/// a slice view's normal, or in 3D the direction towards the viewer.
+Vec3 viewNormal(ModuleContext* context, const QString& view, bool* known) {
+  *known = false;
+#ifdef HEPATICA_HAVE_VIEW_LAYOUT
+  if (!views::available(context)) return {};
+  if (SliceView* slice = context->views()->sliceView(view)) {
+    *known = true;
+    return slice->scrollAxis();
+  }
+  for (ThreeDView* v : context->views()->threeDViews()) {
+    if (QString::fromStdString(v->viewName()) != view) continue;
+    double d[3];
+    v->renderer()->GetActiveCamera()->GetDirectionOfProjection(d);
+    *known = true;
+    return {-d[0], -d[1], -d[2]};
+  }
+#else
+  (void)context, (void)view;
+#endif
+  return {};
+}
+
 } // namespace
 
 ResectionPanel::ResectionPanel(ResectionLogic* logic, ModuleContext* context, QWidget* parent)
@@ -65,7 +96,7 @@ ResectionPanel::ResectionPanel(ResectionLogic* logic, ModuleContext* context, QW
     cancel_->setEnabled(false);
     if (!ok) planStatus_->setText(message);
   });
-  views::onPointPlaced(context_, this, [this](const Vec3& lps, const QString&) { onPointPlaced(lps); });
+  views::onPointPlaced(context_, this, [this](const Vec3& lps, const QString& view) { onPointPlaced(lps, view); });
   observer_ = std::make_unique<SceneObserver>(logic->scene(), [this](unsigned long e, Node* n) { onSceneEvent(e, n); });
   guessInputs();
   refreshCurves();
@@ -73,7 +104,7 @@ ResectionPanel::ResectionPanel(ResectionLogic* logic, ModuleContext* context, QW
 }
 
 ResectionPanel::~ResectionPanel() {
-  if (drawing()) views::setPlacementMode(context_, false);
+  if (drawing() || placePlane_->isChecked()) views::setPlacementMode(context_, false);
 }
 
 QWidget* ResectionPanel::buildPlanGroup() {
@@ -143,13 +174,20 @@ QWidget* ResectionPanel::buildDrawGroup() {
   drawn_->setFilter([](const MarkupsNode* n) { return n->hasAttribute(attr::DrawnCurve); });
   auto* newCurve = button(tr("New curve"), "newCurveButton", box);
   auto* newPlane = button(tr("New plane"), "newPlaneButton", box);
+  auto* newSurface = button(tr("New surface"), "newSurfaceButton", box);
+  newSurface->setToolTip(tr("A bendable resection surface from the chosen plane (or the default one): drag its handles"));
   row->addWidget(drawn_, 1);
   row->addWidget(newCurve);
   row->addWidget(newPlane);
+  row->addWidget(newSurface);
   v->addLayout(row);
   auto* actions = new QHBoxLayout;
   draw_ = button(tr("Draw"), "drawButton", box);
   draw_->setCheckable(true);
+  placePlane_ = button(tr("Place plane"), "placePlaneButton", box);
+  placePlane_->setCheckable(true);
+  placePlane_->setToolTip(tr("A click on the liver puts the plane through that point: parallel to the slice in a slice "
+                             "view, to the screen in 3D (its normal towards you)"));
   closed_ = new QCheckBox(tr("Closed"), box);
   closed_->setObjectName("closedCheck");
   auto* move = button(tr("Move point"), "movePointButton", box);
@@ -160,7 +198,7 @@ QWidget* ResectionPanel::buildDrawGroup() {
   tolerance_->setValue(logic_->snapToleranceMM());
   tolerance_->setSuffix(" mm");
   tolerance_->setToolTip(tr("Points farther than this from the surface are snapped with a warning"));
-  for (QWidget* w : std::initializer_list<QWidget*>{draw_, closed_, move, remove, tolerance_}) actions->addWidget(w);
+  for (QWidget* w : std::initializer_list<QWidget*>{draw_, placePlane_, closed_, move, remove, tolerance_}) actions->addWidget(w);
   v->addLayout(actions);
   points_ = new QTableWidget(0, 2, box);
   points_->setObjectName("pointsTable");
@@ -187,9 +225,17 @@ QWidget* ResectionPanel::buildDrawGroup() {
       context_->showError(tr("Resection plane"), QString::fromStdString(e.what()));
     }
   });
+  connect(newSurface, &QPushButton::clicked, this, &ResectionPanel::newSurface);
+  // Drawing and placing the plane share the views' clicks: one at a time.
   connect(draw_, &QPushButton::toggled, this, [this](bool on) {
-    views::setPlacementMode(context_, on);
+    if (on) placePlane_->setChecked(false);
+    views::setPlacementMode(context_, on || placePlane_->isChecked());
     if (!on) moveRow_ = -1;
+  });
+  connect(placePlane_, &QPushButton::toggled, this, [this](bool on) {
+    if (on) draw_->setChecked(false);
+    views::setPlacementMode(context_, on || draw_->isChecked());
+    if (on) drawStatus_->setText(tr("Click on the liver where the plane should pass."));
   });
   connect(closed_, &QCheckBox::toggled, this, [this](bool on) {
     if (filling_) return;
@@ -220,7 +266,7 @@ QWidget* ResectionPanel::buildResectGroup() {
   segments_->setFilter([](const SegmentationNode* n) { return n->hasAttribute(attr::Segments); });
   by_ = new QComboBox(box);
   by_->setObjectName("byCombo");
-  by_->addItems({tr("Checked segments"), tr("Plane"), tr("Surface through curves")});
+  by_->addItems({tr("Checked segments"), tr("Plane"), tr("Surface through curves"), tr("Bendable surface")});
   form->addRow(tr("Segments:"), segments_);
   form->addRow(tr("Remove:"), by_);
   v->addLayout(form);
@@ -236,16 +282,27 @@ QWidget* ResectionPanel::buildResectGroup() {
   plane_ = new NodeComboBox<MarkupsNode>(logic_->scene(), box);
   plane_->setObjectName("planeCombo");
   plane_->setFilter([](const MarkupsNode* n) { return n->type() == MarkupsNode::Type::Plane; });
+  surface_ = new NodeComboBox<MarkupsNode>(logic_->scene(), box);
+  surface_->setObjectName("surfaceCombo");
+  surface_->setFilter([](const MarkupsNode* n) { return n->hasAttribute(attr::SurfaceModel); });
   curves_ = new QListWidget(box);
   curves_->setObjectName("curvesList");
   curves_->setMaximumHeight(90);
+  auto* snap = button(tr("Snap onto the liver"), "snapCurvesButton", box);
+  snap->setToolTip(tr("Moves the checked curves' points onto the liver surface (curves loaded from files or made elsewhere)"));
+  curvesStatus_ = new QLabel(box);
+  curvesStatus_->setObjectName("curvesStatusLabel");
+  curvesStatus_->setWordWrap(true);
   side_ = new QComboBox(box);
   side_->setObjectName("sideCombo");
   side_->addItem(tr("The smaller side"), int(ResectedSide::Smaller));
   side_->addItem(tr("The side the normal points to"), int(ResectedSide::Positive));
   side_->addItem(tr("The other side"), int(ResectedSide::Negative));
   form2->addRow(tr("Plane:"), plane_);
+  form2->addRow(tr("Surface:"), surface_);
   form2->addRow(tr("Curves:"), curves_);
+  form2->addRow(snap);
+  form2->addRow(curvesStatus_);
   form2->addRow(tr("Resected side:"), side_);
   v->addLayout(form2);
   auto* buttons = new QHBoxLayout;
@@ -272,11 +329,16 @@ QWidget* ResectionPanel::buildResectGroup() {
     for (QCheckBox* c : segmentChecks_) c->setEnabled(by == 0);
     plane_->setEnabled(by == 1);
     curves_->setEnabled(by == 2);
+    surface_->setEnabled(by == 3);
     side_->setEnabled(by != 0);
   };
   connect(by_, &QComboBox::currentIndexChanged, this, enableBy);
   enableBy();
   connect(resect_, &QPushButton::clicked, this, &ResectionPanel::resect);
+  connect(snap, &QPushButton::clicked, this, &ResectionPanel::snapCheckedCurves);
+  connect(curves_, &QListWidget::itemChanged, this, [this](QListWidgetItem* item) {
+    if (!filling_ && item->checkState() == Qt::Checked) checkCurve(item);
+  });
   connect(save, &QPushButton::clicked, this, &ResectionPanel::saveReport);
   return box;
 }
@@ -372,7 +434,8 @@ void ResectionPanel::newCurve() {
   }
 }
 
-void ResectionPanel::onPointPlaced(const std::array<double, 3>& lps) {
+void ResectionPanel::onPointPlaced(const std::array<double, 3>& lps, const QString& view) {
+  if (placePlane_->isChecked()) return placePlaneAt(lps, view);
   if (!drawing()) return;
   MarkupsNode* points = currentDrawnPoints();
   if (!points) return drawStatus_->setText(tr("Create a curve first (New curve)."));
@@ -387,6 +450,77 @@ void ResectionPanel::onPointPlaced(const std::array<double, 3>& lps) {
   } catch (const std::exception& e) {
     drawStatus_->setText(QString::fromStdString(e.what()));
   }
+}
+
+void ResectionPanel::placePlaneAt(const std::array<double, 3>& lps, const QString& view) {
+  bool known = false;
+  const Vec3 normal = viewNormal(context_, view, &known);
+  if (!known) return drawStatus_->setText(tr("No direction for a plane from view '%1'.").arg(view));
+  DisplayableNode* liver = liver_->currentNode();
+  MarkupsNode* current = plane_->currentNode();
+  try {
+    const std::string id = logic_->placeResectionPlane(liver ? liver->id() : std::string(), current ? current->id() : std::string(),
+                                                       lps, normal);
+    plane_->setCurrentNode(logic_->scene()->nodeByID(id));
+    by_->setCurrentIndex(int(ResectBy::Plane));
+    drawStatus_->setText(tr("Plane through %1, %2, %3 (normal %4, %5, %6).")
+                             .arg(lps[0], 0, 'f', 1).arg(lps[1], 0, 'f', 1).arg(lps[2], 0, 'f', 1)
+                             .arg(normal[0], 0, 'f', 2).arg(normal[1], 0, 'f', 2).arg(normal[2], 0, 'f', 2));
+  } catch (const std::exception& e) {
+    context_->showError(tr("Resection plane"), QString::fromStdString(e.what()));
+  }
+}
+
+void ResectionPanel::newSurface() {
+  DisplayableNode* liver = liver_->currentNode();
+  if (!liver) return context_->showError(tr("Resection surface"), tr("Choose the liver the surface cuts."));
+  MarkupsNode* plane = plane_->currentNode();
+  try {
+    const SurfaceNodes ids = logic_->newResectionSurface(liver->id(), plane ? plane->id() : std::string());
+    surface_->setCurrentNode(logic_->scene()->nodeByID(ids.handlesID));
+    by_->setCurrentIndex(int(ResectBy::Surface));
+    drawStatus_->setText(tr("Drag the surface's handles in the slice views or in 3D to bend it."));
+  } catch (const std::exception& e) {
+    context_->showError(tr("Resection surface"), QString::fromStdString(e.what()));
+  }
+}
+
+std::string ResectionPanel::curveLiverID() const {
+  if (SegmentationNode* s = segments_->currentNode(); s && s->hasAttribute(attr::Liver)) return s->attribute(attr::Liver);
+  DisplayableNode* liver = liver_->currentNode();
+  return liver ? liver->id() : std::string();
+}
+
+void ResectionPanel::checkCurve(QListWidgetItem* item) {
+  auto* curve = MarkupsNode::SafeDownCast(logic_->scene()->nodeByID(item->data(Qt::UserRole).toString().toStdString()));
+  if (!curve || curve->hasAttribute(attr::Path) || logic_->drawnCurve(curve)) return; // made on the surface
+  QStringList lines;
+  try {
+    for (const std::string& w : logic_->checkCurveOnSurface(*curve, curveLiverID())) lines << tr("warning: ") + QString::fromStdString(w);
+  } catch (const std::exception& e) {
+    lines << QString::fromStdString(e.what());
+  }
+  curvesStatus_->setText(lines.isEmpty() ? tr("%1 lies on the liver surface.").arg(QString::fromStdString(curve->name()))
+                                         : lines.join("\n"));
+}
+
+void ResectionPanel::snapCheckedCurves() {
+  QStringList lines;
+  int snapped = 0;
+  for (int i = 0; i < curves_->count(); ++i) {
+    if (curves_->item(i)->checkState() != Qt::Checked) continue;
+    auto* curve = MarkupsNode::SafeDownCast(logic_->scene()->nodeByID(curves_->item(i)->data(Qt::UserRole).toString().toStdString()));
+    if (!curve || curve->hasAttribute(attr::Path) || logic_->drawnCurve(curve)) continue;
+    try {
+      for (const std::string& w : logic_->snapCurve(curve, curveLiverID())) lines << tr("warning: ") + QString::fromStdString(w);
+      ++snapped;
+    } catch (const std::exception& e) {
+      lines << QString::fromStdString(e.what());
+    }
+  }
+  lines.prepend(snapped ? tr("Snapped %1 curve(s) onto the liver.").arg(snapped)
+                        : tr("Check a curve loaded from a file (paths and drawn curves are on the surface already)."));
+  curvesStatus_->setText(lines.join("\n"));
 }
 
 void ResectionPanel::showWarnings(const std::vector<std::string>& warnings) {
@@ -419,6 +553,8 @@ void ResectionPanel::refreshCurves() {
   std::set<QString> checked;
   for (int i = 0; i < curves_->count(); ++i)
     if (curves_->item(i)->checkState() == Qt::Checked) checked.insert(curves_->item(i)->data(Qt::UserRole).toString());
+  const bool wasFilling = filling_;
+  filling_ = true; // restoring check states is not the user choosing a curve
   curves_->clear();
   for (MarkupsNode* n : logic_->scene()->nodesOfType<MarkupsNode>()) {
     if (n->type() != MarkupsNode::Type::OpenCurve && n->type() != MarkupsNode::Type::ClosedCurve) continue;
@@ -428,6 +564,7 @@ void ResectionPanel::refreshCurves() {
     item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
     item->setCheckState(checked.count(id) ? Qt::Checked : Qt::Unchecked);
   }
+  filling_ = wasFilling;
 }
 
 void ResectionPanel::onSceneEvent(unsigned long event, Node* node) {
@@ -435,6 +572,8 @@ void ResectionPanel::onSceneEvent(unsigned long event, Node* node) {
     refreshCurves();
   if ((event == Scene::NodeAddedEvent && !logic_->scene()->isBatchProcessing()) || event == Scene::EndBatchProcessEvent)
     guessInputs();
+  if (event == Scene::NodeModifiedEvent && node && node == surface_->currentNode() && !logic_->lastWarnings().empty())
+    drawStatus_->setText(tr("warning: ") + QString::fromStdString(logic_->lastWarnings().front()));
   if (event == Scene::NodeModifiedEvent && node && node == currentDrawnPoints()) {
     refreshPoints();
     if (!logic_->lastWarnings().empty()) showWarnings(logic_->lastWarnings());
@@ -449,6 +588,7 @@ void ResectionPanel::resect() {
   for (int s = 1; s <= 8; ++s)
     if (segmentChecks_[size_t(s - 1)]->isChecked()) p.removedSegments.push_back(s);
   if (MarkupsNode* plane = plane_->currentNode()) p.planeID = plane->id();
+  if (MarkupsNode* surface = surface_->currentNode()) p.surfaceID = surface->id();
   for (int i = 0; i < curves_->count(); ++i)
     if (curves_->item(i)->checkState() == Qt::Checked)
       p.curveIDs.push_back(curves_->item(i)->data(Qt::UserRole).toString().toStdString());
@@ -459,6 +599,9 @@ void ResectionPanel::resect() {
   } catch (const std::exception& e) {
     return context_->showError(tr("Virtual resection"), QString::fromStdString(e.what()));
   }
+  QStringList warnings;
+  for (const std::string& w : in->warnings) warnings << tr("warning: ") + QString::fromStdString(w);
+  curvesStatus_->setText(warnings.join("\n"));
   QPointer<ResectionPanel> self(this);
   ResectionLogic* logic = logic_;
   const bool started = context_->tasks()->run(tr("Virtual resection"), [in, self, logic](Progress& progress) {

@@ -15,6 +15,7 @@ class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QListWidget;
+class QListWidgetItem;
 class QPushButton;
 class QTableWidget;
 
@@ -49,7 +50,13 @@ private:
   void computePlan();
   void showPlan(const PlanResult& r);
   void newCurve();
-  void onPointPlaced(const std::array<double, 3>& lps);
+  void onPointPlaced(const std::array<double, 3>& lps, const QString& view);
+  void placePlaneAt(const std::array<double, 3>& lps, const QString& view);
+  void newSurface();
+  /// The liver curves are checked against: the chosen segments' liver, else the chosen liver.
+  std::string curveLiverID() const;
+  void checkCurve(QListWidgetItem* item);
+  void snapCheckedCurves();
   void showWarnings(const std::vector<std::string>& warnings);
   void refreshPoints();
   void refreshCurves();
@@ -74,6 +81,7 @@ private:
   QLabel* planStatus_;
   NodeComboBox<MarkupsNode>* drawn_;
   QPushButton* draw_;
+  QPushButton* placePlane_;
   QCheckBox* closed_;
   QDoubleSpinBox* tolerance_;
   QTableWidget* points_;
@@ -82,7 +90,9 @@ private:
   QComboBox* by_;
   std::vector<QCheckBox*> segmentChecks_;
   NodeComboBox<MarkupsNode>* plane_;
+  NodeComboBox<MarkupsNode>* surface_;
   QListWidget* curves_;
+  QLabel* curvesStatus_;
   QComboBox* side_;
   QPushButton* resect_;
   QTableWidget* volumes_;

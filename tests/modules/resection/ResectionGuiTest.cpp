@@ -27,8 +27,14 @@
 #include "scene/UndoStack.h"
 #include "shell/MainWindow.h"
 #include "shell/TaskRunner.h"
+#include "views/SliceView.h"
 #include "views/ThreeDView.h"
 #include "views/ViewLayout.h"
+
+#include <QListWidget>
+#include <QMouseEvent>
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
 
 using namespace hepatica;
 
@@ -257,4 +263,163 @@ TEST(ResectionGui, SksurgeryPatientFromMeshesToTheFLRV) {
     QCoreApplication::processEvents();
     w.window.grab().save(qEnvironmentVariable("HEPATICA_SCREENSHOT_DIR") + "/resection-patient.png");
   }
+}
+
+namespace {
+
+void drag(QWidget* w, QPointF from, QPointF to) {
+  auto send = [w](QEvent::Type type, QPointF pos, Qt::MouseButton b, Qt::MouseButtons bs) {
+    QMouseEvent ev(type, pos, w->mapToGlobal(pos), b, bs, Qt::NoModifier);
+    QApplication::sendEvent(w, &ev);
+  };
+  send(QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+  send(QEvent::MouseMove, (from + to) / 2, Qt::NoButton, Qt::LeftButton);
+  send(QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton);
+  send(QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
+  QCoreApplication::processEvents();
+}
+
+/// Volume (ml) of the cap z >= h of the synthetic ellipsoid (semi-axes 100, 70, 60 mm).
+double zCapML(double h) { return M_PI * 100 * 70 * (60 - h) * (60 - h) * (120 + h) / (3 * 60 * 60) / 1000.0; }
+
+double liverResectedCell(MainWindow& window) {
+  auto* table = inPanel<QTableWidget>(window, "volumeTable");
+  for (int r = 0; table && r < table->rowCount(); ++r)
+    if (table->item(r, 0)->text() == "Liver") return table->item(r, 2)->text().toDouble();
+  return -1;
+}
+
+void resect(Window& w) {
+  inPanel<QPushButton>(w.window, "resectButton")->click();
+  w.window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+}
+
+} // namespace
+
+TEST(ResectionGui, APlanePlacedByClicksThenBentByDraggingAHandle) {
+  Window w;
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w.window));
+  Scene* scene = w.scene;
+  test::addSyntheticLiver(scene, 2.0);
+  scene->setLayout("fourUp");
+  QCoreApplication::processEvents();
+  w.window.views()->resetViews();
+  w.window.selectModule("Resection");
+  QCoreApplication::processEvents();
+  inPanel<QPushButton>(w.window, "computeButton")->click();
+  w.window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+
+  // An axial click with Place plane on: the horizontal plane through the clicked point.
+  SliceView* axial = w.window.views()->sliceView("axial");
+  ASSERT_TRUE(axial && axial->isVisible());
+  axial->jumpTo({0, 0, 20.5});
+  auto* place = inPanel<QPushButton>(w.window, "placePlaneButton");
+  place->click();
+  ASSERT_TRUE(place->isChecked());
+  const QPoint click = axial->lpsToWidget({10, 5, 20.5}).toPoint();
+  const Vec3 clicked = axial->widgetToLPS(click);
+  QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, click);
+  QCoreApplication::processEvents();
+  auto* planeCombo = inPanel<QComboBox>(w.window, "planeCombo");
+  MarkupsNode* plane = nullptr;
+  for (auto* m : scene->nodesOfType<MarkupsNode>())
+    if (m->type() == MarkupsNode::Type::Plane) plane = m;
+  ASSERT_TRUE(plane) << "the click made a plane";
+  EXPECT_EQ(planeCombo->currentText().toStdString(), plane->name());
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(plane->point(0).position[a], clicked[a], 1e-9);
+  for (const ControlPoint& p : plane->points()) EXPECT_NEAR(p.position[2], clicked[2], 1e-9) << "normal: the axial view's";
+  EXPECT_EQ(inPanel<QComboBox>(w.window, "byCombo")->currentIndex(), 1);
+  inPanel<QComboBox>(w.window, "sideCombo")->setCurrentIndex(1); // the side the normal points to: superior
+  resect(w);
+  const double cap = zCapML(clicked[2]);
+  const double planeCut = liverResectedCell(w.window);
+  EXPECT_NEAR(planeCut, cap, 0.03 * cap) << "the table's resected volume is the cap above the clicked height";
+
+  // In 3D the plane faces the viewer through the picked point.
+  ThreeDView* view = w.window.views()->threeDView();
+  view->waitForSegmentSurfaces();
+  view->resetCamera();
+  view->renderNow();
+  const QPoint centre(view->width() / 2, view->height() / 2);
+  Vec3 picked;
+  ASSERT_TRUE(view->pickSurface(centre, picked));
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, centre);
+  QCoreApplication::processEvents();
+  double dop[3];
+  view->renderer()->GetActiveCamera()->GetDirectionOfProjection(dop);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(plane->point(0).position[a], picked[a], 1e-6);
+  for (int i = 1; i < 3; ++i) {
+    double along = 0;
+    for (int a = 0; a < 3; ++a) along += (plane->point(i).position[a] - picked[a]) * dop[a];
+    EXPECT_NEAR(along, 0, 1e-6) << "the plane is perpendicular to the view direction";
+  }
+  ASSERT_TRUE(scene->undoStack().undo()); // back to the axial placement
+  for (const ControlPoint& p : plane->points()) EXPECT_NEAR(p.position[2], clicked[2], 1e-9);
+  place->click();
+  ASSERT_FALSE(place->isChecked());
+
+  // New surface from that plane; bend it by dragging the centre handle up 15 mm in the coronal view.
+  inPanel<QPushButton>(w.window, "newSurfaceButton")->click();
+  QCoreApplication::processEvents();
+  MarkupsNode* handles = nullptr;
+  for (auto* m : scene->nodesOfType<MarkupsNode>())
+    if (m->hasAttribute("resection.surfaceModel")) handles = m;
+  ASSERT_TRUE(handles);
+  auto* model = ModelNode::SafeDownCast(scene->nodeByID(handles->attribute("resection.surfaceModel")));
+  ASSERT_TRUE(model && model->polyData()->GetNumberOfPolys() > 100);
+  EXPECT_EQ(inPanel<QComboBox>(w.window, "byCombo")->currentIndex(), 3);
+  resect(w);
+  EXPECT_NEAR(liverResectedCell(w.window), planeCut, 1e-9) << "a flat surface cuts as its plane";
+  SliceView* coronal = w.window.views()->sliceView("coronal");
+  ASSERT_TRUE(coronal && coronal->isVisible());
+  const Vec3 h4 = handles->point(4).position;
+  coronal->jumpTo(h4);
+  QCoreApplication::processEvents();
+  const QPointF from = coronal->lpsToWidget(h4), to = coronal->lpsToWidget({h4[0], h4[1], h4[2] + 15});
+  const size_t steps = scene->undoStack().size();
+  drag(coronal, from, to);
+  const Vec3 dropped = coronal->widgetToLPS(to);
+  EXPECT_NEAR(handles->point(4).position[2], dropped[2], 1e-6) << "the handle followed the mouse";
+  EXPECT_GT(handles->point(4).position[2], h4[2] + 10);
+  EXPECT_EQ(scene->undoStack().size(), steps + 1) << "one undo step for the drag and the surface's update";
+  EXPECT_LT(SurfaceLocator(model->polyData()).closest(handles->point(4).position).distance, 0.5) << "the model follows";
+  resect(w);
+  EXPECT_LT(liverResectedCell(w.window), planeCut - 5) << "the bump takes volume from the upper part";
+  ASSERT_TRUE(scene->undoStack().undo()); // the resection
+  ASSERT_TRUE(scene->undoStack().undo()); // the drag
+  EXPECT_NEAR(handles->point(4).position[2], h4[2], 1e-9);
+}
+
+TEST(ResectionGui, ALoadedCurveIsCheckedWhenChosenAndSnappedByTheButton) {
+  Window w;
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w.window));
+  Scene* scene = w.scene;
+  ModelNode* ball = test::addSphereModel(scene, "Liver", 50);
+  w.window.selectModule("Resection");
+  QCoreApplication::processEvents();
+  // As a .mrk.json reader adds it: complete before it enters the scene.
+  auto loaded = vtkSmartPointer<MarkupsNode>::New();
+  loaded->setName("Loaded curve");
+  loaded->setType(MarkupsNode::Type::OpenCurve);
+  for (const Vec3& p : std::vector<Vec3>{{50, 0, 0}, {0, 50, 0}, {0, 0, 58}}) loaded->addPoint(p);
+  scene->addNode(loaded);
+  MarkupsNode* curve = loaded;
+  QCoreApplication::processEvents();
+  auto* list = inPanel<QListWidget>(w.window, "curvesList");
+  ASSERT_TRUE(list);
+  QListWidgetItem* item = nullptr;
+  for (int i = 0; i < list->count(); ++i)
+    if (list->item(i)->text() == "Loaded curve") item = list->item(i);
+  ASSERT_TRUE(item);
+  item->setCheckState(Qt::Checked);
+  const QString status = inPanel<QLabel>(w.window, "curvesStatusLabel")->text();
+  for (const char* part : {"Loaded curve", "point 3", "8.0 mm"}) EXPECT_TRUE(status.contains(part)) << status.toStdString();
+  inPanel<QPushButton>(w.window, "snapCurvesButton")->click();
+  EXPECT_TRUE(inPanel<QLabel>(w.window, "curvesStatusLabel")->text().contains("Snapped 1"));
+  SurfaceLocator surface(ball->polyData());
+  for (const ControlPoint& p : curve->points()) EXPECT_LT(surface.closest(p.position).distance, 1e-6);
+  ASSERT_TRUE(scene->undoStack().undo());
+  EXPECT_NEAR(curve->point(2).position[2], 58, 1e-12);
 }
