@@ -10,10 +10,10 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 #include <sys/mman.h>
+
+#include "mapping/SerialOpenMP.h"
+#include "mapping/TwoWayCholesky.h"
 
 namespace hepatica {
 
@@ -29,33 +29,13 @@ const char* toString(SparseBackend backend) {
   case SparseBackend::CholmodSupernodal: return "cholmod-supernodal";
   case SparseBackend::CholmodSimplicial: return "cholmod-simplicial";
   case SparseBackend::EigenLDLT: return "eigen-ldlt";
+  case SparseBackend::CholmodTwoThreads: return "cholmod-two-threads";
   }
   return "?";
 }
 
 namespace {
 using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-/// CHOLMOD runs OpenMP regions inside every supernode (zeroing, scatter),
-/// thousands per factorisation; their fork/join and spin-waiting cost more
-/// than they save on meshes (docs/mapping.md: at 50k, 0.79 s process CPU
-/// with two threads, 0.49 s serial). Serial for the duration of a call,
-/// unless the user chose a thread count with OMP_NUM_THREADS.
-class SerialOpenMP {
-public:
-#ifdef _OPENMP
-  SerialOpenMP() : saved_(omp_get_max_threads()), active_(std::getenv("OMP_NUM_THREADS") == nullptr) {
-    if (active_) omp_set_num_threads(1);
-  }
-  ~SerialOpenMP() {
-    if (active_) omp_set_num_threads(saved_);
-  }
-
-private:
-  int saved_;
-  bool active_;
-#endif
-};
-
 /// Large CHOLMOD blocks (factor, supernodal workspace) on 2 MiB-aligned
 /// memory with a transparent-huge-page hint: on this kind of virtual machine
 /// first-touch faults of 4 KiB pages are a large share of a one-shot
@@ -98,6 +78,11 @@ public:
   cholmod_factor* factor() { return m_cholmodFactor; }
 };
 
+// CholmodTwoThreads factorises one system below this many unknowns: at 10k
+// the split measured 15-30 % more CPU and no shorter elapsed time on the
+// loaded 2-core machine (docs/mapping.md, "Session 4").
+constexpr int kTwoThreadsFrom = 20000;
+
 // Local (row, col) of the six stored element entries.
 constexpr int kRow[6] = {0, 1, 2, 1, 2, 2};
 constexpr int kCol[6] = {0, 1, 2, 0, 1, 0};
@@ -116,6 +101,8 @@ struct ConstrainedSystem::Impl {
   ElementMatrices elements;      // last factorised values (for the coupling in solve)
   Cholmod cholmod;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
+  TwoWayCholesky twoWay; // CholmodTwoThreads, once its analysis found a split
+  bool manyFactorizations = false;
   bool analysed = false, factorised = false;
   // Factor reuse: `haveFactor` a valid factor of some earlier values,
   // `current` of the values in A now.
@@ -157,7 +144,14 @@ struct ConstrainedSystem::Impl {
     const SerialOpenMP serial;
     const double start = threadCpuSeconds();
     bool ok;
-    if (backend == SparseBackend::EigenLDLT) {
+    if (!analysed && backend == SparseBackend::CholmodTwoThreads &&
+        (nFree < kTwoThreadsFrom || !twoWay.analyze(A))) {
+      backend = SparseBackend::Auto; // small, or no balanced split: one factorisation
+      configureCholmod();
+    }
+    if (backend == SparseBackend::CholmodTwoThreads) {
+      ok = twoWay.factorize(A);
+    } else if (backend == SparseBackend::EigenLDLT) {
       if (!analysed) ldlt.analyzePattern(A);
       ldlt.factorize(A);
       ok = ldlt.info() == Eigen::Success;
@@ -177,6 +171,7 @@ struct ConstrainedSystem::Impl {
 
   Eigen::MatrixXd factorSolve(const Eigen::MatrixXd& b) const {
     const SerialOpenMP serial;
+    if (backend == SparseBackend::CholmodTwoThreads) return twoWay.solve(b);
     return backend == SparseBackend::EigenLDLT ? Eigen::MatrixXd(ldlt.solve(b)) : Eigen::MatrixXd(cholmod.solve(b));
   }
 
@@ -318,7 +313,7 @@ struct ConstrainedSystem::Impl {
     for (int i = 0; i < nFree; ++i) diagonalSlot[size_t(i)] = outer[size_t(i)]; // the smallest row of column i
   }
 
-  void configureCholmod(bool manyFactorizations) {
+  void configureCholmod() {
     // Auto: measured on these meshes (docs/mapping.md), simplicial LDL^T wins
     // below ~30k unknowns, supernodal LL^T (BLAS-3) above (2x at 200k).
     const bool supernodal = backend == SparseBackend::CholmodSupernodal || (backend == SparseBackend::Auto && nFree > 30000);
@@ -351,9 +346,10 @@ ConstrainedSystem::ConstrainedSystem(int vertexCount, const Faces& faces, std::v
   }
   for (int v = 0; v < vertexCount; ++v)
     if (m.freeIndex[v] >= 0) m.freeIndex[v] = m.nFree++;
+  m.manyFactorizations = manyFactorizations;
   if (backend != SparseBackend::EigenLDLT) useHugePagesForCholmod();
   m.buildPattern();
-  if (backend != SparseBackend::EigenLDLT) m.configureCholmod(manyFactorizations);
+  if (backend != SparseBackend::EigenLDLT && backend != SparseBackend::CholmodTwoThreads) m.configureCholmod();
 }
 
 ConstrainedSystem::~ConstrainedSystem() = default;

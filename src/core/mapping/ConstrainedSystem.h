@@ -21,7 +21,9 @@ enum class SparseBackend {
   Auto,              // CHOLMOD: simplicial below 30k unknowns, supernodal above
   CholmodSupernodal, // CHOLMOD supernodal LL^T (BLAS-3 kernels)
   CholmodSimplicial, // CHOLMOD simplicial LDL^T
-  EigenLDLT          // Eigen::SimplicialLDLT (no CHOLMOD), the fallback
+  EigenLDLT,         // Eigen::SimplicialLDLT (no CHOLMOD), the fallback
+  CholmodTwoThreads  // TwoWayCholesky: two halves on two threads and a dense separator; Auto below 20k
+                     // unknowns or where no balanced separator is found
 };
 const char* toString(SparseBackend backend);
 

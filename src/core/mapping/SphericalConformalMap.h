@@ -20,7 +20,7 @@ struct SphericalConformalOptions {
   bool poleFix = true;              // the Beltrami fix of the puncture's distortion
   bool areaNormalization = false;   // Möbius normalisation towards relative surface areas
   bool requireBijective = true;     // throw when the result has flipped triangles
-  SparseBackend backend = SparseBackend::Auto;
+  SparseBackend backend = SparseBackend::Auto; // Auto: CholmodTwoThreads where it splits, else ConstrainedSystem's Auto
 };
 
 struct SphericalConformalResult {
