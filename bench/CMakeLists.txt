@@ -53,3 +53,10 @@ target_link_libraries(tsmcn_projection_bench PRIVATE hepatica_core)
 # Cancel latency of the segmentation stages (editing engineer; docs/segmentation.md "Cancel latency").
 add_executable(cancel_latency_bench cancel_latency_bench.cpp)
 target_link_libraries(cancel_latency_bench PRIVATE hepatica_core)
+
+# The bendable resection surface per handle drag (resection-features; docs/resection.md).
+if(TARGET hepatica_resection_logic)
+  add_executable(resection_surface_bench resection_surface_bench.cpp)
+  target_link_libraries(resection_surface_bench PRIVATE hepatica_resection_logic benchmark::benchmark)
+  target_include_directories(resection_surface_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+endif()

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "CliSupport.h"
+#include "util/TextList.h"
 
 namespace hepatica::cli {
 
@@ -23,14 +24,7 @@ template <class T> std::array<T, 3> parseTriple(const std::string& text, const s
   return out;
 }
 
-/// Non-empty parts of a comma-separated list ("1,2,,10" -> 1, 2, 10).
-inline std::vector<std::string> splitCommaList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, ','))
-    if (!part.empty()) out.push_back(part);
-  return out;
-}
+/// Non-empty parts of a comma-separated list ("1, 2,,10" -> 1, 2, 10).
+inline std::vector<std::string> splitCommaList(const std::string& text) { return splitList(text, ','); }
 
 } // namespace hepatica::cli

@@ -1,1 +1,3 @@
-target_sources(hepatica_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/Progress.cpp)
+target_sources(hepatica_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/Progress.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/TextList.cpp)

@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include <vtkImageData.h>
@@ -16,24 +15,11 @@
 #include "scene/Scene.h"
 #include "scene/SegmentationNode.h"
 #include "scene/UndoStack.h"
+#include "util/TextList.h"
 
 namespace hepatica {
 
 namespace {
-
-std::string trimmed(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
-  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-}
-
-std::vector<std::string> split(const std::string& text, char by) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string part;
-  while (std::getline(in, part, by))
-    if (!trimmed(part).empty()) out.push_back(trimmed(part));
-  return out;
-}
 
 TriMesh meshOf(const ModelNode* model, const std::string& role) {
   if (!model) throw std::invalid_argument("no " + role + " liver selected");
@@ -85,10 +71,10 @@ void checkCounts(const LabeledPoints& a, const std::string& aName, const Labeled
 
 std::vector<LandmarkSubset> ResectionProjectionLogic::parseSubsets(const std::string& text) {
   std::vector<LandmarkSubset> out;
-  for (const std::string& part : split(text, ';')) {
+  for (const std::string& part : splitList(text, ';')) {
     LandmarkSubset s;
     s.name = part;
-    if (part != "all") s.entries = split(part, ',');
+    if (part != "all") s.entries = splitList(part, ',');
     out.push_back(s);
   }
   if (out.empty()) out.push_back(LandmarkSubset{});

@@ -199,8 +199,7 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
     if (!ok) notes_->setText(message);
   });
   observer_ = std::make_unique<SceneObserver>(scene, [this](unsigned long event, Node* node) {
-    if (event == Scene::StartBatchProcessEvent || event == Scene::EndBatchProcessEvent) return;
-    if (!node || MarkupsNode::SafeDownCast(node)) refillCurves();
+    if (changesCurveLists(event, node)) refillCurves();
   });
   if (targetModel_->count() > 1) targetModel_->setCurrentIndex(1);
   selectLandmarksOf(context_->scene(), sourceModel_, sourceLandmarks_);
@@ -210,13 +209,25 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
 
 ResectionProjectionPanel::~ResectionProjectionPanel() = default;
 
+bool ResectionProjectionPanel::changesCurveLists(unsigned long event, Node* node) const {
+  auto* m = MarkupsNode::SafeDownCast(node);
+  if (event == Scene::NodeAddedEvent || event == Scene::NodeRemovedEvent) return !node || m;
+  if (event != Scene::NodeModifiedEvent || !m) return false;
+  const auto listed = listedNames_.find(m->id());
+  const bool offered = isCurve(m) && !m->hasAttribute("projection.subset");
+  if (offered != (listed != listedNames_.end())) return true; // became a curve, or stopped being one
+  return offered && listed->second != m->name();
+}
+
 // Both lists show every curve; check states survive a refill. Projected
 // curves (our own output) are not offered as inputs.
 void ResectionProjectionPanel::refillCurves() {
   // The entries (and the liver each curve lies on, a search over every vertex) once for both lists.
   std::vector<std::pair<std::string, QString>> entries; // id, text
+  listedNames_.clear();
   for (auto* n : context_->scene()->nodesOfType<MarkupsNode>()) {
     if (!isCurve(n) || n->hasAttribute("projection.subset")) continue;
+    listedNames_[n->id()] = n->name();
     const ModelNode* liver = liverUnder(context_->scene(), *n);
     entries.emplace_back(n->id(), liver ? tr("%1 (on %2)").arg(QString::fromStdString(n->name()), QString::fromStdString(liver->name()))
                                         : QString::fromStdString(n->name()));

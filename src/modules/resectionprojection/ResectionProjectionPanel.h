@@ -3,7 +3,9 @@
 // optional reference, landmark subsets and gamma; Run on the TaskRunner
 // (progress, cancel, scene untouched unless it succeeds); the Table-4-style
 // table and the Figure-10-style chart, with "Save chart" (PNG/SVG).
+#include <map>
 #include <memory>
+#include <string>
 
 #include <QWidget>
 
@@ -18,6 +20,7 @@ class QTableWidget;
 namespace hepatica {
 
 class MarkupsNode;
+class Node;
 class ModelNode;
 class ModuleContext;
 class ResectionProjectionLogic;
@@ -39,6 +42,9 @@ private:
   void run();
   void showResult(const ResectionProjectionResult& r);
   void refillCurves();
+  /// Whether a change of `node` changes what the curve lists show: a curve
+  /// appearing, going or renamed (not its points moving, e.g. in a drag).
+  bool changesCurveLists(unsigned long event, Node* node) const;
   void chooseChartFile();
 
   ResectionProjectionLogic* logic_;
@@ -65,6 +71,7 @@ private:
   QPushButton* saveChart_;
   QLabel* notes_;
   std::unique_ptr<SceneObserver> observer_;
+  std::map<std::string, std::string> listedNames_; // curve ID -> the name the lists show
   std::shared_ptr<const ResectionProjectionResult> last_;
 };
 

@@ -9,23 +9,17 @@
 #include <vtkTriangleFilter.h>
 
 #include "../../core/resection/SyntheticLiver.h"
+#include "SegmentationTestNodes.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
 #include "scene/SegmentationNode.h"
 
 namespace hepatica::test {
 
+/// One segment named after the node.
 inline SegmentationNode* addMaskNode(Scene* scene, const std::string& name, const Mask& mask, const ImageGeometry& g,
                                      const Color& colour) {
-  auto* node = scene->addNew<SegmentationNode>(name);
-  Segment s;
-  s.id = name;
-  s.name = name;
-  s.color = colour;
-  s.labelValue = 1;
-  node->setContent({imageFromMask(mask)}, {s}, g);
-  node->ensureDisplayNode();
-  return node;
+  return addLabelSegmentation(scene, name, PlacedMask{mask, g}, {name}, {colour});
 }
 
 struct LiverScene {

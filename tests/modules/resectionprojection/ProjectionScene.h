@@ -6,6 +6,7 @@
 // surface paths between landmarks on the target and the source.
 #include <Eigen/Geometry>
 
+#include "../resection/SegmentationTestNodes.h"
 #include "core/mapping/MappingTestMeshes.h"
 #include "resection/LiverGrid.h"
 #include "resection/SurfaceGeodesic.h"
@@ -84,20 +85,6 @@ inline PlacedMask voxelisedModel(const ModelNode* m, double spacing) {
   return g;
 }
 
-inline SegmentationNode* addSegmentation(Scene* scene, const std::string& name, const PlacedMask& labels,
-                                         const std::vector<std::string>& names) {
-  auto* n = scene->addNew<SegmentationNode>(name);
-  std::vector<Segment> segs;
-  for (size_t k = 0; k < names.size(); ++k) {
-    Segment sg;
-    sg.id = sg.name = names[k];
-    sg.labelValue = int(k + 1);
-    segs.push_back(sg);
-  }
-  n->setContent({imageFromMask(labels.mask)}, segs, labels.geometry);
-  return n;
-}
-
 /// "Target segments" (left | right of the plane x' = 10.5 in the shape's
 /// frame, on the target) and "Source liver label" (2 mm); `expectedLeftML`:
 /// the source voxels left of that plane.
@@ -123,8 +110,8 @@ inline SegmentInputs addSegmentInputs(Scene* scene, const ProjectionScene& s) {
     for (int y = 0; y < liver.mask.ny; ++y)
       for (int x = 0; x < liver.mask.nx; ++x)
         in.expectedLeftML += liver.mask.at(x, y, z) && liver.position(x, y, z)[0] <= 10.5 ? liver.voxelML() : 0.0;
-  in.segments = addSegmentation(scene, "Target segments", t, {"left", "right"});
-  in.label = addSegmentation(scene, "Source liver label", liver, {"liver"});
+  in.segments = addLabelSegmentation(scene, "Target segments", t, {"left", "right"});
+  in.label = addLabelSegmentation(scene, "Source liver label", liver, {"liver"});
   return in;
 }
 

@@ -195,3 +195,42 @@ TEST(ResectionProjectionGui, ProjectsTheTargetsSegmentsOntoTheSourceLabel) {
   EXPECT_EQ(table->item(0, 0)->text(), "left");
   EXPECT_NEAR(table->item(0, 1)->text().toDouble(), inputs.expectedLeftML, 0.03 * inputs.expectedLeftML);
 }
+
+TEST(ResectionProjectionGui, CurveListsFollowAddRemoveAndRenameButNotPointMoves) {
+  MainWindow window;
+  window.setNonInteractive(true);
+  window.loadModules({moduleDir()});
+  window.resize(1400, 900);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  Scene* scene = window.scene();
+  const test::ProjectionScene s = test::buildProjectionScene(scene, 10);
+  window.selectModule("Resection Projection");
+  QCoreApplication::processEvents();
+  auto* targetCurves = inPanel<QListWidget>(window, "targetCurvesList");
+  ASSERT_TRUE(targetCurves && targetCurves->count() == 4);
+  // A mark only the item made by the last refill carries (item addresses may be reused).
+  constexpr int kMark = Qt::UserRole + 7;
+  targetCurves->item(0)->setData(kMark, "before");
+  MarkupsNode* curve = s.targetCurves.front();
+  // A drag moves points many times: the lists stay as they are (same items).
+  for (int i = 0; i < 5; ++i) {
+    Vec3 p = curve->point(0).position;
+    p[0] += 0.1;
+    curve->setPointPosition(0, p);
+  }
+  EXPECT_EQ(targetCurves->item(0)->data(kMark).toString(), "before") << "no refill while points move";
+  curve->setName("Renamed LHV");
+  EXPECT_FALSE(targetCurves->item(0)->data(kMark).isValid()) << "a rename refills";
+  EXPECT_TRUE(targetCurves->item(0)->text().startsWith("Renamed LHV"));
+  auto added = vtkSmartPointer<MarkupsNode>::New();
+  added->setName("Another curve");
+  added->setType(MarkupsNode::Type::OpenCurve);
+  added->addPoint({0, 0, 0});
+  scene->addNode(added);
+  EXPECT_EQ(targetCurves->count(), 5);
+  added->setType(MarkupsNode::Type::PointList); // no longer a curve
+  EXPECT_EQ(targetCurves->count(), 4);
+  scene->removeNode(s.targetCurves.back());
+  EXPECT_EQ(targetCurves->count(), 3);
+}
