@@ -79,8 +79,8 @@ public:
 };
 
 // CholmodTwoThreads factorises one system below this many unknowns: at 10k
-// the split measured 15-30 % more CPU and no shorter elapsed time on the
-// loaded 2-core machine (docs/mapping.md, "Session 4").
+// the split measured 15-30 % more CPU than one simplicial factorisation
+// (docs/mapping.md, "Session 4").
 constexpr int kTwoThreadsFrom = 20000;
 
 // Local (row, col) of the six stored element entries.

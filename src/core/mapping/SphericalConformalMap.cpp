@@ -148,14 +148,9 @@ void applyPoleFix(const TriMesh& mesh, const SphericalConformalOptions& options,
 
 } // namespace
 
-SphericalConformalResult sphericalConformalMap(const TriMesh& mesh, const SphericalConformalOptions& requested,
+SphericalConformalResult sphericalConformalMap(const TriMesh& mesh, const SphericalConformalOptions& options,
                                                Progress& progress) {
   const auto start = Clock::now();
-  SphericalConformalOptions options = requested;
-  // Both systems are solved once each: the split factorisation on two
-  // threads (docs/mapping.md, "Session 4"); it falls back to Auto where the
-  // mesh is too small or has no balanced separator.
-  if (options.backend == SparseBackend::Auto) options.backend = SparseBackend::CholmodTwoThreads;
   SphericalConformalResult r;
   auto last = start;
   auto stage = [&](const char* name) {

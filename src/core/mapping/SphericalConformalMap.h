@@ -20,7 +20,9 @@ struct SphericalConformalOptions {
   bool poleFix = true;              // the Beltrami fix of the puncture's distortion
   bool areaNormalization = false;   // Möbius normalisation towards relative surface areas
   bool requireBijective = true;     // throw when the result has flipped triangles
-  SparseBackend backend = SparseBackend::Auto; // Auto: CholmodTwoThreads where it splits, else ConstrainedSystem's Auto
+  // CholmodTwoThreads splits each system over two threads: it pays only with
+  // a free second core (docs/mapping.md, "Session 4"), so not the default.
+  SparseBackend backend = SparseBackend::Auto;
 };
 
 struct SphericalConformalResult {

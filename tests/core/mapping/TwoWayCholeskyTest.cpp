@@ -112,11 +112,12 @@ TEST(TwoWayCholeskyTest, ReportsAMatrixThatIsNotPositiveDefinite) {
   EXPECT_TRUE(split.factorize(a)); // and recovers with good values
 }
 
-// At 20k+ vertices both systems of the conformal map take the split (Auto);
-// the map equals the one-factorisation map to rounding.
+// At 20k+ unknowns both systems of the conformal map take the split; the
+// map equals the one-factorisation map to rounding.
 TEST(TwoWayCholeskyTest, ConformalMapEqualsTheOneFactorisationMap) {
   const TriMesh mesh = test::liverLike(48); // 23,042 vertices: the pole fix has 20.7k unknowns
   SphericalConformalOptions split, single;
+  split.backend = SparseBackend::CholmodTwoThreads;
   single.backend = SparseBackend::CholmodSupernodal;
   const SphericalConformalResult a = sphericalConformalMap(mesh, split), b = sphericalConformalMap(mesh, single);
   ASSERT_EQ(a.poleFixFixedVertices, b.poleFixFixedVertices);
