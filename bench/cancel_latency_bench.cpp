@@ -3,7 +3,9 @@
 // long stage, Cancel is pressed 30 % into the stage (its duration measured by
 // a first, uncancelled run) and the time until segmentLiver throws Cancelled
 // is measured; median of 5 per stage (docs/segmentation.md, "Cancel latency").
-// Run: ./bin/cancel_latency_bench [runs] [stage]   (stage: only that one, e.g. "graph cut")
+// Run: ./bin/cancel_latency_bench [runs] [stage] [3d|2d] [fraction]   (stage: only that one, e.g. "graph cut",
+// or "all"; 3d: the 3D 6-neighbour graph cut instead of the best preset's 2D one; fraction: when to press,
+// default 0.3 of the stage)
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -35,7 +37,7 @@ double median(std::vector<double> v) {
 // time from the press to Cancelled arriving (ms), or -1 when the run ended
 // before the press.
 double cancelLatency(const Volume<float>& ct, const ImageGeometry& g, const std::vector<Vec3>& seeds,
-                     const std::string& stage, Clock::duration delay) {
+                     const LiverSegmentationParameters& params, const std::string& stage, Clock::duration delay) {
   std::mutex m;
   bool started = false;
   Clock::time_point stageStart, pressed;
@@ -58,7 +60,7 @@ double cancelLatency(const Volume<float>& ct, const ImageGeometry& g, const std:
   });
   Clock::time_point end;
   try {
-    segmentLiver(ct, g, seeds, LiverSegmentationParameters::best(), progress);
+    segmentLiver(ct, g, seeds, params, progress);
     end = Clock::now();
   } catch (const Cancelled&) {
     end = Clock::now();
@@ -81,20 +83,29 @@ int main(int argc, char** argv) {
   const Volume<float> ct = volumeFromNode(*ph.ct);
   const ImageGeometry g = ph.ct->geometry();
 
-  const LiverSegmentationResult full = segmentLiver(ct, g, ph.seeds, LiverSegmentationParameters::best());
+  LiverSegmentationParameters params = LiverSegmentationParameters::best();
+  if (argc > 3 && std::string(argv[3]) == "3d") {
+    params.graphCut.mode = GraphCutMode::Volume3D;
+    params.graphCut.neighbourhood = 6;
+  }
+  const bool oneStage = argc > 2 && std::string(argv[2]) != "all";
+  const double pressAt = argc > 4 ? std::atof(argv[4]) : 0.3;
+  const LiverSegmentationResult full = segmentLiver(ct, g, ph.seeds, params);
   std::map<std::string, double> seconds;
   for (const auto& t : full.timings) seconds[t.stage] += t.seconds;
   std::printf("uncancelled run: %.2f s\n", full.totalSeconds());
-  std::printf("| stage | stage time (ms) | cancel 30 %% in: latency, median of %d (ms) | all runs (ms) |\n", runs);
+  std::printf("| stage | stage time (ms) | cancel %.0f %% in: latency, median of %d (ms) | all runs (ms) |\n",
+              100 * pressAt, runs);
   std::printf("|---|---|---|---|\n");
   for (const std::string stage : {"volume of interest", "seed probability", "relaxation labeling", "anisotropy",
                                   "graph cut", "post-processing", "surface"}) {
-    if (!seconds.count(stage) || (argc > 2 && stage != argv[2])) continue;
-    const auto delay = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(0.3 * seconds[stage]));
+    if (!seconds.count(stage) || (oneStage && stage != argv[2])) continue;
+    const auto delay =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(pressAt * seconds[stage]));
     std::vector<double> lat;
     std::string all;
     for (int r = 0; r < runs; ++r) {
-      const double l = cancelLatency(ct, g, ph.seeds, stage, delay);
+      const double l = cancelLatency(ct, g, ph.seeds, params, stage, delay);
       if (l >= 0) lat.push_back(l);
       all += (all.empty() ? "" : ", ") + (l >= 0 ? std::to_string(int(l + 0.5)) : std::string("ended first"));
     }

@@ -96,7 +96,9 @@ struct CutContext {
 };
 
 // Builds and solves the graph over voxels of z in [z0, z1); writes the labels.
-size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow) {
+// libmaxflow's max-flow has no callback, so Cancel is honoured per slice of
+// the graph build and once more just before the flow.
+size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, const Progress& progress) {
   const auto& pr = c.pr;
   const size_t first = pr.index(0, 0, z0), last = pr.index(0, 0, z1);
   std::vector<int> node(last - first, -1);
@@ -108,7 +110,8 @@ size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow) {
   if (count == 0) return 0;
   FlowGraph graph(count, int(std::min<size_t>(size_t(count) * c.offsets.size(), 1u << 30)));
   graph.add_node(count);
-  for (int z = z0; z < z1; ++z)
+  for (int z = z0; z < z1; ++z) {
+    progress.check();
     for (int y = 0; y < pr.ny; ++y)
       for (int x = 0; x < pr.nx; ++x) {
         const size_t i = pr.index(x, y, z);
@@ -138,6 +141,8 @@ size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow) {
           }
         graph.add_tweights(id, src, snk);
       }
+  }
+  progress.check();
   flow += graph.maxflow();
   for (size_t i = first; i < last; ++i)
     if (node[i - first] >= 0) out.data[i] = graph.what_segment(node[i - first]) == FlowGraph::SOURCE ? 1 : 0;
@@ -208,12 +213,12 @@ Mask liverGraphCut(const Volume<float>& ct, const Volume<float>& pr, const Volum
   if (params.mode == GraphCutMode::Slice2D) {
     ProgressCounter slices(progress, size_t(ct.nz), "graph cut");
     parallelFor(0, ct.nz, threads, [&](int z) {
-      nodes[size_t(z)] = cutBlock(c, z, z + 1, out, flows[size_t(z)]);
+      nodes[size_t(z)] = cutBlock(c, z, z + 1, out, flows[size_t(z)], progress);
       slices.done();
     });
   } else {
     progress.report(0.0, "graph cut");
-    nodes[0] = cutBlock(c, 0, ct.nz, out, flows[0]);
+    nodes[0] = cutBlock(c, 0, ct.nz, out, flows[0], progress);
     progress.report(1.0, "graph cut");
   }
   if (info) {

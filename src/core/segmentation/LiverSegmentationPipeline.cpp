@@ -345,7 +345,8 @@ std::vector<std::array<int, 3>> seedVoxels(const Volume<float>& ct, const ImageG
 namespace {
 // Bounding box [lo, hi] (inclusive, grid indices) of the voxels of `m` == 1
 // 26-connected to the seeds (the seeds' own voxels always count).
-std::array<std::array<int, 3>, 2> seedConnectedBox(Mask& m, const std::vector<std::array<int, 3>>& seeds) {
+std::array<std::array<int, 3>, 2> seedConnectedBox(Mask& m, const std::vector<std::array<int, 3>>& seeds,
+                                                   const Progress& progress) {
   std::vector<size_t> stack;
   for (const auto& s : seeds) {
     const size_t i = m.index(s[0], s[1], s[2]);
@@ -353,7 +354,8 @@ std::array<std::array<int, 3>, 2> seedConnectedBox(Mask& m, const std::vector<st
     stack.push_back(i);
   }
   std::array<int, 3> lo{m.nx, m.ny, m.nz}, hi{-1, -1, -1};
-  while (!stack.empty()) {
+  for (size_t popped = 0; !stack.empty(); ++popped) {
+    if (popped % m.sliceSize() == 0) progress.check();
     const size_t i = stack.back();
     stack.pop_back();
     const int x = int(i % m.nx), y = int((i / m.nx) % m.ny), z = int(i / m.sliceSize());
@@ -391,26 +393,34 @@ Box fineBox(const std::array<std::array<int, 3>, 2>& cells, const std::array<int
 /// Bounding box (+ margin) of the region of prob > t 26-connected to a seed,
 /// found on a 2x2x1 max-pooled grid for speed.
 Box volumeOfInterest(const Volume<float>& prob, const std::vector<std::array<int, 3>>& seeds, double t,
-                     double marginMM) {
+                     double marginMM, Progress& progress) {
   Mask coarse((prob.nx + 1) / 2, (prob.ny + 1) / 2, prob.nz, prob.spacing, 0);
-  for (int z = 0; z < prob.nz; ++z)
+  ProgressCounter slices(progress, size_t(std::max(0, prob.nz)), "volume of interest");
+  for (int z = 0; z < prob.nz; ++z) {
     for (int y = 0; y < prob.ny; ++y)
       for (int x = 0; x < prob.nx; ++x)
         if (prob.at(x, y, z) > t) coarse.at(x / 2, y / 2, z) = 1;
+    slices.done();
+  }
   std::vector<std::array<int, 3>> cs;
   for (const auto& s : seeds) cs.push_back({s[0] / 2, s[1] / 2, s[2]});
-  return fineBox(seedConnectedBox(coarse, cs), {2, 2, 1}, {prob.nx, prob.ny, prob.nz}, prob.spacing, marginMM, 0);
+  return fineBox(seedConnectedBox(coarse, cs, progress), {2, 2, 1}, {prob.nx, prob.ny, prob.nz}, prob.spacing,
+                 marginMM, 0);
 }
 
 Box volumeOfInterestStrided(const Volume<float>& coarse, int stride, const std::array<int, 3>& dims,
                             const std::array<double, 3>& spacing, const std::vector<std::array<int, 3>>& seeds,
-                            double t, double marginMM) {
+                            double t, double marginMM, Progress& progress) {
   Mask m(coarse.nx, coarse.ny, coarse.nz, coarse.spacing, 0);
-  for (size_t i = 0; i < m.size(); ++i) m.data[i] = coarse.data[i] > t;
+  ProgressCounter slices(progress, size_t(std::max(0, m.nz)), "volume of interest");
+  for (int z = 0; z < m.nz; ++z) {
+    for (size_t i = m.index(0, 0, z), e = i + m.sliceSize(); i < e; ++i) m.data[i] = coarse.data[i] > t;
+    slices.done();
+  }
   std::vector<std::array<int, 3>> cs;
   for (const auto& s : seeds) cs.push_back({s[0] / stride, s[1] / stride, s[2] / stride});
   // A sample stands for the stride^3 cell that starts at it.
-  return fineBox(seedConnectedBox(m, cs), {stride, stride, stride}, dims, spacing, marginMM, stride - 1);
+  return fineBox(seedConnectedBox(m, cs, progress), {stride, stride, stride}, dims, spacing, marginMM, stride - 1);
 }
 
 namespace {
@@ -418,25 +428,31 @@ namespace {
 // stride-2 statistics when the VOI map is not strided).
 std::vector<SeedGaussian> liverModels(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
                                       const LiverSegmentationParameters& p, int threads, LocalStatistics* coarse,
-                                      double& growth) {
+                                      double& growth, Progress& progress) {
   auto models = fitSeedModels(ct, seeds, p.seedModel);
   if (!p.adaptiveModel.enabled) return models;
   const int stride = std::max(2, p.voiStride);
-  LocalStatistics st = localStatisticsStrided(ct, p.seedModel.window, stride, threads);
+  LocalStatistics st = localStatisticsStrided(ct, p.seedModel.window, stride, threads, progress);
   std::vector<std::array<int, 3>> cs;
   for (const auto& s : seeds) cs.push_back({s[0] / stride, s[1] / stride, s[2] / stride});
   AdaptiveModelInfo info;
   const SeedGaussian global = growGlobalModel(st, cs, models, p.adaptiveModel, p.seedModel.covarianceFloor, &info);
+  progress.check();  // the region growing itself has no check
   growth = double(info.regionSamples) / double(std::max<size_t>(1, info.seedRegionSamples));
   if (growth >= p.adaptiveModel.minGrowth) models.push_back(global);
   if (coarse && stride == p.voiStride) *coarse = std::move(st);
   return models;
 }
 
-Volume<float> probabilityOf(const LocalStatistics& st, const std::vector<SeedGaussian>& models) {
+Volume<float> probabilityOf(const LocalStatistics& st, const std::vector<SeedGaussian>& models, int threads,
+                            Progress& progress) {
   Volume<float> out(st.mean.nx, st.mean.ny, st.mean.nz, st.mean.spacing, 0.f);
-  for (size_t i = 0; i < out.size(); ++i)
-    out.data[i] = float(maxNormalisedDensity(models, st.mean.data[i], st.stddev.data[i]));
+  ProgressCounter slices(progress, size_t(std::max(0, out.nz)), "seed probability (strided)");
+  parallelFor(0, out.nz, threads, [&](int z) {
+    for (size_t i = out.index(0, 0, z), e = i + out.sliceSize(); i < e; ++i)
+      out.data[i] = float(maxNormalisedDensity(models, st.mean.data[i], st.stddev.data[i]));
+    slices.done();
+  });
   return out;
 }
 
@@ -449,22 +465,26 @@ Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::a
   const int window = p.seedModel.window;
   if (p.voiStride <= 1) {
     timer.begin("seed probability", 0.02);
-    models = liverModels(ct, seeds, p, threads, nullptr, growth);
-    Progress sub = progress.sub(0.02, 0.15);
+    Progress modelProgress = progress.sub(0.02, 0.05);
+    models = liverModels(ct, seeds, p, threads, nullptr, growth, modelProgress);
+    Progress sub = progress.sub(0.05, 0.15);
     Volume<float> prob = seedProbability(ct, models, window, threads, nullptr, sub);
     timer.begin("volume of interest", 0.15);
-    voi = volumeOfInterest(prob, seeds, p.voiThreshold, p.voiMarginMM);
+    Progress searchProgress = progress.sub(0.15, 0.2);
+    voi = volumeOfInterest(prob, seeds, p.voiThreshold, p.voiMarginMM, searchProgress);
     return crop(prob, voi);
   }
   timer.begin("volume of interest", 0.02);
   LocalStatistics st;
-  models = liverModels(ct, seeds, p, threads, &st, growth);
-  Progress coarseProgress = progress.sub(0.02, 0.1);
-  const Volume<float> coarse = st.mean.size() ? probabilityOf(st, models)
+  Progress modelProgress = progress.sub(0.02, 0.06);
+  models = liverModels(ct, seeds, p, threads, &st, growth, modelProgress);
+  Progress coarseProgress = progress.sub(0.06, 0.09);
+  const Volume<float> coarse = st.mean.size() ? probabilityOf(st, models, threads, coarseProgress)
                                               : seedProbabilityStrided(ct, models, window, p.voiStride, threads,
                                                                        coarseProgress);
+  Progress searchProgress = progress.sub(0.09, 0.1);
   voi = volumeOfInterestStrided(coarse, p.voiStride, {ct.nx, ct.ny, ct.nz}, ct.spacing, seeds, p.voiThreshold,
-                                p.voiMarginMM);
+                                p.voiMarginMM, searchProgress);
   timer.begin("seed probability", 0.1);
   Progress sub = progress.sub(0.1, 0.2);
   return seedProbability(crop(ct, voi), models, window, threads, nullptr, sub);
@@ -501,7 +521,8 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
 
   timer.begin("anisotropy", 0.35);
   Volume<float> g;
-  if (p.graphCut.useAnisotropy) g = localAnisotropy(ctVoi, p.anisotropy, false, threads).g;
+  Progress anisotropyProgress = progress.sub(0.35, 0.45);
+  if (p.graphCut.useAnisotropy) g = localAnisotropy(ctVoi, p.anisotropy, false, threads, anisotropyProgress).g;
 
   timer.begin("graph cut", 0.45);
   GraphCutInfo info;

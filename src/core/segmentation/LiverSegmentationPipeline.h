@@ -120,15 +120,16 @@ LiverSegmentationResult segmentLiver(const VolumeNode& ct, const MarkupsNode& se
 
 /// Bounding box (+ margin in mm, clipped to the grid) of the region where
 /// `prob` > threshold that is 26-connected to a seed (searched on a 2x2x1
-/// max-pooled grid for speed).
+/// max-pooled grid for speed). Cancelled stops it within a slice of the
+/// thresholding or a slice's worth of the flood fill.
 Box volumeOfInterest(const Volume<float>& prob, const std::vector<std::array<int, 3>>& seeds, double threshold,
-                     double marginMM);
+                     double marginMM, Progress& progress = noProgress());
 
 /// The same from a map sampled every `stride` voxels (seedProbabilityStrided);
 /// `dims`, `spacing` and `seeds` are those of the full grid.
 Box volumeOfInterestStrided(const Volume<float>& coarse, int stride, const std::array<int, 3>& dims,
                             const std::array<double, 3>& spacing, const std::vector<std::array<int, 3>>& seeds,
-                            double threshold, double marginMM);
+                            double threshold, double marginMM, Progress& progress = noProgress());
 
 /// A float map on the volume of interest expanded to the CT grid (0 outside).
 Volume<float> expandToGrid(const Volume<float>& voiMap, const Box& voi, int nx, int ny, int nz);

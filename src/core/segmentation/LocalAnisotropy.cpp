@@ -1,5 +1,6 @@
 #include "segmentation/LocalAnisotropy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -48,12 +49,16 @@ void sliceMaps(const Volume<float>& ct, int z, const AnisotropyParameters& p, An
 } // namespace
 
 AnisotropyMaps localAnisotropy(const Volume<float>& ct, const AnisotropyParameters& params, bool allMaps,
-                               int threads) {
+                               int threads, Progress& progress) {
   if (params.window < 1 || params.window % 2 == 0) throw std::invalid_argument("anisotropy window must be odd");
   AnisotropyMaps m;
   m.g = Volume<float>(ct.nx, ct.ny, ct.nz, ct.spacing);
   if (allMaps) m.theta = m.s1 = m.s2 = m.g;
-  parallelFor(0, ct.nz, threads, [&](int z) { sliceMaps(ct, z, params, m, allMaps); });
+  ProgressCounter slices(progress, size_t(std::max(0, ct.nz)), "anisotropy");
+  parallelFor(0, ct.nz, threads, [&](int z) {
+    sliceMaps(ct, z, params, m, allMaps);
+    slices.done();
+  });
   return m;
 }
 

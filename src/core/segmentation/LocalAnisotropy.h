@@ -7,6 +7,7 @@
 // g feeds the graph cut (eq. 11); theta, s1, s2 are for display and an
 // optional structure-adaptive smoothing.
 #include "segmentation/Volume.h"
+#include "util/Progress.h"
 
 namespace hepatica {
 
@@ -29,7 +30,8 @@ struct AnisotropyMaps {
 
 /// Gradients are central differences in HU/mm (in-plane spacing), the
 /// tensor is summed with an O(1) box filter. Border pixels replicate.
+/// Reports per slice; Cancelled stops it within one slice per thread.
 AnisotropyMaps localAnisotropy(const Volume<float>& ct, const AnisotropyParameters& params,
-                               bool allMaps = false, int threads = 2);
+                               bool allMaps = false, int threads = 2, Progress& progress = noProgress());
 
 } // namespace hepatica

@@ -174,16 +174,19 @@ Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<
   return seedProbabilityStrided(ct, fitSeedModels(ct, seeds, params), params.window, stride, threads);
 }
 
-LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int stride, int threads) {
+LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int stride, int threads,
+                                       Progress& progress) {
   stride = std::max(1, stride);
   const int cx = (ct.nx + stride - 1) / stride, cy = (ct.ny + stride - 1) / stride, cz = (ct.nz + stride - 1) / stride;
   const std::array<double, 3> sp{ct.spacing[0] * stride, ct.spacing[1] * stride, ct.spacing[2] * stride};
   LocalStatistics out{Volume<float>(cx, cy, cz, sp, 0.f), Volume<float>(cx, cy, cz, sp, 0.f)};
+  ProgressCounter slices(progress, size_t(cz), "local statistics (strided)");
   parallelFor(0, cz, threads, [&](int k) {
     stridedSliceStatistics(ct, window, stride, k, cx, cy, [&](int i, int j, float m, float sd) {
       out.mean.at(i, j, k) = m;
       out.stddev.at(i, j, k) = sd;
     });
+    slices.done();
   });
   return out;
 }

@@ -92,8 +92,10 @@ Volume<float> seedProbabilityStrided(const Volume<float>& ct, const std::vector<
                                      int stride, int threads = 2, Progress& progress = noProgress());
 
 /// The full-resolution window statistics sampled every `stride` voxels
-/// along x, y and z (the samples of seedProbabilityStrided).
-LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int stride, int threads = 2);
+/// along x, y and z (the samples of seedProbabilityStrided); reports per
+/// sampled slice.
+LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int stride, int threads = 2,
+                                       Progress& progress = noProgress());
 
 /// In-plane grey dilation (max over a (2r+1) x (2r+1) square), in place.
 /// With r = N/2 it undoes the erosion the N x N window causes: a voxel whose

@@ -14,8 +14,10 @@ void Progress::report(double fraction, const std::string& message) {
   if (callback_) callback_(fraction, message);
 }
 
+// Walks up every level: a sub of a sub must see a cancel of the root.
 void Progress::check() const {
-  if (isCancelled() || (parent_ && parent_->isCancelled())) throw Cancelled();
+  for (const Progress* p = this; p; p = p->parent_)
+    if (p->isCancelled()) throw Cancelled();
 }
 
 Progress Progress::sub(double begin, double end) {

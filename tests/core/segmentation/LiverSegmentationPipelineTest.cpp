@@ -1,4 +1,8 @@
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -170,4 +174,30 @@ TEST(Pipeline, PaperPresetHasThePapersValues) {
   EXPECT_FALSE(p.adaptiveModel.enabled);  // ours, fourth round
   EXPECT_EQ(p.seedModel.windowMM, 0.0);
   EXPECT_EQ(p.windowCompensation.gateSigmas, 0.0);
+}
+
+// The VOI search and the anisotropy report per slice, so Cancel stops them
+// inside the stage: a cancel at the k-th report lets no further report out.
+TEST(Pipeline, CancelStopsInsideTheVolumeOfInterestAndAnisotropy) {
+  MiniAbdomen a;
+  std::vector<std::string> messages;
+  Progress all([&](double, const std::string& m) { messages.push_back(m); });
+  segmentLiver(a.ct, a.geometry, a.seeds, fastParams(), all);
+  auto first = [&](const std::string& m) {
+    return size_t(std::find(messages.begin(), messages.end(), m) - messages.begin());
+  };
+  for (const auto& [stage, next] : {std::pair<std::string, std::string>{"volume of interest", "seed probability"},
+                                    {"anisotropy", "graph cut"}}) {
+    const size_t begin = first(stage), end = first(next);
+    ASSERT_LT(begin, end) << stage;
+    // At least one report per slice of the stride-2 map (VOI) or of the VOI (anisotropy).
+    EXPECT_GE(end - begin - 1, size_t(a.ct.nz / 2)) << stage;
+    const size_t cancelAt = begin + (end - begin) / 2;
+    size_t reports = 0;
+    Progress cancelled([&](double, const std::string&) {
+      if (++reports == cancelAt + 1) cancelled.cancel();
+    });
+    EXPECT_THROW(segmentLiver(a.ct, a.geometry, a.seeds, fastParams(), cancelled), Cancelled) << stage;
+    EXPECT_EQ(reports, cancelAt + 1) << stage;
+  }
 }

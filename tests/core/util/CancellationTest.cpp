@@ -12,6 +12,8 @@
 
 #include "segmentation/AnatomicalPostProcessing.h"
 #include "segmentation/LiverGraphCut.h"
+#include "segmentation/LiverSegmentationPipeline.h"
+#include "segmentation/LocalAnisotropy.h"
 #include "segmentation/MultiSliceRelaxationLabeling.h"
 #include "segmentation/SeedProbabilityModel.h"
 #include "util/Progress.h"
@@ -99,8 +101,9 @@ TEST(StageCancellation, SliceGraphCutStopsBetweenSlices) {
   CountingProgress cancelled(4);
   EXPECT_THROW(liverGraphCut(ct, pr, nullptr, seeds, params, 2, nullptr, cancelled.progress), Cancelled);
   EXPECT_EQ(cancelled.reports.load(), 4);
-  // The 3D cut reports before and after its one max-flow: a cancel during
-  // it stops the stage as soon as the max-flow returns.
+  // The 3D cut checks per slice of its graph build and before its one
+  // max-flow (libmaxflow has no callback): a cancel during the flow stops
+  // the stage as soon as the flow returns.
   params.mode = GraphCutMode::Volume3D;
   params.neighbourhood = 6;
   CountingProgress volume(1);
@@ -148,4 +151,56 @@ TEST(StageCancellation, SeedProbabilityStopsBetweenSlices) {
   CountingProgress stridedCancelled(3);
   EXPECT_THROW(seedProbabilityStrided(ct, models, 9, 2, 2, stridedCancelled.progress), Cancelled);
   EXPECT_EQ(stridedCancelled.reports.load(), 3);
+}
+
+TEST(StageCancellation, ACancelOfTheRootReachesASubOfASub) {
+  Progress root;
+  Progress stage = root.sub(0.2, 0.6);
+  Progress step = stage.sub(0.5, 1.0);
+  EXPECT_NO_THROW(step.check());
+  root.cancel();
+  EXPECT_THROW(step.check(), Cancelled);
+}
+
+TEST(StageCancellation, AnisotropyStopsBetweenSlices) {
+  Volume<float> ct(kX, kY, kZ, {1, 1, 1}, 0.f);
+  const Volume<float> pr = ballProbability();
+  for (size_t i = 0; i < ct.size(); ++i) ct.data[i] = 100.f * pr.data[i];
+  CountingProgress all;
+  localAnisotropy(ct, AnisotropyParameters{}, true, 2, all.progress);
+  EXPECT_EQ(all.reports.load(), kZ);
+  CountingProgress cancelled(6);
+  EXPECT_THROW(localAnisotropy(ct, AnisotropyParameters{}, false, 2, cancelled.progress), Cancelled);
+  EXPECT_EQ(cancelled.reports.load(), 6);
+}
+
+TEST(StageCancellation, VolumeOfInterestSearchStopsBetweenSlices) {
+  const Volume<float> pr = ballProbability();
+  const std::vector<std::array<int, 3>> seeds{{24, 22, 15}};
+  CountingProgress all;
+  const Box full = volumeOfInterest(pr, seeds, 0.5, 0.0, all.progress);
+  EXPECT_EQ(all.reports.load(), kZ);
+  EXPECT_EQ(full.lo[2], 1);  // the ball: |z - 15| < 14.5
+  EXPECT_EQ(full.hi[2], 30);
+  CountingProgress cancelled(7);
+  EXPECT_THROW(volumeOfInterest(pr, seeds, 0.5, 0.0, cancelled.progress), Cancelled);
+  EXPECT_EQ(cancelled.reports.load(), 7);
+
+  Volume<float> ct(kX, kY, kZ, {1, 1, 1}, 0.f);
+  for (size_t i = 0; i < ct.size(); ++i) ct.data[i] = 60.f + 40.f * pr.data[i];
+  CountingProgress stats;
+  localStatisticsStrided(ct, 9, 2, 2, stats.progress);
+  EXPECT_EQ(stats.reports.load(), kZ / 2);
+  CountingProgress statsCancelled(4);
+  EXPECT_THROW(localStatisticsStrided(ct, 9, 2, 2, statsCancelled.progress), Cancelled);
+  EXPECT_EQ(statsCancelled.reports.load(), 4);
+
+  const Volume<float> coarse = seedProbabilityStrided(ct, fitSeedModels(ct, seeds, SeedModelParameters{}), 9, 2);
+  CountingProgress strided;
+  volumeOfInterestStrided(coarse, 2, {kX, kY, kZ}, {1, 1, 1}, seeds, 0.5, 0.0, strided.progress);
+  EXPECT_EQ(strided.reports.load(), kZ / 2);
+  CountingProgress stridedCancelled(2);
+  EXPECT_THROW(volumeOfInterestStrided(coarse, 2, {kX, kY, kZ}, {1, 1, 1}, seeds, 0.5, 0.0, stridedCancelled.progress),
+               Cancelled);
+  EXPECT_EQ(stridedCancelled.reports.load(), 2);
 }
