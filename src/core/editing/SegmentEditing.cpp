@@ -346,6 +346,23 @@ EditResult keepLargestIsland(SegmentationNode& node, const std::string& segmentI
   return w.finish();
 }
 
+std::optional<EditResult> replaceSegmentVoxels(SegmentationNode& node, const std::string& segmentId, const Mask& mask,
+                                               VoxelChangeRecorder* recorder) {
+  Target t(node, segmentId);
+  if (mask.nx != t.dims[0] || mask.ny != t.dims[1] || mask.nz != t.dims[2])
+    throw std::invalid_argument("mask grid differs from the grid of segmentation '" + node.name() + "'");
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (mask.data[i] && t.voxels[i] != 0 && t.voxels[i] != t.label) return std::nullopt;
+  Writer w(t, EditAction::Paint, false, recorder);
+  for (int k = 0; k < t.dims[2]; ++k)
+    for (int j = 0; j < t.dims[1]; ++j)
+      for (int i = 0; i < t.dims[0]; ++i) {
+        w.action = mask.data[t.index(i, j, k)] ? EditAction::Paint : EditAction::Erase;
+        w.apply(i, j, k);
+      }
+  return w.finish();
+}
+
 int countIslands(const SegmentationNode& node, const std::string& segmentId) {
   Target t(const_cast<SegmentationNode&>(node), segmentId);
   Islands islands(t);

@@ -16,6 +16,7 @@
 // plane cuts through (centre within half the voxel's extent along the normal).
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,13 @@ EditResult removeIsland(SegmentationNode& node, const std::string& segmentId, co
 /// Removes every island but the largest (the first in raster order on ties).
 EditResult keepLargestIsland(SegmentationNode& node, const std::string& segmentId,
                              VoxelChangeRecorder* recorder = nullptr);
+/// Makes the segment exactly `mask` (nonzero = in; the segmentation's grid)
+/// within its own layer, writing only the voxels that differ. Nullopt, and
+/// nothing written, when `mask` covers voxels of another segment of that
+/// layer: painting would take them from it (SegmentationNode::setSegmentMask
+/// moves the segment to a free layer instead).
+std::optional<EditResult> replaceSegmentVoxels(SegmentationNode& node, const std::string& segmentId, const Mask& mask,
+                                               VoxelChangeRecorder* recorder = nullptr);
 /// Number of islands of a segment.
 int countIslands(const SegmentationNode& node, const std::string& segmentId);
 

@@ -142,8 +142,16 @@ SegmentEditorLogic::ConstraintJob SegmentEditorLogic::prepareConstraints(const V
   job.nodeID = node->id();
   job.segmentId = segmentId_;
   job.params = params;
-  job.mask = maskFromImage(node->segmentMask(segmentId_), node->geometry().spacing);
-  job.layerTime = node->layer(node->segment(segmentId_)->layer)->GetMTime();
+  // Straight from the layer: this runs on the GUI thread, and going through
+  // segmentMask + maskFromImage (a float copy) took 2.8 s on 512x512x120.
+  const Segment* segment = node->segment(segmentId_);
+  vtkImageData* layer = node->layer(segment->layer);
+  int d[3];
+  node->dimensions(d);
+  job.mask = Mask(d[0], d[1], d[2], node->geometry().spacing, 0);
+  const auto* v = static_cast<const unsigned char*>(layer->GetScalarPointer());
+  for (size_t i = 0; i < job.mask.size(); ++i) job.mask.data[i] = v[i] == segment->labelValue;
+  job.layerTime = layer->GetMTime();
   if (ct && ct->imageData()) {
     int d[3];
     ct->imageData()->GetDimensions(d);
@@ -167,10 +175,18 @@ size_t SegmentEditorLogic::applyConstraints(const ConstraintJob& job, const Mask
   if (!result.sameGrid(job.mask)) throw std::invalid_argument("result grid differs from the segmentation's");
   if (node->layer(node->segment(job.segmentId)->layer)->GetMTime() != job.layerTime)
     throw std::invalid_argument("the segment was edited while the constraints ran: run them again");
+  const std::string label = "Re-apply anatomical constraints";
+  VoxelChangeRecorder recorder(*node);
+  if (const auto written = replaceSegmentVoxels(*node, job.segmentId, result, &recorder)) {
+    if (written->changed) scene_->undoStack().saveChange(node, recorder.finish(), label);
+    return written->changed;
+  }
+  // The result covers another segment of the same layer (a filled hole
+  // holding a vessel segment): setSegmentMask keeps both by moving this one
+  // to a free layer, which only a snapshot can undo.
   size_t changed = 0;
   for (size_t i = 0; i < result.size(); ++i) changed += (result.data[i] != 0) != (job.mask.data[i] != 0);
-  if (changed == 0) return 0;
-  UndoStep step(scene_, "Re-apply anatomical constraints");
+  UndoStep step(scene_, label);
   step.save(node);
   node->setSegmentMask(job.segmentId, imageFromMask(result));
   return changed;

@@ -5,8 +5,8 @@
 //
 // A stroke (press - drag - release) is one step, opened by its first dab
 // that changes a voxel, so clicks that change nothing leave no step. Strokes,
-// scissors and islands keep only the voxels they changed (VoxelChange), not
-// a copy of the segmentation. Points
+// scissors, islands and the constraints keep only the voxels they changed
+// (VoxelChange), not a copy of the segmentation. Points
 // are in the segmentation's own LPS frame (the caller maps world points
 // through the inverse of a parent transform).
 #include <memory>
@@ -84,7 +84,9 @@ public:
   ConstraintJob prepareConstraints(const VolumeNode* ct, const PostProcessingParameters& params) const;
   /// Cancelled (from `progress`) stops it within a slice.
   static Mask computeConstraints(const ConstraintJob& job, int threads = 2, Progress& progress = noProgress());
-  /// Writes the result as one undo step; returns the voxels changed.
+  /// Writes the result as one undo step that keeps only the changed voxels
+  /// (a snapshot only when the result covers another segment of the
+  /// segment's layer); returns the voxels changed.
   size_t applyConstraints(const ConstraintJob& job, const Mask& result);
   /// The three above in a row.
   size_t reapplyAnatomicalConstraints(const VolumeNode* ct, const PostProcessingParameters& params = defaultConstraints());

@@ -1,6 +1,7 @@
 // Brush, scissors and island operations on segmentation layers, against
 // analytic volumes and areas.
 #include <cmath>
+#include <optional>
 
 #include <gtest/gtest.h>
 #include <vtkCallbackCommand.h>
@@ -299,6 +300,42 @@ TEST_F(Editing, BadInputIsRefusedClearly) {
   EXPECT_EQ(paintBrush(*seg, id, {500, 0, 0}, 3, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint).changed, 0u);
   EXPECT_EQ(editPolygon(*seg, id, {{0, 0, 0}, {1, 0, 0}}, {0, 0, 1}, PolygonRegion::Inside, PolygonExtent::Slice,
                         EditAction::Paint).changed, 0u);
+}
+
+TEST_F(Editing, ReplaceSegmentVoxelsWritesOnlyTheDifferenceAndSparesOtherSegments) {
+  make();
+  paintBrush(*seg, id, {0, 0, 0}, 6, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint);
+  const int label = seg->segment(id)->labelValue;
+  Mask target(64, 64, 48, seg->geometry().spacing, 0);
+  for (int k = 20; k < 28; ++k)
+    for (int j = 30; j < 34; ++j)
+      for (int i = 30; i < 34; ++i) target.at(i, j, k) = 1;
+  size_t differ = 0, inTarget = 0;
+  for (int k = 0; k < 48; ++k)
+    for (int j = 0; j < 64; ++j)
+      for (int i = 0; i < 64; ++i) {
+        differ += (at(i, j, k) == label) != (target.at(i, j, k) != 0);
+        inTarget += target.at(i, j, k);
+      }
+  std::optional<EditResult> r;
+  EXPECT_EQ(modifiedCount(seg, [&] { r = replaceSegmentVoxels(*seg, id, target); }), 1);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->changed, differ);
+  EXPECT_EQ(seg->voxelCount(id), inTarget);
+  EXPECT_EQ(at(31, 31, 24), label);
+  // The same mask again changes nothing and fires nothing.
+  EXPECT_EQ(modifiedCount(seg, [&] { r = replaceSegmentVoxels(*seg, id, target); }), 0);
+  EXPECT_EQ(r->changed, 0u);
+  // A mask over another segment of the layer: refused, nothing written.
+  const std::string other = seg->addSegment("Vessel", {0, 0, 1});
+  ASSERT_EQ(seg->segment(other)->layer, 0);
+  paintBrush(*seg, other, centreOf(10, 10, 10), 2, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint);
+  target.at(10, 10, 10) = 1;
+  const size_t vessel = seg->voxelCount(other);
+  EXPECT_FALSE(replaceSegmentVoxels(*seg, id, target).has_value());
+  EXPECT_EQ(seg->voxelCount(other), vessel);
+  EXPECT_EQ(seg->voxelCount(id), inTarget);
+  EXPECT_THROW(replaceSegmentVoxels(*seg, id, Mask(8, 8, 8, {1, 1, 1}, 0)), std::invalid_argument);
 }
 
 TEST(LabelRegion, CropHoldsTheLabelAndPlacesIt) {

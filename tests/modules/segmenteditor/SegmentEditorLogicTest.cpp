@@ -38,6 +38,17 @@ struct EditorLogic : ::testing::Test {
   size_t count() const { return seg->voxelCount(logic.segmentId()); }
 };
 
+// Every layer byte and segment name of a segmentation, to compare states.
+std::vector<unsigned char> nodeState(const SegmentationNode& node) {
+  std::vector<unsigned char> s;
+  for (int l = 0; l < node.layerCount(); ++l) {
+    auto* p = static_cast<const unsigned char*>(node.layer(l)->GetScalarPointer());
+    s.insert(s.end(), p, p + node.layer(l)->GetNumberOfPoints());
+  }
+  for (const Segment& g : node.segments()) s.insert(s.end(), g.name.begin(), g.name.end());
+  return s;
+}
+
 } // namespace
 
 TEST_F(EditorLogic, CreatesASegmentationOnTheVolumeGridAsOneUndoStep) {
@@ -176,15 +187,7 @@ TEST_F(EditorLogic, ConstraintResultIsRefusedAfterConcurrentEdits) {
 TEST_F(EditorLogic, MixedUndoRedoRestoresTheExactVoxels) {
   // stroke, segment rename, scissors, stroke, island, node delete; every
   // layer byte compared after each undo and redo.
-  auto state = [](const SegmentationNode& node) {
-    std::vector<unsigned char> s;
-    for (int l = 0; l < node.layerCount(); ++l) {
-      auto* p = static_cast<const unsigned char*>(node.layer(l)->GetScalarPointer());
-      s.insert(s.end(), p, p + node.layer(l)->GetNumberOfPoints());
-    }
-    for (const Segment& g : node.segments()) s.insert(s.end(), g.name.begin(), g.name.end());
-    return s;
-  };
+  const auto state = nodeState;
   const std::string id = seg->id();
   const size_t base = scene->undoStack().size();
   std::vector<std::vector<unsigned char>> states{state(*seg)};
@@ -258,4 +261,78 @@ TEST_F(EditorLogic, EditUndoStepsHoldOnlyTheChangedVoxels) {
   EXPECT_GT(cut, 0u);
   EXPECT_LT(big->undoStack().undoStepChangeBytes(), size_t(1) << 20);
   EXPECT_EQ(big->undoStack().size(), 3u);
+}
+
+TEST_F(EditorLogic, ConstraintsUndoStepHoldsOnlyTheChangedVoxels) {
+  // 512 x 512 x 60: a snapshot of the node would hold 15.7 MB.
+  vtkNew<Scene> big;
+  auto* node = big->addNew<SegmentationNode>("Big");
+  const int dims[3] = {512, 512, 60};
+  node->setGrid(dims, ImageGeometry{});
+  SegmentEditorLogic editor(big);
+  const std::string id = node->addSegment("Liver", {1, 0, 0});
+  editor.setTarget(node, id);
+  // A cylinder of radius 150 with a vessel hole of radius 6 (slices 15-44)
+  // and a stray island: the constraints fill the hole and drop the island.
+  auto* v = static_cast<unsigned char*>(node->layer(0)->GetScalarPointer());
+  const unsigned char label = static_cast<unsigned char>(node->segment(id)->labelValue);
+  auto r2 = [](int i, int j, int ci, int cj) { return (i - ci) * (i - ci) + (j - cj) * (j - cj); };
+  for (int k = 5; k < 55; ++k)
+    for (int j = 0; j < 512; ++j)
+      for (int i = 0; i < 512; ++i) {
+        const bool liver = r2(i, j, 220, 256) <= 150 * 150 && !(k >= 15 && k < 45 && r2(i, j, 220, 256) <= 36);
+        const bool island = k >= 25 && k < 29 && r2(i, j, 470, 470) <= 16;
+        if (liver || island) v[(size_t(k) * 512 + j) * 512 + i] = label;
+      }
+  node->layer(0)->Modified();
+  node->Modified();
+  const auto before = nodeState(*node);
+  const size_t changed = editor.reapplyAnatomicalConstraints(nullptr);
+  EXPECT_EQ(changed, size_t(30 * 113 + 4 * 49));  // the hole's voxels and the island's
+  EXPECT_EQ(v[(size_t(30) * 512 + 256) * 512 + 220], label);  // hole filled
+  EXPECT_EQ(v[(size_t(26) * 512 + 470) * 512 + 470], 0);      // island gone
+  ASSERT_EQ(big->undoStack().size(), 1u);
+  EXPECT_EQ(big->undoStack().undoLabel(), "Re-apply anatomical constraints");
+  const size_t snapshot = size_t(512) * 512 * 60;
+  EXPECT_GT(big->undoStack().undoStepChangeBytes(), 0u);
+  EXPECT_LT(big->undoStack().undoStepChangeBytes(), snapshot / 100) << "the entry holds the changed runs only";
+  const auto after = nodeState(*node);
+  ASSERT_TRUE(big->undoStack().undo());
+  EXPECT_TRUE(nodeState(*node) == before);
+  ASSERT_TRUE(big->undoStack().redo());
+  EXPECT_TRUE(nodeState(*node) == after);
+}
+
+TEST_F(EditorLogic, ConstraintsFillingAnotherSegmentKeepBothAndUndoExactly) {
+  // The liver's vessel hole holds a "Vessel" segment of the same layer: the
+  // filled liver must not take its voxels from it.
+  const std::string liverId = logic.segmentId();
+  const std::string vesselId = seg->addSegment("Vessel", {0, 0, 1});
+  ASSERT_EQ(seg->segment(vesselId)->layer, seg->segment(liverId)->layer);
+  const unsigned char liver = static_cast<unsigned char>(seg->segment(liverId)->labelValue);
+  const unsigned char vessel = static_cast<unsigned char>(seg->segment(vesselId)->labelValue);
+  for (int k = 5; k < 30; ++k)
+    for (int j = 0; j < 80; ++j)
+      for (int i = 0; i < 80; ++i) {
+        const int d2 = (i - 40) * (i - 40) + (j - 40) * (j - 40);
+        if (d2 <= 20 * 20) voxel(i, j, k) = d2 <= 9 && k >= 10 && k < 20 ? vessel : liver;
+      }
+  seg->layer(0)->Modified();
+  seg->Modified();
+  const size_t vesselVoxels = seg->voxelCount(vesselId);
+  ASSERT_GT(vesselVoxels, 200u);
+  const auto before = nodeState(*seg);
+  logic.setTarget(seg, liverId);
+  EXPECT_EQ(logic.reapplyAnatomicalConstraints(nullptr), vesselVoxels);
+  EXPECT_EQ(seg->voxelCount(vesselId), vesselVoxels);
+  EXPECT_EQ(seg->voxelCount(liverId), size_t(25) * 1257);  // the full discs, vessel included
+  const auto after = nodeState(*seg);
+  ASSERT_TRUE(scene->undoStack().undo());
+  EXPECT_TRUE(nodeState(*seg) == before);
+  ASSERT_TRUE(scene->undoStack().redo());
+  EXPECT_TRUE(nodeState(*seg) == after);
+  // Nothing left to change: no step.
+  const size_t steps = scene->undoStack().size();
+  EXPECT_EQ(logic.reapplyAnatomicalConstraints(nullptr), 0u);
+  EXPECT_EQ(scene->undoStack().size(), steps);
 }
