@@ -330,10 +330,14 @@ bool canStillArrive(double reached, double step, int solves) {
   return reached >= 1.0;
 }
 
-// `shortcut`: try the continuation from the domain (mu = 0) first; only for
-// the whole plane, whose boundary values are the domain's.
+// Where the continuation shortcut before the loop starts: the domain (mu = 0;
+// the whole plane, whose boundary values are the domain's), the mu = 0 map
+// with the problem's boundary values and the landmarks free (a patch), or
+// nowhere.
+enum class Shortcut { FromDomain, FromRelaxed, None };
+
 LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const FlashOptions& o, Progress& progress,
-                            SolveStats& solves, bool shortcut = true) {
+                            SolveStats& solves, Shortcut shortcut = Shortcut::FromDomain) {
   LoopOutcome out;
   std::vector<int> hardIds = p.boundary;
   hardIds.insert(hardIds.end(), p.landmarks.begin(), p.landmarks.end());
@@ -384,9 +388,13 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   // (bijective, mu = 0) to the hard landmarks, the gamma -> infinity limit
   // of eq. 13; usually a handful of solves instead of the loop's two per
   // iteration. The loop remains the fallback.
-  if (shortcut && out.overlaps > 0 && o.exactLandmarks && tryExact(p.domain, 6)) {
-    out.continuation = true;
-    return out;
+  if (shortcut != Shortcut::None && out.overlaps > 0 && o.exactLandmarks) {
+    const Eigen::VectorXcd start =
+        shortcut == Shortcut::FromDomain ? p.domain : soft.map(Eigen::VectorXcd::Zero(p.faces.rows()), bdyTargets);
+    if (start.size() > 0 && folds(p, start) == 0 && tryExact(start, shortcut == Shortcut::FromDomain ? 6 : 24)) {
+      out.continuation = true;
+      return out;
+    }
   }
   while (out.overlaps > 0 && out.iterations < o.maxIterations) {
     progress.report(0.4 + 0.4 * out.iterations / o.maxIterations, "restoring bijectivity");
@@ -535,7 +543,7 @@ LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const 
     if (patch.freeCount == 0) return false;
     Eigen::VectorXcd start(Eigen::Index(patch.global.size()));
     for (size_t l = 0; l < patch.global.size(); ++l) start[Eigen::Index(l)] = current[patch.global[l]];
-    lo = bijectivityLoop(patch.problem, start, o, progress, solves, false);
+    lo = bijectivityLoop(patch.problem, start, o, progress, solves, Shortcut::FromRelaxed);
     ++out.patches;
     out.iterations += lo.iterations;
     out.largestPatch = std::max(out.largestPatch, patch.freeCount);
@@ -543,12 +551,12 @@ LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const 
     for (int l = 0; l < patch.freeCount; ++l) current[patch.global[size_t(l)]] = lo.map[l];
     return true;
   };
-  int ringCount = std::max(1, o.patchRings);
+  int ringCount = std::max(1, o.patchRings), failures = 0;
   for (std::vector<int> seeds = foldedVertices(p, current); !seeds.empty(); seeds = foldedVertices(p, current)) {
     const std::vector<int> moving = rings(p.faces, vf, seeds, ringCount);
-    if (moving.size() > maxPatch || out.patches == 30) return out; // (folds between pinned vertices never go)
+    if (moving.size() > maxPatch || out.patches == 30 || failures == 3) return out; // (folds between pinned vertices never go)
     LoopOutcome lo;
-    if (!run(moving, lo)) ringCount *= 2;
+    if (!run(moving, lo)) ringCount *= 2, ++failures;
   }
   if (o.exactLandmarks) {
     double scale = 1.0;

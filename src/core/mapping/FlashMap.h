@@ -14,6 +14,9 @@
 //     two coefficients, solve again without them (bounded iterations);
 //  5. exact landmark matching: a Beltrami solve with hard landmarks from the
 //     current coefficient, kept only if it folds nothing;
+//     steps 4-5 run on patches around the folds and the landmarks with the
+//     rest of the harmonic map held (localRepair), on the whole sphere when
+//     that does not succeed;
 //  6. the north-pole conformality fix above the landmarks, kept only if it
 //     folds nothing.
 // A map that still folds triangles is never returned silently: it throws
