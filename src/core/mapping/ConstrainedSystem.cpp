@@ -42,7 +42,10 @@ using SpMat = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 /// factorisation (as in evaluation/DistanceTransform.cpp). The memory is
 /// ordinary malloc memory, so free/realloc of blocks from either allocator
 /// stay valid (other SuiteSparse users in the process are unaffected).
-constexpr size_t kHugeThreshold = size_t(4) << 20, kHugeAlign = size_t(2) << 20;
+/// From 2 MiB (was 4): the 10k map's simplicial factor (3.3 MB of values)
+/// then gets huge pages too, 66 -> 50 ms; 1 MiB measured no better at 10k
+/// and slower at 50k (docs/mapping.md, "Session 4").
+constexpr size_t kHugeThreshold = size_t(2) << 20, kHugeAlign = size_t(2) << 20;
 
 void* hugeMalloc(size_t bytes) {
   if (bytes < kHugeThreshold) return std::malloc(bytes);
