@@ -121,6 +121,46 @@ Volume<float> smoothInPlane(const Volume<float>& v, double sigmaMM, int threads)
   return out;
 }
 
+namespace {
+// The two-sided model's local liver level and foreign levels (NaN where too
+// few voxels): one foreign class, or with splitForeign three (above the
+// liver, soft tissue below it, fat and air below fatHU).
+struct LocalLevels {
+  Volume<float> liver;
+  std::vector<Volume<float>> foreign;
+};
+
+LocalLevels localLevels(const Volume<float>& s, const Mask& mask, double mu, double sigma,
+                        const RefinementParameters& p, int threads) {
+  const int rl = std::max(1, int(std::lround(p.localRadiusMM / s.spacing[0])));
+  const int minCount = std::max(4, rl);
+  const float t = float(p.outlierSigma * sigma);
+  // Class of every voxel: 0 liver-like, 1 above, 2 soft below, 3 fat (1 = every outlier without the split).
+  auto classOf = [&](float v) {
+    if (std::fabs(v - float(mu)) <= t) return 0;
+    if (!p.splitForeign) return 1;
+    return v > float(mu) ? 1 : v > float(p.fatHU) ? 2 : 3;
+  };
+  LocalLevels out;
+  Mask w(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
+  for (size_t i = 0; i < mask.size(); ++i) w.data[i] = mask.data[i] && classOf(s.data[i]) == 0;
+  out.liver = boxMeanWhere(s, w, rl, minCount, threads);
+  for (int c = 1; c <= (p.splitForeign ? 3 : 1); ++c) {
+    for (size_t i = 0; i < mask.size(); ++i) w.data[i] = classOf(s.data[i]) == c;
+    out.foreign.push_back(boxMeanWhere(s, w, rl, minCount, threads));
+  }
+  return out;
+}
+
+// The nearest foreign level to v at voxel i (NaN if no class is present).
+float nearestForeign(const LocalLevels& l, size_t i, float v) {
+  float best = std::numeric_limits<float>::quiet_NaN();
+  for (const auto& f : l.foreign)
+    if (std::isfinite(f.data[i]) && !(std::fabs(v - f.data[i]) >= std::fabs(v - best))) best = f.data[i];
+  return best;
+}
+} // namespace
+
 void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParameters& p, int threads,
                     RefinementInfo* info) {
   if (!ct.sameGrid(mask) || mask.size() == 0) return;
@@ -128,6 +168,13 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
   double mu = 0, sigma = 1;
   const int ri = std::max(1, int(std::lround(p.interiorMM / ct.spacing[0])));
   interiorStatistics(s, mask, ri, mu, sigma);
+  // Local liver and foreign levels of the two-sided model.
+  const LocalLevels levels = p.twoSided ? localLevels(s, mask, mu, sigma, p, threads) : LocalLevels{};
+  const Volume<float>& liverLevel = levels.liver;
+  auto foreignAt = [&](size_t i) { return nearestForeign(levels, i, s.data[i]); };
+  auto liverLevelAt = [&](size_t i) {
+    return p.twoSided && std::isfinite(liverLevel.data[i]) ? double(liverLevel.data[i]) : mu;
+  };
   // Band: inside voxels near the background and outside voxels near the liver.
   auto px = [&](double mm, int axis) { return std::max(0, int(std::lround(mm / ct.spacing[axis]))); };
   const Mask nearBg = dilateBox(invert(mask), px(p.bandInsideMM, 0), px(p.bandInsideMM, 1), px(p.bandInsideMM, 2));
@@ -138,21 +185,6 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
     if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i]) node[i] = count++;
   if (info) *info = {mu, sigma, size_t(count)};
   if (count == 0) return;
-  // Local liver and foreign levels of the two-sided model.
-  Volume<float> liverLevel, foreignLevel;
-  if (p.twoSided) {
-    Mask liverLike(mask.nx, mask.ny, mask.nz, mask.spacing, 0), foreign = liverLike;
-    const float t = float(p.outlierSigma * sigma);
-    for (size_t i = 0; i < mask.size(); ++i) {
-      const bool outlier = std::fabs(s.data[i] - float(mu)) > t;
-      liverLike.data[i] = mask.data[i] && !outlier;
-      foreign.data[i] = outlier;
-    }
-    const int rl = std::max(1, int(std::lround(p.localRadiusMM / ct.spacing[0])));
-    const int minCount = std::max(4, rl);
-    liverLevel = boxMeanWhere(s, liverLike, rl, minCount, threads);
-    foreignLevel = boxMeanWhere(s, foreign, rl, minCount, threads);
-  }
   FlowGraph graph(count, count * 3);
   graph.add_node(count);
   const double cap = 0.5 * 9.0 * p.outlierSigma * p.outlierSigma;  // a voxel far off the liver costs at most 9 t^2/2
@@ -166,12 +198,12 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
         const size_t i = ct.index(x, y, z);
         const int id = node[i];
         if (id < 0) continue;
-        double level = mu;
+        const double level = liverLevelAt(i);
         float bg = dBg;
         if (p.twoSided) {
-          if (std::isfinite(liverLevel.data[i])) level = liverLevel.data[i];
-          if (std::isfinite(foreignLevel.data[i])) {
-            const double e = (s.data[i] - foreignLevel.data[i]) / sigma;
+          const float foreign = foreignAt(i);
+          if (std::isfinite(foreign)) {
+            const double e = (s.data[i] - foreign) / sigma;
             bg = float(std::min(cap, 0.5 * e * e));
           }
         }

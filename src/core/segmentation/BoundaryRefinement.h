@@ -32,6 +32,15 @@ struct RefinementParameters {
   /// neighbour's CT number. Without foreign voxels nearby, D_bg = t^2 / 2.
   bool twoSided = false;
   double localRadiusMM = 5.0;
+  /// Session 4 (two-sided only): the foreign voxels form three classes -
+  /// above the liver, soft tissue below it, fat / air below fatHU - and a
+  /// band voxel is compared with the nearest class present. One class mixes
+  /// a muscle rim (50 HU) with the fat behind it into a level far below the
+  /// muscle, the liver's level is nearer, and the rim stays liver. Cost: the
+  /// partial-volume ramp of a liver / fat border forms a "soft" class of its
+  /// own and pulls that border inward (docs/segmentation.md, fifth round B).
+  bool splitForeign = false;
+  double fatHU = -30.0;
 };
 
 struct RefinementInfo {

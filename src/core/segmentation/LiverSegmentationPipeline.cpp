@@ -123,7 +123,8 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"bandOutsideMM", p.refinement.bandOutsideMM}, {"smoothingMM", p.refinement.smoothingMM},
         {"outlierSigma", p.refinement.outlierSigma}, {"beta", p.refinement.beta},
         {"edgeScale", p.refinement.edgeScale}, {"interiorMM", p.refinement.interiorMM},
-        {"twoSided", p.refinement.twoSided}, {"localRadiusMM", p.refinement.localRadiusMM}}},
+        {"twoSided", p.refinement.twoSided}, {"localRadiusMM", p.refinement.localRadiusMM},
+        {"splitForeign", p.refinement.splitForeign}, {"fatHU", p.refinement.fatHU}}},
       {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}, {"stride", p.voiStride}}},
       {"seedCheck", {{"minHU", p.minSeedHU}, {"maxHU", p.maxSeedHU}}},
       {"adaptiveModel",
@@ -225,6 +226,8 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("interiorMM", q.interiorMM);
     r("twoSided", q.twoSided);
     r("localRadiusMM", q.localRadiusMM);
+    r("splitForeign", q.splitForeign);
+    r("fatHU", q.fatHU);
   });
   readSection(j, "adaptiveModel", [&](Reader& r) {
     r("enabled", p.adaptiveModel.enabled);

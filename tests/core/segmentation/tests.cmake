@@ -11,4 +11,5 @@ hepatica_add_gtest(test_segmentation SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/TouchingOrganSeparationTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/WindowCompensationTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/AdaptiveSeedModelTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/BoundaryRefinementTest.cpp
   LIBS hepatica_core ${OpenCV_LIBS})
