@@ -8,6 +8,10 @@
 //   tsmcn_projection_bench --data ../shared/data/tsmcn-liver-meshes --out DIR
 //       [--pairs 60] [--seed 1] [--vertices 6000] [--gamma 1] [--sets a,b,...]
 //       [--reference-sets a,b,...|none] [--max-livers N] [--worst 5] [--pair A:B ...]
+//       [--shape-sets a,b,...] [--shape-reference-sets a,b,...]   (the same sets again with the
+//        shape-feature refinement after FLASH, routes "direct+shape" / "reference+shape")
+//       [--shape-iterations 20] [--shape-step 1] [--shape-smoothing 16] [--shape-field-smoothing 2]
+//       [--shape-landmark-weight 0.5] [--shape-channels depth,0.1,0.05,0.025] [--shape-levels 64,16,0]
 //   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
 // The tarballs are unpacked into a temporary folder that is removed at exit.
@@ -63,7 +67,21 @@ struct Options {
   std::string plotFrom;                   // --plot-from pairs.csv: only redraw the box plots of that run
   std::vector<std::string> only;          // --pair A:B (repeatable): these pairs instead of the seeded choice
   std::vector<std::string> referenceSets = {"proposed-11", "proposed-5", "extremal-6", "extremal-14"};
+  std::vector<std::string> shapeSets, shapeReferenceSets; // run again with AlignmentOptions::refineByShape
+  FeatureRegistrationOptions shape;
 };
+
+/// "depth,0.1,0.05": the hull-depth channel and concavity radii, in that order.
+ShapeFeatureOptions featureChannels(const std::vector<std::string>& names) {
+  ShapeFeatureOptions f;
+  f.hullDepth = false;
+  f.concavityRadii.clear();
+  for (const std::string& n : names) {
+    if (n == "depth") f.hullDepth = true;
+    else f.concavityRadii.push_back(std::stod(n));
+  }
+  return f;
+}
 
 double seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -358,6 +376,8 @@ struct Row {
   int landmarks = 0;
   double mismatch = 0, lengthA = 0, lengthB = 0, lengthProjected = 0, endGap = 0, seconds = 0;
   std::string error;
+  double shapeDisplacementDeg = 0; // mean sphere displacement of the shape refinement, summed over legs
+  double shapeResidualBefore = 0, shapeResidualAfter = 0; // RMS feature difference of the last stage, first leg
 };
 
 double polylineLength(const std::vector<Vec3>& p) {
@@ -389,8 +409,12 @@ Row compare(const Liver& a, const Liver& b, const std::string& route, const std:
 /// or through the reference liver: one route per distinct landmark list
 /// (sets built from the other curve differ per curve).
 void projectPair(const Liver& a, const Liver& b, const Liver* reference, const LandmarkSet& set, const Options& o,
-                 std::vector<Row>& rows) {
-  const std::string routeName = reference ? "reference" : "direct";
+                 bool shape, std::vector<Row>& rows) {
+  const std::string routeName = std::string(reference ? "reference" : "direct") + (shape ? "+shape" : "");
+  AlignmentOptions align;
+  align.gamma = o.gamma;
+  align.refineByShape = shape;
+  align.refinement = o.shape;
   std::vector<int> la[2], lb[2], lr[2];
   for (int c = 0; c < 2; ++c) {
     la[c] = set.pick(a, c), lb[c] = set.pick(b, c);
@@ -404,14 +428,19 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
       if (c == 0 || la[1] != la[0] || lb[1] != lb[0] || lr[1] != lr[0]) {
         route.reset();
         const auto start = std::chrono::steady_clock::now();
-        route = reference ? referenceRoute(b.mapped, lb[c], reference->mapped, lr[c], a.mapped, la[c], o.gamma)
-                          : directRoute(b.mapped, lb[c], a.mapped, la[c], o.gamma);
+        route = reference ? referenceRoute(b.mapped, lb[c], reference->mapped, lr[c], a.mapped, la[c], align)
+                          : directRoute(b.mapped, lb[c], a.mapped, la[c], align);
         routeSeconds = seconds(start);
       }
       if (!route) throw std::runtime_error("the alignment failed for the other curve with the same landmarks");
       const std::vector<Vec3> moved = projectTargetCurves(*route, {a.curves[c].points}).front();
       rows.push_back(compare(a, b, routeName, set.name, c, moved, int(la[c].size()), route->landmarkMismatchAfter(),
                              routeSeconds));
+      for (const LiverCorrespondence& leg : route->legs) rows.back().shapeDisplacementDeg += leg.refinementMeanDisplacement * 180 / M_PI;
+      if (!route->legs.front().refinementStages.empty()) {
+        rows.back().shapeResidualBefore = route->legs.front().refinementStages.back().residualBefore;
+        rows.back().shapeResidualAfter = route->legs.front().refinementStages.back().residualAfter;
+      }
     } catch (const std::exception& e) {
       Row r{a.name, b.name, routeName, set.name, kCurveNames[c]};
       r.error = e.what();
@@ -434,14 +463,15 @@ std::vector<double> column(const std::vector<Row>& rows, const std::string& rout
 void writeCsv(const std::vector<Row>& rows, const std::string& path) {
   std::ostringstream s;
   s << "a,b,route,set,curve,max_mm,min_mm,mean_mm,rms_mm,landmarks,landmark_mismatch,length_a_mm,length_b_mm,"
-       "length_projected_mm,end_gap_mm,seconds,error\n";
+       "length_projected_mm,end_gap_mm,seconds,error,shape_displacement_deg,shape_residual_before,shape_residual_after\n";
   for (const Row& r : rows) {
     std::string err = r.error;
     std::replace(err.begin(), err.end(), ',', ';');
     std::replace(err.begin(), err.end(), '\n', ' ');
     s << r.a << ',' << r.b << ',' << r.route << ',' << r.set << ',' << r.curve << ',' << r.d.max << ',' << r.d.min << ','
       << r.d.mean << ',' << r.d.rms << ',' << r.landmarks << ',' << r.mismatch << ',' << r.lengthA << ',' << r.lengthB
-      << ',' << r.lengthProjected << ',' << r.endGap << ',' << r.seconds << ',' << err << '\n';
+      << ',' << r.lengthProjected << ',' << r.endGap << ',' << r.seconds << ',' << err << ',' << r.shapeDisplacementDeg
+      << ',' << r.shapeResidualBefore << ',' << r.shapeResidualAfter << '\n';
   }
   io::writeTextFile(path, s.str());
 }
@@ -527,6 +557,21 @@ Options parse(int argc, char** argv) {
     else if (a == "--sets") o.sets = commaList(next());
     else if (a == "--reference-sets") o.referenceSets = commaList(next());
     else if (a == "--pair") o.only.push_back(next());
+    else if (a == "--shape-sets") o.shapeSets = commaList(next());
+    else if (a == "--shape-reference-sets") o.shapeReferenceSets = commaList(next());
+    else if (a == "--shape-iterations") o.shape.iterationsPerStage = std::stoi(next());
+    else if (a == "--shape-step") o.shape.maxStep = std::stod(next());
+    else if (a == "--shape-smoothing") o.shape.updateSmoothing = std::stoi(next());
+    else if (a == "--shape-field-smoothing") o.shape.fieldSmoothing = std::stoi(next());
+    else if (a == "--shape-landmark-weight") o.shape.landmarkWeight = std::stod(next());
+    else if (a == "--shape-channels") {
+      const std::vector<int> levels = o.shape.features.smoothingPasses;
+      o.shape.features = featureChannels(commaList(next()));
+      o.shape.features.smoothingPasses = levels;
+    } else if (a == "--shape-levels") {
+      o.shape.features.smoothingPasses.clear();
+      for (const std::string& l : commaList(next())) o.shape.features.smoothingPasses.push_back(std::stoi(l));
+    }
     else if (a == "--plot-from") o.plotFrom = next();
     else throw std::invalid_argument("unknown option " + a);
   }
@@ -629,6 +674,8 @@ int run(const Options& o) {
     if (o.sets.empty() || std::find(o.sets.begin(), o.sets.end(), s.name) != o.sets.end()) sets.push_back(s);
   std::vector<std::string> setNames, routes{"direct"};
   if (!o.referenceSets.empty()) routes.push_back("reference");
+  if (!o.shapeSets.empty()) routes.push_back("direct+shape");
+  if (!o.shapeReferenceSets.empty()) routes.push_back("reference+shape");
   for (const auto& s : sets) setNames.push_back(s.name);
 
   // 3. Projections.
@@ -636,10 +683,14 @@ int run(const Options& o) {
   for (size_t k = 0; k < all.size(); ++k) {
     const Liver &a = livers[all[k].first], &b = livers[all[k].second];
     const auto t0 = std::chrono::steady_clock::now();
+    auto listed = [](const std::vector<std::string>& names, const std::string& n) {
+      return std::find(names.begin(), names.end(), n) != names.end();
+    };
     for (const LandmarkSet& s : sets) {
-      projectPair(a, b, nullptr, s, o, rows);
-      if (std::find(o.referenceSets.begin(), o.referenceSets.end(), s.name) != o.referenceSets.end())
-        projectPair(a, b, &livers[ref], s, o, rows);
+      projectPair(a, b, nullptr, s, o, false, rows);
+      if (listed(o.referenceSets, s.name)) projectPair(a, b, &livers[ref], s, o, false, rows);
+      if (listed(o.shapeSets, s.name)) projectPair(a, b, nullptr, s, o, true, rows);
+      if (listed(o.shapeReferenceSets, s.name)) projectPair(a, b, &livers[ref], s, o, true, rows);
     }
     std::fprintf(stderr, "pair %zu/%zu %s -> %s: %.1f s\n", k + 1, all.size(), a.name.c_str(), b.name.c_str(), seconds(t0));
     writeCsv(rows, o.out + "/pairs.csv"); // after every pair: a long run can be read while it goes on
@@ -651,6 +702,12 @@ int run(const Options& o) {
                   {"livers_total", files.size()},
                   {"vertices", o.vertices},
                   {"gamma", o.gamma},
+                  {"shape_refinement",
+                   {{"iterations_per_stage", o.shape.iterationsPerStage}, {"max_step_edges", o.shape.maxStep},
+                    {"update_smoothing", o.shape.updateSmoothing}, {"field_smoothing", o.shape.fieldSmoothing},
+                    {"landmark_weight", o.shape.landmarkWeight}, {"hull_depth", o.shape.features.hullDepth},
+                    {"concavity_radii", o.shape.features.concavityRadii},
+                    {"smoothing_passes", o.shape.features.smoothingPasses}}},
                   {"seed", o.seed},
                   {"reference", livers[ref].name},
                   {"reference_mean_shape_distance_mm", meanShape[ref]}};

@@ -35,6 +35,7 @@ struct ProjectArgs {
   double segmentGrid = 2.0;
   std::vector<std::string> subsets; // each a comma list or "all"
   double gamma = 10.0;
+  bool refineShape = false;
   bool quiet = false;
 };
 
@@ -77,6 +78,7 @@ ProjectionStudyInput studyInput(const ProjectArgs& a) {
   for (const std::string& s : a.subsets.empty() ? std::vector<std::string>{"all"} : a.subsets)
     in.subsets.push_back(parseSubset(s));
   in.gamma = a.gamma;
+  in.refineByShape = a.refineShape;
   return in;
 }
 
@@ -190,6 +192,11 @@ int runProject(const ProjectArgs& a) {
   }
   if (!a.output.empty()) io::writeMarkups(first.projected, a.output, write);
   if (viaReference) report["reference"] = a.reference;
+  if (a.refineShape) {
+    double moved = 0; // mean over the legs of the sphere displacement, degrees
+    for (const LiverCorrespondence& leg : first.route.legs) moved += leg.refinementMeanDisplacement * 180.0 / M_PI;
+    report["shape_refinement"] = {{"mean_sphere_displacement_deg", moved / double(first.route.legs.size())}};
+  }
   if (!first.distances.empty()) report["average"] = toJson(first.average);
   if (study.subsets.size() > 1 && !in.sourceCurves.empty()) {
     nlohmann::json all = nlohmann::json::object();
@@ -236,6 +243,9 @@ void addProjectCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--reference-landmarks", a->referenceLandmarks,
                   "Reference landmarks, with every label the source and target share (needs --reference)");
   cmd->add_option("--gamma", a->gamma, "FLASH landmark weight")->capture_default_str();
+  cmd->add_flag("--refine-shape", a->refineShape,
+                "After the landmark alignment, warp the source's sphere so that the two livers' hull depth and "
+                "concavity match (coarse to fine, fold-free; docs/mapping.md)");
   cmd->add_option("--json", a->json, "Write a report as JSON ('-' = stdout)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &exitCode] { exitCode = runGuarded("project", [&] { return runProject(*a); }); });

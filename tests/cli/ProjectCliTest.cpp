@@ -323,3 +323,18 @@ TEST(ProjectCli, SegmentRefusals) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("nothing to project"), std::string::npos) << bad.err;
 }
+
+TEST(ProjectCli, ShapeRefinedProjectionOfARotatedCopyLandsOnTheOriginal) {
+  const fs::path dir = test::tempDir("cli-project-shape");
+  const auto [base, lhvPoints] = rotatedCopyCase(dir);
+  const auto r = cli(base + " --refine-shape --quiet --source-curves " + (dir / "sc.mrk.json").string() + " --json " +
+                     (dir / "r.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream in(dir / "r.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j.contains("shape_refinement")) << j.dump();
+  // A rigid copy has the same features where FLASH already put them: the refinement has nothing to move.
+  EXPECT_LT(j["shape_refinement"]["mean_sphere_displacement_deg"].get<double>(), 0.5);
+  for (const char* name : {"LHV", "RHV"}) EXPECT_LT(j["curves"][name]["mean"].get<double>(), 0.5) << name;
+  EXPECT_EQ(io::readMarkups((dir / "pc.mrk.json").string())[0]->pointCount(), int(lhvPoints));
+}

@@ -15,6 +15,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/MappingLandmarks.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MappingPipeline.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SphereLocator.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/SphericalRegistration.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/SphericalRegistration.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/FeatureSphericalRegistration.cpp)
 # Eigen is PUBLIC: the mapping headers expose Eigen matrices.
 target_link_libraries(hepatica_core PUBLIC Eigen3::Eigen PRIVATE Hepatica::CHOLMOD)

@@ -6,3 +6,7 @@ hepatica_add_gtest(test_mapping SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/FlashRegistrationTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SharedLiverMeshTest.cpp
   LIBS hepatica_core)
+# Shape-feature refinement of a spherical correspondence (tsmcn-validation engineer).
+hepatica_add_gtest(test_feature_spherical_registration SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/FeatureSphericalRegistrationTest.cpp
+  LIBS hepatica_core)

@@ -3,6 +3,7 @@
 // 3D-IRCADb livers of ../shared/data: labelled curves through repair and
 // remeshing, projection onto the same and onto another liver.
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 #include <vtkPolyData.h>
@@ -13,6 +14,7 @@
 #include "landmarks/SurfaceLocator.h"
 #include "resection/CurveSnapping.h"
 #include "resection/LabelledLiverPreparation.h"
+#include "mapping/MappingGeometry.h"
 #include "resection/projection/CurveProjection.h"
 
 using namespace hepatica;
@@ -105,6 +107,37 @@ TEST(TsmcnProjection, RealLiversKeepTheirCurvesAndProjectSanely) {
   EXPECT_TRUE(std::isfinite(d.mean));
   EXPECT_GT(d.mean, 0.1); // two patients: not the same curve
   EXPECT_LT(d.mean, 60.0); // generous: the livers are ~200 mm wide
+}
+
+TEST(TsmcnProjection, ShapeRefinementKeepsTheSelfMapAndStaysFoldFreeBetweenPatients) {
+  HEPATICA_REQUIRE_SHARED(dir, "tsmcn-liver-meshes/3dircadb_obj/3Dircadb-18.obj");
+  const std::filesystem::path data = dir.parent_path().parent_path();
+  const LabelledLiver a = prepare(files(data, "3Dircadb-18")), b = prepare(files(data, "3Dircadb-20"));
+  const std::vector<int> la = proposedLandmarks(a), lb = proposedLandmarks(b);
+  AlignmentOptions refined;
+  refined.gamma = 1.0;
+  refined.refineByShape = true;
+
+  // The same liver: equal features everywhere, nothing to move.
+  const ProjectionRoute self = directRoute(a.mapped, la, a.mapped, la, refined);
+  EXPECT_LT(self.legs.front().refinementMeanDisplacement, 1e-3);
+  const std::vector<Vec3> same = projectTargetCurves(self, {a.curves[0].curve.points}).front();
+  EXPECT_LT(curveDistance(same, a.curves[0].curve.points).max, 0.5);
+
+  // Two patients: the sphere moves, stays fold-free, the curve stays on B's surface.
+  const ProjectionRoute other = directRoute(b.mapped, lb, a.mapped, la, refined);
+  const LiverCorrespondence& leg = other.legs.front();
+  ASSERT_FALSE(leg.refinementStages.empty());
+  EXPECT_GT(leg.refinementMeanDisplacement, 1e-3);
+  EXPECT_EQ(countFlipped(leg.sourceSphere, leg.source.F, surfaceOrientationSign(leg.source.V, leg.source.F)), 0);
+  for (const FeatureStage& st : leg.refinementStages) EXPECT_LE(st.residualAfter, st.residualBefore) << st.channel;
+  const std::vector<Vec3> moved = projectTargetCurves(other, {a.curves[0].curve.points}).front();
+  EXPECT_LT(farthestFromSurface(moved, b.surface), 1e-6);
+  const CurveDistance d = curveDistance(moved, b.curves[0].curve.points);
+  EXPECT_GT(d.mean, 0.1);
+  EXPECT_LT(d.mean, 60.0);
+  std::printf("3Dircadb-18 ligament onto 3Dircadb-20, refined: mean %.2f mm (sphere moved %.2f deg on average)\n", d.mean,
+              leg.refinementMeanDisplacement * 180 / M_PI);
 }
 
 TEST(TsmcnProjection, ALiverWithAHandleIsRefusedWithTheReason) {

@@ -77,6 +77,14 @@ MappedLiver mapLiver(const TriMesh& mesh, Progress& progress, const std::string&
 LiverCorrespondence alignLivers(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
                                 const MappedLiver& target, const std::vector<int>& targetLandmarks, double gamma,
                                 Progress& progress) {
+  AlignmentOptions o;
+  o.gamma = gamma;
+  return alignLivers(source, sourceLandmarks, target, targetLandmarks, o, progress);
+}
+
+LiverCorrespondence alignLivers(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                                const MappedLiver& target, const std::vector<int>& targetLandmarks,
+                                const AlignmentOptions& options, Progress& progress) {
   if (sourceLandmarks.size() != targetLandmarks.size() || sourceLandmarks.empty())
     throw std::invalid_argument("projection: the two livers need the same number of landmarks (at least one), got " +
                                 std::to_string(sourceLandmarks.size()) + " and " + std::to_string(targetLandmarks.size()));
@@ -86,11 +94,24 @@ LiverCorrespondence alignLivers(const MappedLiver& source, const std::vector<int
   Matrix3Xr anchors(Eigen::Index(targetLandmarks.size()), 3);
   for (size_t i = 0; i < targetLandmarks.size(); ++i) anchors.row(Eigen::Index(i)) = target.sphere.row(targetLandmarks[i]);
   FlashOptions fo;
-  fo.gamma = gamma;
-  const FlashResult f = flashMap(source.mesh, source.sphere, sourceLandmarks, anchors, fo, progress);
+  fo.gamma = options.gamma;
+  Progress flash = progress.sub(0.0, options.refineByShape ? 0.5 : 1.0);
+  const FlashResult f = flashMap(source.mesh, source.sphere, sourceLandmarks, anchors, fo, flash);
   c.sourceSphere = f.sphere;
   c.targetSphere = target.sphere;
   c.landmarkMismatchAfter = f.after.mean;
+  if (options.refineByShape) {
+    progress.report(0.5, "shape features");
+    const ShapeFeatures fs = shapeFeatures(source.mesh, options.refinement.features);
+    const ShapeFeatures ft = shapeFeatures(target.mesh, options.refinement.features);
+    Progress refine = progress.sub(0.6, 1.0);
+    const FeatureRegistrationResult r = refineByFeatures(source.mesh, f.sphere, fs, target.mesh, target.sphere, ft,
+                                                         sourceLandmarks, anchors, options.refinement, refine);
+    c.sourceSphere = r.sphere;
+    c.landmarkMismatchAfter = r.landmarkMismatchAfter;
+    c.refinementStages = r.stages;
+    c.refinementMeanDisplacement = r.meanDisplacement;
+  }
   return c;
 }
 
@@ -121,8 +142,16 @@ double ProjectionRoute::landmarkMismatchAfter() const {
 
 ProjectionRoute directRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks, const MappedLiver& target,
                             const std::vector<int>& targetLandmarks, double gamma, Progress& progress) {
+  AlignmentOptions o;
+  o.gamma = gamma;
+  return directRoute(source, sourceLandmarks, target, targetLandmarks, o, progress);
+}
+
+ProjectionRoute directRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks, const MappedLiver& target,
+                            const std::vector<int>& targetLandmarks, const AlignmentOptions& options,
+                            Progress& progress) {
   ProjectionRoute r;
-  r.legs.push_back(alignLivers(source, sourceLandmarks, target, targetLandmarks, gamma, progress));
+  r.legs.push_back(alignLivers(source, sourceLandmarks, target, targetLandmarks, options, progress));
   return r;
 }
 
@@ -130,6 +159,15 @@ ProjectionRoute referenceRoute(const MappedLiver& source, const std::vector<int>
                                const MappedLiver& reference, const std::vector<int>& referenceLandmarks,
                                const MappedLiver& target, const std::vector<int>& targetLandmarks, double gamma,
                                Progress& progress) {
+  AlignmentOptions o;
+  o.gamma = gamma;
+  return referenceRoute(source, sourceLandmarks, reference, referenceLandmarks, target, targetLandmarks, o, progress);
+}
+
+ProjectionRoute referenceRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                               const MappedLiver& reference, const std::vector<int>& referenceLandmarks,
+                               const MappedLiver& target, const std::vector<int>& targetLandmarks,
+                               const AlignmentOptions& options, Progress& progress) {
   if (referenceLandmarks.size() != targetLandmarks.size() || sourceLandmarks.size() != targetLandmarks.size())
     throw std::invalid_argument("projection through a reference: the three livers need the same number of landmarks, got " +
                                 std::to_string(sourceLandmarks.size()) + " (source), " +
@@ -137,8 +175,8 @@ ProjectionRoute referenceRoute(const MappedLiver& source, const std::vector<int>
                                 std::to_string(targetLandmarks.size()) + " (target)");
   Progress first = progress.sub(0.0, 0.5), second = progress.sub(0.5, 1.0);
   ProjectionRoute r;
-  r.legs.push_back(alignLivers(reference, referenceLandmarks, target, targetLandmarks, gamma, first));
-  r.legs.push_back(alignLivers(source, sourceLandmarks, reference, referenceLandmarks, gamma, second));
+  r.legs.push_back(alignLivers(reference, referenceLandmarks, target, targetLandmarks, options, first));
+  r.legs.push_back(alignLivers(source, sourceLandmarks, reference, referenceLandmarks, options, second));
   return r;
 }
 

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "mapping/FeatureSphericalRegistration.h"
 #include "mapping/TriMesh.h"
 #include "scene/ImageGeometry.h"
 #include "util/Progress.h"
@@ -55,6 +56,18 @@ struct LiverCorrespondence {
   Matrix3Xr sourceSphere; ///< FLASH map of the source, aligned to the target's landmarks
   Matrix3Xr targetSphere; ///< conformal map of the target
   double landmarkMismatchAfter = 0; ///< mean landmark distance on the sphere after alignment
+  /// Filled when the alignment was refined by shape features (AlignmentOptions::refineByShape).
+  std::vector<FeatureStage> refinementStages;
+  double refinementMeanDisplacement = 0; ///< radians on the sphere, from the FLASH map
+};
+
+/// How a leg is aligned: FLASH at the landmarks, then optionally the
+/// shape-feature refinement of the sphere (mapping/FeatureSphericalRegistration.h:
+/// hull depth and concavity matched coarse to fine, landmarks soft, fold-free).
+struct AlignmentOptions {
+  double gamma = 10.0;
+  bool refineByShape = false;
+  FeatureRegistrationOptions refinement;
 };
 
 /// Aligns the source's sphere to the target's at the landmark vertices
@@ -62,6 +75,9 @@ struct LiverCorrespondence {
 LiverCorrespondence alignLivers(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
                                 const MappedLiver& target, const std::vector<int>& targetLandmarks,
                                 double gamma = 10.0, Progress& progress = noProgress());
+LiverCorrespondence alignLivers(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                                const MappedLiver& target, const std::vector<int>& targetLandmarks,
+                                const AlignmentOptions& options, Progress& progress = noProgress());
 
 /// mapLiver on both, then alignLivers.
 LiverCorrespondence correspondLivers(const TriMesh& source, const std::vector<int>& sourceLandmarks,
@@ -86,6 +102,9 @@ struct ProjectionRoute {
 ProjectionRoute directRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
                             const MappedLiver& target, const std::vector<int>& targetLandmarks,
                             double gamma = 10.0, Progress& progress = noProgress());
+ProjectionRoute directRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                            const MappedLiver& target, const std::vector<int>& targetLandmarks,
+                            const AlignmentOptions& options, Progress& progress = noProgress());
 
 /// Target -> reference -> source. The three landmark lists name the same
 /// anatomical points in the same order (same count, at least one).
@@ -93,6 +112,10 @@ ProjectionRoute referenceRoute(const MappedLiver& source, const std::vector<int>
                                const MappedLiver& reference, const std::vector<int>& referenceLandmarks,
                                const MappedLiver& target, const std::vector<int>& targetLandmarks,
                                double gamma = 10.0, Progress& progress = noProgress());
+ProjectionRoute referenceRoute(const MappedLiver& source, const std::vector<int>& sourceLandmarks,
+                               const MappedLiver& reference, const std::vector<int>& referenceLandmarks,
+                               const MappedLiver& target, const std::vector<int>& targetLandmarks,
+                               const AlignmentOptions& options, Progress& progress = noProgress());
 
 /// Every curve along the route, in one batch (each leg's locators are built
 /// once for all curves). Empty curves stay empty.

@@ -38,6 +38,9 @@ struct ProjectionStudyInput {
   std::vector<vtkSmartPointer<MarkupsNode>> sourceCurves; ///< optional, matched to the target's by name
   std::vector<LandmarkSubset> subsets; ///< empty: one subset, "all"
   double gamma = 10.0;
+  /// After FLASH, warp the source sphere so the livers' shape features match
+  /// (AlignmentOptions::refineByShape; docs/mapping.md "Shape-feature refinement").
+  bool refineByShape = false;
 };
 
 struct NamedDistance {
