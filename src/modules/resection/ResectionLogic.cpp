@@ -241,7 +241,7 @@ Plane planeOf(const MarkupsNode& m) {
 // --- drawn curves and planes --------------------------------------------------
 
 const ResectionLogic::Surface& ResectionLogic::surfaceOf(Node* liver) const {
-  if (!liver) throw std::invalid_argument("the curve's liver is no longer in the scene");
+  if (!liver) throw std::invalid_argument("choose the liver (none is chosen, or it is no longer in the scene)");
   vtkMTimeType mtime = liver->GetMTime();
   if (auto* m = ModelNode::SafeDownCast(liver); m && m->polyData()) mtime = std::max(mtime, m->polyData()->GetMTime());
   auto& cached = surfaces_[liver->id()];

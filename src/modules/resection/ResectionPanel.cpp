@@ -417,7 +417,10 @@ void ResectionPanel::showPlan(const PlanResult& r) {
 }
 
 bool ResectionPanel::drawing() const { return draw_->isChecked(); }
-void ResectionPanel::setDrawing(bool on) { draw_->setChecked(on); }
+void ResectionPanel::setDrawing(bool on) {
+  draw_->setChecked(on);
+  if (!on) placePlane_->setChecked(false); // leaving the module ends either use of the views' clicks
+}
 
 MarkupsNode* ResectionPanel::currentDrawnPoints() const { return drawn_->currentNode(); }
 
