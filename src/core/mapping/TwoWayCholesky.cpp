@@ -233,6 +233,8 @@ struct TwoWayCholesky::Impl {
   bool analyzeHalf(const SpMat& lower, int h) {
     const SerialOpenMP serial;
     Half& H = half[h];
+    if (H.L) cholmod_free_factor(&H.L, &H.c); // analysed before
+    if (H.K) cholmod_free_sparse(&H.K, &H.c);
     H.own = ownOrder(lower, h);
     const int m = H.ownCount(), size = m + separatorCount();
     std::vector<int> local(size_t(n), -1);

@@ -71,10 +71,30 @@ TEST(TwoWayCholeskyTest, SolvesLikeOneFactorisation) {
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> direct(a);
   const Eigen::MatrixXd expected = direct.solve(b);
   EXPECT_LT((x - expected).norm() / expected.norm(), 1e-9);
+  // Analysing again (same pattern) starts over cleanly.
+  ASSERT_TRUE(split.analyze(a));
+  ASSERT_TRUE(split.factorize(a));
+  EXPECT_LT((split.solve(b) - expected).norm() / expected.norm(), 1e-9);
   // New values on the same pattern: refactorise and solve again.
   SpMat scaled = 2.5 * a;
   ASSERT_TRUE(split.factorize(scaled));
   EXPECT_LT((split.solve(b) - expected / 2.5).norm() / expected.norm(), 1e-9);
+}
+
+// Halves above 15k unknowns are factorised supernodal (LL^T): the other
+// way of reading the separator's block out of the factor.
+TEST(TwoWayCholeskyTest, SupernodalHalvesSolveLikeOneFactorisation) {
+  const SpMat a = laplacian({test::liverLike(56)}); // 31,362 vertices
+  TwoWayCholesky split;
+  ASSERT_TRUE(split.analyze(a));
+  ASSERT_GT(std::min(split.halfSize(0), split.halfSize(1)), 15000);
+  ASSERT_TRUE(split.factorize(a));
+  const Eigen::MatrixXd b = rightHandSide(a.rows());
+  const Eigen::MatrixXd x = split.solve(b);
+  EXPECT_LT((a.selfadjointView<Eigen::Lower>() * x - b).norm() / b.norm(), 1e-10);
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> direct(a);
+  const Eigen::MatrixXd expected = direct.solve(b);
+  EXPECT_LT((x - expected).norm() / expected.norm(), 1e-9);
 }
 
 TEST(TwoWayCholeskyTest, IsDeterministic) {
