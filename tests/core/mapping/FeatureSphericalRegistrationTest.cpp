@@ -2,6 +2,8 @@
 // with known answers: hull depth of convex and dented shapes, a deliberately
 // rotated map of a liver-like blob onto itself pulled back towards the
 // identity, landmarks held, fold-free results, and bad input refused.
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "MappingTestMeshes.h"
@@ -94,7 +96,8 @@ TEST(FeatureSphericalRegistration, PullsARotatedSelfMapBackTowardsTheIdentityWit
   o.landmarkWeight = 0; // no landmarks here
   const FeatureRegistrationResult r = refineByFeatures(b.mesh, off, b.features, b.mesh, b.sphere, b.features, {}, Matrix3Xr(0, 3), o);
   const double after = selfMapError(b.mesh, r.sphere, b.sphere);
-  EXPECT_LT(after, 0.6 * before) << "before " << before << " mm, after " << after << " mm";
+  EXPECT_LT(after, 0.1 * before) << "before " << before << " mm, after " << after << " mm";
+  std::printf("rotated self-map: %.2f mm before, %.2f mm after (%.1f s)\n", before, after, r.seconds);
   EXPECT_EQ(countFlipped(r.sphere, b.mesh.F, surfaceOrientationSign(b.mesh.V, b.mesh.F)), 0);
   ASSERT_EQ(r.stages.size(), 12u);
   for (const FeatureStage& s : r.stages) EXPECT_LE(s.residualAfter, s.residualBefore) << s.channel;
