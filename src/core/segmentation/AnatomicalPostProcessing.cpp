@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <opencv2/imgproc.hpp>
@@ -553,6 +554,185 @@ void restoreConsistentPieces(Mask& mask, const Mask& before, double t) {
   }
 }
 
+namespace {
+// CT smoothed within the mask (normalised convolution: a Gaussian of sigmaMM
+// in-plane over the mask eroded by one pixel, then over three slices), so
+// the partial-volume border and the tissue outside do not pull the level.
+// Voxels with too little mask weight around them get NaN.
+Volume<float> smoothedInMask(const Volume<float>& ct, const Mask& mask, double sigmaMM) {
+  Volume<float> num(ct.nx, ct.ny, ct.nz, ct.spacing, 0.f), den = num;
+  const double sigmaPx = std::max(0.5, sigmaMM / ct.spacing[0]);
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
+  for (int z = 0; z < ct.nz; ++z) {
+    cv::Mat m(ct.ny, ct.nx, CV_8U, const_cast<uint8_t*>(mask.slice(z))), w;
+    cv::erode(m, w, disc);
+    w.convertTo(w, CV_32F);
+    const cv::Mat c(ct.ny, ct.nx, CV_32F, const_cast<float*>(ct.slice(z)));
+    cv::Mat n(ct.ny, ct.nx, CV_32F, num.slice(z)), d(ct.ny, ct.nx, CV_32F, den.slice(z));
+    cv::GaussianBlur(c.mul(w), n, {0, 0}, sigmaPx);
+    cv::GaussianBlur(w, d, {0, 0}, sigmaPx);
+  }
+  Volume<float> out(ct.nx, ct.ny, ct.nz, ct.spacing, std::nanf(""));
+  for (int z = 0; z < ct.nz; ++z)
+    for (size_t i = 0; i < ct.sliceSize(); ++i) {
+      double n = 0, d = 0;
+      for (int k = std::max(0, z - 1); k <= std::min(ct.nz - 1, z + 1); ++k) n += num.slice(k)[i], d += den.slice(k)[i];
+      if (d > 0.1) out.slice(z)[i] = float(n / d);
+    }
+  return out;
+}
+
+constexpr int kStep[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+
+// 6-connected flood over the voxels `allowed` accepts, from `start`; marks them in `reached`.
+template <class Allowed>
+void flood(const Mask& grid, std::vector<size_t> start, Mask& reached, Allowed&& allowed) {
+  for (size_t i : start) reached.data[i] = 1;
+  while (!start.empty()) {
+    const size_t i = start.back();
+    start.pop_back();
+    const int x = int(i % grid.nx), y = int((i / grid.nx) % grid.ny), z = int(i / grid.sliceSize());
+    for (const auto& d : kStep) {
+      const int qx = x + d[0], qy = y + d[1], qz = z + d[2];
+      if (!grid.contains(qx, qy, qz)) continue;
+      const size_t j = grid.index(qx, qy, qz);
+      if (!reached.data[j] && allowed(j)) reached.data[j] = 1, start.push_back(j);
+    }
+  }
+}
+
+// Voxels of `within` no farther than reachMM (6-connected paths inside `within`) from `from`.
+std::vector<size_t> voxelsWithin(const Mask& from, const Mask& within, double reachMM) {
+  std::vector<float> dist(from.size(), std::numeric_limits<float>::infinity());
+  std::vector<size_t> queue;
+  for (size_t i = 0; i < from.size(); ++i)
+    if (from.data[i]) dist[i] = 0, queue.push_back(i);
+  const float step[3] = {float(from.spacing[0]), float(from.spacing[1]), float(from.spacing[2])};
+  std::vector<size_t> out;
+  for (size_t h = 0; h < queue.size(); ++h) {
+    const size_t i = queue[h];
+    const int x = int(i % from.nx), y = int((i / from.nx) % from.ny), z = int(i / from.sliceSize());
+    for (int k = 0; k < 6; ++k) {
+      const int qx = x + kStep[k][0], qy = y + kStep[k][1], qz = z + kStep[k][2];
+      if (!from.contains(qx, qy, qz)) continue;
+      const size_t j = from.index(qx, qy, qz);
+      const float nd = dist[i] + step[k / 2];
+      if (!within.data[j] || nd >= dist[j] || nd > reachMM) continue;
+      if (std::isinf(dist[j])) out.push_back(j);
+      dist[j] = nd;
+      queue.push_back(j);
+    }
+  }
+  return out;
+}
+
+float medianOf(std::vector<float> v) {
+  if (v.empty()) return std::nanf("");
+  auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// The 3D 6-connected components of `m` with at least minVoxels voxels.
+std::vector<std::vector<size_t>> components3D(const Mask& m, size_t minVoxels) {
+  Mask seen(m.nx, m.ny, m.nz, m.spacing, 0);
+  std::vector<std::vector<size_t>> out;
+  for (size_t s = 0; s < m.size(); ++s) {
+    if (!m.data[s] || seen.data[s]) continue;
+    std::vector<size_t> piece{s}, stack{s};
+    seen.data[s] = 1;
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      const int x = int(i % m.nx), y = int((i / m.nx) % m.ny), z = int(i / m.sliceSize());
+      for (const auto& d : kStep) {
+        const int qx = x + d[0], qy = y + d[1], qz = z + d[2];
+        if (!m.contains(qx, qy, qz)) continue;
+        const size_t j = m.index(qx, qy, qz);
+        if (m.data[j] && !seen.data[j]) seen.data[j] = 1, stack.push_back(j), piece.push_back(j);
+      }
+    }
+    if (piece.size() >= minVoxels) out.push_back(std::move(piece));
+  }
+  return out;
+}
+} // namespace
+
+namespace {
+// Otsu's threshold of the values (0.25 HU bins); the class means in lo / hi.
+float otsu(const std::vector<float>& v, double& lo, double& hi) {
+  const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
+  const int bins = std::max(2, int((*mx - *mn) / 0.25f) + 1);
+  std::vector<double> h(size_t(bins), 0);
+  for (float x : v) h[size_t(std::min(bins - 1, int((x - *mn) / 0.25f)))] += 1;
+  double total = 0, sum = 0;
+  for (int b = 0; b < bins; ++b) total += h[size_t(b)], sum += b * h[size_t(b)];
+  double w0 = 0, s0 = 0, best = -1;
+  int cut = 0;
+  for (int b = 0; b + 1 < bins; ++b) {
+    w0 += h[size_t(b)], s0 += b * h[size_t(b)];
+    if (w0 == 0 || w0 == total) continue;
+    const double m0 = s0 / w0, m1 = (sum - s0) / (total - w0);
+    const double between = w0 * (total - w0) * (m0 - m1) * (m0 - m1);
+    if (between > best) best = between, cut = b, lo = m0, hi = m1;
+  }
+  lo = *mn + 0.25 * (lo + 0.5), hi = *mn + 0.25 * (hi + 0.5);
+  return *mn + 0.25f * float(cut + 1);
+}
+} // namespace
+
+void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p) {
+  if (p.pieceContrastHU <= 0 || p.pieceReachMM <= 0 || !ct.sameGrid(mask) || !before.sameGrid(mask)) return;
+  Mask erased = before;
+  for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = before.data[i] && !mask.data[i];
+  const double voxelMM3 = mask.spacing[0] * mask.spacing[1] * mask.spacing[2];
+  const auto pieces = components3D(erased, size_t(std::ceil(p.pieceMinVolumeMM3 / voxelMM3)));
+  if (pieces.empty()) return;
+  // Each side smoothed on its own: the level of a kept voxel does not see the
+  // cut-off organ next to it, nor the reverse.
+  Volume<float> level = smoothedInMask(ct, mask, p.pieceSmoothingMM);
+  std::vector<float> keptLevels;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (mask.data[i] && !std::isnan(level.data[i])) keptLevels.push_back(level.data[i]);
+  const float liver = medianOf(std::move(keptLevels));
+  if (std::isnan(liver)) return;
+  {
+    const Volume<float> cut = smoothedInMask(ct, erased, p.pieceSmoothingMM);
+    for (size_t i = 0; i < level.size(); ++i)
+      if (erased.data[i]) level.data[i] = cut.data[i];
+  }
+  Mask drop(mask.nx, mask.ny, mask.nz, mask.spacing, 0), zone = drop, reached = drop;
+  for (const auto& piece : pieces) {
+    std::vector<float> v;
+    for (size_t i : piece)
+      if (!std::isnan(level.data[i])) v.push_back(level.data[i]);
+    if (v.size() < 2) continue;
+    // Both Otsu classes of the piece brighter than the liver by more than t:
+    // an organ through and through. A lobe pressed onto an organ gives a class
+    // near (or, with its partial-volume border, below) the liver's level;
+    // darker organs are left alone, as the liver holds darker parts of its own
+    // (tumours, its border) that a darker level would take with it.
+    double lo = 0, hi = 0;
+    otsu(v, lo, hi);
+    if (lo - liver <= p.pieceContrastHU) continue;
+    // The kept voxels within reach that continue it nearer its level than the liver's.
+    const float mid = float(0.5 * (hi + liver));
+    for (size_t i : piece) zone.data[i] = 1;
+    const std::vector<size_t> near = voxelsWithin(zone, mask, p.pieceReachMM);
+    for (size_t i : near) zone.data[i] = 1;
+    std::vector<size_t> start;
+    for (size_t i : piece)
+      if (level.data[i] > mid) start.push_back(i);
+    flood(mask, start, reached, [&](size_t j) { return zone.data[j] && level.data[j] > mid; });
+    for (size_t i : near)
+      if (reached.data[i]) drop.data[i] = 1;
+    for (size_t i : piece) zone.data[i] = 0, reached.data[i] = 0;
+    for (size_t i : near) zone.data[i] = 0, reached.data[i] = 0;
+  }
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (drop.data[i]) mask.data[i] = 0;
+}
+
 void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
                      Progress& progress) {
   const double px = mask.spacing[0] * mask.spacing[1];
@@ -570,10 +750,12 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
                               const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion,
                               Progress& progress) {
   if (p.bottleneck) {
-    const Mask before = p.restoreOverlap > 0 ? mask : Mask();
+    const bool pieces = p.pieceContrastHU > 0 && ct && ct->sameGrid(mask);
+    const Mask before = p.restoreOverlap > 0 || pieces ? mask : Mask();
     Progress sub = progress.sub(0.0, 0.6);
     removeBottlenecksVolume(mask, p, threads, seeds, liverRegion, ct, sub);
     if (p.restoreOverlap > 0) restoreConsistentPieces(mask, before, p.restoreOverlap);
+    if (pieces) reassessCutPieces(mask, before, *ct, p);
   }
   if (p.fillHoles) {
     Progress sub = progress.sub(0.6, 0.8);

@@ -73,6 +73,18 @@ struct PostProcessingParameters {
   /// Our addition: the inter-slice walk also starts at every seed's slice
   /// (from the component holding the seed), not only at the largest slice.
   bool interSliceFromSeeds = false;
+  /// Our addition (docs: fifth round A): after the per-slice cuts, each 3D
+  /// piece they erased is compared by CT number (smoothed within the mask,
+  /// pieceSmoothingMM) with the kept liver within pieceReachMM of it. Its
+  /// voxels within pieceContrastHU of that level that touch the kept liver
+  /// come back (a lobe cut slice by slice); the rest stays cut, and kept
+  /// voxels within pieceReachMM that continue it at its CT number go too (a
+  /// neighbouring organ on the slices where no neck was found).
+  /// 0 = off (the paper). Needs the CT.
+  double pieceContrastHU = 0;
+  double pieceSmoothingMM = 3;
+  double pieceReachMM = 40;
+  double pieceMinVolumeMM3 = 2000;
 };
 
 /// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
@@ -135,6 +147,10 @@ void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int 
 
 /// The restoration of restoreOverlap: `before` is the mask before the cuts.
 void restoreConsistentPieces(Mask& mask, const Mask& before, double overlap);
+
+/// The pieceContrastHU rule: `mask` is the result of the per-slice cuts,
+/// `before` the mask they started from, `ct` on the same grid.
+void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p);
 
 /// Median CT number over the mask (the liver level the hole rule compares with).
 double medianInMask(const Volume<float>& ct, const Mask& mask);

@@ -114,7 +114,9 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"consistencyOverlap", q.consistencyOverlap}, {"restoreOverlap", q.restoreOverlap},
         {"seedProtectionMM", q.seedProtectionMM}, {"regionProtectFraction", q.regionProtectFraction},
         {"sameTissueHU", q.sameTissueHU}, {"sameTissueRadiusMM", q.sameTissueRadiusMM},
-        {"interSliceFromSeeds", q.interSliceFromSeeds}}},
+        {"interSliceFromSeeds", q.interSliceFromSeeds}, {"pieceContrastHU", q.pieceContrastHU},
+        {"pieceSmoothingMM", q.pieceSmoothingMM}, {"pieceReachMM", q.pieceReachMM},
+        {"pieceMinVolumeMM3", q.pieceMinVolumeMM3}}},
       {"separation",
        {{"enabled", p.separation.enabled}, {"coreRadiusMM", p.separation.coreRadiusMM},
         {"mergeRatio", p.separation.mergeRatio}, {"removeRegions", p.separation.removeRegions}}},
@@ -207,6 +209,10 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("sameTissueHU", q.sameTissueHU);
     r("sameTissueRadiusMM", q.sameTissueRadiusMM);
     r("interSliceFromSeeds", q.interSliceFromSeeds);
+    r("pieceContrastHU", q.pieceContrastHU);
+    r("pieceSmoothingMM", q.pieceSmoothingMM);
+    r("pieceReachMM", q.pieceReachMM);
+    r("pieceMinVolumeMM3", q.pieceMinVolumeMM3);
   });
   readSection(j, "separation", [&](Reader& r) {
     r("enabled", p.separation.enabled);

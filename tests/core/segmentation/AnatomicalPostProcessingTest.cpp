@@ -121,3 +121,52 @@ TEST(PostProcessing, SeedWalkAddsToThePiecesEarlierWalksKeptOnItsSlice) {
   for (int z = 0; z < 9; ++z) EXPECT_EQ(m.at(22, 30, z), 1) << "first walk's piece, slice " << z;
   for (int z = 6; z < 9; ++z) EXPECT_EQ(m.at(52, 30, z), 1) << "seed's piece, slice " << z;
 }
+
+namespace {
+// A liver block (x < 30, 100 HU) and an organ beside it (30 <= x < 50, organHU)
+// that the graph cut took on all 12 slices; the per-slice cuts removed the
+// organ on slices 4-11 only (no neck found on 0-3).
+struct CutOrgan {
+  Volume<float> ct;
+  Mask before, after;
+  explicit CutOrgan(float organHU)
+      : ct(twoRegion(60, 60, 12, 100.f, organHU, [](int x, int, int) { return x < 30; })),
+        before(maskOf(60, 60, 12, [](int x, int y, int) { return x >= 4 && x < 50 && y >= 5 && y < 55; })),
+        after(maskOf(60, 60, 12, [](int x, int y, int z) { return x >= 4 && x < (z < 4 ? 50 : 30) && y >= 5 && y < 55; })) {
+    addNoise(ct, 5.0);
+  }
+};
+} // namespace
+
+TEST(PostProcessing, CutOffBrighterOrganIsAlsoRemovedWhereNoNeckWasFound) {
+  PostProcessingParameters p;
+  p.pieceContrastHU = 3;
+  p.pieceReachMM = 30;
+  CutOrgan c(110.f);
+  Mask m = c.after;
+  reassessCutPieces(m, c.before, c.ct, p);
+  for (int z = 0; z < 4; ++z)
+    for (int x = 34; x < 50; ++x) EXPECT_EQ(m.at(x, 30, z), 0) << "organ kept at x " << x << ", slice " << z;
+  for (int z = 0; z < 12; ++z)
+    for (int x = 4; x < 24; ++x) EXPECT_EQ(m.at(x, 30, z), 1) << "liver lost at x " << x << ", slice " << z;
+  // Off (the paper) and a reach of 0 leave the cuts as they are.
+  Mask off = c.after;
+  reassessCutPieces(off, c.before, c.ct, PostProcessingParameters{});
+  EXPECT_EQ(off.data, c.after.data);
+  p.pieceReachMM = 0;
+  Mask noReach = c.after;
+  reassessCutPieces(noReach, c.before, c.ct, p);
+  EXPECT_EQ(noReach.data, c.after.data);
+}
+
+TEST(PostProcessing, CutOffPieceAtTheLiversLevelOrDarkerTakesNothingWithIt) {
+  PostProcessingParameters p;
+  p.pieceContrastHU = 3;
+  p.pieceReachMM = 30;
+  for (float hu : {101.f, 80.f}) {  // within t of the liver; a darker organ
+    CutOrgan c(hu);
+    Mask m = c.after;
+    reassessCutPieces(m, c.before, c.ct, p);
+    EXPECT_EQ(m.data, c.after.data) << hu << " HU";
+  }
+}
