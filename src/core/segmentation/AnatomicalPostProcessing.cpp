@@ -659,8 +659,8 @@ std::vector<std::vector<size_t>> components3D(const Mask& m, size_t minVoxels) {
 } // namespace
 
 namespace {
-// Otsu's threshold of the values (0.25 HU bins); the class means in lo / hi.
-float otsu(const std::vector<float>& v, double& lo, double& hi) {
+// The class means of Otsu's two-class split of the values (0.25 HU bins).
+void otsu(const std::vector<float>& v, double& lo, double& hi) {
   const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
   const int bins = std::max(2, int((*mx - *mn) / 0.25f) + 1);
   std::vector<double> h(size_t(bins), 0);
@@ -668,16 +668,14 @@ float otsu(const std::vector<float>& v, double& lo, double& hi) {
   double total = 0, sum = 0;
   for (int b = 0; b < bins; ++b) total += h[size_t(b)], sum += b * h[size_t(b)];
   double w0 = 0, s0 = 0, best = -1;
-  int cut = 0;
   for (int b = 0; b + 1 < bins; ++b) {
     w0 += h[size_t(b)], s0 += b * h[size_t(b)];
     if (w0 == 0 || w0 == total) continue;
     const double m0 = s0 / w0, m1 = (sum - s0) / (total - w0);
     const double between = w0 * (total - w0) * (m0 - m1) * (m0 - m1);
-    if (between > best) best = between, cut = b, lo = m0, hi = m1;
+    if (between > best) best = between, lo = m0, hi = m1;
   }
   lo = *mn + 0.25 * (lo + 0.5), hi = *mn + 0.25 * (hi + 0.5);
-  return *mn + 0.25f * float(cut + 1);
 }
 } // namespace
 
@@ -755,7 +753,10 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
     Progress sub = progress.sub(0.0, 0.6);
     removeBottlenecksVolume(mask, p, threads, seeds, liverRegion, ct, sub);
     if (p.restoreOverlap > 0) restoreConsistentPieces(mask, before, p.restoreOverlap);
-    if (pieces) reassessCutPieces(mask, before, *ct, p);
+    if (pieces) {
+      progress.report(0.6, "cut-off pieces");
+      reassessCutPieces(mask, before, *ct, p);
+    }
   }
   if (p.fillHoles) {
     Progress sub = progress.sub(0.6, 0.8);

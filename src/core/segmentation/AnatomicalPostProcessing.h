@@ -73,14 +73,13 @@ struct PostProcessingParameters {
   /// Our addition: the inter-slice walk also starts at every seed's slice
   /// (from the component holding the seed), not only at the largest slice.
   bool interSliceFromSeeds = false;
-  /// Our addition (docs: fifth round A): after the per-slice cuts, each 3D
-  /// piece they erased is compared by CT number (smoothed within the mask,
-  /// pieceSmoothingMM) with the kept liver within pieceReachMM of it. Its
-  /// voxels within pieceContrastHU of that level that touch the kept liver
-  /// come back (a lobe cut slice by slice); the rest stays cut, and kept
-  /// voxels within pieceReachMM that continue it at its CT number go too (a
-  /// neighbouring organ on the slices where no neck was found).
-  /// 0 = off (the paper). Needs the CT.
+  /// Our addition (docs: fifth round A): after the per-slice cuts, a 3D piece
+  /// they erased whose two Otsu classes of CT number (smoothed within the
+  /// mask, pieceSmoothingMM) are both brighter than the kept liver's median
+  /// level by more than pieceContrastHU is a neighbouring organ (the spleen);
+  /// the kept voxels within pieceReachMM that continue it nearer its level
+  /// than the liver's go too (that organ on the slices where no neck was
+  /// found). Darker pieces are left alone. 0 = off (the paper). Needs the CT.
   double pieceContrastHU = 0;
   double pieceSmoothingMM = 3;
   double pieceReachMM = 40;
