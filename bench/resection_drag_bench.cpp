@@ -10,9 +10,9 @@
 #include <vector>
 
 #include <QApplication>
-#include <QMouseEvent>
 
 #include "ResectionLogic.h"
+#include "app/ViewTestUtils.h"
 #include "core/mapping/MappingTestMeshes.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
@@ -25,11 +25,6 @@ using namespace hepatica;
 
 namespace {
 
-void send(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton b, Qt::MouseButtons bs) {
-  QMouseEvent ev(type, pos, w->mapToGlobal(pos), b, bs, Qt::NoModifier);
-  QApplication::sendEvent(w, &ev);
-}
-
 /// Ms per move of one drag of `moves` moves (up 30 px and back), rendering
 /// the coronal and 3D views after each move; `lifted`: the largest move of the point (mm).
 double dragOnce(ViewLayout& layout, MarkupsNode* node, int index, double* lifted) {
@@ -41,17 +36,17 @@ double dragOnce(ViewLayout& layout, MarkupsNode* node, int index, double* lifted
     coronal->jumpTo(start);
     coronal->renderNow();
     const QPointF from = coronal->lpsToWidget(start);
-    send(coronal, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+    test::sendMouse(coronal, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 1; i <= moves; ++i) {
       const double up = 30.0 * (i <= moves / 2 ? i : moves - i) / (moves / 2); // up 30 px and back
-      send(coronal, QEvent::MouseMove, from - QPointF(0, up), Qt::NoButton, Qt::LeftButton);
+      test::sendMouse(coronal, QEvent::MouseMove, from - QPointF(0, up), Qt::NoButton, Qt::LeftButton);
       coronal->renderNow();
       threeD->renderNow();
       *lifted = std::max(*lifted, std::abs(node->point(index).position[2] - start[2]));
     }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    send(coronal, QEvent::MouseButtonRelease, from, Qt::LeftButton, Qt::NoButton);
+    test::sendMouse(coronal, QEvent::MouseButtonRelease, from, Qt::LeftButton, Qt::NoButton);
     QApplication::processEvents();
     return 1000 * s / moves;
   }

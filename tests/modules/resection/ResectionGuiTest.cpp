@@ -32,7 +32,8 @@
 #include "views/ViewLayout.h"
 
 #include <QListWidget>
-#include <QMouseEvent>
+
+#include "app/ViewTestUtils.h"
 #include <vtkCamera.h>
 #include <vtkRenderer.h>
 
@@ -267,15 +268,11 @@ TEST(ResectionGui, SksurgeryPatientFromMeshesToTheFLRV) {
 
 namespace {
 
+/// A left-button drag through the midpoint, as the mouse does it.
 void drag(QWidget* w, QPointF from, QPointF to) {
-  auto send = [w](QEvent::Type type, QPointF pos, Qt::MouseButton b, Qt::MouseButtons bs) {
-    QMouseEvent ev(type, pos, w->mapToGlobal(pos), b, bs, Qt::NoModifier);
-    QApplication::sendEvent(w, &ev);
-  };
-  send(QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
-  send(QEvent::MouseMove, (from + to) / 2, Qt::NoButton, Qt::LeftButton);
-  send(QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton);
-  send(QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
+  test::sendMouse(w, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+  for (const QPointF& at : {(from + to) / 2, to}) test::sendMouse(w, QEvent::MouseMove, at, Qt::NoButton, Qt::LeftButton);
+  test::sendMouse(w, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
   QCoreApplication::processEvents();
 }
 

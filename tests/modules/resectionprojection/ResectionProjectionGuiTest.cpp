@@ -41,6 +41,15 @@ QString moduleDir() {
   return dir;
 }
 
+/// The main window with only this module's plugin, shown and exposed.
+bool showWithPlugin(MainWindow& window) {
+  window.setNonInteractive(true);
+  window.loadModules({moduleDir()});
+  window.resize(1400, 900);
+  window.show();
+  return QTest::qWaitForWindowExposed(&window);
+}
+
 template <class T>
 T* inPanel(MainWindow& window, const char* name) {
   QWidget* panel = window.modulePanel("Resection Projection");
@@ -69,11 +78,7 @@ std::vector<Vec3> pointsOf(const MarkupsNode& n) {
 
 TEST(ResectionProjectionGui, ProjectsCurvesFillsTheTableDrawsTheChartAndCancelChangesNothing) {
   MainWindow window;
-  window.setNonInteractive(true);
-  window.loadModules({moduleDir()});
-  window.resize(1400, 900);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(showWithPlugin(window));
   Scene* scene = window.scene();
   const test::ProjectionScene s = test::buildProjectionScene(scene, 20); // 4002 vertices
   window.selectModule("Resection Projection");
@@ -198,11 +203,7 @@ TEST(ResectionProjectionGui, ProjectsTheTargetsSegmentsOntoTheSourceLabel) {
 
 TEST(ResectionProjectionGui, CurveListsFollowAddRemoveAndRenameButNotPointMoves) {
   MainWindow window;
-  window.setNonInteractive(true);
-  window.loadModules({moduleDir()});
-  window.resize(1400, 900);
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(showWithPlugin(window));
   Scene* scene = window.scene();
   const test::ProjectionScene s = test::buildProjectionScene(scene, 10);
   window.selectModule("Resection Projection");
