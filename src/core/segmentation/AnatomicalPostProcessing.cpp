@@ -684,7 +684,7 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
   Mask erased = before;
   for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = before.data[i] && !mask.data[i];
   const double voxelMM3 = mask.spacing[0] * mask.spacing[1] * mask.spacing[2];
-  const auto pieces = components3D(erased, size_t(std::ceil(p.pieceMinVolumeMM3 / voxelMM3)));
+  const auto pieces = components3D(erased, size_t(std::max(1.0, std::ceil(p.pieceMinVolumeMM3 / voxelMM3))));
   if (pieces.empty()) return;
   // Each side smoothed on its own: the level of a kept voxel does not see the
   // cut-off organ next to it, nor the reverse.
