@@ -1,13 +1,11 @@
 #include <gtest/gtest.h>
 
-#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 
 #include "MarkupsLogic.h"
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/Scene.h"
-#include "scene/TransformNode.h"
 #include "scene/UndoStack.h"
 
 using namespace hepatica;
@@ -138,22 +136,3 @@ TEST(MarkupsLogicStatic, RasLpsRoundTrip) {
   EXPECT_EQ(MarkupsLogic::rasToLps(MarkupsLogic::lpsToRas(lps)), lps);
 }
 
-TEST_F(MarkupsLogicTest, WorldPointsAreConvertedToTheCoordinatesOfANodeUnderATransform) {
-  MarkupsNode* m = logic.createMarkups(MarkupsNode::Type::PointList);
-  const Vec3 world{10, -20, 30};
-  EXPECT_EQ(MarkupsLogic::worldToNode(m, world), world) << "no transform: unchanged";
-  auto* parent = scene->addNew<TransformNode>("parent");
-  auto* child = scene->addNew<TransformNode>("child");
-  vtkNew<vtkMatrix4x4> scaleBy2, shift;
-  for (int a = 0; a < 3; ++a) scaleBy2->SetElement(a, a, 2.0);
-  shift->SetElement(0, 3, 5.0);
-  parent->setMatrixToParent(scaleBy2);
-  child->setMatrixToParent(shift);
-  child->setReference(role::Transform, parent->id());
-  m->setReference(role::Transform, child->id());
-  // world = 2 * (local + (5, 0, 0))  =>  local = world / 2 - (5, 0, 0)
-  const Vec3 local = MarkupsLogic::worldToNode(m, world);
-  EXPECT_NEAR(local[0], 0.0, 1e-12);
-  EXPECT_NEAR(local[1], -10.0, 1e-12);
-  EXPECT_NEAR(local[2], 15.0, 1e-12);
-}

@@ -10,6 +10,7 @@
 #include <vtkSmartPointer.h>
 
 #include "scene/Scene.h"
+#include "scene/ViewNames.h"
 
 #include "scene/ImageGeometry.h"
 #include "views/PointMover.h"
@@ -54,7 +55,7 @@ public:
   /// The 3D views that exist: "3d", then "3d2" once created.
   std::vector<ThreeDView*> threeDViews() const;
   /// Name display nodes use for the second 3D view.
-  static constexpr const char* kSecondThreeDViewName = "3d2";
+  static constexpr const char* kSecondThreeDViewName = viewname::SecondThreeD;
   SliceCursor* cursor() const { return cursor_; }
 
   void setPlacementMode(bool on);

@@ -14,18 +14,6 @@
 
 namespace hepatica {
 
-void nodeToWorld(const DisplayableNode* node, vtkMatrix4x4* out) {
-  out->Identity();
-  if (TransformNode* t = node ? node->parentTransform() : nullptr) t->matrixToWorld(out);
-}
-
-Vec3 worldPointToNode(const DisplayableNode* node, const Vec3& world) {
-  vtkNew<vtkMatrix4x4> m;
-  nodeToWorld(node, m);
-  m->Invert();
-  return transformPoint(m, world);
-}
-
 vtkSmartPointer<vtkMatrix4x4> ijkToWorld(const DisplayableNode* node, const ImageGeometry& g) {
   vtkNew<vtkMatrix4x4> toWorld;
   nodeToWorld(node, toWorld);

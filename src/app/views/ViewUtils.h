@@ -6,6 +6,7 @@
 #include <vtkSmartPointer.h>
 
 #include "scene/ImageGeometry.h"
+#include "scene/TransformNode.h"
 
 class vtkLookupTable;
 class vtkMatrix4x4;
@@ -22,12 +23,7 @@ inline Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1]
 inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 inline Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 
-/// Node-to-world matrix from the node's parent transform chain (identity
-/// when it has none).
-void nodeToWorld(const DisplayableNode* node, vtkMatrix4x4* out);
-/// A world LPS point in the node's own coordinates (control points are
-/// stored in the node's coordinates, views work in world LPS).
-Vec3 worldPointToNode(const DisplayableNode* node, const Vec3& world);
+// nodeToWorld, worldPointToNode and nodePointToWorld: scene/TransformNode.h.
 /// IJK -> world for an image node: nodeToWorld · geometry.ijkToLPS().
 vtkSmartPointer<vtkMatrix4x4> ijkToWorld(const DisplayableNode* node, const ImageGeometry& g);
 

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <vtkObjectFactory.h>
 
+#include "scene/DisplayableNode.h"
+
 namespace hepatica {
 
 vtkStandardNewMacro(TransformNode);
@@ -33,6 +35,35 @@ void TransformNode::matrixToWorld(vtkMatrix4x4* out) const {
     seen.insert(p);
     vtkMatrix4x4::Multiply4x4(p->matrix_, out, out);
   }
+}
+
+namespace {
+Vec3 transformed(vtkMatrix4x4* m, const Vec3& p) {
+  const double in[4] = {p[0], p[1], p[2], 1.0};
+  double out[4];
+  m->MultiplyPoint(in, out);
+  return {out[0], out[1], out[2]};
+}
+} // namespace
+
+void nodeToWorld(const DisplayableNode* node, vtkMatrix4x4* out) {
+  out->Identity();
+  if (TransformNode* t = node ? node->parentTransform() : nullptr) t->matrixToWorld(out);
+}
+
+Vec3 worldPointToNode(const DisplayableNode* node, const Vec3& world) {
+  if (!node || !node->parentTransform()) return world;
+  vtkNew<vtkMatrix4x4> m;
+  nodeToWorld(node, m);
+  m->Invert();
+  return transformed(m, world);
+}
+
+Vec3 nodePointToWorld(const DisplayableNode* node, const Vec3& local) {
+  if (!node || !node->parentTransform()) return local;
+  vtkNew<vtkMatrix4x4> m;
+  nodeToWorld(node, m);
+  return transformed(m, local);
 }
 
 void TransformNode::writeProperties(nlohmann::json& out) const {

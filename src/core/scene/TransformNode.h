@@ -2,9 +2,12 @@
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 
+#include "scene/ImageGeometry.h"
 #include "scene/Node.h"
 
 namespace hepatica {
+
+class DisplayableNode;
 
 /// A linear transform: the matrix maps the child's coordinates to the parent's
 /// (LPS mm). Nodes refer to it with the "transform" role.
@@ -25,5 +28,14 @@ protected:
 private:
   vtkNew<vtkMatrix4x4> matrix_;
 };
+
+/// Node -> world: the chain of `node`'s parent transforms (identity when it
+/// has none or `node` is null).
+void nodeToWorld(const DisplayableNode* node, vtkMatrix4x4* out);
+/// A world LPS point in `node`'s own coordinates: markups store their points
+/// in them, views and picking work in world LPS.
+Vec3 worldPointToNode(const DisplayableNode* node, const Vec3& world);
+/// A point in `node`'s coordinates in world LPS.
+Vec3 nodePointToWorld(const DisplayableNode* node, const Vec3& local);
 
 } // namespace hepatica

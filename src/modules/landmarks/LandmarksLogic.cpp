@@ -8,6 +8,7 @@
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
+#include "scene/TransformNode.h"
 #include "scene/UndoStack.h"
 
 namespace hepatica {
@@ -117,7 +118,7 @@ bool LandmarksLogic::place(MarkupsNode* node, int index, const Vec3& lps) {
   step.save(node);
   ModifyScope batch(node);
   followModelTransform(*node, *model);
-  placeOnSurface(*node, index, *surface, MarkupsLogic::worldToNode(model, lps));
+  placeOnSurface(*node, index, *surface, worldPointToNode(model, lps));
   return true;
 }
 

@@ -2,13 +2,9 @@
 
 #include <algorithm>
 
-#include <vtkMatrix4x4.h>
-#include <vtkNew.h>
-
 #include "io/MarkupsIO.h"
 #include "scene/DisplayNode.h"
 #include "scene/Scene.h"
-#include "scene/TransformNode.h"
 #include "scene/UndoStack.h"
 
 namespace hepatica {
@@ -43,18 +39,6 @@ void MarkupsLogic::setActiveMarkups(MarkupsNode* node) { activeID_ = node ? node
 
 bool MarkupsLogic::validIndex(const MarkupsNode* node, int index) {
   return node && index >= 0 && index < node->pointCount();
-}
-
-Vec3 MarkupsLogic::worldToNode(const DisplayableNode* node, const Vec3& world) {
-  TransformNode* t = node ? node->parentTransform() : nullptr;
-  if (!t) return world;
-  vtkNew<vtkMatrix4x4> m;
-  t->matrixToWorld(m);
-  m->Invert();
-  const double in[4] = {world[0], world[1], world[2], 1.0};
-  double out[4];
-  m->MultiplyPoint(in, out);
-  return {out[0], out[1], out[2]};
 }
 
 int MarkupsLogic::addPoint(MarkupsNode* node, const Vec3& lps, const std::string& label) {

@@ -47,10 +47,8 @@ public:
 
   static Vec3 lpsToRas(const Vec3& lps) { return {-lps[0], -lps[1], lps[2]}; }
   static Vec3 rasToLps(const Vec3& ras) { return {-ras[0], -ras[1], ras[2]}; }
-  /// A world point (where the views show it) in a node's own coordinates:
-  /// the inverse of its parent transform chain. Points placed on a node
-  /// under a transform are stored this way, so they are drawn where clicked.
-  static Vec3 worldToNode(const DisplayableNode* node, const Vec3& world);
+  // World points go into a node's coordinates with worldPointToNode
+  // (scene/TransformNode.h) before addPoint/movePoint.
 
 private:
   static bool validIndex(const MarkupsNode* node, int index);

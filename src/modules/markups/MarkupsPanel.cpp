@@ -21,6 +21,7 @@
 #include "common/ViewsAdapter.h"
 #include "io/IOCommon.h"
 #include "scene/MarkupsNode.h"
+#include "scene/TransformNode.h"
 #include "shell/ModuleContext.h"
 
 namespace hepatica {
@@ -147,7 +148,7 @@ void MarkupsPanel::setPlacing(bool on) { place_->setChecked(on); }
 void MarkupsPanel::placePoint(const hepatica::Vec3& lps, const QString& viewName) {
   MarkupsNode* node = currentMarkups();
   if (!node) node = logic_->createMarkups(MarkupsNode::Type::PointList);
-  if (logic_->addPoint(node, MarkupsLogic::worldToNode(node, lps)) < 0)
+  if (logic_->addPoint(node, worldPointToNode(node, lps)) < 0)
     context_->showStatus(node->locked() ? tr("%1 is locked.").arg(QString::fromStdString(node->name()))
                                         : tr("%1 is full.").arg(QString::fromStdString(node->name())));
 }

@@ -17,6 +17,7 @@
 #include "mapping/MapQuality.h"
 #include "mapping/MappingLandmarks.h"
 #include "mapping/MappingPipeline.h"
+#include "scene/ViewNames.h"
 #include "util/Progress.h"
 
 class vtkPolyData;
@@ -72,8 +73,8 @@ struct SphereMappingNodes {
 };
 
 /// View names of the two 3D views (views/ViewLayout: "3d" and its second 3D view).
-inline constexpr const char* kLeftThreeDView = "3d";
-inline constexpr const char* kRightThreeDView = "3d2";
+inline constexpr const char* kLeftThreeDView = viewname::ThreeD;
+inline constexpr const char* kRightThreeDView = viewname::SecondThreeD;
 
 class SphereMappingLogic {
 public:

@@ -153,3 +153,32 @@ TEST(TransformNode, ComposesParentsAndSurvivesCycles) {
   child->matrixToWorld(world);
   SUCCEED();
 }
+
+TEST(TransformNode, WorldPointsGoToTheCoordinatesOfANodeUnderATransformAndBack) {
+  vtkNew<Scene> scene;
+  auto* m = scene->addNew<MarkupsNode>("points");
+  const Vec3 world{10, -20, 30};
+  EXPECT_EQ(worldPointToNode(m, world), world) << "no transform: unchanged";
+  EXPECT_EQ(nodePointToWorld(m, world), world);
+  EXPECT_EQ(worldPointToNode(nullptr, world), world);
+  auto* parent = scene->addNew<TransformNode>("parent");
+  auto* child = scene->addNew<TransformNode>("child");
+  vtkNew<vtkMatrix4x4> scaleBy2, shift;
+  for (int a = 0; a < 3; ++a) scaleBy2->SetElement(a, a, 2.0);
+  shift->SetElement(0, 3, 5.0);
+  parent->setMatrixToParent(scaleBy2);
+  child->setMatrixToParent(shift);
+  child->setReference(role::Transform, parent->id());
+  m->setReference(role::Transform, child->id());
+  // world = 2 * (local + (5, 0, 0))  =>  local = world / 2 - (5, 0, 0)
+  const Vec3 local = worldPointToNode(m, world);
+  EXPECT_NEAR(local[0], 0.0, 1e-12);
+  EXPECT_NEAR(local[1], -10.0, 1e-12);
+  EXPECT_NEAR(local[2], 15.0, 1e-12);
+  const Vec3 back = nodePointToWorld(m, local);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(back[a], world[a], 1e-12);
+  vtkNew<vtkMatrix4x4> toWorld;
+  nodeToWorld(m, toWorld);
+  EXPECT_EQ(toWorld->GetElement(0, 0), 2.0);
+  EXPECT_EQ(toWorld->GetElement(0, 3), 10.0);
+}
