@@ -10,6 +10,7 @@
 #include "SeedsLogic.h"
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
+#include "scene/TransformNode.h"
 #include "views/SliceView.h"
 
 namespace hepatica {
@@ -36,11 +37,11 @@ int SeedViewInteractor::pick(const SliceView& view, const MarkupsNode& seeds, co
   double bestDist = 1e300;
   for (int i = 0; i < seeds.pointCount(); ++i) {
     const ControlPoint& p = seeds.point(i);
-    if (!p.visible || std::abs(dot(p.position, view.scrollAxis()) - view.sliceOffset()) > half) continue;
-    const QPointF at = view.lpsToWidget(p.position);
+    const Vec3 w = nodePointToWorld(&seeds, p.position);  // the views draw seeds at world positions
+    if (!p.visible || std::abs(dot(w, view.scrollAxis()) - view.sliceOffset()) > half) continue;
+    const QPointF at = view.lpsToWidget(w);
     const Vec3& u = view.axisU();
-    const QPointF rim = view.lpsToWidget({p.position[0] + glyphMM * u[0], p.position[1] + glyphMM * u[1],
-                                          p.position[2] + glyphMM * u[2]});
+    const QPointF rim = view.lpsToWidget({w[0] + glyphMM * u[0], w[1] + glyphMM * u[1], w[2] + glyphMM * u[2]});
     const double tolerance = std::max(kPickTolerancePx, std::hypot(rim.x() - at.x(), rim.y() - at.y()));
     const double dist = std::hypot(at.x() - pos.x(), at.y() - pos.y());
     if (dist <= tolerance && dist < bestDist) best = i, bestDist = dist;

@@ -4,6 +4,7 @@
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/Scene.h"
+#include "scene/TransformNode.h"
 #include "scene/UndoStack.h"
 #include "scene/VolumeNode.h"
 #include "segmentation/LiverSegmentationPipeline.h"
@@ -54,10 +55,12 @@ bool SeedsLogic::adopt(MarkupsNode* node, VolumeNode* ct) {
   return true;
 }
 
-int SeedsLogic::addSeed(MarkupsNode* seeds, const Vec3& lps) { return markups_.addPoint(seeds, lps); }
+int SeedsLogic::addSeed(MarkupsNode* seeds, const Vec3& world) {
+  return markups_.addPoint(seeds, worldPointToNode(seeds, world));
+}
 
-bool SeedsLogic::moveSeed(MarkupsNode* seeds, int index, const Vec3& lps) {
-  return markups_.movePoint(seeds, index, lps);
+bool SeedsLogic::moveSeed(MarkupsNode* seeds, int index, const Vec3& world) {
+  return markups_.movePoint(seeds, index, worldPointToNode(seeds, world));
 }
 
 int SeedsLogic::removeSeeds(MarkupsNode* seeds, const std::vector<int>& indices) {
@@ -73,8 +76,9 @@ bool SeedsLogic::beginDrag(MarkupsNode* seeds, int index) {
   return true;
 }
 
-void SeedsLogic::dragTo(const Vec3& lps) {
-  if (dragNode_ && dragIndex_ < dragNode_->pointCount()) dragNode_->setPointPosition(dragIndex_, lps);
+void SeedsLogic::dragTo(const Vec3& world) {
+  if (dragNode_ && dragIndex_ < dragNode_->pointCount())
+    dragNode_->setPointPosition(dragIndex_, worldPointToNode(dragNode_, world));
 }
 
 bool SeedsLogic::endDrag() {
@@ -88,12 +92,17 @@ bool SeedsLogic::endDrag() {
   return markups_.movePoint(node, dragIndex_, end);
 }
 
+Vec3 SeedsLogic::positionInVolume(const MarkupsNode& seeds, int index, const VolumeNode& ct) {
+  return worldPointToNode(&ct, nodePointToWorld(&seeds, seeds.point(index).position));
+}
+
 std::vector<SeedCheck> SeedsLogic::check(const MarkupsNode& seeds, const VolumeNode& ct,
                                          const LiverSegmentationParameters& params) {
   std::vector<SeedCheck> out;
   int index = 0;
-  for (const ControlPoint& p : seeds.points())
-    if (p.status == PositionStatus::Defined) out.push_back(checkSeed(ct, index++, p.position, params));
+  for (int i = 0; i < seeds.pointCount(); ++i)
+    if (seeds.point(i).status == PositionStatus::Defined)
+      out.push_back(checkSeed(ct, index++, positionInVolume(seeds, i, ct), params));
   return out;
 }
 

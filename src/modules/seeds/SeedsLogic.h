@@ -3,6 +3,9 @@
 // markups nodes marked with the attribute kSeedsAttribute and referencing
 // their CT (role::ReferenceVolume, as the demo case's "Seeds" do). Edits go
 // through MarkupsLogic, so each is one undo step; a drag is one step too.
+// Seeds are stored in their list's own coordinates, as every markup; the
+// positions this logic takes are world LPS (where the views show them), so
+// a list under a parent transform keeps its seeds where they were clicked.
 #include <string>
 #include <vector>
 
@@ -38,19 +41,22 @@ public:
   /// for a node that is not a point list.
   bool adopt(MarkupsNode* node, VolumeNode* ct);
 
-  /// -1 when the list is locked or null.
-  int addSeed(MarkupsNode* seeds, const Vec3& lps);
-  bool moveSeed(MarkupsNode* seeds, int index, const Vec3& lps);
+  /// -1 when the list is locked or null. `world`: LPS in world coordinates.
+  int addSeed(MarkupsNode* seeds, const Vec3& world);
+  bool moveSeed(MarkupsNode* seeds, int index, const Vec3& world);
   int removeSeeds(MarkupsNode* seeds, const std::vector<int>& indices);
 
   /// A drag: the point follows dragTo() without undo steps; endDrag() makes
   /// the whole drag one "Move point" step (none when it did not move).
   /// beginDrag returns false for a locked list or point or a bad index.
   bool beginDrag(MarkupsNode* seeds, int index);
-  void dragTo(const Vec3& lps);
+  void dragTo(const Vec3& world);
   bool endDrag();
   bool dragging() const { return dragNode_ != nullptr; }
 
+  /// Seed `index` in `ct`'s own coordinates (through both nodes' parent
+  /// transforms): where the segmentation and the seed checks look.
+  static Vec3 positionInVolume(const MarkupsNode& seeds, int index, const VolumeNode& ct);
   /// The segmentation's input check for every defined seed.
   static std::vector<SeedCheck> check(const MarkupsNode& seeds, const VolumeNode& ct,
                                       const LiverSegmentationParameters& params);

@@ -22,6 +22,7 @@
 #include "common/ViewsAdapter.h"
 #include "io/IOCommon.h"
 #include "scene/MarkupsNode.h"
+#include "scene/TransformNode.h"
 #include "scene/VolumeNode.h"
 #include "segmentation/LiverSegmentationPipeline.h"
 #include "shell/ModuleContext.h"
@@ -143,11 +144,11 @@ QWidget* SeedsPanel::buildSeedBox() {
   connect(jump, &QPushButton::clicked, this, [this] {
     MarkupsNode* m = currentSeeds();
     int row = table_->currentRow();
-    if (m && row >= 0 && row < m->pointCount()) views::jumpTo(context_, m->point(row).position);
+    if (m && row >= 0 && row < m->pointCount()) views::jumpTo(context_, nodePointToWorld(m, m->point(row).position));
   });
   connect(table_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
     MarkupsNode* m = currentSeeds();
-    if (m && row < m->pointCount()) views::jumpTo(context_, m->point(row).position);
+    if (m && row < m->pointCount()) views::jumpTo(context_, nodePointToWorld(m, m->point(row).position));
   });
   connect(save, &QPushButton::clicked, this, &SeedsPanel::save);
   connect(load, &QPushButton::clicked, this, &SeedsPanel::load);
@@ -184,7 +185,7 @@ void SeedsPanel::warnAbout(int index) {
   MarkupsNode* seeds = currentSeeds();
   VolumeNode* ct = currentVolume();
   if (!seeds || !ct || index < 0 || index >= seeds->pointCount()) return;
-  const SeedCheck c = checkSeed(*ct, index, seeds->point(index).position, checkParameters());
+  const SeedCheck c = checkSeed(*ct, index, SeedsLogic::positionInVolume(*seeds, index, *ct), checkParameters());
   if (!c.ok()) context_->showStatus(tr("Warning: %1").arg(QString::fromStdString(c.message)), 8000);
 }
 
@@ -220,7 +221,8 @@ void SeedsPanel::refresh() {
     table_->setItem(i, LabelColumn, readOnly(QString::fromStdString(p.label)));
     for (int a = 0; a < 3; ++a) table_->setItem(i, LColumn + a, readOnly(QString::number(p.position[a], 'f', 1)));
     std::optional<SeedCheck> check;
-    if (ct && p.status == PositionStatus::Defined) check = checkSeed(*ct, i, p.position, checkParameters());
+    if (ct && p.status == PositionStatus::Defined)
+      check = checkSeed(*ct, i, SeedsLogic::positionInVolume(*m, i, *ct), checkParameters());
     const SeedCheck* c = check ? &*check : nullptr;
     const bool inside = c && c->status != SeedCheck::Status::OutsideVolume;
     table_->setItem(i, HUColumn, readOnly(inside ? QString::number(c->meanHU, 'f', 0) : QString()));

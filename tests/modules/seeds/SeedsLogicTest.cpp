@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 
@@ -14,6 +15,7 @@
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/Scene.h"
+#include "scene/TransformNode.h"
 #include "scene/UndoStack.h"
 #include "scene/VolumeNode.h"
 #include "segmentation/LiverSegmentationPipeline.h"
@@ -209,4 +211,37 @@ TEST_F(SeedsLogicTest, SavedSeedsLoadBackAsSeedLists) {
   }
   EXPECT_EQ(other->nodeCount(), nodes);
   EXPECT_EQ(other->undoStack().size(), steps + 1);
+}
+
+TEST_F(SeedsLogicTest, SeedsUnderATransformAreStoredInTheListsCoordinatesAndCheckedWhereTheyAreShown) {
+  // The list is shifted 30 mm along L: a seed shown (world) inside the liver
+  // block is stored 30 mm further right, and the checks and the
+  // segmentation still look inside the block.
+  MarkupsNode* seeds = logic.createSeedList(ct);
+  auto* shift = scene->addNew<TransformNode>("shift");
+  vtkNew<vtkMatrix4x4> m;
+  m->SetElement(0, 3, 30.0);
+  shift->setMatrixToParent(m);
+  seeds->setReference(role::Transform, shift->id());
+  auto minus30 = [](Vec3 p) { return Vec3{p[0] - 30, p[1], p[2]}; };
+  ASSERT_EQ(logic.addSeed(seeds, at(10, 10, 5)), 0);
+  EXPECT_EQ(seeds->point(0).position, minus30(at(10, 10, 5)));
+  EXPECT_EQ(nodePointToWorld(seeds, seeds->point(0).position), at(10, 10, 5));
+  EXPECT_EQ(SeedsLogic::positionInVolume(*seeds, 0, *ct), at(10, 10, 5));
+  EXPECT_EQ(SeedsLogic::problems(*seeds, *ct, LiverSegmentationParameters::best()), "")
+      << "the seed is inside the liver where it is shown";
+
+  ASSERT_TRUE(logic.moveSeed(seeds, 0, at(12, 10, 5)));
+  EXPECT_EQ(seeds->point(0).position, minus30(at(12, 10, 5)));
+  ASSERT_TRUE(logic.beginDrag(seeds, 0));
+  logic.dragTo(at(15, 12, 5));
+  EXPECT_EQ(seeds->point(0).position, minus30(at(15, 12, 5)));
+  ASSERT_TRUE(logic.endDrag());
+  EXPECT_EQ(seeds->point(0).position, minus30(at(15, 12, 5)));
+  scene->undoStack().undo();
+  EXPECT_EQ(seeds->point(0).position, minus30(at(12, 10, 5)));
+
+  // The CT under the same transform: the seed is where the list stores it.
+  ct->setReference(role::Transform, shift->id());
+  EXPECT_EQ(SeedsLogic::positionInVolume(*seeds, 0, *ct), minus30(at(12, 10, 5)));
 }
