@@ -77,7 +77,7 @@ void stroke(Case& c, int n, bool snapshot) {
     for (int d = 0; d < 40; ++d) {
       const double a = a0 + 0.012 * d;
       const Vec3 p{c.centre()[0] + 80 * std::cos(a), c.centre()[1] + 80 * std::sin(a), c.centre()[2]};
-      paintBrush(*c.seg, c.id, p, p, 5, BrushShape::Disc, {0, 0, 1}, action, false, rec);
+      paintBrush(*c.seg, c.id, p, p, 5, BrushShape::Disc, {0, 0, 1}, action, rec);
     }
   };
   if (snapshot) {

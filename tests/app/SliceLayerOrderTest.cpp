@@ -3,9 +3,13 @@
 // fill, one added before it under it.
 #include <gtest/gtest.h>
 #include <vtkImageData.h>
+#include <vtkImageReslice.h> // SliceDisplayableManagers.h needs it complete
 
+#include "SliceViewFixture.h"
 #include "ViewTestUtils.h"
+#include "scene/MarkupsNode.h"
 #include "scene/SegmentationNode.h"
+#include "views/SliceDisplayableManagers.h"
 #include "views/SliceView.h"
 
 using namespace hepatica;
@@ -13,14 +17,10 @@ using namespace hepatica::test;
 
 namespace {
 
-struct LayerOrder : ::testing::Test {
-  vtkNew<Scene> scene;
-  SliceView view{SliceView::Orientation::Axial};
+struct LayerOrder : SliceViewFixture {
   VolumeNode* ct = nullptr;
   void SetUp() override {
-    view.resize(300, 300);
-    view.show();
-    view.setScene(scene);
+    SliceViewFixture::SetUp();
     ct = addPhantomCT(scene);
     view.jumpTo({0, 0, 0});
     QApplication::processEvents();
@@ -84,4 +84,19 @@ TEST_F(LayerOrder, SegmentationAddedAfterAnOverlayIsDrawnOverIt) {
   // Removing the segmentation shows the overlay again.
   scene->removeNode(scene->nodesOfType<SegmentationNode>().front());
   EXPECT_GT(qRed(centre()), 100);
+}
+
+TEST(OverlayZ, RanksTheVolumesAndSegmentationsInSceneOrderInOneWalk) {
+  vtkNew<Scene> scene;
+  VolumeNode* ct = addPhantomCT(scene);
+  scene->addNew<MarkupsNode>("points"); // not an overlay: no rank
+  auto* seg = scene->addNew<SegmentationNode>("seg");
+  auto* second = addPhantomCT(scene);
+  const auto z = overlayZs(scene);
+  ASSERT_EQ(z.size(), 3u);
+  EXPECT_DOUBLE_EQ(z.at(ct), layerZ::Foreground);
+  EXPECT_DOUBLE_EQ(z.at(seg), layerZ::Foreground + 0.01);
+  EXPECT_DOUBLE_EQ(z.at(second), layerZ::Foreground + 0.02);
+  EXPECT_LT(z.at(second), layerZ::SegmentOutline);
+  EXPECT_TRUE(overlayZs(nullptr).empty());
 }

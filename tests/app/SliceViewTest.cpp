@@ -10,6 +10,7 @@
 #include <vtkRenderer.h>
 #include <vtkSphereSource.h>
 
+#include "SliceViewFixture.h"
 #include "ViewTestUtils.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
@@ -25,16 +26,7 @@ namespace {
 
 int grey(const QImage& img, QPointF p) { return qRed(img.pixel(int(p.x()), int(p.y()))); }
 
-struct SliceFixture : ::testing::Test {
-  vtkNew<Scene> scene;
-  SliceView view{SliceView::Orientation::Axial};
-  void SetUp() override {
-    view.resize(400, 400);
-    view.show();
-    view.setScene(scene);
-    QApplication::processEvents();
-  }
-};
+using SliceFixture = SliceViewFixture;
 
 } // namespace
 

@@ -108,14 +108,14 @@ ImageLayerProp::ImageLayerProp()
   actor->PickableOff();
 }
 
-double overlayZ(const Scene* scene, const Node* node) {
+std::unordered_map<const Node*, double> overlayZs(const Scene* scene) {
+  std::unordered_map<const Node*, double> z;
+  if (!scene) return z;
   int rank = 0;
-  if (scene)
-    for (Node* n : scene->nodes()) {
-      if (n == node) break;
-      rank += VolumeNode::SafeDownCast(n) || SegmentationNode::SafeDownCast(n);
-    }
-  return std::min(layerZ::Foreground + 0.01 * rank, layerZ::SegmentOutline - 0.01);
+  for (Node* n : scene->nodes())
+    if (VolumeNode::SafeDownCast(n) || SegmentationNode::SafeDownCast(n))
+      z[n] = std::min(layerZ::Foreground + 0.01 * rank++, layerZ::SegmentOutline - 0.01);
+  return z;
 }
 
 // --- volumes ------------------------------------------------------------------
@@ -211,10 +211,12 @@ void SliceVolumeDisplayableManager::restack() {
   // The background is opaque at the bottom; others blend above it with their
   // display opacity, in scene order.
   VolumeNode* bg = background();
+  const auto z = overlayZs(view_->scene());
   for (VolumeNode* v : order_) {
     ImageLayerProp* L = layers_.at(v).get();
     const bool isBg = v == bg;
-    L->actor->SetPosition(0, 0, isBg ? layerZ::Background : overlayZ(view_->scene(), v));
+    const auto it = z.find(v);
+    L->actor->SetPosition(0, 0, isBg ? layerZ::Background : it == z.end() ? layerZ::Foreground : it->second);
     auto* d = v->volumeDisplay();
     L->property->SetOpacity(isBg || !d ? 1.0 : kForegroundBlend * d->opacity());
   }
@@ -327,8 +329,10 @@ void SliceSegmentationDisplayableManager::updateNode(Node* node) {
 }
 
 void SliceSegmentationDisplayableManager::prepareRender() {
+  const auto zs = overlayZs(view_->scene());
   for (auto& [node, e] : entries_) {
-    const double z = overlayZ(view_->scene(), node);
+    const auto it = zs.find(node);
+    const double z = it == zs.end() ? layerZ::Foreground : it->second;
     // A segmentation's layers lie just above one another, below the next overlay.
     for (size_t i = 0; i < e.layers.size(); ++i) e.layers[i]->fill.actor->SetPosition(0, 0, z + 0.001 * double(i));
   }

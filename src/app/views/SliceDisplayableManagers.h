@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <vtkNew.h>
@@ -49,9 +50,10 @@ inline constexpr double Background = 0.0, Foreground = 0.05, SegmentFill = 0.2,
                         SegmentOutline = 0.3, ModelCut = 0.4, Markups = 0.5, Crosshair = 0.6;
 }
 
-/// World z of a foreground volume or a segmentation's fill: its rank among
-/// the scene's volumes and segmentations, in scene order.
-double overlayZ(const Scene* scene, const Node* node);
+/// World z of every foreground volume and segmentation fill: its rank among
+/// the scene's volumes and segmentations, in scene order. One walk over the
+/// scene, so a render computes it once, not once per overlay.
+std::unordered_map<const Node*, double> overlayZs(const Scene* scene);
 
 /// One image resliced through the slice plane onto a fixed in-plane grid
 /// that covers the image; scrolling only changes ResliceAxes' translation.

@@ -71,11 +71,9 @@ struct Target {
 struct Writer {
   Target& t;
   EditAction action;
-  bool dryRun;
   VoxelChangeRecorder* recorder;
   EditResult result;
-  Writer(Target& target, EditAction a, bool dry = false, VoxelChangeRecorder* rec = nullptr)
-      : t(target), action(a), dryRun(dry), recorder(rec) {
+  Writer(Target& target, EditAction a, VoxelChangeRecorder* rec = nullptr) : t(target), action(a), recorder(rec) {
     if (rec && &rec->node() != &t.node) throw std::invalid_argument("the change recorder belongs to another segmentation");
     result.box = Box{{t.dims[0], t.dims[1], t.dims[2]}, {0, 0, 0}};
   }
@@ -83,10 +81,8 @@ struct Writer {
     const size_t index = t.index(i, j, k);
     unsigned char& v = t.voxels[index];
     if ((action == EditAction::Paint) == (v == t.label)) return;
-    if (!dryRun) {
-      if (recorder) recorder->aboutToWrite(t.layerIndex, index);
-      v = action == EditAction::Paint ? t.label : 0;
-    }
+    if (recorder) recorder->aboutToWrite(t.layerIndex, index);
+    v = action == EditAction::Paint ? t.label : 0;
     ++result.changed;
     Box& b = result.box;
     b.lo = {std::min(b.lo[0], i), std::min(b.lo[1], j), std::min(b.lo[2], k)};
@@ -97,7 +93,6 @@ struct Writer {
       result.box = Box{};
       return result;
     }
-    if (dryRun) return result;
     t.layer->Modified();
     t.node.Modified();
     return result;
@@ -245,7 +240,7 @@ private:
 
 EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, const Vec3& from, const Vec3& to,
                       double radiusMM, BrushShape shape, const Vec3& planeNormal, EditAction action,
-                      bool dryRun, VoxelChangeRecorder* recorder) {
+                      VoxelChangeRecorder* recorder) {
   Target t(node, segmentId);
   const double minSpacing = std::min({t.spacing[0], t.spacing[1], t.spacing[2]});
   const double r = std::max(radiusMM, 0.5 * minSpacing);
@@ -260,7 +255,7 @@ EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, cons
     lo[c] = std::max(0, static_cast<int>(std::floor((std::min(a[c], b[c]) - r) / t.spacing[c])));
     hi[c] = std::min(t.dims[c] - 1, static_cast<int>(std::ceil((std::max(a[c], b[c]) + r) / t.spacing[c])));
   }
-  Writer w(t, action, dryRun, recorder);
+  Writer w(t, action, recorder);
   const double r2 = r * r * (1 + 1e-9);
   for (int k = lo[2]; k <= hi[2]; ++k)
     for (int j = lo[1]; j <= hi[1]; ++j)
@@ -282,9 +277,9 @@ EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, cons
 
 EditResult editPolygon(SegmentationNode& node, const std::string& segmentId, const std::vector<Vec3>& polygon,
                        const Vec3& planeNormal, PolygonRegion region, PolygonExtent extent, EditAction action,
-                       bool dryRun, VoxelChangeRecorder* recorder) {
+                       VoxelChangeRecorder* recorder) {
   Target t(node, segmentId);
-  Writer w(t, action, dryRun, recorder);
+  Writer w(t, action, recorder);
   if (polygon.size() < 3) return w.finish();
   const V3 n = normalized(t.directionToGrid(planeNormal));
   V3 u, v;
@@ -322,7 +317,7 @@ EditResult editPolygon(SegmentationNode& node, const std::string& segmentId, con
 EditResult removeIsland(SegmentationNode& node, const std::string& segmentId, const std::array<int, 3>& voxel,
                         VoxelChangeRecorder* recorder) {
   Target t(node, segmentId);
-  Writer w(t, EditAction::Erase, false, recorder);
+  Writer w(t, EditAction::Erase, recorder);
   for (int a = 0; a < 3; ++a)
     if (voxel[a] < 0 || voxel[a] >= t.dims[a]) return w.finish();
   if (t.voxels[t.index(voxel[0], voxel[1], voxel[2])] != t.label) return w.finish();
@@ -332,7 +327,7 @@ EditResult removeIsland(SegmentationNode& node, const std::string& segmentId, co
 
 EditResult keepLargestIsland(SegmentationNode& node, const std::string& segmentId, VoxelChangeRecorder* recorder) {
   Target t(node, segmentId);
-  Writer w(t, EditAction::Erase, false, recorder);
+  Writer w(t, EditAction::Erase, recorder);
   Islands islands(t);
   islands.findAll();
   const auto& list = islands.islands();
@@ -353,7 +348,7 @@ std::optional<EditResult> replaceSegmentVoxels(SegmentationNode& node, const std
     throw std::invalid_argument("mask grid differs from the grid of segmentation '" + node.name() + "'");
   for (size_t i = 0; i < mask.size(); ++i)
     if (mask.data[i] && t.voxels[i] != 0 && t.voxels[i] != t.label) return std::nullopt;
-  Writer w(t, EditAction::Paint, false, recorder);
+  Writer w(t, EditAction::Paint, recorder);
   for (int k = 0; k < t.dims[2]; ++k)
     for (int j = 0; j < t.dims[1]; ++j)
       for (int i = 0; i < t.dims[0]; ++i) {

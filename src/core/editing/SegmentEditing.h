@@ -44,16 +44,15 @@ struct EditResult {
 /// for Disc (measured in-plane) and is ignored for Sphere. The radius is at
 /// least half the smallest voxel spacing, so a dab always reaches the voxel
 /// under the pointer.
-/// With `dryRun` nothing is written: the result says what would change.
 /// A `recorder` (on the same node) is told of every voxel before it is
 /// written, for undo; the same holds for the other edits below.
 EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, const Vec3& from, const Vec3& to,
                       double radiusMM, BrushShape shape, const Vec3& planeNormal, EditAction action,
-                      bool dryRun = false, VoxelChangeRecorder* recorder = nullptr);
+                      VoxelChangeRecorder* recorder = nullptr);
 inline EditResult paintBrush(SegmentationNode& node, const std::string& segmentId, const Vec3& centre,
                              double radiusMM, BrushShape shape, const Vec3& planeNormal, EditAction action,
-                             bool dryRun = false, VoxelChangeRecorder* recorder = nullptr) {
-  return paintBrush(node, segmentId, centre, centre, radiusMM, shape, planeNormal, action, dryRun, recorder);
+                             VoxelChangeRecorder* recorder = nullptr) {
+  return paintBrush(node, segmentId, centre, centre, radiusMM, shape, planeNormal, action, recorder);
 }
 
 enum class PolygonRegion { Inside, Outside };
@@ -65,10 +64,10 @@ enum class PolygonExtent {
 /// Scissors: a closed polygon (LPS points on a plane of unit normal
 /// `planeNormal`, any orientation; the even-odd rule decides inside) paints
 /// or erases the voxels inside or outside it, on the plane or through all
-/// slices. Fewer than 3 points change nothing. `dryRun` as for paintBrush.
+/// slices. Fewer than 3 points change nothing.
 EditResult editPolygon(SegmentationNode& node, const std::string& segmentId, const std::vector<Vec3>& polygon,
                        const Vec3& planeNormal, PolygonRegion region, PolygonExtent extent, EditAction action,
-                       bool dryRun = false, VoxelChangeRecorder* recorder = nullptr);
+                       VoxelChangeRecorder* recorder = nullptr);
 
 /// Islands are 6-connected components (voxels sharing a face), as in the
 /// segmentation's largest-component step. Removes the island holding

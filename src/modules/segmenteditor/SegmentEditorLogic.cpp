@@ -55,7 +55,7 @@ std::string SegmentEditorLogic::addSegment(const std::string& name) {
 void SegmentEditorLogic::setBrushDiameterMM(double mm) { diameter_ = std::clamp(mm, 0.1, 500.0); }
 
 EditResult SegmentEditorLogic::dab(const Vec3& from, const Vec3& to) {
-  return paintBrush(*segmentation(), segmentId_, from, to, diameter_ / 2, shape_, normal_, action_, false,
+  return paintBrush(*segmentation(), segmentId_, from, to, diameter_ / 2, shape_, normal_, action_,
                     recorder_.get());
 }
 
@@ -109,7 +109,7 @@ size_t SegmentEditorLogic::cut(const std::vector<Vec3>& polygon, const Vec3& nor
                                PolygonExtent extent, EditAction action) {
   return recordedEdit(action == EditAction::Paint ? "Scissors fill" : "Scissors erase",
                       [&](SegmentationNode& node, VoxelChangeRecorder* recorder) {
-                        return editPolygon(node, segmentId_, polygon, normal, region, extent, action, false, recorder);
+                        return editPolygon(node, segmentId_, polygon, normal, region, extent, action, recorder);
                       });
 }
 

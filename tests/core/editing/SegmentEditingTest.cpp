@@ -82,16 +82,12 @@ TEST_F(Editing, SphereBrushHoldsTheBallVolume) {
   make();
   const Vec3 c{0.3, -0.2, 0.4};
   const double r = 8;
-  EditResult dry;
-  EXPECT_EQ(modifiedCount(seg, [&] { dry = paintBrush(*seg, id, c, r, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, true); }), 0);
-  EXPECT_EQ(seg->voxelCount(id), 0u); // a dry run writes nothing
   EditResult res;
   EXPECT_EQ(modifiedCount(seg, [&] { res = paintBrush(*seg, id, c, r, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint); }), 1);
   const double analytic = 4.0 / 3.0 * kPi * r * r * r;
   const double painted = double(res.changed) * voxelVolume();
   EXPECT_NEAR(painted / analytic, 1.0, 0.03) << painted << " vs " << analytic;
   EXPECT_EQ(res.changed, seg->voxelCount(id));
-  EXPECT_EQ(dry.changed, res.changed);
   for (const Vec3& p : voxels()) EXPECT_LE(dist(p, c), r + 1e-9);
   // Every voxel centre in the ball was painted (no holes).
   size_t inside = 0;

@@ -53,7 +53,7 @@ struct Changes : ::testing::Test {
     VoxelChangeRecorder rec(*seg);
     for (int s = 0; s < 6; ++s)
       paintBrush(*seg, id, at(10 + 3 * s, 12, k), at(13 + 3 * s, 14, k), radius, BrushShape::Disc, {0, 0, 1}, action,
-                 false, &rec);
+                 &rec);
     return rec.finish();
   }
 };
@@ -87,14 +87,14 @@ TEST_F(Changes, AnEditThatChangesNothingRecordsNothing) {
   make();
   VoxelChangeRecorder rec(*seg);
   // Erasing an empty segment, and painting the same dab twice.
-  paintBrush(*seg, liver, at(20, 20, 5), 3, BrushShape::Sphere, {0, 0, 1}, EditAction::Erase, false, &rec);
+  paintBrush(*seg, liver, at(20, 20, 5), 3, BrushShape::Sphere, {0, 0, 1}, EditAction::Erase, &rec);
   EXPECT_EQ(rec.finish(), nullptr);
   paintBrush(*seg, liver, at(20, 20, 5), 3, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint);
-  paintBrush(*seg, liver, at(20, 20, 5), 3, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, false, &rec);
+  paintBrush(*seg, liver, at(20, 20, 5), 3, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, &rec);
   EXPECT_EQ(rec.finish(), nullptr);
   // Painting then erasing the same voxels within one recording nets to nothing.
-  paintBrush(*seg, liver, at(30, 20, 5), 2, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, false, &rec);
-  paintBrush(*seg, liver, at(30, 20, 5), 2, BrushShape::Sphere, {0, 0, 1}, EditAction::Erase, false, &rec);
+  paintBrush(*seg, liver, at(30, 20, 5), 2, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, &rec);
+  paintBrush(*seg, liver, at(30, 20, 5), 2, BrushShape::Sphere, {0, 0, 1}, EditAction::Erase, &rec);
   EXPECT_EQ(rec.finish(), nullptr);
 }
 
@@ -109,8 +109,8 @@ TEST_F(Changes, EditsOnTwoLayersAreRecordedPerLayer) {
   ASSERT_NE(seg->segment(liver)->layer, seg->segment(other)->layer);
   const State before = stateOf(*seg);
   VoxelChangeRecorder rec(*seg);
-  paintBrush(*seg, liver, at(26, 20, 10), 4, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, false, &rec);
-  paintBrush(*seg, other, at(16, 20, 10), 4, BrushShape::Sphere, {0, 0, 1}, EditAction::Erase, false, &rec);
+  paintBrush(*seg, liver, at(26, 20, 10), 4, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, &rec);
+  paintBrush(*seg, other, at(16, 20, 10), 4, BrushShape::Sphere, {0, 0, 1}, EditAction::Erase, &rec);
   auto change = rec.finish();
   ASSERT_TRUE(change);
   bool layers[2] = {false, false};
@@ -140,7 +140,7 @@ TEST_F(Changes, AChangeRefusesANodeItDoesNotFit) {
 TEST_F(Changes, AReplacedLayerInvalidatesTheRecording) {
   make();
   VoxelChangeRecorder rec(*seg);
-  paintBrush(*seg, liver, at(20, 20, 5), 3, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, false, &rec);
+  paintBrush(*seg, liver, at(20, 20, 5), 3, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, &rec);
   // The whole node replaced meanwhile (a copy with new layer images).
   auto copy = seg->clone();
   seg->copyFrom(*copy);
@@ -149,7 +149,7 @@ TEST_F(Changes, AReplacedLayerInvalidatesTheRecording) {
   const int dims[3] = {8, 8, 8};
   elsewhere->setGrid(dims, seg->geometry());
   const std::string id = elsewhere->addSegment("x", {1, 1, 1});
-  EXPECT_THROW(paintBrush(*elsewhere, id, {0, 0, 0}, 2, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, false, &rec),
+  EXPECT_THROW(paintBrush(*elsewhere, id, {0, 0, 0}, 2, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, &rec),
                std::invalid_argument);
 }
 
@@ -162,7 +162,7 @@ TEST_F(Changes, FiveMillimetreDabOnA512x512x300GridCostsUnderOneMegabyte) {
   }());
   const Vec3 c{0.7 * 256, 0.7 * 256, 1.5 * 150};
   VoxelChangeRecorder rec(*seg);
-  const EditResult dab = paintBrush(*seg, liver, c, 2.5, BrushShape::Disc, {0, 0, 1}, EditAction::Paint, false, &rec);
+  const EditResult dab = paintBrush(*seg, liver, c, 2.5, BrushShape::Disc, {0, 0, 1}, EditAction::Paint, &rec);
   ASSERT_GT(dab.changed, 30u);
   auto change = rec.finish();
   ASSERT_TRUE(change);
@@ -174,7 +174,7 @@ TEST_F(Changes, FiveMillimetreDabOnA512x512x300GridCostsUnderOneMegabyte) {
   EXPECT_EQ(scene->undoStack().undoStepChangeBytes(), change->byteSize());
   // A 3D brush of 10 mm diameter through the slices costs little more.
   VoxelChangeRecorder rec3(*seg);
-  paintBrush(*seg, liver, c, 5, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, false, &rec3);
+  paintBrush(*seg, liver, c, 5, BrushShape::Sphere, {0, 0, 1}, EditAction::Paint, &rec3);
   EXPECT_LT(rec3.finish()->byteSize(), size_t(1) << 20);
 }
 
