@@ -331,10 +331,9 @@ bool canStillArrive(double reached, double step, int solves) {
 }
 
 // Where the continuation shortcut before the loop starts: the domain (mu = 0;
-// the whole plane, whose boundary values are the domain's), the mu = 0 map
-// with the problem's boundary values and the landmarks free (a patch), or
-// nowhere.
-enum class Shortcut { FromDomain, FromRelaxed, None };
+// the whole plane, whose boundary values are the domain's), or the mu = 0 map
+// with the problem's boundary values and the landmarks free (a patch).
+enum class Shortcut { FromDomain, FromRelaxed };
 
 LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const FlashOptions& o, Progress& progress,
                             SolveStats& solves, Shortcut shortcut = Shortcut::FromDomain) {
@@ -388,7 +387,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   // (bijective, mu = 0) to the hard landmarks, the gamma -> infinity limit
   // of eq. 13; usually a handful of solves instead of the loop's two per
   // iteration. The loop remains the fallback.
-  if (shortcut != Shortcut::None && out.overlaps > 0 && o.exactLandmarks) {
+  if (out.overlaps > 0 && o.exactLandmarks) {
     const Eigen::VectorXcd start =
         shortcut == Shortcut::FromDomain ? p.domain : soft.map(Eigen::VectorXcd::Zero(p.faces.rows()), bdyTargets);
     if (start.size() > 0 && folds(p, start) == 0 && tryExact(start, shortcut == Shortcut::FromDomain ? 6 : 24)) {
