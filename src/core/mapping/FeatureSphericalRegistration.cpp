@@ -45,11 +45,13 @@ Adjacency adjacencyOf(const Faces& F, int n) {
 
 /// Passes of "each row becomes the mean of itself and its neighbours":
 /// a Gaussian-like smoothing measured in mesh steps (surface, not sphere, scale).
-void smoothRows(Matrix3Xr& u, const Adjacency& a, int passes) {
-  Matrix3Xr next(u.rows(), 3);
+/// For point rows (Matrix3Xr) and for one value per vertex (Eigen::VectorXd).
+template <class Rows>
+void smoothRows(Rows& u, const Adjacency& a, int passes) {
+  Rows next(u.rows(), u.cols());
   for (int pass = 0; pass < passes; ++pass) {
     for (Eigen::Index i = 0; i < u.rows(); ++i) {
-      Eigen::RowVector3d sum = u.row(i);
+      Eigen::Matrix<double, 1, Rows::ColsAtCompileTime> sum = u.row(i);
       for (int k = a.offset[size_t(i)]; k < a.offset[size_t(i) + 1]; ++k) sum += u.row(a.index[size_t(k)]);
       next.row(i) = sum / double(1 + a.offset[size_t(i) + 1] - a.offset[size_t(i)]);
     }
@@ -57,11 +59,9 @@ void smoothRows(Matrix3Xr& u, const Adjacency& a, int passes) {
   }
 }
 
-Eigen::VectorXd smoothedValues(const Eigen::VectorXd& x, const Adjacency& a, int passes) {
-  Matrix3Xr m = Matrix3Xr::Zero(x.size(), 3);
-  m.col(0) = x;
-  smoothRows(m, a, passes);
-  return m.col(0);
+Eigen::VectorXd smoothedValues(Eigen::VectorXd x, const Adjacency& a, int passes) {
+  smoothRows(x, a, passes);
+  return x;
 }
 
 /// Zeroes the rows of u at the corners of `faces` and `rings` rings around them.
