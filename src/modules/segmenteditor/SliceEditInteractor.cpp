@@ -6,7 +6,6 @@
 #include <QMouseEvent>
 #include <vtkActor.h>
 #include <vtkCellArray.h>
-#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -93,14 +92,7 @@ SliceEditInteractor::ViewProps* SliceEditInteractor::propsOf(SliceView* view) {
   return nullptr;
 }
 
-Vec3 SliceEditInteractor::toNode(const Vec3& world) const {
-  SegmentationNode* seg = logic_->segmentation();
-  if (!seg) return world;
-  vtkNew<vtkMatrix4x4> m;
-  nodeToWorld(seg, m);
-  m->Invert();
-  return transformPoint(m, world);
-}
+Vec3 SliceEditInteractor::toNode(const Vec3& world) const { return worldPointToNode(logic_->segmentation(), world); }
 
 Vec3 SliceEditInteractor::normalToNode(const Vec3& n) const {
   const Vec3 o = toNode({0, 0, 0}), t = toNode(n);
