@@ -7,11 +7,11 @@
 
 #include <vtkImageData.h>
 
+#include "SeedsLogic.h"
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
-#include "scene/TransformNode.h"
 #include "scene/SegmentationNode.h"
 #include "scene/UndoStack.h"
 #include "scene/VolumeNode.h"
@@ -182,9 +182,8 @@ SegmentationInputs LiverSegmentationLogic::prepare(const VolumeNode* ct, const M
   if (!ct->imageData()) throw std::invalid_argument(ct->name() + " has no image data");
   SegmentationInputs in;
   // Seeds are stored in their list's coordinates; the pipeline works in the CT's.
-  for (const ControlPoint& p : seeds->points())
-    if (p.status == PositionStatus::Defined)
-      in.seeds.push_back(worldPointToNode(ct, nodePointToWorld(seeds, p.position)));
+  for (int i = 0; i < seeds->pointCount(); ++i)
+    if (seeds->point(i).status == PositionStatus::Defined) in.seeds.push_back(SeedsLogic::positionInVolume(*seeds, i, *ct));
   if (in.seeds.empty())
     throw std::invalid_argument("no seeds in " + seeds->name() + ": place at least one seed inside the liver");
   for (size_t i = 0; i < in.seeds.size(); ++i) {
