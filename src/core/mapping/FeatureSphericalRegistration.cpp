@@ -130,11 +130,16 @@ void pullLandmarks(Matrix3Xr& P, const std::vector<int>& landmarks, const Matrix
   if (landmarks.empty() || weight <= 0) return;
   Matrix3Xr shift = Matrix3Xr::Zero(P.rows(), 3);
   const double inv2s2 = 1.0 / (2.0 * radius * radius);
+  // A bump reaches 3 radii; the acos is taken only where the dot product
+  // says a vertex may be that close (cos(reach), less a rounding slack).
+  const double reach = 3 * radius, mayReach = reach < M_PI ? std::cos(reach) - 1e-9 : -2.0;
   for (size_t l = 0; l < landmarks.size(); ++l) {
     const Eigen::RowVector3d at = P.row(landmarks[l]), miss = anchors.row(Eigen::Index(l)) - at;
     for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      const double angle = std::acos(std::clamp(P.row(i).dot(at), -1.0, 1.0));
-      if (angle < 3 * radius) shift.row(i) += std::exp(-angle * angle * inv2s2) * miss;
+      const double dot = P.row(i).dot(at);
+      if (dot <= mayReach) continue;
+      const double angle = std::acos(std::clamp(dot, -1.0, 1.0));
+      if (angle < reach) shift.row(i) += std::exp(-angle * angle * inv2s2) * miss;
     }
   }
   P += weight * shift;
