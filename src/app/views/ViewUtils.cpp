@@ -42,12 +42,6 @@ double spacingAlongAxis(const vtkMatrix4x4* ijkToWorld, const Vec3& axis) {
   return len > 0 ? len : 1.0;
 }
 
-Vec3 transformPoint(const vtkMatrix4x4* m, const Vec3& p) {
-  double in[4] = {p[0], p[1], p[2], 1}, out[4];
-  const_cast<vtkMatrix4x4*>(m)->MultiplyPoint(in, out);
-  return {out[0], out[1], out[2]};
-}
-
 namespace {
 // Piecewise-linear colour maps given by a few control colours.
 using Stops = std::vector<std::array<double, 3>>;

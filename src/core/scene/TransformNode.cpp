@@ -37,14 +37,12 @@ void TransformNode::matrixToWorld(vtkMatrix4x4* out) const {
   }
 }
 
-namespace {
-Vec3 transformed(vtkMatrix4x4* m, const Vec3& p) {
+Vec3 transformPoint(const vtkMatrix4x4* m, const Vec3& p) {
   const double in[4] = {p[0], p[1], p[2], 1.0};
   double out[4];
-  m->MultiplyPoint(in, out);
+  const_cast<vtkMatrix4x4*>(m)->MultiplyPoint(in, out);
   return {out[0], out[1], out[2]};
 }
-} // namespace
 
 void nodeToWorld(const DisplayableNode* node, vtkMatrix4x4* out) {
   out->Identity();
@@ -56,14 +54,14 @@ Vec3 worldPointToNode(const DisplayableNode* node, const Vec3& world) {
   vtkNew<vtkMatrix4x4> m;
   nodeToWorld(node, m);
   m->Invert();
-  return transformed(m, world);
+  return transformPoint(m, world);
 }
 
 Vec3 nodePointToWorld(const DisplayableNode* node, const Vec3& local) {
   if (!node || !node->parentTransform()) return local;
   vtkNew<vtkMatrix4x4> m;
   nodeToWorld(node, m);
-  return transformed(m, local);
+  return transformPoint(m, local);
 }
 
 void TransformNode::writeProperties(nlohmann::json& out) const {

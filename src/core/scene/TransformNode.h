@@ -29,6 +29,8 @@ private:
   vtkNew<vtkMatrix4x4> matrix_;
 };
 
+/// `m` applied to the point `p` (homogeneous w = 1).
+Vec3 transformPoint(const vtkMatrix4x4* m, const Vec3& p);
 /// Node -> world: the chain of `node`'s parent transforms (identity when it
 /// has none or `node` is null).
 void nodeToWorld(const DisplayableNode* node, vtkMatrix4x4* out);
