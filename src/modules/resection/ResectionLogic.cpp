@@ -611,7 +611,7 @@ ResectionInput ResectionLogic::gatherResection(const ResectionParameters& p) con
       if (!c || c->pointCount() == 0) throw std::invalid_argument("a chosen curve is missing or has no points");
       in.choice.sources.push_back(c->name());
       for (const ControlPoint& q : c->points()) in.curvePoints.push_back(q.position);
-      if (liver && !drawnCurve(c) && !c->hasAttribute(attr::Path)) {
+      if (liver && !madeOnSurface(c)) {
         const std::vector<std::string> w = checkCurveOnSurface(*c, liver->id());
         in.warnings.insert(in.warnings.end(), w.begin(), w.end());
       }

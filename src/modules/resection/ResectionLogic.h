@@ -179,6 +179,9 @@ public:
   bool holdHandleOnOwnSurface(MarkupsNode* node, int index, const Vec3& world, const std::string& view) const;
 
   // --- curves from elsewhere (e.g. a loaded .mrk.json) ------------------------
+  /// A surgical path or a drawn curve: on the liver surface by construction,
+  /// so neither checked nor snapped.
+  bool madeOnSurface(Node* curve) const { return curve && (curve->hasAttribute(resection_attr::Path) || drawnCurve(curve)); }
   /// Warnings for the points of `curve` farther than the tolerance from
   /// `liverID`'s surface, naming the curve, the point and the distance.
   std::vector<std::string> checkCurveOnSurface(const MarkupsNode& curve, const std::string& liverID) const;

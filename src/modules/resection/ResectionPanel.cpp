@@ -496,7 +496,7 @@ std::string ResectionPanel::curveLiverID() const {
 
 void ResectionPanel::checkCurve(QListWidgetItem* item) {
   auto* curve = MarkupsNode::SafeDownCast(logic_->scene()->nodeByID(item->data(Qt::UserRole).toString().toStdString()));
-  if (!curve || curve->hasAttribute(attr::Path) || logic_->drawnCurve(curve)) return; // made on the surface
+  if (!curve || logic_->madeOnSurface(curve)) return;
   QStringList lines;
   try {
     for (const std::string& w : logic_->checkCurveOnSurface(*curve, curveLiverID())) lines << tr("warning: ") + QString::fromStdString(w);
@@ -513,7 +513,7 @@ void ResectionPanel::snapCheckedCurves() {
   for (int i = 0; i < curves_->count(); ++i) {
     if (curves_->item(i)->checkState() != Qt::Checked) continue;
     auto* curve = MarkupsNode::SafeDownCast(logic_->scene()->nodeByID(curves_->item(i)->data(Qt::UserRole).toString().toStdString()));
-    if (!curve || curve->hasAttribute(attr::Path) || logic_->drawnCurve(curve)) continue;
+    if (!curve || logic_->madeOnSurface(curve)) continue;
     try {
       for (const std::string& w : logic_->snapCurve(curve, curveLiverID())) lines << tr("warning: ") + QString::fromStdString(w);
       ++snapped;
