@@ -87,4 +87,13 @@ inline void sendMouse(QWidget* w, QEvent::Type type, const QPointF& pos, Qt::Mou
   QApplication::sendEvent(w, &ev);
 }
 
+/// A left-button drag from `from` to `to` (one move to the midpoint, one to
+/// `to`), then the pending events processed.
+inline void drag(QWidget* w, const QPointF& from, const QPointF& to) {
+  sendMouse(w, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
+  for (const QPointF& at : {(from + to) / 2, to}) sendMouse(w, QEvent::MouseMove, at, Qt::NoButton, Qt::LeftButton);
+  sendMouse(w, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
+  QCoreApplication::processEvents();
+}
+
 } // namespace hepatica::test

@@ -19,6 +19,7 @@
 #include <set>
 
 #include "DemoLivers.h"
+#include "app/ViewTestUtils.h"
 #include "landmarks/SurfaceLandmarks.h"
 #include "landmarks/SurfaceLocator.h"
 #include "scene/DisplayNode.h"
@@ -207,18 +208,6 @@ double distance(const Vec3& a, const Vec3& b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
 }
 
-
-void drag(QWidget* w, QPointF from, QPointF to) {
-  auto send = [w](QEvent::Type type, QPointF pos, Qt::MouseButton b, Qt::MouseButtons bs) {
-    QMouseEvent ev(type, pos, w->mapToGlobal(pos), b, bs, Qt::NoModifier);
-    QApplication::sendEvent(w, &ev);
-  };
-  send(QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
-  send(QEvent::MouseMove, (from + to) / 2, Qt::NoButton, Qt::LeftButton);
-  send(QEvent::MouseMove, to, Qt::NoButton, Qt::LeftButton);
-  send(QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
-  QCoreApplication::processEvents();
-}
 } // namespace
 
 TEST(RegistrationModulesGui, LandmarkPlacedByAnAxialClickDraggedInSliceAnd3DViewsLabelledInSlices) {
@@ -292,7 +281,7 @@ TEST(RegistrationModulesGui, LandmarkPlacedByAnAxialClickDraggedInSliceAnd3DView
   // Drag in the axial view: the landmark follows, re-snapped to the surface; one undo step.
   const size_t steps = scene->undoStack().size();
   const QPointF from = axial->lpsToWidget(p0), to = from + QPointF(12, 8);
-  drag(axial, from, to);
+  test::drag(axial, from, to);
   const Vec3 expected = locator.closest(axial->widgetToLPS(to)).position;
   const Vec3 p1 = lm->point(0).position;
   EXPECT_LT(distance(p1, expected), 1e-6) << "the surface point nearest the drop point";
@@ -314,7 +303,7 @@ TEST(RegistrationModulesGui, LandmarkPlacedByAnAxialClickDraggedInSliceAnd3DView
   ASSERT_GT(std::hypot(start.x() - centre.x(), start.y() - centre.y()), 10.0);
   double dop[3];
   view->renderer()->GetActiveCamera()->GetDirectionOfProjection(dop);
-  drag(view, start, centre);
+  test::drag(view, start, centre);
   const Vec3 p2 = lm->point(0).position;
   EXPECT_LT(distance(p2, locator.closest(onSurface).position), 1e-6) << "snapped where the mouse let go";
   EXPECT_LT(bindingResidual(*lm, poly), 1e-9);

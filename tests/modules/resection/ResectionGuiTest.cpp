@@ -269,13 +269,6 @@ TEST(ResectionGui, SksurgeryPatientFromMeshesToTheFLRV) {
 namespace {
 
 /// A left-button drag through the midpoint, as the mouse does it.
-void drag(QWidget* w, QPointF from, QPointF to) {
-  test::sendMouse(w, QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
-  for (const QPointF& at : {(from + to) / 2, to}) test::sendMouse(w, QEvent::MouseMove, at, Qt::NoButton, Qt::LeftButton);
-  test::sendMouse(w, QEvent::MouseButtonRelease, to, Qt::LeftButton, Qt::NoButton);
-  QCoreApplication::processEvents();
-}
-
 /// Volume (ml) of the cap z >= h of the synthetic ellipsoid (semi-axes 100, 70, 60 mm).
 double zCapML(double h) { return M_PI * 100 * 70 * (60 - h) * (60 - h) * (120 + h) / (3 * 60 * 60) / 1000.0; }
 
@@ -376,7 +369,7 @@ TEST(ResectionGui, APlanePlacedByClicksThenBentByDraggingAHandle) {
   QCoreApplication::processEvents();
   const QPointF from = coronal->lpsToWidget(h4), to = coronal->lpsToWidget({h4[0], h4[1], h4[2] + 15});
   const size_t steps = scene->undoStack().size();
-  drag(coronal, from, to);
+  test::drag(coronal, from, to);
   const Vec3 dropped = coronal->widgetToLPS(to);
   EXPECT_NEAR(handles->point(4).position[2], dropped[2], 1e-6) << "the handle followed the mouse";
   EXPECT_GT(handles->point(4).position[2], h4[2] + 10);
