@@ -77,8 +77,8 @@ ProjectionStudyInput studyInput(const ProjectArgs& a) {
   if (!a.sourceCurves.empty()) in.sourceCurves = io::readMarkups(a.sourceCurves);
   for (const std::string& s : a.subsets.empty() ? std::vector<std::string>{"all"} : a.subsets)
     in.subsets.push_back(parseSubset(s));
-  in.gamma = a.gamma;
-  in.refineByShape = a.refineShape;
+  in.alignment.gamma = a.gamma;
+  in.alignment.refineByShape = a.refineShape;
   return in;
 }
 

@@ -134,7 +134,8 @@ ResectionProjectionInput ResectionProjectionLogic::gather(const ResectionProject
   }
   s.targetCurves = curveCopies(scene_, p.targetCurveIDs);
   s.sourceCurves = curveCopies(scene_, p.sourceCurveIDs);
-  s.gamma = p.gamma;
+  s.alignment.gamma = p.gamma;
+  s.alignment.refineByShape = p.refineByShape;
   return in;
 }
 

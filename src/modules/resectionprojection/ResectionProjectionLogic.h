@@ -36,6 +36,9 @@ struct ResectionProjectionParameters {
   /// Subsets separated by ';', each "all" or a comma list: "all; 1,2,3,4,10".
   std::string subsets = "all";
   double gamma = 10.0;
+  /// After FLASH, warp the source sphere so the livers' shape features match
+  /// (AlignmentOptions::refineByShape): seconds more per alignment.
+  bool refineByShape = false;
 };
 
 struct ResectionProjectionInput {

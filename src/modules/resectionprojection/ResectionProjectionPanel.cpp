@@ -127,6 +127,11 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   gamma_->setObjectName("gammaSpin");
   gamma_->setRange(0.01, 1e4);
   gamma_->setValue(10.0);
+  refineByShape_ = new QCheckBox(tr("Refine by shape"), this);
+  refineByShape_->setObjectName("refineByShapeCheck");
+  refineByShape_->setToolTip(tr("After the landmark alignment, warp the source's sphere so that the two livers' "
+                                "hull depth and concavity agree (landmarks kept). Costs seconds per alignment "
+                                "(each subset, each leg of a reference route)."));
   form->addRow(tr("Source liver:"), sourceModel_);
   form->addRow(tr("Source landmarks:"), sourceLandmarks_);
   form->addRow(tr("Target liver:"), targetModel_);
@@ -141,6 +146,7 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   form->addRow(tr("Source liver label:"), sourceLabel_);
   form->addRow(tr("Landmark subsets:"), subsets_);
   form->addRow(tr("γ (landmark weight):"), gamma_);
+  form->addRow(refineByShape_);
   layout->addLayout(form);
   const RunCancelButtons buttons = addRunCancelRow(this, layout, context->tasks());
   run_ = buttons.run;
@@ -269,6 +275,7 @@ void ResectionProjectionPanel::run() {
   p.sourceCurveIDs = checkedIDs(sourceCurves_);
   p.subsets = subsets_->text().toStdString();
   p.gamma = gamma_->value();
+  p.refineByShape = refineByShape_->isChecked();
   std::shared_ptr<const ResectionProjectionInput> in;
   try {
     in = std::make_shared<const ResectionProjectionInput>(logic_->gather(p));

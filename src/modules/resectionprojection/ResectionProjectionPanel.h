@@ -1,6 +1,6 @@
 #pragma once
 // Panel of the Resection Projection module: livers, landmarks, curves,
-// optional reference, landmark subsets and gamma; Run on the TaskRunner
+// optional reference, landmark subsets, gamma and the shape refinement; Run on the TaskRunner
 // (progress, cancel, scene untouched unless it succeeds); the Table-4-style
 // table and the Figure-10-style chart, with "Save chart" (PNG/SVG).
 #include <map>
@@ -64,6 +64,7 @@ private:
   QListWidget* sourceCurves_;
   QLineEdit* subsets_;
   QDoubleSpinBox* gamma_;
+  QCheckBox* refineByShape_;
   QPushButton* run_;
   QPushButton* cancel_;
   QTableWidget* table_;

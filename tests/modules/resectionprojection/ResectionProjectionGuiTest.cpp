@@ -98,6 +98,10 @@ TEST(ResectionProjectionGui, ProjectsCurvesFillsTheTableDrawsTheChartAndCancelCh
   check(targetCurves, s.targetCurves);
   check(sourceCurves, s.sourceCurves);
   inPanel<QLineEdit>(window, "subsetsEdit")->setText("all; 1,2,3,5");
+  auto* refine = inPanel<QCheckBox>(window, "refineByShapeCheck");
+  ASSERT_TRUE(refine);
+  EXPECT_FALSE(refine->isChecked()); // seconds per alignment: opt-in
+  EXPECT_FALSE(refine->toolTip().isEmpty());
 
   // Cancel right after Run: the scene stays as it was.
   const size_t nodes = scene->nodeCount(), steps = scene->undoStack().size();

@@ -1,6 +1,7 @@
 // Resection Projection module logic on scene nodes: a curve of a rotated copy
 // lands on the source's own, names kept, table and chart filled, several
-// subsets and a reference route; segments carried onto the source liver;
+// subsets and a reference route; the shape refinement reaches the alignment;
+// segments carried onto the source liver;
 // bad input says what to run first; a cancelled run changes nothing.
 #include <filesystem>
 #include <fstream>
@@ -96,6 +97,23 @@ TEST_F(ResectionProjectionTest, ThroughAReferenceLiver) {
   EXPECT_EQ(MarkupsNode::SafeDownCast(scene->nodeByID(ids.curveIDs[0]))->attribute("projection.route"),
             "through Reference liver");
   for (const auto& row : r.table) EXPECT_LT(row.distance.mean, 1.0) << row.curve;
+}
+
+TEST_F(ResectionProjectionTest, RefineByShapeReachesTheAlignment) {
+  ResectionProjectionLogic logic(scene);
+  ResectionProjectionParameters p = parameters();
+  const ResectionProjectionResult plain = ResectionProjectionLogic::compute(logic.gather(p));
+  ASSERT_EQ(plain.study.subsets.size(), 1u);
+  EXPECT_TRUE(plain.study.subsets.front().route.legs.front().refinementStages.empty());
+  p.refineByShape = true;
+  const ResectionProjectionInput in = logic.gather(p);
+  EXPECT_TRUE(in.study.alignment.refineByShape);
+  const ResectionProjectionResult refined = ResectionProjectionLogic::compute(in);
+  const LiverCorrespondence& leg = refined.study.subsets.front().route.legs.front();
+  EXPECT_FALSE(leg.refinementStages.empty());
+  // A rotated copy: equal shape everywhere, so the refinement keeps the curves on the source's own.
+  EXPECT_LT(leg.refinementMeanDisplacement, 0.01);
+  for (const auto& row : refined.table) EXPECT_LT(row.distance.mean, 1.0) << row.curve;
 }
 
 TEST_F(ResectionProjectionTest, BadInputSaysWhatToRunFirst) {

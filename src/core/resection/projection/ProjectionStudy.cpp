@@ -110,12 +110,9 @@ SubsetProjection projectSubset(const ProjectionStudyInput& in, const LandmarkSub
   SubsetProjection r;
   r.subset = subset.name;
   r.labels = lm.labels;
-  AlignmentOptions align;
-  align.gamma = in.gamma;
-  align.refineByShape = in.refineByShape;
   r.route = in.reference ? referenceRoute(*in.source, lm.source, *in.reference, lm.reference, *in.target, lm.target,
-                                          align, progress)
-                         : directRoute(*in.source, lm.source, *in.target, lm.target, align, progress);
+                                          in.alignment, progress)
+                         : directRoute(*in.source, lm.source, *in.target, lm.target, in.alignment, progress);
   std::vector<vtkSmartPointer<MarkupsNode>> kept;
   std::vector<std::vector<Vec3>> curves;
   for (const auto& curve : in.targetCurves) {

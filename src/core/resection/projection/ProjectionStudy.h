@@ -37,10 +37,9 @@ struct ProjectionStudyInput {
   std::vector<vtkSmartPointer<MarkupsNode>> targetCurves; ///< may be empty (only the routes are wanted)
   std::vector<vtkSmartPointer<MarkupsNode>> sourceCurves; ///< optional, matched to the target's by name
   std::vector<LandmarkSubset> subsets; ///< empty: one subset, "all"
-  double gamma = 10.0;
-  /// After FLASH, warp the source sphere so the livers' shape features match
-  /// (AlignmentOptions::refineByShape; docs/mapping.md "Shape-feature refinement").
-  bool refineByShape = false;
+  /// FLASH's gamma, and optionally the shape-feature refinement of the sphere
+  /// (refineByShape; docs/mapping.md "Shape-feature refinement"), for every leg.
+  AlignmentOptions alignment;
 };
 
 struct NamedDistance {
