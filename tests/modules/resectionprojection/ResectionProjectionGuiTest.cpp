@@ -152,10 +152,7 @@ TEST(ResectionProjectionGui, ProjectsCurvesFillsTheTableDrawsTheChartAndCancelCh
 
 TEST(ResectionProjectionGui, ALiverWithoutLandmarksIsRefusedWithWhatToDo) {
   MainWindow window;
-  window.setNonInteractive(true);
-  window.loadModules({moduleDir()});
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(showWithPlugin(window));
   Scene* scene = window.scene();
   const test::ProjectionScene s = test::buildProjectionScene(scene, 8);
   s.targetLandmarks->clearPoints();
@@ -175,10 +172,7 @@ TEST(ResectionProjectionGui, ALiverWithoutLandmarksIsRefusedWithWhatToDo) {
 
 TEST(ResectionProjectionGui, ProjectsTheTargetsSegmentsOntoTheSourceLabel) {
   MainWindow window;
-  window.setNonInteractive(true);
-  window.loadModules({moduleDir()});
-  window.show();
-  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  ASSERT_TRUE(showWithPlugin(window));
   Scene* scene = window.scene();
   const test::ProjectionScene s = test::buildProjectionScene(scene, 12);
   const test::SegmentInputs inputs = test::addSegmentInputs(scene, s);
