@@ -584,10 +584,12 @@ Volume<float> smoothedInMask(const Volume<float>& ct, const Mask& mask, double s
 
 constexpr int kStep[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
-// 6-connected flood over the voxels `allowed` accepts, from `start`; marks them in `reached`.
+// 6-connected flood over the voxels `allowed` accepts, from `start`; marks them in `reached`
+// and returns them (the start first, then in the order reached).
 template <class Allowed>
-void flood(const Mask& grid, std::vector<size_t> start, Mask& reached, Allowed&& allowed) {
+std::vector<size_t> flood(const Mask& grid, std::vector<size_t> start, Mask& reached, Allowed&& allowed) {
   for (size_t i : start) reached.data[i] = 1;
+  std::vector<size_t> all = start;
   while (!start.empty()) {
     const size_t i = start.back();
     start.pop_back();
@@ -596,9 +598,10 @@ void flood(const Mask& grid, std::vector<size_t> start, Mask& reached, Allowed&&
       const int qx = x + d[0], qy = y + d[1], qz = z + d[2];
       if (!grid.contains(qx, qy, qz)) continue;
       const size_t j = grid.index(qx, qy, qz);
-      if (!reached.data[j] && allowed(j)) reached.data[j] = 1, start.push_back(j);
+      if (!reached.data[j] && allowed(j)) reached.data[j] = 1, start.push_back(j), all.push_back(j);
     }
   }
+  return all;
 }
 
 // Voxels of `within` no farther than reachMM (6-connected paths inside `within`) from `from`.
@@ -639,19 +642,7 @@ std::vector<std::vector<size_t>> components3D(const Mask& m, size_t minVoxels) {
   std::vector<std::vector<size_t>> out;
   for (size_t s = 0; s < m.size(); ++s) {
     if (!m.data[s] || seen.data[s]) continue;
-    std::vector<size_t> piece{s}, stack{s};
-    seen.data[s] = 1;
-    while (!stack.empty()) {
-      const size_t i = stack.back();
-      stack.pop_back();
-      const int x = int(i % m.nx), y = int((i / m.nx) % m.ny), z = int(i / m.sliceSize());
-      for (const auto& d : kStep) {
-        const int qx = x + d[0], qy = y + d[1], qz = z + d[2];
-        if (!m.contains(qx, qy, qz)) continue;
-        const size_t j = m.index(qx, qy, qz);
-        if (m.data[j] && !seen.data[j]) seen.data[j] = 1, stack.push_back(j), piece.push_back(j);
-      }
-    }
+    std::vector<size_t> piece = flood(m, {s}, seen, [&](size_t j) { return m.data[j] != 0; });
     if (piece.size() >= minVoxels) out.push_back(std::move(piece));
   }
   return out;
