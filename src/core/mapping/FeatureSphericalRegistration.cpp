@@ -9,6 +9,7 @@
 
 #include "landmarks/LandmarkProposal.h"
 #include "mapping/MappingGeometry.h"
+#include "mapping/MeshAdjacency.h"
 #include "mapping/SphereLocator.h"
 
 namespace hepatica {
@@ -23,71 +24,41 @@ Eigen::VectorXd standardised(Eigen::VectorXd x) {
   return x;
 }
 
-/// Vertex neighbours (CSR) from the faces.
-struct Adjacency {
-  std::vector<int> offset, index;
-};
-
-Adjacency adjacencyOf(const Faces& F, int n) {
-  std::vector<std::vector<int>> nb(static_cast<size_t>(n));
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) nb[size_t(F(f, k))].push_back(F(f, (k + 1) % 3)), nb[size_t(F(f, (k + 1) % 3))].push_back(F(f, k));
-  Adjacency a;
-  a.offset.push_back(0);
-  for (auto& v : nb) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-    a.index.insert(a.index.end(), v.begin(), v.end());
-    a.offset.push_back(int(a.index.size()));
-  }
-  return a;
-}
-
 /// Passes of "each row becomes the mean of itself and its neighbours":
 /// a Gaussian-like smoothing measured in mesh steps (surface, not sphere, scale).
 /// For point rows (Matrix3Xr) and for one value per vertex (Eigen::VectorXd).
 template <class Rows>
-void smoothRows(Rows& u, const Adjacency& a, int passes) {
+void smoothRows(Rows& u, const CompressedRows& a, int passes) {
   Rows next(u.rows(), u.cols());
   for (int pass = 0; pass < passes; ++pass) {
     for (Eigen::Index i = 0; i < u.rows(); ++i) {
       Eigen::Matrix<double, 1, Rows::ColsAtCompileTime> sum = u.row(i);
-      for (int k = a.offset[size_t(i)]; k < a.offset[size_t(i) + 1]; ++k) sum += u.row(a.index[size_t(k)]);
-      next.row(i) = sum / double(1 + a.offset[size_t(i) + 1] - a.offset[size_t(i)]);
+      for (int k = a.begin(int(i)); k < a.end(int(i)); ++k) sum += u.row(a.at(k));
+      next.row(i) = sum / double(1 + a.size(int(i)));
     }
     u.swap(next);
   }
 }
 
-Eigen::VectorXd smoothedValues(Eigen::VectorXd x, const Adjacency& a, int passes) {
+Eigen::VectorXd smoothedValues(Eigen::VectorXd x, const CompressedRows& a, int passes) {
   smoothRows(x, a, passes);
   return x;
 }
 
 /// Zeroes the rows of u at the corners of `faces` and `rings` rings around them.
-void freezeAround(Matrix3Xr& u, const std::vector<int>& faces, const Faces& F, const Adjacency& a, int rings) {
-  std::vector<int> front;
-  std::vector<char> frozen(size_t(u.rows()), 0);
+void freezeAround(Matrix3Xr& u, const std::vector<int>& faces, const Faces& F, const CompressedRows& a, int rings) {
+  std::vector<int> corners;
   for (int f : faces)
-    for (int k = 0; k < 3; ++k)
-      if (!frozen[size_t(F(f, k))]) frozen[size_t(F(f, k))] = 1, front.push_back(F(f, k));
-  for (int r = 0; r < rings; ++r) {
-    std::vector<int> next;
-    for (int v : front)
-      for (int k = a.offset[size_t(v)]; k < a.offset[size_t(v) + 1]; ++k)
-        if (const int w = a.index[size_t(k)]; !frozen[size_t(w)]) frozen[size_t(w)] = 1, next.push_back(w);
-    front.swap(next);
-  }
-  for (Eigen::Index i = 0; i < u.rows(); ++i)
-    if (frozen[size_t(i)]) u.row(i).setZero();
+    for (int k = 0; k < 3; ++k) corners.push_back(F(f, k));
+  for (int v : ringsFrom(a, corners, rings).order) u.row(v).setZero();
 }
 
 /// Mean length of the edges at each vertex.
-Eigen::VectorXd localEdgeLength(const Matrix3Xr& P, const Adjacency& a) {
+Eigen::VectorXd localEdgeLength(const Matrix3Xr& P, const CompressedRows& a) {
   Eigen::VectorXd len = Eigen::VectorXd::Zero(P.rows());
   for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    const int begin = a.offset[size_t(i)], end = a.offset[size_t(i) + 1];
-    for (int k = begin; k < end; ++k) len[i] += (P.row(a.index[size_t(k)]) - P.row(i)).norm();
+    const int begin = a.begin(int(i)), end = a.end(int(i));
+    for (int k = begin; k < end; ++k) len[i] += (P.row(a.at(k)) - P.row(i)).norm();
     if (end > begin) len[i] /= double(end - begin);
   }
   return len;
@@ -203,7 +174,7 @@ ShapeFeatures shapeFeatures(const TriMesh& mesh, const ShapeFeatureOptions& opti
     rawNames.push_back(name);
   }
   std::vector<int> levels = options.smoothingPasses.empty() ? std::vector<int>{0} : options.smoothingPasses;
-  const Adjacency adjacency = adjacencyOf(mesh.F, mesh.vertexCount());
+  const CompressedRows adjacency = vertexNeighbours(mesh.F, mesh.vertexCount());
   ShapeFeatures out;
   out.values.resize(mesh.V.rows(), Eigen::Index(levels.size() * raw.size()));
   Eigen::Index c = 0;
@@ -248,7 +219,7 @@ FeatureRegistrationResult refineByFeatures(const TriMesh& source, const Matrix3X
   // sit far from contradictory anchors, and pulling them further folds).
   Matrix3Xr held(Eigen::Index(landmarks.size()), 3);
   for (size_t l = 0; l < landmarks.size(); ++l) held.row(Eigen::Index(l)) = initial.row(landmarks[l]);
-  const Adjacency adjacency = adjacencyOf(source.F, source.vertexCount());
+  const CompressedRows adjacency = vertexNeighbours(source.F, source.vertexCount());
   const SphereLocator locator(targetSphere, target.F, surfaceOrientationSign(target.V, target.F));
   // |u_i| <= 1 / (2 alpha_i) = the step, in local sphere edge lengths: the
   // conformal map shrinks some regions tenfold, where a global step would fold.

@@ -14,14 +14,7 @@ namespace hepatica {
 SphereLocator::SphereLocator(const Matrix3Xr& sphere, const Faces& faces, double orientation)
     : sphere_(sphere), faces_(faces), orientation_(orientation >= 0 ? 1.0 : -1.0) {
   const int n = int(sphere.rows()), nf = int(faces.rows());
-  starOffset_.assign(size_t(n) + 1, 0);
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) ++starOffset_[size_t(faces(f, k)) + 1];
-  for (int v = 0; v < n; ++v) starOffset_[size_t(v) + 1] += starOffset_[size_t(v)];
-  star_.resize(size_t(3) * nf);
-  std::vector<int> fill(starOffset_.begin(), starOffset_.end() - 1);
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) star_[size_t(fill[size_t(faces(f, k))]++)] = f;
+  star_ = vertexFaces(faces, n);
   // Face neighbours from sorted undirected edges.
   std::vector<std::pair<std::uint64_t, int>> edges; // key, face * 3 + opposite corner
   edges.reserve(size_t(3) * nf);
@@ -111,12 +104,12 @@ SphereSample SphereLocator::scan(const Eigen::Vector3d& p) const {
 SphereSample SphereLocator::locate(const Eigen::Vector3d& q) const {
   const Eigen::Vector3d p = q.normalized();
   const vtkIdType v = locator_->FindClosestPoint(p.data());
-  if (v < 0 || starOffset_[size_t(v)] == starOffset_[size_t(v) + 1]) return scan(p);
+  if (v < 0 || star_.size(int(v)) == 0) return scan(p);
   Eigen::Vector3d bary;
   int worst;
-  for (int i = starOffset_[size_t(v)]; i < starOffset_[size_t(v) + 1]; ++i)
-    if (inside(star_[size_t(i)], p, bary, worst)) return {star_[size_t(i)], bary.cwiseMax(0.0) / bary.cwiseMax(0.0).sum(), true};
-  return walk(star_[size_t(starOffset_[size_t(v)])], p);
+  for (int i = star_.begin(int(v)); i < star_.end(int(v)); ++i)
+    if (inside(star_.at(i), p, bary, worst)) return {star_.at(i), bary.cwiseMax(0.0) / bary.cwiseMax(0.0).sum(), true};
+  return walk(star_.at(star_.begin(int(v))), p);
 }
 
 std::vector<SphereSample> SphereLocator::locateAll(const Matrix3Xr& points) const {

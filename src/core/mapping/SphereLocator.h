@@ -9,6 +9,7 @@
 
 #include <vtkSmartPointer.h>
 
+#include "mapping/MeshAdjacency.h"
 #include "mapping/TriMesh.h"
 
 class vtkStaticPointLocator;
@@ -41,7 +42,7 @@ private:
   Matrix3Xr sphere_;
   Faces faces_;
   double orientation_;
-  std::vector<int> starOffset_, star_;     // vertex -> incident faces (CSR)
+  CompressedRows star_;                    // vertex -> incident faces
   std::vector<int> neighbor_;              // 3 per face: across the edge opposite corner k (-1 none)
   vtkSmartPointer<vtkPolyData> points_;
   vtkSmartPointer<vtkStaticPointLocator> locator_;

@@ -12,6 +12,7 @@
 
 #include <cholmod.h>
 
+#include "mapping/MeshAdjacency.h"
 #include "mapping/SerialOpenMP.h"
 
 namespace hepatica {
@@ -44,52 +45,29 @@ constexpr int kSeparator = 2; // part label of the separator (halves are 0 and 1
 // ~20 % less CPU, at 5k simplicial (as for whole systems below 30k).
 constexpr int kSupernodalAbove = 15000;
 
-struct Graph {
-  std::vector<int> start, adjacent; // CSR of the symmetric pattern without the diagonal
-};
-
-Graph graphOf(const TwoWayCholesky::SpMat& lower) {
-  const int n = int(lower.cols());
-  Graph g;
-  g.start.assign(size_t(n) + 1, 0);
-  for (int c = 0; c < n; ++c)
+// The symmetric pattern without the diagonal.
+CompressedRows graphOf(const TwoWayCholesky::SpMat& lower) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(size_t(lower.nonZeros()));
+  for (int c = 0; c < int(lower.cols()); ++c)
     for (TwoWayCholesky::SpMat::InnerIterator it(lower, c); it; ++it)
-      if (it.row() != c) ++g.start[size_t(c) + 1], ++g.start[size_t(it.row()) + 1];
-  for (int v = 0; v < n; ++v) g.start[size_t(v) + 1] += g.start[size_t(v)];
-  g.adjacent.resize(size_t(g.start[size_t(n)]));
-  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
-  for (int c = 0; c < n; ++c)
-    for (TwoWayCholesky::SpMat::InnerIterator it(lower, c); it; ++it)
-      if (it.row() != c) {
-        g.adjacent[size_t(fill[size_t(c)]++)] = int(it.row());
-        g.adjacent[size_t(fill[size_t(it.row())]++)] = c;
-      }
-  return g;
+      if (it.row() != c) edges.emplace_back(c, int(it.row()));
+  return symmetricRows(int(lower.cols()), edges);
 }
 
 // Breadth-first levels from `source` (-1: not reached); returns the last vertex reached.
-int levelsFrom(const Graph& g, int source, std::vector<int>& level) {
-  const int n = int(g.start.size()) - 1;
-  level.assign(size_t(n), -1);
-  std::vector<int> queue{source};
-  queue.reserve(size_t(n));
-  level[size_t(source)] = 0;
-  for (size_t head = 0; head < queue.size(); ++head) {
-    const int v = queue[head];
-    for (int e = g.start[size_t(v)]; e < g.start[size_t(v) + 1]; ++e) {
-      const int w = g.adjacent[size_t(e)];
-      if (level[size_t(w)] < 0) level[size_t(w)] = level[size_t(v)] + 1, queue.push_back(w);
-    }
-  }
-  return queue.size() == size_t(n) ? queue.back() : -1;
+int levelsFrom(const CompressedRows& g, int source, std::vector<int>& level) {
+  Rings rings = ringsFrom(g, {source});
+  level = std::move(rings.level);
+  return rings.order.size() == level.size() ? rings.order.back() : -1;
 }
 
 // Part of each unknown (0, 1 or kSeparator), or empty when there is no
 // balanced split: levels from a far vertex (two sweeps) are rings on a
 // mesh; the ring holding the median separates the levels below from those
 // above, and its vertices with no neighbour above move below.
-std::vector<int> splitByLevels(const Graph& g) {
-  const int n = int(g.start.size()) - 1;
+std::vector<int> splitByLevels(const CompressedRows& g) {
+  const int n = g.rows();
   std::vector<int> level;
   const int far = levelsFrom(g, 0, level);
   if (far < 0 || levelsFrom(g, far, level) < 0) return {}; // not connected
@@ -108,8 +86,7 @@ std::vector<int> splitByLevels(const Graph& g) {
   for (int v = 0; v < n; ++v) {
     if (part[size_t(v)] != kSeparator) continue;
     bool touchesAbove = false;
-    for (int e = g.start[size_t(v)]; e < g.start[size_t(v) + 1] && !touchesAbove; ++e)
-      touchesAbove = level[size_t(g.adjacent[size_t(e)])] > best;
+    for (int e = g.begin(v); e < g.end(v) && !touchesAbove; ++e) touchesAbove = level[size_t(g.at(e))] > best;
     if (!touchesAbove) part[size_t(v)] = 0;
   }
   int sizes[3] = {0, 0, 0};

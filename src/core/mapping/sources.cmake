@@ -2,6 +2,7 @@
 # through the sphere (docs/mapping.md). Mapping engineer.
 target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/TriMesh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MeshAdjacency.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ConstrainedSystem.cpp
   ${CMAKE_CURRENT_LIST_DIR}/TwoWayCholesky.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MappingGeometry.cpp

@@ -3,6 +3,7 @@ hepatica_add_gtest(test_mapping SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/SphericalConformalMapTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ConstrainedSystemTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/TwoWayCholeskyTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MeshAdjacencyTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/FlashRegistrationTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SharedLiverMeshTest.cpp
   LIBS hepatica_core)
