@@ -54,5 +54,6 @@ void addMapCommand(CLI::App& app, int& exitCode);
 void addRegisterCommand(CLI::App& app, int& exitCode);
 void addResectionCommand(CLI::App& app, int& exitCode);
 void addProjectCommand(CLI::App& app, int& exitCode);
+void addLearnLandmarksCommand(CLI::App& app, int& exitCode);
 
 } // namespace hepatica::cli

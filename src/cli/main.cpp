@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   hepatica::cli::addRegisterCommand(app, exitCode);
   hepatica::cli::addResectionCommand(app, exitCode);
   hepatica::cli::addProjectCommand(app, exitCode);
+  hepatica::cli::addLearnLandmarksCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
