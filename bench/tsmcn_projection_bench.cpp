@@ -12,6 +12,8 @@
 //        shape-feature refinement after FLASH, routes "direct+shape" / "reference+shape")
 //       [--shape-iterations 20] [--shape-step 1] [--shape-smoothing 16] [--shape-field-smoothing 2]
 //       [--shape-landmark-weight 0.5] [--shape-channels depth,0.1,0.05,0.025] [--shape-levels 64,16,0]
+//       [--learn-from 8]   (sets "*learned*": points along the ligament and ridge of 8 OTHER livers,
+//        never A or B, transferred and fused onto each liver, AnnotationTransfer.h)
 //   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
 // The tarballs are unpacked into a temporary folder that is removed at exit.
@@ -48,6 +50,7 @@
 #include "plot/Figure.h"
 #include "plot/FigureFile.h"
 #include "resection/LabelledLiverPreparation.h"
+#include "resection/projection/AnnotationTransfer.h"
 #include "resection/projection/CurveProjection.h"
 
 namespace fs = std::filesystem;
@@ -69,6 +72,8 @@ struct Options {
   std::vector<std::string> referenceSets = {"proposed-11", "proposed-5", "extremal-6", "extremal-14"};
   std::vector<std::string> shapeSets, shapeReferenceSets; // run again with AlignmentOptions::refineByShape
   FeatureRegistrationOptions shape;
+  int learnFrom = 8;   // annotated livers fused per learned landmark list (never A or B of the pair)
+  int learnPoints = 5; // learned points per curve
 };
 
 /// "depth,0.1,0.05": the hull-depth channel and concavity radii, in that order.
@@ -161,6 +166,11 @@ struct Liver {
   int junction[2] = {-1, -1};
   double notchToLigament = 0; // mm, for the record only: how near [0] comes to the ligament
   double prepareSeconds = 0;
+  /// Learned landmarks: the other curves' points of the livers in learnedFrom
+  /// (names) carried onto this liver, one transfer per name (learnFrom + 2, so
+  /// that a pair can leave out both of its livers and keep learnFrom).
+  std::vector<std::string> learnedFrom;
+  AnnotationTransfer learned;
 };
 
 struct PreparationRecord {
@@ -273,6 +283,8 @@ std::optional<Liver> prepareLiver(const LiverFiles& f, const Options& o, Prepara
 struct LandmarkSet {
   std::string name, description;
   std::function<std::vector<int>(const Liver&, int curve)> pick;
+  /// Followed by the learned landmarks (leave-out of the pair's livers): 1 those of both curves, 2 the ligament's only.
+  int learned = 0;
 };
 
 std::vector<int> pickLabels(const std::vector<int>& proposed, std::initializer_list<int> labels) {
@@ -313,6 +325,22 @@ std::vector<LandmarkSet> allSets() {
        [concat](const Liver& l, int) {
          return concat(l.proposed, std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6));
        }},
+      {"learned-10",
+       "5 ligament and 5 ridge points (ends, quartiles) learned from other livers: their curve points transferred onto "
+       "this liver through proposed+extremal-17 and fused (geometric median), never from A or B",
+       [](const Liver&, int) { return std::vector<int>{}; }, 1},
+      {"extremal+learned-16", "extremal-6 and learned-10",
+       [](const Liver& l, int) { return std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6); }, 1},
+      {"proposed+extremal+learned-27", "proposed+extremal-17 and learned-10",
+       [concat](const Liver& l, int) {
+         return concat(l.proposed, std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6));
+       },
+       1},
+      {"proposed+extremal+learned-ligament", "proposed+extremal-17 and the learned ligament points only",
+       [concat](const Liver& l, int) {
+         return concat(l.proposed, std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6));
+       },
+       2},
   };
 }
 
@@ -405,6 +433,61 @@ Row compare(const Liver& a, const Liver& b, const std::string& route, const std:
   return r;
 }
 
+/// The alignment of a liver to an annotated one: proposed+extremal-17 (the best set of the rule-based ones).
+std::vector<int> trainingLandmarks(const Liver& l) {
+  std::vector<int> out = l.proposed;
+  out.insert(out.end(), l.extremal.begin(), l.extremal.begin() + 6);
+  return out;
+}
+
+/// The annotated points of a liver: n along its ligament (ends included, equal
+/// arc length apart), then n along its ridge.
+std::vector<Vec3> annotatedPoints(const Liver& l, int n) {
+  std::vector<Vec3> out;
+  for (int c = 0; c < 2; ++c) {
+    const std::vector<Vec3>& p = l.curves[c].points;
+    std::vector<double> s{0};
+    for (size_t i = 1; i < p.size(); ++i) s.push_back(s.back() + dist(p[i - 1], p[i]));
+    for (int k = 0; k < n; ++k) {
+      const size_t i = size_t(std::lower_bound(s.begin(), s.end(), s.back() * k / (n - 1)) - s.begin());
+      out.push_back(p[std::min(i, p.size() - 1)]);
+    }
+  }
+  return out;
+}
+
+/// Transfers of the annotated points of `from` livers onto `l` (one FLASH alignment each).
+void learnLandmarks(Liver& l, const std::vector<const Liver*>& from, const Options& o) {
+  AlignmentOptions align;
+  align.gamma = o.gamma;
+  for (const Liver* t : from) {
+    std::vector<int> lx = trainingLandmarks(l), lt = trainingLandmarks(*t);
+    distinctLandmarks({&lx, &lt});
+    const AnnotationTransfer one =
+        transferAnnotations(l.mapped, lx, {{&t->mapped, lt, annotatedPoints(*t, o.learnPoints), t->name}}, align);
+    l.learnedFrom.push_back(t->name);
+    l.learned.perAtlas.push_back(one.perAtlas.front());
+    l.learned.failures.insert(l.learned.failures.end(), one.failures.begin(), one.failures.end());
+  }
+}
+
+/// The first learnFrom transfers onto l whose liver is not excluded, fused.
+std::vector<FusedPoint> learnedPoints(const Liver& l, const std::vector<std::string>& exclude, const Options& o) {
+  std::vector<size_t> use;
+  for (size_t i = 0; i < l.learnedFrom.size() && int(use.size()) < o.learnFrom; ++i)
+    if (std::find(exclude.begin(), exclude.end(), l.learnedFrom[i]) == exclude.end()) use.push_back(i);
+  if (use.empty()) throw std::runtime_error(l.name + ": no learned landmarks (not in --learn-from's livers)");
+  return fuseTransfers(l.mesh, l.learned, use);
+}
+
+/// kind 1: the learned points of both curves; 2: the ligament's only.
+std::vector<int> learnedVertices(const Liver& l, const std::vector<std::string>& exclude, int kind, const Options& o) {
+  std::vector<int> out;
+  for (const FusedPoint& f : learnedPoints(l, exclude, o)) out.push_back(f.vertex);
+  if (kind == 2) out.resize(size_t(o.learnPoints));
+  return out;
+}
+
 /// A's curves onto B with one landmark set, directly (reference == nullptr)
 /// or through the reference liver: one route per distinct landmark list
 /// (sets built from the other curve differ per curve).
@@ -416,9 +499,17 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
   align.refineByShape = shape;
   align.refinement = o.shape;
   std::vector<int> la[2], lb[2], lr[2];
+  const std::vector<std::string> pair{a.name, b.name};
+  auto append = [](std::vector<int>& to, const std::vector<int>& more) { to.insert(to.end(), more.begin(), more.end()); };
   for (int c = 0; c < 2; ++c) {
     la[c] = set.pick(a, c), lb[c] = set.pick(b, c);
-    if (reference) lr[c] = set.pick(*reference, c), distinctLandmarks({&la[c], &lb[c], &lr[c]});
+    if (reference) lr[c] = set.pick(*reference, c);
+    if (set.learned) {
+      append(la[c], learnedVertices(a, pair, set.learned, o));
+      append(lb[c], learnedVertices(b, pair, set.learned, o));
+      if (reference) append(lr[c], learnedVertices(*reference, pair, set.learned, o));
+    }
+    if (reference) distinctLandmarks({&la[c], &lb[c], &lr[c]});
     else distinctLandmarks({&la[c], &lb[c]});
   }
   std::optional<ProjectionRoute> route;
@@ -447,6 +538,67 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
       r.d.max = r.d.min = r.d.mean = r.d.rms = std::nan("");
       rows.push_back(r);
     }
+  }
+}
+
+/// Learned landmarks for every liver of the pairs and the reference, each from
+/// learnFrom + 2 other livers (seeded choice), and their leave-one-out accuracy:
+/// the first learnFrom fused against the liver's own curve points, in learned.csv.
+void learnAll(std::vector<Liver>& livers, const std::vector<std::pair<size_t, size_t>>& pairs, size_t ref,
+              const Options& o) {
+  std::set<size_t> need{ref};
+  for (const auto& [i, j] : pairs) need.insert(i), need.insert(j);
+  std::mt19937 rng(unsigned(o.seed) + 7919u);
+  const auto start = std::chrono::steady_clock::now();
+  std::ostringstream csv;
+  csv << "liver,point,distance_mm,spread_mm,votes\n";
+  std::vector<std::vector<double>> perPoint(size_t(2 * o.learnPoints));
+  std::vector<double> ligamentMean, ridgeMean;
+  int failures = 0;
+  for (size_t x : need) {
+    std::vector<const Liver*> others;
+    for (size_t k = 0; k < livers.size(); ++k)
+      if (k != x) others.push_back(&livers[k]);
+    std::shuffle(others.begin(), others.end(), rng);
+    others.resize(std::min(others.size(), size_t(o.learnFrom + 2)));
+    learnLandmarks(livers[x], others, o);
+    failures += int(livers[x].learned.failures.size());
+    const Liver& l = livers[x];
+    const std::vector<Vec3> own = annotatedPoints(l, o.learnPoints);
+    std::vector<FusedPoint> fused;
+    try {
+      fused = learnedPoints(l, {}, o);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", l.name.c_str(), e.what());
+      continue;
+    }
+    std::vector<Vec3> curve[2];
+    for (size_t k = 0; k < fused.size(); ++k) {
+      const double d = dist(fused[k].position, own[k]);
+      perPoint[k].push_back(d);
+      curve[k / size_t(o.learnPoints)].push_back(fused[k].position);
+      csv << l.name << ',' << k << ',' << d << ',' << fused[k].spread << ',' << fused[k].votes << '\n';
+    }
+    ligamentMean.push_back(curveDistance(curve[0], l.curves[0].points).mean);
+    ridgeMean.push_back(curveDistance(curve[1], l.curves[1].points).mean);
+    std::fprintf(stderr, "learned landmarks %-12s from %zu livers (%zu failed), %.0f s so far\n", l.name.c_str(),
+                 others.size(), l.learned.failures.size(), seconds(start));
+  }
+  io::writeTextFile(o.out + "/learned.csv", csv.str());
+  std::printf("\nlearned landmarks on %zu livers, each fused from %d other livers (leave-one-out), %d failed "
+              "alignments, %.0f s:\n  point                  n  median     q1     q3   mean (mm, to the liver's own point)\n",
+              need.size(), o.learnFrom, failures, seconds(start));
+  const int n = o.learnPoints;
+  for (int k = 0; k < 2 * n; ++k) {
+    const auto b = plot::boxStatistics(perPoint[size_t(k)]);
+    // Ligaments run from their superior end, ridges from their right end (orientCurve).
+    std::printf("  %-8s at %4.2f of its length %3d %7.1f %6.1f %6.1f %6.1f\n", k < n ? "ligament" : "ridge",
+                double(k % n) / (n - 1), b.count, b.median, b.q1, b.q3, b.mean);
+  }
+  for (int c = 0; c < 2; ++c) {
+    const auto b = plot::boxStatistics(c == 0 ? ligamentMean : ridgeMean);
+    std::printf("  the %d learned points as a polyline against the own %-8s: median %.1f [%.1f-%.1f], mean %.1f mm\n",
+                n, kCurveNames[c], b.median, b.q1, b.q3, b.mean);
   }
 }
 
@@ -572,6 +724,8 @@ Options parse(int argc, char** argv) {
       o.shape.features.smoothingPasses.clear();
       for (const std::string& l : commaList(next())) o.shape.features.smoothingPasses.push_back(std::stoi(l));
     }
+    else if (a == "--learn-from") o.learnFrom = std::stoi(next());
+    else if (a == "--learn-points") o.learnPoints = std::max(2, std::stoi(next()));
     else if (a == "--plot-from") o.plotFrom = next();
     else throw std::invalid_argument("unknown option " + a);
   }
@@ -677,6 +831,11 @@ int run(const Options& o) {
   if (!o.shapeSets.empty()) routes.push_back("direct+shape");
   if (!o.shapeReferenceSets.empty()) routes.push_back("reference+shape");
   for (const auto& s : sets) setNames.push_back(s.name);
+
+  // 2b. Learned landmarks, for the livers the learned sets need.
+  bool anyLearned = false;
+  for (const LandmarkSet& s : sets) anyLearned = anyLearned || s.learned > 0;
+  if (anyLearned) learnAll(livers, all, ref, o);
 
   // 3. Projections.
   std::vector<Row> rows;
