@@ -12,7 +12,7 @@
 //        shape-feature refinement after FLASH, routes "direct+shape" / "reference+shape")
 //       [--shape-iterations 20] [--shape-step 1] [--shape-smoothing 16] [--shape-field-smoothing 2]
 //       [--shape-landmark-weight 0.5] [--shape-channels depth,0.1,0.05,0.025] [--shape-levels 64,16,0]
-//       [--learn-from 8]   (sets "*learned*": points along the ligament and ridge of 8 OTHER livers,
+//       [--learn-from 8] [--learn-points 5] [--learn-choice nearest|random]   (sets "*learned*": points along the ligament and ridge of 8 OTHER livers,
 //        never A or B, transferred and fused onto each liver, AnnotationTransfer.h)
 //   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
@@ -74,6 +74,7 @@ struct Options {
   FeatureRegistrationOptions shape;
   int learnFrom = 8;   // annotated livers fused per learned landmark list (never A or B of the pair)
   int learnPoints = 5; // learned points per curve
+  bool learnNearest = true; // --learn-choice nearest (by shapeDistance) | random
 };
 
 /// "depth,0.1,0.05": the hull-depth channel and concavity radii, in that order.
@@ -374,8 +375,9 @@ double shapeDistance(const Liver& a, const Liver& b, vtkStaticPointLocator* locB
   return sum / n;
 }
 
-/// The medoid: the liver with the smallest mean shapeDistance to all others.
-size_t medoid(const std::vector<Liver>& livers, std::vector<double>& meanDistance) {
+/// The medoid: the liver with the smallest mean shapeDistance to all others
+/// (`pairwise`: every pair's distance, for choosing the nearest annotated livers).
+size_t medoid(const std::vector<Liver>& livers, std::vector<double>& meanDistance, Eigen::MatrixXd& pairwise) {
   const size_t n = livers.size();
   std::vector<vtkSmartPointer<vtkStaticPointLocator>> loc(n);
   std::vector<Eigen::RowVector3d> centre(n);
@@ -393,6 +395,7 @@ size_t medoid(const std::vector<Liver>& livers, std::vector<double>& meanDistanc
                  shapeDistance(livers[j], livers[i], loc[i], centre[j], centre[i], 4));
   meanDistance.assign(n, 0);
   for (size_t i = 0; i < n; ++i) meanDistance[i] = d.row(Eigen::Index(i)).sum() / double(n - 1);
+  pairwise = d;
   return size_t(std::min_element(meanDistance.begin(), meanDistance.end()) - meanDistance.begin());
 }
 
@@ -545,7 +548,7 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
 /// learnFrom + 2 other livers (seeded choice), and their leave-one-out accuracy:
 /// the first learnFrom fused against the liver's own curve points, in learned.csv.
 void learnAll(std::vector<Liver>& livers, const std::vector<std::pair<size_t, size_t>>& pairs, size_t ref,
-              const Options& o) {
+              const Eigen::MatrixXd& shapeDistances, const Options& o) {
   std::set<size_t> need{ref};
   for (const auto& [i, j] : pairs) need.insert(i), need.insert(j);
   std::mt19937 rng(unsigned(o.seed) + 7919u);
@@ -560,6 +563,11 @@ void learnAll(std::vector<Liver>& livers, const std::vector<std::pair<size_t, si
     for (size_t k = 0; k < livers.size(); ++k)
       if (k != x) others.push_back(&livers[k]);
     std::shuffle(others.begin(), others.end(), rng);
+    if (o.learnNearest) // the annotated livers most alike in shape first (multi-atlas selection)
+      std::stable_sort(others.begin(), others.end(), [&](const Liver* p, const Liver* q) {
+        return shapeDistances(Eigen::Index(x), Eigen::Index(p - livers.data())) <
+               shapeDistances(Eigen::Index(x), Eigen::Index(q - livers.data()));
+      });
     others.resize(std::min(others.size(), size_t(o.learnFrom + 2)));
     learnLandmarks(livers[x], others, o);
     failures += int(livers[x].learned.failures.size());
@@ -725,6 +733,11 @@ Options parse(int argc, char** argv) {
       for (const std::string& l : commaList(next())) o.shape.features.smoothingPasses.push_back(std::stoi(l));
     }
     else if (a == "--learn-from") o.learnFrom = std::stoi(next());
+    else if (a == "--learn-choice") {
+      const std::string c = next();
+      if (c != "nearest" && c != "random") throw std::invalid_argument("--learn-choice: nearest or random, not " + c);
+      o.learnNearest = c == "nearest";
+    }
     else if (a == "--learn-points") o.learnPoints = std::max(2, std::stoi(next()));
     else if (a == "--plot-from") o.plotFrom = next();
     else throw std::invalid_argument("unknown option " + a);
@@ -803,7 +816,8 @@ int run(const Options& o) {
 
   // 2. Reference liver and pairs.
   std::vector<double> meanShape;
-  const size_t ref = medoid(livers, meanShape);
+  Eigen::MatrixXd shapeDistances;
+  const size_t ref = medoid(livers, meanShape, shapeDistances);
   std::printf("reference liver (medoid, centred mean surface distance %.2f mm to the others): %s\n", meanShape[ref],
               livers[ref].name.c_str());
   std::vector<std::pair<size_t, size_t>> all;
@@ -835,7 +849,7 @@ int run(const Options& o) {
   // 2b. Learned landmarks, for the livers the learned sets need.
   bool anyLearned = false;
   for (const LandmarkSet& s : sets) anyLearned = anyLearned || s.learned > 0;
-  if (anyLearned) learnAll(livers, all, ref, o);
+  if (anyLearned) learnAll(livers, all, ref, shapeDistances, o);
 
   // 3. Projections.
   std::vector<Row> rows;
