@@ -7,6 +7,7 @@
 
 #include "scene/ImageGeometry.h"
 #include "scene/TransformNode.h"
+#include "scene/VectorMath.h"
 
 class vtkLookupTable;
 class vtkMatrix4x4;
@@ -15,14 +16,7 @@ namespace hepatica {
 
 class DisplayableNode;
 
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-inline Vec3 add(const Vec3& a, const Vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
-inline Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-inline Vec3 scale(const Vec3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
-
+// dot, cross, add, sub, scale: scene/VectorMath.h.
 // transformPoint, nodeToWorld, worldPointToNode and nodePointToWorld: scene/TransformNode.h.
 /// IJK -> world for an image node: nodeToWorld · geometry.ijkToLPS().
 vtkSmartPointer<vtkMatrix4x4> ijkToWorld(const DisplayableNode* node, const ImageGeometry& g);

@@ -21,6 +21,8 @@
 #include <itkObject.h>
 #include <zlib.h>
 
+#include "scene/VectorMath.h"
+
 namespace fs = std::filesystem;
 
 namespace hepatica::io::detail {
@@ -401,8 +403,6 @@ struct Slice {
   double position = 0;  // along the slice normal
 };
 
-double dot3(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
 /// Reads one DICOM file's header; returns its in-plane size and type.
 Slice sliceInfo(itk::GDCMImageIO* io, const std::string& file, std::vector<size_t>& dims, IOComp& type, int& comps) {
   io->SetFileName(file);
@@ -423,7 +423,7 @@ Slice sliceInfo(itk::GDCMImageIO* io, const std::string& file, std::vector<size_
 ImageGeometry seriesGeometry(std::vector<Slice>& slices, const std::string& path) {
   ImageGeometry g = slices.front().geometry;
   const Vec3 normal{g.direction[0][2], g.direction[1][2], g.direction[2][2]};
-  for (auto& s : slices) s.position = dot3(s.geometry.origin, normal);
+  for (auto& s : slices) s.position = dot(s.geometry.origin, normal);
   std::stable_sort(slices.begin(), slices.end(), [](auto& a, auto& b) { return a.position < b.position; });
   for (size_t i = 1; i < slices.size(); ++i)
     if (std::abs(slices[i].position - slices[i - 1].position) < 1e-4)

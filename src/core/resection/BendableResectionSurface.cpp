@@ -10,12 +10,11 @@
 #include <vtkPoints.h>
 #include <vtkPolyDataNormals.h>
 
+#include "scene/VectorMath.h"
+
 namespace hepatica {
 
 namespace {
-
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 
 struct Range2 {
   double a0 = std::numeric_limits<double>::max(), a1 = -std::numeric_limits<double>::max();
@@ -31,7 +30,7 @@ std::vector<Vec3> handleGridOnPlane(const Plane& plane, const TriMesh& liver, in
   const ResectionSurface frame = ResectionSurface::fromPlane(plane);
   Range2 r;
   for (int i = 0; i < liver.vertexCount(); ++i) {
-    const Vec3 d = minus({liver.V(i, 0), liver.V(i, 1), liver.V(i, 2)}, plane.point);
+    const Vec3 d = sub({liver.V(i, 0), liver.V(i, 1), liver.V(i, 2)}, plane.point);
     r.add(dot(d, frame.u()), dot(d, frame.v()));
   }
   const double insetA = 0.1 * (r.a1 - r.a0), insetB = 0.1 * (r.b1 - r.b0);
@@ -53,7 +52,7 @@ vtkSmartPointer<vtkPolyData> resectionSurfaceMesh(const ResectionSurface& surfac
   Range2 r;
   for (int c = 0; c < 8; ++c) {
     const Vec3 corner{grown[c & 1], grown[2 + ((c >> 1) & 1)], grown[4 + ((c >> 2) & 1)]};
-    const Vec3 d = minus(corner, surface.plane().point);
+    const Vec3 d = sub(corner, surface.plane().point);
     r.add(dot(d, surface.u()), dot(d, surface.v()));
   }
   vtkNew<vtkPoints> points;

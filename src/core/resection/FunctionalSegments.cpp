@@ -9,6 +9,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "scene/VectorMath.h"
+
 namespace hepatica {
 
 const char* toString(SegmentMethod m) { return m == SegmentMethod::Planar ? "planar" : "territory"; }
@@ -35,10 +37,8 @@ Plane fitPlane(const std::vector<Vec3>& points) {
 
 namespace {
 
-Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 Vec3 normalized(const Vec3& a) {
-  const double n = std::sqrt(dot(a, a));
+  const double n = norm(a);
   return n > 0 ? Vec3{a[0] / n, a[1] / n, a[2] / n} : Vec3{0, 0, 1};
 }
 void orient(Plane& p, const Vec3& positiveSide) {
@@ -113,8 +113,7 @@ std::vector<Vec3> followStem(const PortalBranches& portal, PortalPart part, doub
   double length = 0;
   while (v >= 0 && length <= maxLength) {
     out.push_back(s.points[v]);
-    const Vec3 d = sub(s.points[v], s.points[s.parent[v]]);
-    length += std::sqrt(dot(d, d));
+    length += distance(s.points[v], s.points[s.parent[v]]);
     std::vector<int> c = children[v];
     if (c.empty()) break;
     std::sort(c.begin(), c.end(), [&](int a, int b) { return summary[a].mass > summary[b].mass; });
@@ -157,8 +156,7 @@ std::vector<Vec3> umbilicalPortion(const PortalBranches& portal, double minLengt
     size_t j = i;
     double l = 0;
     while (j + 1 < stem.size() && l < 10) {
-      const Vec3 d = sub(stem[j + 1], stem[j]);
-      l += std::sqrt(dot(d, d));
+      l += distance(stem[j + 1], stem[j]);
       ++j;
     }
     const Vec3 d = sub(stem[j], stem[i]);
@@ -173,8 +171,7 @@ std::vector<Vec3> umbilicalPortion(const PortalBranches& portal, double minLengt
   std::vector<Vec3> portion(stem.begin() + long(start), stem.begin() + long(std::min(end + 2, stem.size())));
   double length = 0;
   for (size_t i = 1; i < portion.size(); ++i) {
-    const Vec3 d = sub(portion[i], portion[i - 1]);
-    length += std::sqrt(dot(d, d));
+    length += distance(portion[i], portion[i - 1]);
   }
   return length >= minLength ? portion : std::vector<Vec3>{};
 }
@@ -321,8 +318,7 @@ std::vector<int> portalFeeds(const PortalBranches& portal, const CouinaudFrame& 
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     const int v = *it, p = s.parent[v];
     if (p < 0) continue;
-    const Vec3 d = sub(s.points[v], s.points[p]);
-    hist[v][own[v]] += M_PI * s.radius[v] * s.radius[v] * std::sqrt(dot(d, d));
+    hist[v][own[v]] += M_PI * s.radius[v] * s.radius[v] * distance(s.points[v], s.points[p]);
     for (int k = 0; k < 9; ++k) hist[p][k] += hist[v][k];
   }
   const auto children = s.children();

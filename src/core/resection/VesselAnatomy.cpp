@@ -7,13 +7,11 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "scene/VectorMath.h"
+
 namespace hepatica {
 
 namespace {
-
-double distance(const Vec3& a, const Vec3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-}
 
 int nearestNode(const VesselSkeleton& s, const Vec3& p) {
   int best = 0;

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "resection/ResectionPaths.h"
+#include "scene/VectorMath.h"
 
 namespace hepatica {
 
@@ -18,11 +19,8 @@ constexpr double kMaxSlope = 5; // between two interpolated points, across the f
 
 double tps(double r2) { return r2 > 0 ? 0.5 * r2 * std::log(r2) : 0.0; } // r^2 log r
 
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 Vec3 unit(const Vec3& a) {
-  const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  const double n = norm(a);
   return {a[0] / n, a[1] / n, a[2] / n};
 }
 
