@@ -4,6 +4,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/TriMesh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MeshAdjacency.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ConstrainedSystem.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SerialOpenMP.cpp
   ${CMAKE_CURRENT_LIST_DIR}/TwoWayCholesky.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MappingGeometry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LinearBeltramiSolver.cpp
