@@ -317,9 +317,15 @@ struct ConstrainedSystem::Impl {
   }
 
   void configureCholmod() {
-    // Auto: measured on these meshes (docs/mapping.md), simplicial LDL^T wins
-    // below ~30k unknowns, supernodal LL^T (BLAS-3) above (2x at 200k).
-    const bool supernodal = backend == SparseBackend::CholmodSupernodal || (backend == SparseBackend::Auto && nFree > 30000);
+    // Auto: measured on these meshes (docs/mapping.md, "Session 5"): since
+    // CHOLMOD's OpenMP regions run inline (SerialOpenMP.cpp), supernodal
+    // LL^T (BLAS-3) wins from ~2k unknowns (10k: 31 vs 46 ms per map),
+    // simplicial LDL^T below. Systems refactorised many times (FLASH's, with
+    // factor reuse and a simplicial copy for the preconditioner) keep the
+    // earlier 30k switch, not re-measured.
+    const int supernodalAbove = manyFactorizations || reuse.enabled ? 30000 : 2000;
+    const bool supernodal = backend == SparseBackend::CholmodSupernodal ||
+                            (backend == SparseBackend::Auto && nFree > supernodalAbove);
     cholmod.setMode(supernodal ? Eigen::CholmodSupernodalLLt : Eigen::CholmodLDLt);
     // AMD only: CHOLMOD's default also tries METIS when AMD fills much, which
     // costs more in analysis than it saves on these planar-like graphs.
@@ -406,7 +412,13 @@ Eigen::MatrixXd ConstrainedSystem::solve(const Eigen::MatrixXd& constrainedValue
   return x;
 }
 
-void ConstrainedSystem::setFactorReuse(const FactorReuse& reuse) { impl_->reuse = reuse; }
+void ConstrainedSystem::setFactorReuse(const FactorReuse& reuse) {
+  Impl& m = *impl_;
+  m.reuse = reuse;
+  // The supernodal switch depends on it (configureCholmod).
+  if (!m.analysed && m.backend != SparseBackend::EigenLDLT && m.backend != SparseBackend::CholmodTwoThreads)
+    m.configureCholmod();
+}
 const SolveStats& ConstrainedSystem::stats() const { return impl_->stats; }
 const std::vector<int>& ConstrainedSystem::constrained() const { return impl_->constrained; }
 int ConstrainedSystem::freeCount() const { return impl_->nFree; }

@@ -18,7 +18,7 @@
 namespace hepatica {
 
 enum class SparseBackend {
-  Auto,              // CHOLMOD: simplicial below 30k unknowns, supernodal above
+  Auto,              // CHOLMOD: simplicial below 2k unknowns (30k with manyFactorizations), supernodal above
   CholmodSupernodal, // CHOLMOD supernodal LL^T (BLAS-3 kernels)
   CholmodSimplicial, // CHOLMOD simplicial LDL^T
   EigenLDLT,         // Eigen::SimplicialLDLT (no CHOLMOD), the fallback
