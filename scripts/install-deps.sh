@@ -10,6 +10,7 @@ PACKAGES=(
   libinsighttoolkit5-dev libgdcm-tools
   libopencv-dev
   libeigen3-dev libsuitesparse-dev libceres-dev
+  libopenblas0-serial  # the BLAS CHOLMOD calls (serial: deterministic; see select_serial_blas)
   libcgal-dev libgmp-dev libmpfr-dev
   libmaxflow-dev
   nlohmann-json3-dev libcli11-dev zlib1g-dev libzip-dev
@@ -25,14 +26,28 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+# CHOLMOD's supernodal factorisation (spherical maps) runs 1.2-1.4x faster
+# on OpenBLAS than on ATLAS (docs/mapping.md, "Session 5"); the serial build,
+# because the threaded ones compete for the cores and are slower on small
+# blocks. Selected explicitly: a pthread/openmp OpenBLAS would win the
+# alternatives' auto mode.
+select_serial_blas() {
+  local dir=/usr/lib/x86_64-linux-gnu/openblas-serial
+  $SUDO update-alternatives --quiet --set libblas.so.3-x86_64-linux-gnu "$dir/libblas.so.3"
+  $SUDO update-alternatives --quiet --set liblapack.so.3-x86_64-linux-gnu "$dir/liblapack.so.3"
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages present"
+  select_serial_blas
   exit 0
 fi
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+select_serial_blas

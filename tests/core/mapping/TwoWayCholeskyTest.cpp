@@ -133,7 +133,9 @@ TEST(TwoWayCholeskyTest, ReportsAMatrixThatIsNotPositiveDefinite) {
 }
 
 // At 20k+ unknowns both systems of the conformal map take the split; the
-// map equals the one-factorisation map to rounding.
+// map equals the one-factorisation map to rounding (amplified by the
+// Laplacian's conditioning: 1.5e-9 with OpenBLAS, below 1e-9 with ATLAS,
+// for edges of ~0.02 on the unit sphere).
 TEST(TwoWayCholeskyTest, ConformalMapEqualsTheOneFactorisationMap) {
   const TriMesh mesh = test::liverLike(48); // 23,042 vertices: the pole fix has 20.7k unknowns
   SphericalConformalOptions split, single;
@@ -142,7 +144,7 @@ TEST(TwoWayCholeskyTest, ConformalMapEqualsTheOneFactorisationMap) {
   const SphericalConformalResult a = sphericalConformalMap(mesh, split), b = sphericalConformalMap(mesh, single);
   ASSERT_EQ(a.poleFixFixedVertices, b.poleFixFixedVertices);
   EXPECT_EQ(a.flippedTriangles, 0);
-  EXPECT_LT((a.sphere - b.sphere).rowwise().norm().maxCoeff(), 1e-9);
+  EXPECT_LT((a.sphere - b.sphere).rowwise().norm().maxCoeff(), 1e-8);
 }
 
 TEST(TwoWayCholeskyTest, ConstrainedSystemUsesItFrom20kUnknowns) {
