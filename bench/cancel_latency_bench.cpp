@@ -17,21 +17,18 @@
 #include <thread>
 #include <vector>
 
+#include "BenchStats.h"
 #include "phantom/AbdominalPhantom.h"
 #include "scene/VolumeNode.h"
 #include "segmentation/LiverSegmentationPipeline.h"
 
 using namespace hepatica;
 using Clock = std::chrono::steady_clock;
+using hepatica::bench::median;
 
 namespace {
 
 double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 
 // Presses Cancel `delay` after the stage named `stage` began; returns the
 // time from the press to Cancelled arriving (ms), or -1 when the run ended

@@ -11,6 +11,7 @@
 
 #include <QApplication>
 
+#include "BenchStats.h"
 #include "ResectionLogic.h"
 #include "app/ViewTestUtils.h"
 #include "core/mapping/MappingTestMeshes.h"
@@ -22,6 +23,7 @@
 #include "views/ViewLayout.h"
 
 using namespace hepatica;
+using hepatica::bench::median;
 
 namespace {
 
@@ -50,11 +52,6 @@ double dragOnce(ViewLayout& layout, MarkupsNode* node, int index, double* lifted
     QApplication::processEvents();
     return 1000 * s / moves;
   }
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 } // namespace

@@ -15,6 +15,7 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 
+#include "BenchStats.h"
 #include "SegmentEditorLogic.h"
 #include "scene/DisplayNode.h"
 #include "scene/Scene.h"
@@ -26,13 +27,10 @@
 
 using namespace hepatica;
 using Clock = std::chrono::steady_clock;
+using hepatica::bench::median;
 
 namespace {
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
 } // namespace
 
 int main(int argc, char** argv) {

@@ -14,6 +14,7 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 
+#include "BenchStats.h"
 #include "scene/DisplayNode.h"
 #include "scene/Scene.h"
 #include "scene/SegmentationNode.h"
@@ -72,8 +73,7 @@ double measure(SliceView& view, const char* what) {
     fps.push_back(slices / s);
     std::printf("%s run %d: %.1f fps\n", what, r + 1, fps.back());
   }
-  std::sort(fps.begin(), fps.end());
-  return fps[fps.size() / 2];
+  return bench::median(fps);
 }
 
 } // namespace
