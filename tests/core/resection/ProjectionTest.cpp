@@ -299,3 +299,35 @@ TEST(SegmentProjection, RefusesALabelInAnotherFrameAndEmptySegments) {
   auto empty = vtkSmartPointer<SegmentationNode>::Take(SegmentationNode::New());
   EXPECT_THROW(projectSegments(route, *empty, voxelised(source, 2.0)), std::invalid_argument);
 }
+
+TEST(CurveProjection, ShapeFeaturesAreComputedOncePerLiverAndServedOnlyForTheSameMesh) {
+  // Two different shapes, so that the refinement has something to do.
+  const TriMesh source = test::ellipsoid(10, 80, 60, 45), target = test::ellipsoid(10, 70, 66, 50);
+  AlignmentOptions o;
+  o.refineByShape = true;
+  o.refinement.iterationsPerStage = 3;
+  const MappedLiver s = mapLiver(source), t = mapLiver(target);
+  const std::vector<int> ls = axisExtremes(source), lt = axisExtremes(target);
+  const LiverCorrespondence first = alignLivers(s, ls, t, lt, o);
+  const LiverCorrespondence second = alignLivers(s, ls, t, lt, o);
+  EXPECT_EQ(s.features->computed(), 1);
+  EXPECT_EQ(t.features->computed(), 1);
+  EXPECT_EQ((first.sourceSphere - second.sourceSphere).cwiseAbs().maxCoeff(), 0.0);
+  // Without the cache (fresh copies): the same map.
+  MappedLiver s2 = s, t2 = t;
+  s2.features = std::make_shared<ShapeFeatureCache>();
+  t2.features = std::make_shared<ShapeFeatureCache>();
+  const LiverCorrespondence fresh = alignLivers(s2, ls, t2, lt, o);
+  EXPECT_EQ((first.sourceSphere - fresh.sourceSphere).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(first.refinementMeanDisplacement, 0.0);
+  // Another feature option set, and a copy whose mesh changed, are computed anew, not served stale.
+  AlignmentOptions other = o;
+  other.refinement.features.concavityRadii = {0.05};
+  alignLivers(s, ls, t, lt, other);
+  EXPECT_EQ(s.features->computed(), 2);
+  MappedLiver scaled = s; // shares s's cache
+  scaled.mesh.V *= 1.2;
+  alignLivers(scaled, ls, t, lt, o);
+  EXPECT_EQ(s.features->computed(), 3);
+  EXPECT_EQ(t.features->computed(), 2);
+}

@@ -34,6 +34,28 @@ Matrix3Xr rows(const std::vector<Vec3>& pts) {
   return m;
 }
 
+bool sameOptions(const ShapeFeatureOptions& a, const ShapeFeatureOptions& b) {
+  return a.hullDepth == b.hullDepth && a.concavityRadii == b.concavityRadii && a.smoothingPasses == b.smoothingPasses;
+}
+
+/// FNV-1a over the vertex coordinates and triangle indices.
+size_t meshChecksum(const TriMesh& m) {
+  size_t h = 1469598103934665603ull;
+  auto add = [&h](const void* data, size_t bytes) {
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  add(m.V.data(), size_t(m.V.size()) * sizeof(double));
+  add(m.F.data(), size_t(m.F.size()) * sizeof(m.F(0, 0)));
+  return h;
+}
+
+const ShapeFeatures& featuresOf(const MappedLiver& l, const ShapeFeatureOptions& o,
+                                std::shared_ptr<const ShapeFeatures>& keep) {
+  keep = l.features ? l.features->get(l.mesh, o) : std::make_shared<const ShapeFeatures>(shapeFeatures(l.mesh, o));
+  return *keep;
+}
+
 /// Points on (or near) a leg's target surface onto its source surface.
 Matrix3Xr alongLeg(const LiverCorrespondence& leg, const Matrix3Xr& targetPoints) {
   const SphericalCorrespondence onSource(leg.source, leg.sourceSphere);
@@ -41,6 +63,28 @@ Matrix3Xr alongLeg(const LiverCorrespondence& leg, const Matrix3Xr& targetPoints
 }
 
 } // namespace
+
+std::shared_ptr<const ShapeFeatures> ShapeFeatureCache::get(const TriMesh& mesh, const ShapeFeatureOptions& options) {
+  const size_t sum = meshChecksum(mesh);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const Entry& e : entries_)
+      if (e.meshChecksum == sum && sameOptions(e.options, options)) return e.features;
+  }
+  // Computed outside the lock (seconds); two threads asking at once both compute, one entry is kept.
+  auto f = std::make_shared<const ShapeFeatures>(shapeFeatures(mesh, options));
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++computed_;
+  for (const Entry& e : entries_)
+    if (e.meshChecksum == sum && sameOptions(e.options, options)) return e.features;
+  entries_.push_back({options, sum, f});
+  return f;
+}
+
+int ShapeFeatureCache::computed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return computed_;
+}
 
 CurveDistance curveDistance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   if (a.empty() || b.empty()) throw std::invalid_argument("curve distance: a curve has no points");
@@ -102,8 +146,9 @@ LiverCorrespondence alignLivers(const MappedLiver& source, const std::vector<int
   c.landmarkMismatchAfter = f.after.mean;
   if (options.refineByShape) {
     progress.report(0.5, "shape features");
-    const ShapeFeatures fs = shapeFeatures(source.mesh, options.refinement.features);
-    const ShapeFeatures ft = shapeFeatures(target.mesh, options.refinement.features);
+    std::shared_ptr<const ShapeFeatures> keepS, keepT;
+    const ShapeFeatures& fs = featuresOf(source, options.refinement.features, keepS);
+    const ShapeFeatures& ft = featuresOf(target, options.refinement.features, keepT);
     Progress refine = progress.sub(0.6, 1.0);
     const FeatureRegistrationResult r = refineByFeatures(source.mesh, f.sphere, fs, target.mesh, target.sphere, ft,
                                                          sourceLandmarks, anchors, options.refinement, refine);

@@ -23,6 +23,8 @@
 // mapLiver is the expensive step (one conformal map); do it once per liver
 // and reuse it for every landmark subset and route. The landmark alignment
 // (FLASH) is redone per route and subset. Projection itself is cheap.
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -42,10 +44,33 @@ CurveDistance curveDistance(const std::vector<Vec3>& a, const std::vector<Vec3>&
 /// The mean of each statistic over curves (the tables' "Average" row).
 CurveDistance averageDistance(const std::vector<CurveDistance>& perCurve);
 
+/// Shape features of one liver, computed on first use per feature option set
+/// and kept: a liver aligned to several others (landmark subsets, routes
+/// through a reference, annotated livers) needs them once. Keyed by the
+/// options and a checksum of the mesh, so a changed mesh is never served
+/// stale features. Thread-safe.
+class ShapeFeatureCache {
+public:
+  std::shared_ptr<const ShapeFeatures> get(const TriMesh& mesh, const ShapeFeatureOptions& options);
+  int computed() const; ///< how many times features were computed (not served from the cache)
+
+private:
+  struct Entry {
+    ShapeFeatureOptions options;
+    size_t meshChecksum;
+    std::shared_ptr<const ShapeFeatures> features;
+  };
+  mutable std::mutex mutex_;
+  std::vector<Entry> entries_;
+  int computed_ = 0;
+};
+
 /// A closed genus-0 liver surface with its spherical conformal map.
 struct MappedLiver {
   TriMesh mesh;
   Matrix3Xr sphere; ///< unit vectors, one per vertex
+  /// Features for AlignmentOptions::refineByShape, shared by the copies of this liver.
+  std::shared_ptr<ShapeFeatureCache> features = std::make_shared<ShapeFeatureCache>();
 };
 /// Throws std::invalid_argument naming `what` when the mesh is not genus 0.
 MappedLiver mapLiver(const TriMesh& mesh, Progress& progress = noProgress(), const std::string& what = "liver");
