@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <numeric>
 
 #include <nlohmann/json.hpp>
 #include <vtkPNGWriter.h>
@@ -129,8 +130,31 @@ void BM_MRL(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(relaxationLabeling(p, MRLParameters{}, 2).data.data());
 }
 
+// The two-sided refinement with splitForeign (docs: fifth round B, E.json)
+// alone, on the default pipeline's mask of the 512x512x200 phantom.
+void BM_BoundaryRefinement(benchmark::State& state) {
+  auto& b = BigPhantom::get();
+  auto p = LiverSegmentationParameters::best();
+  p.computeSurface = false;
+  const auto r = segmentLiver(*b.ph.ct, b.ph.seeds, p);
+  const Volume<float> ct = crop(b.ct, r.voi);
+  const Mask start = crop(r.mask, r.voi);
+  RefinementParameters q;
+  q.enabled = q.twoSided = q.splitForeign = true;
+  q.localRadiusMM = 2.5;
+  for (auto _ : state) {
+    Mask m = start;
+    RefinementInfo info;
+    refineBoundary(ct, m, q, 2, &info);
+    state.counters["bandVoxels"] = double(info.bandVoxels);
+    state.counters["changed"] = double(std::inner_product(m.data.begin(), m.data.end(), start.data.begin(), size_t(0),
+                                                          std::plus<>(), std::not_equal_to<>()));
+  }
+}
+
 } // namespace
 
+BENCHMARK(BM_BoundaryRefinement)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_SeedProbability)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_MRL)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_EndToEnd_Best)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);

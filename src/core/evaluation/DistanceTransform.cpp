@@ -6,10 +6,6 @@
 #include <limits>
 #include <new>
 
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
-
 namespace hepatica {
 
 namespace {
@@ -97,23 +93,6 @@ void rowPass(const std::uint8_t* features, int n, double w, double* out) {
 }
 
 } // namespace
-
-void* allocateVoxelMemory(size_t bytes) {
-  constexpr size_t kHugePage = size_t(2) << 20;
-  if (bytes < kHugePage) {
-    if (void* p = std::malloc(std::max<size_t>(bytes, 1))) return p;
-    throw std::bad_alloc();
-  }
-  const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-  void* p = std::aligned_alloc(kHugePage, rounded);
-  if (!p) throw std::bad_alloc();
-#ifdef MADV_HUGEPAGE
-  madvise(p, rounded, MADV_HUGEPAGE);  // a hint; failure just means 4 KiB pages
-#endif
-  return p;
-}
-
-void freeVoxelMemory(void* p) noexcept { std::free(p); }
 
 void squaredDistanceTransform(const ByteMask& features, const std::array<int, 3>& n,
                               const Vec3& spacing, int threads, VoxelBuffer& out) {

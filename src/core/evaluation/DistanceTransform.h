@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "scene/ImageGeometry.h"
+#include "util/HugePageAllocator.h"
 
 namespace hepatica {
 
@@ -48,22 +49,6 @@ template <class F> void parallelFor(int begin, int end, int threads, F&& fn) {
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
 }
-
-/// Memory for large per-voxel buffers, backed by transparent huge pages
-/// where the OS offers them: the first-touch page faults of 4 KiB pages cost
-/// more than the distance transform itself on virtual machines.
-void* allocateVoxelMemory(size_t bytes);
-void freeVoxelMemory(void* p) noexcept;
-
-template <class T> struct HugePageAllocator {
-  using value_type = T;
-  HugePageAllocator() = default;
-  template <class U> HugePageAllocator(const HugePageAllocator<U>&) {}
-  T* allocate(size_t n) { return static_cast<T*>(allocateVoxelMemory(n * sizeof(T))); }
-  void deallocate(T* p, size_t) noexcept { freeVoxelMemory(p); }
-  template <class U> bool operator==(const HugePageAllocator<U>&) const { return true; }
-  template <class U> bool operator!=(const HugePageAllocator<U>&) const { return false; }
-};
 
 using VoxelBuffer = std::vector<double, HugePageAllocator<double>>;
 using ByteMask = std::vector<std::uint8_t, HugePageAllocator<std::uint8_t>>;

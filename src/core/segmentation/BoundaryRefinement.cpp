@@ -1,6 +1,7 @@
 #include "segmentation/BoundaryRefinement.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -77,34 +78,6 @@ void interiorStatistics(const Volume<float>& s, const Mask& mask, int r, double&
   std::nth_element(v.begin(), mid, v.end());
   sigma = std::max(1.0, 1.4826 * double(*mid));
 }
-// Per-slice box means (in-plane radius r) of S over the voxels with w != 0;
-// NaN where fewer than minCount such voxels lie in the box.
-Volume<float> boxMeanWhere(const Volume<float>& s, const Mask& w, int r, int minCount, int threads) {
-  Volume<float> out(s.nx, s.ny, s.nz, s.spacing, 0.f);
-  const int nx = s.nx, ny = s.ny;
-  parallelFor(0, s.nz, threads, [&](int z) {
-    std::vector<double> sum(size_t(nx + 1) * (ny + 1), 0.0);
-    std::vector<int> cnt(size_t(nx + 1) * (ny + 1), 0);
-    auto at = [&](int x, int y) { return size_t(y) * (nx + 1) + x; };
-    const float* sv = s.slice(z);
-    const uint8_t* wv = w.slice(z);
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) {
-        const size_t i = size_t(y) * nx + x;
-        sum[at(x + 1, y + 1)] = sum[at(x, y + 1)] + sum[at(x + 1, y)] - sum[at(x, y)] + (wv[i] ? sv[i] : 0.0);
-        cnt[at(x + 1, y + 1)] = cnt[at(x, y + 1)] + cnt[at(x + 1, y)] - cnt[at(x, y)] + (wv[i] ? 1 : 0);
-      }
-    float* o = out.slice(z);
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) {
-        const int x0 = std::max(0, x - r), x1 = std::min(nx, x + r + 1), y0 = std::max(0, y - r), y1 = std::min(ny, y + r + 1);
-        const int c = cnt[at(x1, y1)] - cnt[at(x0, y1)] - cnt[at(x1, y0)] + cnt[at(x0, y0)];
-        const double v = sum[at(x1, y1)] - sum[at(x0, y1)] - sum[at(x1, y0)] + sum[at(x0, y0)];
-        o[size_t(y) * nx + x] = c >= minCount ? float(v / c) : std::numeric_limits<float>::quiet_NaN();
-      }
-  });
-  return out;
-}
 } // namespace
 
 Volume<float> smoothInPlane(const Volume<float>& v, double sigmaMM, int threads) {
@@ -122,43 +95,99 @@ Volume<float> smoothInPlane(const Volume<float>& v, double sigmaMM, int threads)
 }
 
 namespace {
-// The two-sided model's local liver level and foreign levels (NaN where too
-// few voxels): one foreign class, or with splitForeign three (above the
-// liver, soft tissue below it, fat and air below fatHU).
-struct LocalLevels {
-  Volume<float> liver;
-  std::vector<Volume<float>> foreign;
+// Voxel class of the two-sided model: 0 liver-like, 1 above, 2 soft tissue
+// below the liver, 3 fat / air (1 = every outlier without splitForeign).
+struct Classifier {
+  float mu, t, fat;
+  bool split;
+  int operator()(float v) const {
+    if (std::fabs(v - mu) <= t) return 0;
+    if (!split) return 1;
+    return v > mu ? 1 : v > fat ? 2 : 3;
+  }
 };
 
-LocalLevels localLevels(const Volume<float>& s, const Mask& mask, double mu, double sigma,
-                        const RefinementParameters& p, int threads) {
-  const int rl = std::max(1, int(std::lround(p.localRadiusMM / s.spacing[0])));
-  const int minCount = std::max(4, rl);
-  const float t = float(p.outlierSigma * sigma);
-  // Class of every voxel: 0 liver-like, 1 above, 2 soft below, 3 fat (1 = every outlier without the split).
-  auto classOf = [&](float v) {
-    if (std::fabs(v - float(mu)) <= t) return 0;
-    if (!p.splitForeign) return 1;
-    return v > float(mu) ? 1 : v > float(p.fatHU) ? 2 : 3;
-  };
-  LocalLevels out;
-  Mask w(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
-  for (size_t i = 0; i < mask.size(); ++i) w.data[i] = mask.data[i] && classOf(s.data[i]) == 0;
-  out.liver = boxMeanWhere(s, w, rl, minCount, threads);
-  for (int c = 1; c <= (p.splitForeign ? 3 : 1); ++c) {
-    for (size_t i = 0; i < mask.size(); ++i) w.data[i] = classOf(s.data[i]) == c;
-    out.foreign.push_back(boxMeanWhere(s, w, rl, minCount, threads));
-  }
+// The two-sided model's local levels at the band voxels only (NaN where too
+// few voxels): the liver level (mean S of the liver-like mask voxels within
+// the in-plane box of radius r) and one or three foreign levels (classes
+// 1..3 anywhere). Per slice, integral images of S and of the class counts,
+// queried only at the band's voxels (the session-4 version filled four
+// volume-sized maps).
+struct BandLevels {
+  std::vector<float> liver;
+  std::vector<std::vector<float>> foreign;  // [class - 1][node]
+};
+
+BandLevels bandLevels(const Volume<float>& s, const Mask& mask, const VoxelStorage<int>& node, int count,
+                      const Classifier& classOf, int r, int minCount, int threads) {
+  const int classes = classOf.split ? 3 : 1;
+  BandLevels out;
+  out.liver.resize(size_t(count));
+  out.foreign.assign(size_t(classes), std::vector<float>(size_t(count)));
+  const int nx = s.nx, ny = s.ny;
+  const size_t w = size_t(nx + 1);
+  parallelFor(0, s.nz, threads, [&](int z) {
+    const size_t base = s.index(0, 0, z);
+    const int* nd = node.data() + base;
+    int y0 = ny, y1 = -1;
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x)
+        if (nd[size_t(y) * nx + x] >= 0) y0 = std::min(y0, y), y1 = std::max(y1, y);
+    if (y1 < 0) return;
+    // Integral rows up to the last one a band voxel's box reads.
+    const int rows = std::min(ny, y1 + r + 1);
+    const float* sv = s.slice(z);
+    const uint8_t* mv = mask.slice(z);
+    std::vector<uint8_t> cls(size_t(nx) * rows);
+    for (size_t i = 0; i < cls.size(); ++i) cls[i] = uint8_t(classOf(sv[i]) == 0 ? (mv[i] ? 0 : 255) : classOf(sv[i]));
+    std::vector<double> sum(w * (rows + 1));
+    std::vector<int> cnt(w * (rows + 1));
+    auto at = [&](int x, int y) { return size_t(y) * w + x; };
+    for (int c = 0; c <= classes; ++c) {
+      std::fill(sum.begin(), sum.begin() + ptrdiff_t(w), 0.0);
+      std::fill(cnt.begin(), cnt.begin() + ptrdiff_t(w), 0);
+      for (int y = 0; y < rows; ++y) {
+        sum[at(0, y + 1)] = 0.0;
+        cnt[at(0, y + 1)] = 0;
+        for (int x = 0; x < nx; ++x) {
+          const size_t i = size_t(y) * nx + x;
+          const bool in = cls[i] == c;
+          sum[at(x + 1, y + 1)] = sum[at(x, y + 1)] + sum[at(x + 1, y)] - sum[at(x, y)] + (in ? sv[i] : 0.0);
+          cnt[at(x + 1, y + 1)] = cnt[at(x, y + 1)] + cnt[at(x + 1, y)] - cnt[at(x, y)] + (in ? 1 : 0);
+        }
+      }
+      std::vector<float>& level = c == 0 ? out.liver : out.foreign[size_t(c - 1)];
+      for (int y = y0; y <= y1; ++y)
+        for (int x = 0; x < nx; ++x) {
+          const int id = nd[size_t(y) * nx + x];
+          if (id < 0) continue;
+          const int xa = std::max(0, x - r), xb = std::min(nx, x + r + 1), ya = std::max(0, y - r),
+                    yb = std::min(ny, y + r + 1);
+          const int n = cnt[at(xb, yb)] - cnt[at(xa, yb)] - cnt[at(xb, ya)] + cnt[at(xa, ya)];
+          const double v = sum[at(xb, yb)] - sum[at(xa, yb)] - sum[at(xb, ya)] + sum[at(xa, ya)];
+          level[size_t(id)] = n >= minCount ? float(v / n) : std::numeric_limits<float>::quiet_NaN();
+        }
+    }
+  });
   return out;
 }
 
-// The nearest foreign level to v at voxel i (NaN if no class is present).
-float nearestForeign(const LocalLevels& l, size_t i, float v) {
+// The nearest foreign level to v at node `id` (NaN if no class is present).
+float nearestForeign(const BandLevels& l, int id, float v) {
   float best = std::numeric_limits<float>::quiet_NaN();
-  for (const auto& f : l.foreign)
-    if (std::isfinite(f.data[i]) && !(std::fabs(v - f.data[i]) >= std::fabs(v - best))) best = f.data[i];
+  for (const auto& f : l.foreign) {
+    const float fi = f[size_t(id)];
+    if (std::isfinite(fi) && !(std::fabs(v - fi) >= std::fabs(v - best))) best = fi;
+  }
   return best;
 }
+
+// A band voxel's terminal capacities and its links to the next voxel along
+// x, y and z (< 0: that neighbour is no band voxel, or lies outside).
+struct NodeTerms {
+  float src = 0, snk = 0;
+  std::array<float, 3> link{-1.f, -1.f, -1.f};
+};
 } // namespace
 
 void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParameters& p, int threads,
@@ -168,40 +197,44 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
   double mu = 0, sigma = 1;
   const int ri = std::max(1, int(std::lround(p.interiorMM / ct.spacing[0])));
   interiorStatistics(s, mask, ri, mu, sigma);
-  // Local liver and foreign levels of the two-sided model.
-  const LocalLevels levels = p.twoSided ? localLevels(s, mask, mu, sigma, p, threads) : LocalLevels{};
-  const Volume<float>& liverLevel = levels.liver;
-  auto foreignAt = [&](size_t i) { return nearestForeign(levels, i, s.data[i]); };
-  auto liverLevelAt = [&](size_t i) {
-    return p.twoSided && std::isfinite(liverLevel.data[i]) ? double(liverLevel.data[i]) : mu;
-  };
   // Band: inside voxels near the background and outside voxels near the liver.
   auto px = [&](double mm, int axis) { return std::max(0, int(std::lround(mm / ct.spacing[axis]))); };
-  const Mask nearBg = dilateBox(invert(mask), px(p.bandInsideMM, 0), px(p.bandInsideMM, 1), px(p.bandInsideMM, 2));
-  const Mask nearLiver = dilateBox(mask, px(p.bandOutsideMM, 0), px(p.bandOutsideMM, 1), px(p.bandOutsideMM, 2));
-  std::vector<int> node(mask.size(), -1);
+  VoxelStorage<int> node(mask.size(), -1);  // volume-sized: on huge pages
   int count = 0;
-  for (size_t i = 0; i < mask.size(); ++i)
-    if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i]) node[i] = count++;
+  {
+    const Mask nearBg = dilateBox(invert(mask), px(p.bandInsideMM, 0), px(p.bandInsideMM, 1), px(p.bandInsideMM, 2));
+    const Mask nearLiver = dilateBox(mask, px(p.bandOutsideMM, 0), px(p.bandOutsideMM, 1), px(p.bandOutsideMM, 2));
+    for (size_t i = 0; i < mask.size(); ++i)
+      if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i]) node[i] = count++;
+  }
   if (info) *info = {mu, sigma, size_t(count)};
   if (count == 0) return;
-  FlowGraph graph(count, count * 3);
-  graph.add_node(count);
+  // Local liver and foreign levels of the two-sided model, at the band voxels.
+  BandLevels levels;
+  if (p.twoSided) {
+    const int rl = std::max(1, int(std::lround(p.localRadiusMM / s.spacing[0])));
+    const Classifier classOf{float(mu), float(p.outlierSigma * sigma), float(p.fatHU), p.splitForeign};
+    levels = bandLevels(s, mask, node, count, classOf, rl, std::max(4, rl), threads);
+  }
   const double cap = 0.5 * 9.0 * p.outlierSigma * p.outlierSigma;  // a voxel far off the liver costs at most 9 t^2/2
   const float dBg = float(0.5 * p.outlierSigma * p.outlierSigma);
   const float inv2e = float(1.0 / (2 * std::pow(p.edgeScale * sigma, 2)));
   const double unit = std::min({ct.spacing[0], ct.spacing[1], ct.spacing[2]});
   const int off[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  for (int z = 0; z < ct.nz; ++z)
+  // The capacities in parallel (each node's own sums, in a fixed order), the
+  // graph then filled serially in node order: the same graph on any thread count.
+  VoxelStorage<NodeTerms> terms(static_cast<size_t>(count));
+  parallelFor(0, ct.nz, threads, [&](int z) {
     for (int y = 0; y < ct.ny; ++y)
       for (int x = 0; x < ct.nx; ++x) {
         const size_t i = ct.index(x, y, z);
         const int id = node[i];
         if (id < 0) continue;
-        const double level = liverLevelAt(i);
+        const float liverLevel = p.twoSided ? levels.liver[size_t(id)] : 0.f;
+        const double level = p.twoSided && std::isfinite(liverLevel) ? double(liverLevel) : mu;
         float bg = dBg;
         if (p.twoSided) {
-          const float foreign = foreignAt(i);
+          const float foreign = nearestForeign(levels, id, s.data[i]);
           if (std::isfinite(foreign)) {
             const double e = (s.data[i] - foreign) / sigma;
             bg = float(std::min(cap, 0.5 * e * e));
@@ -209,7 +242,9 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
         }
         const double d = (s.data[i] - level) / sigma;
         // Source = liver: the source capacity is paid when the voxel is background.
-        float src = bg, snk = float(std::min(cap, 0.5 * d * d));
+        NodeTerms& t = terms[size_t(id)];
+        t.src = bg;
+        t.snk = float(std::min(cap, 0.5 * d * d));
         for (int k = 0; k < 3; ++k)
           for (int sgn = -1; sgn <= 1; sgn += 2) {
             const int qx = x + sgn * off[k][0], qy = y + sgn * off[k][1], qz = z + sgn * off[k][2];
@@ -219,14 +254,25 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
             const float diff = s.data[i] - s.data[j];
             const float w = float(p.beta * unit / ct.spacing[k]) * std::exp(-diff * diff * inv2e);
             if (node[j] >= 0)
-              graph.add_edge(id, node[j], w, w);
+              t.link[size_t(k)] = w;
             else if (mask.data[j])
-              src += w;
+              t.src += w;
             else
-              snk += w;
+              t.snk += w;
           }
-        graph.add_tweights(id, src, snk);
       }
+  });
+  FlowGraph graph(count, count * 3);
+  graph.add_node(count);
+  for (size_t i = 0; i < mask.size(); ++i) {
+    const int id = node[i];
+    if (id < 0) continue;
+    const NodeTerms& t = terms[size_t(id)];
+    const size_t step[3] = {1, size_t(ct.nx), ct.sliceSize()};
+    for (int k = 0; k < 3; ++k)
+      if (t.link[size_t(k)] >= 0.f) graph.add_edge(id, node[i + step[k]], t.link[size_t(k)], t.link[size_t(k)]);
+    graph.add_tweights(id, t.src, t.snk);
+  }
   graph.maxflow();
   for (size_t i = 0; i < mask.size(); ++i)
     if (node[i] >= 0) mask.data[i] = graph.what_segment(node[i]) == FlowGraph::SOURCE ? 1 : 0;

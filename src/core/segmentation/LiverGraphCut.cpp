@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 
@@ -97,8 +98,11 @@ struct CutContext {
 
 // Builds and solves the graph over voxels of z in [z0, z1); writes the labels.
 // libmaxflow's max-flow has no callback, so Cancel is honoured per slice of
-// the graph build and once more just before the flow.
-size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, const Progress& progress) {
+// the graph build and once more just before the flow. `graph` is reused when
+// given (reset keeps its arrays: a fresh graph per slice paid ~20 MB of
+// first-touch page faults on every slice).
+size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, const Progress& progress,
+                std::unique_ptr<FlowGraph>& reuse) {
   const auto& pr = c.pr;
   const size_t first = pr.index(0, 0, z0), last = pr.index(0, 0, z1);
   std::vector<int> node(last - first, -1);
@@ -108,7 +112,11 @@ size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, co
   for (size_t i = first; i < last; ++i)
     if (!c.band.data[i]) out.data[i] = pr.data[i] > 0.5f ? 1 : 0;
   if (count == 0) return 0;
-  FlowGraph graph(count, int(std::min<size_t>(size_t(count) * c.offsets.size(), 1u << 30)));
+  if (reuse)
+    reuse->reset();
+  else
+    reuse = std::make_unique<FlowGraph>(count, int(std::min<size_t>(size_t(count) * c.offsets.size(), 1u << 30)));
+  FlowGraph& graph = *reuse;
   graph.add_node(count);
   for (int z = z0; z < z1; ++z) {
     progress.check();
@@ -212,13 +220,19 @@ Mask liverGraphCut(const Volume<float>& ct, const Volume<float>& pr, const Volum
   std::vector<size_t> nodes(size_t(ct.nz), 0);
   if (params.mode == GraphCutMode::Slice2D) {
     ProgressCounter slices(progress, size_t(ct.nz), "graph cut");
-    parallelFor(0, ct.nz, threads, [&](int z) {
-      nodes[size_t(z)] = cutBlock(c, z, z + 1, out, flows[size_t(z)], progress);
-      slices.done();
+    // One graph per worker and contiguous slice block, reused slice after slice.
+    const int workers = std::clamp(resolveThreads(threads), 1, ct.nz);
+    parallelFor(0, workers, workers, [&](int t) {
+      std::unique_ptr<FlowGraph> graph;
+      for (int z = int(int64_t(ct.nz) * t / workers); z < int(int64_t(ct.nz) * (t + 1) / workers); ++z) {
+        nodes[size_t(z)] = cutBlock(c, z, z + 1, out, flows[size_t(z)], progress, graph);
+        slices.done();
+      }
     });
   } else {
     progress.report(0.0, "graph cut");
-    nodes[0] = cutBlock(c, 0, ct.nz, out, flows[0], progress);
+    std::unique_ptr<FlowGraph> graph;
+    nodes[0] = cutBlock(c, 0, ct.nz, out, flows[0], progress, graph);
     progress.report(1.0, "graph cut");
   }
   if (info) {

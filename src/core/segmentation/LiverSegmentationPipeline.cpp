@@ -469,8 +469,9 @@ Volume<float> probabilityOf(const LocalStatistics& st, const std::vector<SeedGau
 // the full-resolution map (voiStride 1, the first version) or from a strided
 // map, then at full resolution only inside it.
 Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
-                               const LiverSegmentationParameters& p, int threads, Box& voi, StageTimer& timer,
-                               std::vector<SeedGaussian>& models, double& growth, Progress& progress) {
+                               const LiverSegmentationParameters& p, int threads, Box& voi, Volume<float>& ctVoi,
+                               StageTimer& timer, std::vector<SeedGaussian>& models, double& growth,
+                               Progress& progress) {
   const int window = p.seedModel.window;
   if (p.voiStride <= 1) {
     timer.begin("seed probability", 0.02);
@@ -481,6 +482,7 @@ Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::a
     timer.begin("volume of interest", 0.15);
     Progress searchProgress = progress.sub(0.15, 0.2);
     voi = volumeOfInterest(prob, seeds, p.voiThreshold, p.voiMarginMM, searchProgress);
+    ctVoi = crop(ct, voi);
     return crop(prob, voi);
   }
   timer.begin("volume of interest", 0.02);
@@ -496,7 +498,8 @@ Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::a
                                 p.voiMarginMM, searchProgress);
   timer.begin("seed probability", 0.1);
   Progress sub = progress.sub(0.1, 0.2);
-  return seedProbability(crop(ct, voi), models, window, threads, nullptr, sub);
+  ctVoi = crop(ct, voi);
+  return seedProbability(ctVoi, models, window, threads, nullptr, sub);
 }
 } // namespace
 
@@ -514,9 +517,10 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
   checkIsCT(ct);
   const auto seeds = seedVoxels(ct, geometry, seedsLPS, p);
 
-  Volume<float> probVoi = probabilityOnVoi(ct, seeds, p, threads, r.voi, timer, r.models, r.modelGrowth, progress);
+  Volume<float> ctVoi;
+  Volume<float> probVoi =
+      probabilityOnVoi(ct, seeds, p, threads, r.voi, ctVoi, timer, r.models, r.modelGrowth, progress);
   const Box& voi = r.voi;
-  Volume<float> ctVoi = crop(ct, voi);
   std::vector<std::array<int, 3>> seedsVoi;
   for (const auto& s : seeds) seedsVoi.push_back({s[0] - voi.lo[0], s[1] - voi.lo[1], s[2] - voi.lo[2]});
 
@@ -526,7 +530,8 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
 
   timer.begin("relaxation labeling", 0.2);
   Progress mrlProgress = progress.sub(0.2, 0.35);
-  Volume<float> mrl = relaxationLabeling(probVoi, p.mrl, threads, mrlProgress);
+  Volume<float> mrl = relaxationLabeling(p.keepIntermediateMaps ? Volume<float>(probVoi) : std::move(probVoi), p.mrl,
+                                         threads, mrlProgress);
 
   timer.begin("anisotropy", 0.35);
   Volume<float> g;

@@ -23,62 +23,43 @@ std::array<float, 27> mrlWeights(const std::array<double, 3>& sp) {
 }
 
 namespace {
-// Padded copy (one voxel each side, border replicated) so the inner loop
-// reads its 26 neighbours at fixed offsets without bounds checks.
-struct Padded {
-  int px, py, pz;
-  std::vector<float> d;
-  explicit Padded(const Volume<float>& v) : px(v.nx + 2), py(v.ny + 2), pz(v.nz + 2), d(size_t(px) * py * pz) {}
-  size_t idx(int x, int y, int z) const { return (size_t(z) * py + y) * px + x; }
-  void fill(const Volume<float>& v) {
-    for (int z = 0; z < pz; ++z) {
-      const int sz = std::clamp(z - 1, 0, v.nz - 1);
-      for (int y = 0; y < py; ++y) {
-        const int sy = std::clamp(y - 1, 0, v.ny - 1);
-        const float* row = &v.at(0, sy, sz);
-        float* o = &d[idx(0, y, z)];
-        o[0] = row[0];
-        std::copy(row, row + v.nx, o + 1);
-        o[px - 1] = row[v.nx - 1];
-      }
-    }
-  }
-};
-
-void relaxSlice(const Padded& in, const std::array<float, 27>& w, int z, const Volume<float>& prev,
-                Volume<float>& out) {
-  std::array<std::ptrdiff_t, 27> off{};
+// One output row (y, z) of an update: the 26-neighbour mean of `cur` with the
+// border replicated (clamped row pointers and x indices instead of a padded
+// copy of the volume), summed in the order of the weight table.
+void relaxRow(const Volume<float>& cur, const std::array<float, 27>& w, int y, int z, float* __restrict o) {
+  const float* r[9];
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        off[(dz + 1) * 9 + (dy + 1) * 3 + dx + 1] = (std::ptrdiff_t(dz) * in.py + dy) * in.px + dx;
-  for (int y = 0; y < out.ny; ++y) {
-    const float* c = &in.d[in.idx(1, y + 1, z + 1)];
-    const float* p = &prev.at(0, y, z);
-    float* o = &out.at(0, y, z);
-    for (int x = 0; x < out.nx; ++x) {
-      float mean = 0.f;
-      for (int k = 0; k < 27; ++k) mean += w[k] * c[x + off[k]];
-      const float s = 2.f * mean - 1.f;              // S_p(liver); S_p(bg) = -s
-      const float a = p[x] * (1.f + s), b = (1.f - p[x]) * (1.f - s);
-      const float den = a + b;
-      o[x] = den > 0.f ? a / den : p[x];
+      r[(dz + 1) * 3 + dy + 1] = &cur.at(0, std::clamp(y + dy, 0, cur.ny - 1), std::clamp(z + dz, 0, cur.nz - 1));
+  const float* p = r[4];
+  auto update = [&](int x, int xm, int xp) {
+    float mean = 0.f;
+    for (int j = 0; j < 9; ++j) {
+      mean += w[size_t(3 * j)] * r[j][xm];
+      mean += w[size_t(3 * j + 1)] * r[j][x];
+      mean += w[size_t(3 * j + 2)] * r[j][xp];
     }
-  }
+    const float s = 2.f * mean - 1.f;  // S_p(liver); S_p(bg) = -s
+    const float a = p[x] * (1.f + s), b = (1.f - p[x]) * (1.f - s);
+    const float den = a + b;
+    o[x] = den > 0.f ? a / den : p[x];
+  };
+  const int nx = cur.nx;
+  update(0, 0, std::min(1, nx - 1));
+  for (int x = 1; x + 1 < nx; ++x) update(x, x - 1, x + 1);
+  if (nx > 1) update(nx - 1, nx - 2, nx - 1);
 }
 } // namespace
 
-Volume<float> relaxationLabeling(const Volume<float>& p, const MRLParameters& params, int threads,
-                                 Progress& progress) {
-  Volume<float> cur = p, next = p;
-  if (p.size() == 0) return cur;
+Volume<float> relaxationLabeling(Volume<float> p, const MRLParameters& params, int threads, Progress& progress) {
+  if (p.size() == 0 || params.iterations <= 0) return p;
   const auto w = mrlWeights(p.spacing);
-  Padded pad(p);
-  ProgressCounter slices(progress, size_t(std::max(0, params.iterations)) * p.nz, "relaxation labeling");
+  // Double buffer: `p` itself is the first (the caller may move its map in).
+  Volume<float> cur = std::move(p), next(cur.nx, cur.ny, cur.nz, cur.spacing);
+  ProgressCounter slices(progress, size_t(params.iterations) * cur.nz, "relaxation labeling");
   for (int it = 0; it < params.iterations; ++it) {
-    pad.fill(cur);
-    parallelFor(0, p.nz, threads, [&](int z) {
-      relaxSlice(pad, w, z, cur, next);
+    parallelFor(0, cur.nz, threads, [&](int z) {
+      for (int y = 0; y < cur.ny; ++y) relaxRow(cur, w, y, z, &next.at(0, y, z));
       slices.done();
     });
     std::swap(cur, next);

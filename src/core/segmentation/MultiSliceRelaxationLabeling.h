@@ -25,7 +25,9 @@ std::array<float, 27> mrlWeights(const std::array<double, 3>& spacing);
 /// volume of interest cut from a larger image behaves like its interior.
 /// Deterministic for any thread count (double-buffered Jacobi updates).
 /// Reports per slice and iteration; Cancelled stops it within one slice per thread.
-Volume<float> relaxationLabeling(const Volume<float>& p, const MRLParameters& params, int threads = 2,
+/// `p` is taken by value: a caller that no longer needs its map moves it in
+/// and saves a volume-sized copy (the result reuses its memory).
+Volume<float> relaxationLabeling(Volume<float> p, const MRLParameters& params, int threads = 2,
                                  Progress& progress = noProgress());
 
 } // namespace hepatica

@@ -234,23 +234,28 @@ Volume<float> seedProbability(const Volume<float>& ct, const std::vector<SeedGau
   return out;
 }
 
+void dilateSliceInPlane(float* s, int nx, int ny, int r, std::vector<float>& tmp) {
+  if (r <= 0) return;
+  tmp.resize(size_t(nx) * ny);
+  for (int y = 0; y < ny; ++y)  // rows
+    for (int x = 0; x < nx; ++x) {
+      float m = s[size_t(y) * nx + x];
+      for (int k = std::max(0, x - r); k <= std::min(nx - 1, x + r); ++k) m = std::max(m, s[size_t(y) * nx + k]);
+      tmp[size_t(y) * nx + x] = m;
+    }
+  for (int y = 0; y < ny; ++y)  // columns
+    for (int x = 0; x < nx; ++x) {
+      float m = tmp[size_t(y) * nx + x];
+      for (int k = std::max(0, y - r); k <= std::min(ny - 1, y + r); ++k) m = std::max(m, tmp[size_t(k) * nx + x]);
+      s[size_t(y) * nx + x] = m;
+    }
+}
+
 void dilateInPlane(Volume<float>& v, int r, int threads) {
   if (r <= 0) return;
   parallelFor(0, v.nz, threads, [&](int z) {
-    float* s = v.slice(z);
-    std::vector<float> tmp(v.sliceSize());
-    for (int y = 0; y < v.ny; ++y)  // rows
-      for (int x = 0; x < v.nx; ++x) {
-        float m = s[size_t(y) * v.nx + x];
-        for (int k = std::max(0, x - r); k <= std::min(v.nx - 1, x + r); ++k) m = std::max(m, s[size_t(y) * v.nx + k]);
-        tmp[size_t(y) * v.nx + x] = m;
-      }
-    for (int y = 0; y < v.ny; ++y)  // columns
-      for (int x = 0; x < v.nx; ++x) {
-        float m = tmp[size_t(y) * v.nx + x];
-        for (int k = std::max(0, y - r); k <= std::min(v.ny - 1, y + r); ++k) m = std::max(m, tmp[size_t(k) * v.nx + x]);
-        s[size_t(y) * v.nx + x] = m;
-      }
+    std::vector<float> tmp;
+    dilateSliceInPlane(v.slice(z), v.nx, v.ny, r, tmp);
   });
 }
 

@@ -103,5 +103,7 @@ LocalStatistics localStatisticsStrided(const Volume<float>& ct, int window, int 
 /// so the raw map stops N/2 voxels inside the liver (our addition, see
 /// docs/segmentation.md; off in the paper preset).
 void dilateInPlane(Volume<float>& v, int radius, int threads = 2);
+/// The same on one nx x ny slice; `tmp` is scratch (resized).
+void dilateSliceInPlane(float* slice, int nx, int ny, int radius, std::vector<float>& tmp);
 
 } // namespace hepatica

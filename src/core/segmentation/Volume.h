@@ -11,17 +11,24 @@
 
 #include <vtkSmartPointer.h>
 
+#include "util/HugePageAllocator.h"
+
 class vtkImageData;
 
 namespace hepatica {
 
 class VolumeNode;
 
+/// Voxel storage of a Volume: large buffers on huge pages (every stage
+/// allocates VOI-sized volumes, and their page faults dominated the stage times).
+template <class T>
+using VoxelStorage = std::vector<T, HugePageAllocator<T>>;
+
 template <class T>
 struct Volume {
   int nx = 0, ny = 0, nz = 0;
   std::array<double, 3> spacing{1, 1, 1};
-  std::vector<T> data;
+  VoxelStorage<T> data;
 
   Volume() = default;
   Volume(int x, int y, int z, std::array<double, 3> sp = {1, 1, 1}, T fill = T())

@@ -46,22 +46,23 @@ void compensateWindow(Volume<float>& prob, const Volume<float>& ct, const std::v
   // The gate of a voxel is that of the most liver-like small window holding
   // it (the same argument as the dilation, at the gate's scale): a liver
   // voxel on the border has an all-liver window one voxel inside, a rim voxel
-  // outside has none.
-  Volume<float> gate(ct.nx, ct.ny, ct.nz, ct.spacing, 0.f);
+  // outside has none. Slice by slice (both dilations are in-plane), so no
+  // volume-sized buffer is needed.
   parallelFor(0, ct.nz, threads, [&](int z) {
-    std::vector<float> mean(ct.sliceSize()), sd(ct.sliceSize());
+    const size_t n = ct.sliceSize();
+    std::vector<float> mean(n), sd(n), gate(n), scratch;
     localStatisticsSlice(ct.slice(z), ct.nx, ct.ny, params.gateWindow, mean.data(), sd.data());
-    float* o = gate.slice(z);
-    for (size_t i = 0; i < ct.sliceSize(); ++i) {
+    for (size_t i = 0; i < n; ++i) {
       double w = 0;
       for (const auto& g : gates) w = std::max(w, g.weight(mean[i], params.gateSigmas));
-      o[i] = float(w);
+      gate[i] = float(w);
     }
+    dilateSliceInPlane(gate.data(), ct.nx, ct.ny, params.gateWindow / 2, scratch);
+    float* pz = prob.slice(z);
+    std::vector<float> dilated(pz, pz + n);
+    dilateSliceInPlane(dilated.data(), ct.nx, ct.ny, radius, scratch);
+    for (size_t i = 0; i < n; ++i) pz[i] = std::max(pz[i], dilated[i] * gate[i]);
   });
-  dilateInPlane(gate, params.gateWindow / 2, threads);
-  Volume<float> dilated = prob;
-  dilateInPlane(dilated, radius, threads);
-  for (size_t i = 0; i < prob.size(); ++i) prob.data[i] = std::max(prob.data[i], dilated.data[i] * gate.data[i]);
 }
 
 } // namespace hepatica

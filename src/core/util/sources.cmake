@@ -1,3 +1,4 @@
 target_sources(hepatica_core PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/HugePageAllocator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/Progress.cpp
   ${CMAKE_CURRENT_LIST_DIR}/TextList.cpp)
