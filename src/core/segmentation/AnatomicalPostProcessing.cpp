@@ -410,37 +410,8 @@ void interSliceConstraint(Mask& mask, const PostProcessingParameters& p, const s
 }
 
 size_t keepLargestComponent(Mask& m) {
-  std::vector<int> label(m.size(), 0);
-  std::vector<size_t> sizes{0};
-  std::vector<size_t> stack;
-  const int dx[6] = {1, -1, 0, 0, 0, 0}, dy[6] = {0, 0, 1, -1, 0, 0}, dz[6] = {0, 0, 0, 0, 1, -1};
-  for (size_t s = 0; s < m.size(); ++s) {
-    if (!m.data[s] || label[s]) continue;
-    const int id = int(sizes.size());
-    size_t count = 0;
-    stack.push_back(s);
-    label[s] = id;
-    while (!stack.empty()) {
-      const size_t i = stack.back();
-      stack.pop_back();
-      ++count;
-      const int x = int(i % m.nx), y = int((i / m.nx) % m.ny), z = int(i / m.sliceSize());
-      for (int k = 0; k < 6; ++k) {
-        const int qx = x + dx[k], qy = y + dy[k], qz = z + dz[k];
-        if (!m.contains(qx, qy, qz)) continue;
-        const size_t j = m.index(qx, qy, qz);
-        if (m.data[j] && !label[j]) {
-          label[j] = id;
-          stack.push_back(j);
-        }
-      }
-    }
-    sizes.push_back(count);
-  }
-  if (sizes.size() <= 1) return 0;
-  const int best = int(std::max_element(sizes.begin() + 1, sizes.end()) - sizes.begin());
-  for (size_t i = 0; i < m.size(); ++i) m.data[i] = label[i] == best ? 1 : 0;
-  return sizes[size_t(best)];
+  m = largestComponentOf(m);
+  return countNonZero(m);
 }
 
 double medianInMask(const Volume<float>& ct, const Mask& mask) {
@@ -558,14 +529,18 @@ namespace {
 // CT smoothed within the mask (normalised convolution: a Gaussian of sigmaMM
 // in-plane over the mask eroded by one pixel, then over three slices), so
 // the partial-volume border and the tissue outside do not pull the level.
-// Voxels with too little mask weight around them get NaN.
-Volume<float> smoothedInMask(const Volume<float>& ct, const Mask& mask, double sigmaMM) {
+// Voxels with too little mask weight around them get NaN. With `core`, the
+// eroded mask (erodePx in-plane) is written there.
+Volume<float> smoothedInMask(const Volume<float>& ct, const Mask& mask, double sigmaMM, int erodePx = 1,
+                             Mask* core = nullptr) {
   Volume<float> num(ct.nx, ct.ny, ct.nz, ct.spacing, 0.f), den = num;
   const double sigmaPx = std::max(0.5, sigmaMM / ct.spacing[0]);
-  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * erodePx + 1, 2 * erodePx + 1});
+  if (core) *core = Mask(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
   for (int z = 0; z < ct.nz; ++z) {
     cv::Mat m(ct.ny, ct.nx, CV_8U, const_cast<uint8_t*>(mask.slice(z))), w;
     cv::erode(m, w, disc);
+    if (core) std::copy(w.data, w.data + ct.sliceSize(), core->slice(z));
     w.convertTo(w, CV_32F);
     const cv::Mat c(ct.ny, ct.nx, CV_32F, const_cast<float*>(ct.slice(z)));
     cv::Mat n(ct.ny, ct.nx, CV_32F, num.slice(z)), d(ct.ny, ct.nx, CV_32F, den.slice(z));
@@ -647,6 +622,20 @@ std::vector<std::vector<size_t>> components3D(const Mask& m, size_t minVoxels) {
   }
   return out;
 }
+
+} // namespace
+
+Mask largestComponentOf(const Mask& m) {
+  Mask out(m.nx, m.ny, m.nz, m.spacing, 0);
+  const auto parts = components3D(m, 1);
+  const auto largest =
+      std::max_element(parts.begin(), parts.end(), [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  if (largest != parts.end())
+    for (size_t i : *largest) out.data[i] = 1;
+  return out;
+}
+
+namespace {
 } // namespace
 
 namespace {
@@ -722,6 +711,147 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     if (drop.data[i]) mask.data[i] = 0;
 }
 
+namespace {
+// Each rim voxel of a piece (in `todo`) takes the class (1 = back to the
+// liver, 2 = stays out) of the nearest classified voxel: a breadth-first
+// sweep over 6-neighbours inside the piece from the classified core.
+void labelRim(const Mask& grid, std::vector<uint8_t>& cls, const std::vector<size_t>& seeds, const Mask& todo) {
+  std::vector<size_t> queue = seeds;
+  for (size_t h = 0; h < queue.size(); ++h) {
+    const size_t i = queue[h];
+    const int x = int(i % grid.nx), y = int((i / grid.nx) % grid.ny), z = int(i / grid.sliceSize());
+    for (const auto& d : kStep) {
+      const int qx = x + d[0], qy = y + d[1], qz = z + d[2];
+      if (!grid.contains(qx, qy, qz)) continue;
+      const size_t j = grid.index(qx, qy, qz);
+      if (todo.data[j] && !cls[j]) cls[j] = cls[i], queue.push_back(j);
+    }
+  }
+}
+
+bool touches(const Mask& m, size_t i) {
+  const int x = int(i % m.nx), y = int((i / m.nx) % m.ny), z = int(i / m.sliceSize());
+  for (const auto& d : kStep)
+    if (m.contains(x + d[0], y + d[1], z + d[2]) && m.at(x + d[0], y + d[1], z + d[2])) return true;
+  return false;
+}
+} // namespace
+
+namespace {
+// The bounding box of the nonzero voxels grown by `pad` (clamped; empty when none).
+Box boundingBox(const Mask& m, int pad) {
+  Box b{{m.nx, m.ny, m.nz}, {0, 0, 0}};
+  for (int z = 0; z < m.nz; ++z)
+    for (int y = 0; y < m.ny; ++y) {
+      const uint8_t* r = &m.at(0, y, z);
+      for (int x = 0; x < m.nx; ++x)
+        if (r[x]) {
+          const int q[3] = {x, y, z};
+          for (int a = 0; a < 3; ++a) b.lo[a] = std::min(b.lo[a], q[a]), b.hi[a] = std::max(b.hi[a], q[a] + 1);
+        }
+    }
+  if (b.empty()) return Box{};
+  const int n[3] = {m.nx, m.ny, m.nz};
+  for (int a = 0; a < 3; ++a) b.lo[a] = std::max(0, b.lo[a] - pad), b.hi[a] = std::min(n[a], b.hi[a] + pad);
+  return b;
+}
+
+// Median of the CT smoothed within the mask's core (eroded in-plane by
+// erodePx): the level of the tissue, not of its partial-volume border.
+float coreLevel(const Volume<float>& ct, const Mask& mask, const PostProcessingParameters& p, int erodePx) {
+  Mask core;
+  const Volume<float> level = smoothedInMask(ct, mask, p.splitPieceSmoothingMM, erodePx, &core);
+  std::vector<float> v;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (core.data[i] && !std::isnan(level.data[i])) v.push_back(level.data[i]);
+  return medianOf(std::move(v));
+}
+
+// The pieces of a box (`erased`, with `main` the kept liver and `other` the
+// rest of the kept mask on the same box) split by level: returns 1 for the
+// voxels that go back to the liver.
+std::vector<uint8_t> liverSideOfPieces(const Volume<float>& ct, const Mask& erased, const Mask& main, const Mask& other,
+                                       float liver, const PostProcessingParameters& p, size_t minVoxels) {
+  const int erodePx = std::max(1, int(std::lround(p.splitPieceErodeMM / erased.spacing[0])));
+  Mask core;
+  const Volume<float> level = smoothedInMask(ct, erased, p.splitPieceSmoothingMM, erodePx, &core);
+  // The core lies erodePx in-plane from the cut line: it starts next to the
+  // liver within that distance (or on the slice above or below).
+  Mask nearMain = main;
+  {
+    const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * erodePx + 3, 2 * erodePx + 3});
+    for (int z = 0; z < main.nz; ++z)
+      cv::dilate(cv::Mat(main.ny, main.nx, CV_8U, const_cast<uint8_t*>(main.slice(z))),
+                 cv::Mat(main.ny, main.nx, CV_8U, nearMain.slice(z)), disc);
+    for (int z = 0; z < main.nz; ++z)
+      for (size_t i = 0; i < main.sliceSize(); ++i) {
+        const bool below = z > 0 && main.slice(z - 1)[i], above = z + 1 < main.nz && main.slice(z + 1)[i];
+        if (below || above) nearMain.slice(z)[i] = 1;
+      }
+  }
+  std::vector<uint8_t> cls(erased.size(), 0);  // 1 liver side, 2 stays out
+  Mask rim(erased.nx, erased.ny, erased.nz, erased.spacing, 0), reached = rim;
+  for (const auto& piece : components3D(erased, minVoxels)) {
+    size_t bright = 0, cores = 0;
+    for (size_t i : piece) {
+      cores += core.data[i];
+      bright += core.data[i] && level.data[i] > liver + p.splitPieceHU;
+      // Never next to what the cuts left of the organ: it must stay apart.
+      if (touches(other, i)) cls[i] = 2;
+    }
+    if (bright < minVoxels) continue;  // no organ in it: the cut decided on tissue of one kind
+    auto liverLike = [&](size_t i) {
+      const float v = level.data[i];
+      return core.data[i] && cls[i] != 2 && v <= liver + p.splitPieceHU && v >= liver - p.splitPieceLowHU;
+    };
+    std::vector<size_t> start;
+    for (size_t i : piece)
+      if (liverLike(i) && nearMain.data[i]) start.push_back(i);
+    const std::vector<size_t> back = flood(erased, start, reached, liverLike);
+    if (double(back.size()) < p.splitPieceMinFraction * double(cores)) {
+      for (size_t i : back) reached.data[i] = 0;
+      continue;
+    }
+    std::vector<size_t> classified;
+    for (size_t i : piece) {
+      if (reached.data[i]) cls[i] = 1, classified.push_back(i);
+      else if (core.data[i] || cls[i] == 2) cls[i] = 2, classified.push_back(i);
+      else rim.data[i] = 1;
+    }
+    labelRim(erased, cls, classified, rim);
+    for (size_t i : piece) rim.data[i] = 0;
+  }
+  return cls;
+}
+} // namespace
+
+void splitCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p) {
+  if (p.splitPieceHU <= 0 || !ct.sameGrid(mask) || !before.sameGrid(mask)) return;
+  Mask erased = before;
+  for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = before.data[i] && !mask.data[i];
+  // Everything below works on the pieces' box (one voxel more for their
+  // neighbours): the pieces are small next to the volume of interest.
+  const Box box = boundingBox(erased, 1);
+  if (box.empty()) return;
+  const double voxelMM3 = mask.spacing[0] * mask.spacing[1] * mask.spacing[2];
+  const size_t minVoxels = size_t(std::max(1.0, std::ceil(p.pieceMinVolumeMM3 / voxelMM3)));
+  // The liver's level on the pieces' slices (the slices in between hold no piece).
+  const Box slices{{0, 0, box.lo[2]}, {mask.nx, mask.ny, box.hi[2]}};
+  const int erodePx = std::max(1, int(std::lround(p.splitPieceErodeMM / mask.spacing[0])));
+  const float liver = coreLevel(crop(ct, slices), crop(mask, slices), p, erodePx);
+  if (std::isnan(liver)) return;
+  // Only the main kept component is the liver: what else the cuts left (the
+  // organ on the slices without a neck) goes with the largest component later.
+  const Mask mainFull = largestComponentOf(mask);
+  Mask main = crop(mainFull, box), other = crop(mask, box);
+  for (size_t i = 0; i < other.size(); ++i) other.data[i] = other.data[i] && !main.data[i];
+  const std::vector<uint8_t> cls = liverSideOfPieces(crop(ct, box), crop(erased, box), main, other, liver, p, minVoxels);
+  for (int z = 0; z < box.size(2); ++z)
+    for (int y = 0; y < box.size(1); ++y)
+      for (int x = 0; x < box.size(0); ++x)
+        if (cls[main.index(x, y, z)] == 1) mask.at(box.lo[0] + x, box.lo[1] + y, box.lo[2] + z) = 1;
+}
+
 void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
                      Progress& progress) {
   const double px = mask.spacing[0] * mask.spacing[1];
@@ -739,13 +869,15 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
                               const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion,
                               Progress& progress) {
   if (p.bottleneck) {
-    const bool pieces = p.pieceContrastHU > 0 && ct && ct->sameGrid(mask);
+    const bool split = p.splitPieceHU > 0 && ct && ct->sameGrid(mask);
+    const bool pieces = (p.pieceContrastHU > 0 || split) && ct && ct->sameGrid(mask);
     const Mask before = p.restoreOverlap > 0 || pieces ? mask : Mask();
     Progress sub = progress.sub(0.0, 0.6);
     removeBottlenecksVolume(mask, p, threads, seeds, liverRegion, ct, sub);
     if (p.restoreOverlap > 0) restoreConsistentPieces(mask, before, p.restoreOverlap);
     if (pieces) {
       progress.report(0.6, "cut-off pieces");
+      if (split) splitCutPieces(mask, before, *ct, p);
       reassessCutPieces(mask, before, *ct, p);
     }
   }

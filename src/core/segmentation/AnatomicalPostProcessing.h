@@ -84,6 +84,23 @@ struct PostProcessingParameters {
   double pieceSmoothingMM = 3;
   double pieceReachMM = 40;
   double pieceMinVolumeMM3 = 2000;
+  /// Our addition (docs: sixth round A): a 3D piece the per-slice cuts erased
+  /// that holds a part brighter than the kept liver's level by more than
+  /// splitPieceHU (at least pieceMinVolumeMM3 of it: an organ such as the
+  /// spleen) is split by CT level: its core voxels (the piece eroded in-plane
+  /// by splitPieceErodeMM, CT smoothed within that core by splitPieceSmoothingMM)
+  /// between splitPieceLowHU below and splitPieceHU above the liver's level
+  /// that connect to the kept liver come back, with the piece's rim voxels
+  /// nearest to them (a lobe cut off together with the organ it is pressed
+  /// into). A piece without such a bright part stays erased. 0 = off. Needs the CT.
+  double splitPieceHU = 0;
+  double splitPieceLowHU = 8;
+  double splitPieceErodeMM = 2;
+  double splitPieceSmoothingMM = 5;
+  /// The part given back must hold at least this fraction of the piece's
+  /// core: a few voxels of an organ at the liver's level by noise, next to
+  /// the liver, are no lobe.
+  double splitPieceMinFraction = 0.15;
 };
 
 /// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
@@ -123,6 +140,8 @@ void interSliceConstraint(Mask& mask, const PostProcessingParameters& p,
 
 /// Keeps the largest 6-connected component (in place); returns its size.
 size_t keepLargestComponent(Mask& mask);
+/// The largest 6-connected component of a mask (all zero when it is empty).
+Mask largestComponentOf(const Mask& mask);
 
 /// The whole stage: bottlenecks and holes per slice, the inter-slice
 /// constraint, the largest component. Slices run in parallel.
@@ -150,6 +169,10 @@ void restoreConsistentPieces(Mask& mask, const Mask& before, double overlap);
 /// The pieceContrastHU rule: `mask` is the result of the per-slice cuts,
 /// `before` the mask they started from, `ct` on the same grid.
 void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p);
+
+/// The splitPieceHU rule: `mask` is the result of the per-slice cuts,
+/// `before` the mask they started from, `ct` on the same grid.
+void splitCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p);
 
 /// Median CT number over the mask (the liver level the hole rule compares with).
 double medianInMask(const Volume<float>& ct, const Mask& mask);

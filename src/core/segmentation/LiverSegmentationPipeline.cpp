@@ -116,7 +116,10 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"sameTissueHU", q.sameTissueHU}, {"sameTissueRadiusMM", q.sameTissueRadiusMM},
         {"interSliceFromSeeds", q.interSliceFromSeeds}, {"pieceContrastHU", q.pieceContrastHU},
         {"pieceSmoothingMM", q.pieceSmoothingMM}, {"pieceReachMM", q.pieceReachMM},
-        {"pieceMinVolumeMM3", q.pieceMinVolumeMM3}}},
+        {"pieceMinVolumeMM3", q.pieceMinVolumeMM3}, {"splitPieceHU", q.splitPieceHU},
+        {"splitPieceLowHU", q.splitPieceLowHU}, {"splitPieceErodeMM", q.splitPieceErodeMM},
+        {"splitPieceSmoothingMM", q.splitPieceSmoothingMM},
+        {"splitPieceMinFraction", q.splitPieceMinFraction}}},
       {"separation",
        {{"enabled", p.separation.enabled}, {"coreRadiusMM", p.separation.coreRadiusMM},
         {"mergeRatio", p.separation.mergeRatio}, {"removeRegions", p.separation.removeRegions}}},
@@ -213,6 +216,11 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("pieceSmoothingMM", q.pieceSmoothingMM);
     r("pieceReachMM", q.pieceReachMM);
     r("pieceMinVolumeMM3", q.pieceMinVolumeMM3);
+    r("splitPieceHU", q.splitPieceHU);
+    r("splitPieceLowHU", q.splitPieceLowHU);
+    r("splitPieceErodeMM", q.splitPieceErodeMM);
+    r("splitPieceSmoothingMM", q.splitPieceSmoothingMM);
+    r("splitPieceMinFraction", q.splitPieceMinFraction);
   });
   readSection(j, "separation", [&](Reader& r) {
     r("enabled", p.separation.enabled);

@@ -170,3 +170,49 @@ TEST(PostProcessing, CutOffPieceAtTheLiversLevelOrDarkerTakesNothingWithIt) {
     EXPECT_EQ(m.data, c.after.data) << hu << " HU";
   }
 }
+
+namespace {
+// The liver (x < 30) continues into a lobe (30 <= x < 42, also liver, 100 HU)
+// pressed into a brighter organ (42 <= x < 58, organHU); the per-slice cuts
+// erased lobe and organ together on every slice: one 3D piece.
+struct CutLobeAndOrgan {
+  Volume<float> ct;
+  Mask before, after;
+  explicit CutLobeAndOrgan(float organHU)
+      : ct(twoRegion(64, 60, 10, 100.f, organHU, [](int x, int, int) { return x < 42; })),
+        before(maskOf(64, 60, 10, [](int x, int y, int) { return x >= 4 && x < 58 && y >= 5 && y < 55; })),
+        after(maskOf(64, 60, 10, [](int x, int y, int) { return x >= 4 && x < 30 && y >= 5 && y < 55; })) {
+    addNoise(ct, 5.0);
+  }
+};
+} // namespace
+
+TEST(PostProcessing, SplitCutPieceGivesBackTheLobeButNotTheBrighterOrgan) {
+  PostProcessingParameters p;
+  p.splitPieceHU = 3;
+  CutLobeAndOrgan c(110.f);
+  Mask m = c.after;
+  splitCutPieces(m, c.before, c.ct, p);
+  for (int z = 0; z < 10; ++z) {
+    for (int x = 30; x < 39; ++x) EXPECT_EQ(m.at(x, 30, z), 1) << "lobe lost at x " << x << ", slice " << z;
+    for (int x = 45; x < 58; ++x) EXPECT_EQ(m.at(x, 30, z), 0) << "organ back at x " << x << ", slice " << z;
+    EXPECT_EQ(m.at(32, 5, z), 1) << "lobe rim (piece border) lost, slice " << z;
+    EXPECT_EQ(m.at(50, 5, z), 0) << "organ rim back, slice " << z;
+  }
+  Mask off = c.after;
+  splitCutPieces(off, c.before, c.ct, PostProcessingParameters{});
+  EXPECT_EQ(off.data, c.after.data);
+}
+
+TEST(PostProcessing, SplitCutPieceLeavesAPieceWithoutABrighterPartErased) {
+  // All at the liver's level (nothing to split off: a lobe or nodule the cut
+  // decided on) and a darker organ: the rule gives nothing back.
+  PostProcessingParameters p;
+  p.splitPieceHU = 3;
+  for (float hu : {100.f, 80.f}) {
+    CutLobeAndOrgan c(hu);
+    Mask m = c.after;
+    splitCutPieces(m, c.before, c.ct, p);
+    EXPECT_EQ(m.data, c.after.data) << hu << " HU";
+  }
+}
