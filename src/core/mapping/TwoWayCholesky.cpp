@@ -11,13 +11,33 @@
 #include <vector>
 
 #include <cholmod.h>
+#include <dlfcn.h>
 
 #include "mapping/MeshAdjacency.h"
 #include "mapping/SerialOpenMP.h"
 
 namespace hepatica {
 
+bool blasAllowsConcurrentCalls() {
+  // A single-threaded OpenBLAS (openblas_get_parallel() == 0; the system's
+  // BLAS since session 5, libopenblas0-serial) keeps its work buffers
+  // unlocked: two factorisations at once corrupted each other's results
+  // (TwoWayCholeskyTest, residuals of order 1 in one run of four; ATLAS never).
+  static const bool allowed = [] {
+    using Parallel = int (*)();
+    const auto parallel = reinterpret_cast<Parallel>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
+    return parallel == nullptr || parallel() != 0;
+  }();
+  return allowed;
+}
+
 void inParallel(const std::function<void()>& a, const std::function<void()>& b) {
+  if (!blasAllowsConcurrentCalls()) {
+    // One after the other: the same arithmetic per half, so the same result.
+    a();
+    b();
+    return;
+  }
   std::exception_ptr errorB;
   std::thread worker([&] {
     try {

@@ -52,7 +52,12 @@ private:
 };
 
 /// Runs `a` on the calling thread and `b` on a second thread, then joins;
-/// rethrows the first exception either raised.
+/// rethrows the first exception either raised. Runs them one after the
+/// other when the BLAS does not allow concurrent calls.
 void inParallel(const std::function<void()>& a, const std::function<void()>& b);
+
+/// False for a single-threaded OpenBLAS build (unlocked work buffers), where
+/// two CHOLMOD factorisations on two threads at once corrupt each other.
+bool blasAllowsConcurrentCalls();
 
 } // namespace hepatica

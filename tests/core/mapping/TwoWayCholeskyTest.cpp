@@ -1,6 +1,9 @@
 // TwoWayCholesky (two halves on two threads, dense separator) must solve
 // like one factorisation, decline graphs it cannot split, report a matrix
 // that is not positive definite, and leave the conformal map unchanged.
+#include <thread>
+
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCholesky>
@@ -109,6 +112,18 @@ TEST(TwoWayCholeskyTest, IsDeterministic) {
     if (run == 0) first = x;
     else EXPECT_EQ((x - first).cwiseAbs().maxCoeff(), 0.0);
   }
+}
+
+// A single-threaded OpenBLAS corrupts concurrent factorisations: there the
+// halves run one after the other, elsewhere on two threads; both run either way.
+TEST(TwoWayCholeskyTest, InParallelRunsBothHalvesConcurrentlyOnlyWhereTheBlasAllows) {
+  using Parallel = int (*)();
+  const auto parallel = reinterpret_cast<Parallel>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));
+  EXPECT_EQ(blasAllowsConcurrentCalls(), parallel == nullptr || parallel() != 0);
+  std::thread::id first, second;
+  inParallel([&] { first = std::this_thread::get_id(); }, [&] { second = std::this_thread::get_id(); });
+  EXPECT_EQ(first, std::this_thread::get_id());
+  EXPECT_EQ(second != first, blasAllowsConcurrentCalls());
 }
 
 TEST(TwoWayCholeskyTest, DeclinesWhatItCannotSplit) {
