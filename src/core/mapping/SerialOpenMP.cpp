@@ -2,8 +2,9 @@
 
 #include <cstdlib>
 
-#ifdef _OPENMP
 #include <dlfcn.h>
+
+#ifdef _OPENMP
 #include <omp.h>
 #endif
 
@@ -11,6 +12,21 @@ namespace hepatica {
 
 namespace {
 thread_local int guardDepth = 0;
+
+// The system BLAS is OpenBLAS's pthread build (scripts/install-deps.sh): safe
+// to call from several threads at once, unlike its serial build. One BLAS
+// thread, as with OpenMP above: CHOLMOD's blocks on meshes are too small to
+// share, the machine's cores belong to our own threads, and one thread gives
+// the same rounding on every machine. OPENBLAS_NUM_THREADS, when set, wins.
+// Runs when the library is loaded, after the BLAS it links.
+const bool blasOnOneThread = [] {
+  if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) return false;
+  using SetThreads = void (*)(int);
+  const auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (set == nullptr) return false; // another BLAS: nothing to pin
+  set(1);
+  return true;
+}();
 }
 
 bool SerialOpenMP::active() { return guardDepth > 0; }

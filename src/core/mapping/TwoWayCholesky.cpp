@@ -19,10 +19,11 @@
 namespace hepatica {
 
 bool blasAllowsConcurrentCalls() {
-  // A single-threaded OpenBLAS (openblas_get_parallel() == 0; the system's
-  // BLAS since session 5, libopenblas0-serial) keeps its work buffers
-  // unlocked: two factorisations at once corrupted each other's results
-  // (TwoWayCholeskyTest, residuals of order 1 in one run of four; ATLAS never).
+  // OpenBLAS's serial build (openblas_get_parallel() == 0, libopenblas0-serial)
+  // keeps its work buffers unlocked: two factorisations at once corrupted
+  // each other's results (TwoWayCholeskyTest, residuals of order 1 in one run
+  // of four). Its pthread build, the system BLAS (scripts/install-deps.sh),
+  // and ATLAS lock them.
   static const bool allowed = [] {
     using Parallel = int (*)();
     const auto parallel = reinterpret_cast<Parallel>(dlsym(RTLD_DEFAULT, "openblas_get_parallel"));

@@ -10,8 +10,9 @@
 
 #include "mapping/SerialOpenMP.h"
 
-#ifdef _OPENMP
 #include <dlfcn.h>
+
+#ifdef _OPENMP
 #include <omp.h>
 #endif
 
@@ -108,4 +109,15 @@ TEST(SerialOpenMPTest, ProcessCallsThisLibrarysParallelEntryPoint) {
   EXPECT_NE(std::string(info.dli_fname).find("hepatica-core"), std::string::npos)
       << "GOMP_parallel resolves to " << info.dli_fname << ", so CHOLMOD's regions pay libgomp's team set-up";
 #endif
+}
+
+// An OpenBLAS behind CHOLMOD runs on one thread once the library is loaded
+// (its pthread build is the system BLAS; two threads would compete with ours
+// and change the rounding from machine to machine).
+TEST(SerialOpenMPTest, OpenBlasRunsOnOneThread) {
+  using GetThreads = int (*)();
+  const auto get = reinterpret_cast<GetThreads>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  if (get == nullptr) GTEST_SKIP() << "the BLAS is not OpenBLAS";
+  if (std::getenv("OPENBLAS_NUM_THREADS") != nullptr) GTEST_SKIP() << "OPENBLAS_NUM_THREADS is set";
+  EXPECT_EQ(get(), 1);
 }
