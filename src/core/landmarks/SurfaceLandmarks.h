@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "landmarks/LandmarkTemplate.h"
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 
 namespace hepatica {
 

@@ -13,7 +13,6 @@ configure_file(${CMAKE_CURRENT_LIST_DIR}/BuiltInLandmarkTemplates.cpp.in
 target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_BINARY_DIR}/generated/BuiltInLandmarkTemplates.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LandmarkTemplate.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/SurfaceLocator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceLandmarks.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LandmarkProposal.cpp)
 install(FILES ${_lm_resources} DESTINATION share/hepatica/landmarks)

@@ -11,7 +11,7 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 #include "mapping/MappingGeometry.h"
 
 namespace hepatica {

@@ -1,4 +1,5 @@
-target_sources(hepatica_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/MeshTopology.cpp ${CMAKE_CURRENT_LIST_DIR}/LabelSurface.cpp)
+target_sources(hepatica_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/MeshTopology.cpp ${CMAKE_CURRENT_LIST_DIR}/LabelSurface.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/SurfaceLocator.cpp)
 # Surface preparation (docs/surface.md). CGAL is used by CgalMeshOps.cpp only.
 target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/CgalMeshOps.cpp

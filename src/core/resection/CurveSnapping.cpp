@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 
 namespace hepatica {
 

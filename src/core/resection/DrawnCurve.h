@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 #include "resection/SurfaceGeodesic.h"
 
 namespace hepatica {

@@ -12,7 +12,7 @@
 #include <vtkImageData.h>
 #include <vtkPolyData.h>
 
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 #include "mesh/LabelSurface.h"
 #include "phantom/AbdominalPhantom.h"
 #include "phantom/PhantomAnatomy.h"

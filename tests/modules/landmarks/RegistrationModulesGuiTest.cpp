@@ -21,7 +21,7 @@
 #include "DemoLivers.h"
 #include "app/ViewTestUtils.h"
 #include "landmarks/SurfaceLandmarks.h"
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"

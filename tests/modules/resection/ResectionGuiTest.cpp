@@ -18,7 +18,7 @@
 #include "ResectionTestScene.h"
 #include "TestData.h"
 #include "io/ModelIO.h"
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 #include "resection/LiverGrid.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"

@@ -1,4 +1,4 @@
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 
 #include <cmath>
 #include <stdexcept>
