@@ -105,9 +105,25 @@ struct ResectionLogic::Surface {
   vtkMTimeType mtime = 0;
   TriMesh mesh;
   Bounds bounds{};
-  std::unique_ptr<SurfaceGraph> graph;
-  std::unique_ptr<SurfaceLocator> locator;
+  std::unique_ptr<SurfaceGraph> graph;     // built by tracingOf
+  std::unique_ptr<SurfaceLocator> locator; // built by tracingOf
 };
+
+struct ResectionLogic::HandleFit {
+  std::vector<Vec3> handles;
+  std::string normal;
+  ResectionSurface surface;
+};
+
+namespace {
+
+vtkSmartPointer<vtkPolyData> surfaceOfMask(const PlacedMask& mask) {
+  LabelSurfaceOptions so;
+  so.computeNormals = false;
+  return surfaceFromMask(imageFromMask(mask.mask), mask.geometry, so);
+}
+
+} // namespace
 
 vtkSmartPointer<vtkPolyData> liverSurfacePolyData(Node* liver) {
   if (auto* m = ModelNode::SafeDownCast(liver)) {
@@ -115,12 +131,7 @@ vtkSmartPointer<vtkPolyData> liverSurfacePolyData(Node* liver) {
       throw std::invalid_argument(liver->name() + ": the model has no polygons");
     return m->polyData();
   }
-  if (auto* seg = SegmentationNode::SafeDownCast(liver)) {
-    const PlacedMask mask = maskFromSegmentation(*seg, 0, liver->name());
-    LabelSurfaceOptions so;
-    so.computeNormals = false;
-    return surfaceFromMask(imageFromMask(mask.mask), mask.geometry, so);
-  }
+  if (auto* seg = SegmentationNode::SafeDownCast(liver)) return surfaceOfMask(maskFromSegmentation(*seg, 0, liver->name()));
   throw std::invalid_argument(liver ? liver->name() + ": neither a model nor a segmentation" : "no liver chosen");
 }
 
@@ -240,10 +251,19 @@ Plane planeOf(const MarkupsNode& m) {
 
 // --- drawn curves and planes --------------------------------------------------
 
-const ResectionLogic::Surface& ResectionLogic::surfaceOf(Node* liver) const {
-  if (!liver) throw std::invalid_argument("choose the liver (none is chosen, or it is no longer in the scene)");
+namespace {
+
+vtkMTimeType surfaceTime(Node* liver) {
   vtkMTimeType mtime = liver->GetMTime();
   if (auto* m = ModelNode::SafeDownCast(liver); m && m->polyData()) mtime = std::max(mtime, m->polyData()->GetMTime());
+  return mtime;
+}
+
+} // namespace
+
+const ResectionLogic::Surface& ResectionLogic::surfaceOf(Node* liver) const {
+  if (!liver) throw std::invalid_argument("choose the liver (none is chosen, or it is no longer in the scene)");
+  const vtkMTimeType mtime = surfaceTime(liver);
   auto& cached = surfaces_[liver->id()];
   if (cached && cached->mtime == mtime) return *cached;
   auto s = std::make_shared<Surface>();
@@ -253,15 +273,27 @@ const ResectionLogic::Surface& ResectionLogic::surfaceOf(Node* liver) const {
     s->bounds[size_t(2 * a)] = s->mesh.vertexCount() ? s->mesh.V.col(a).minCoeff() : 0.0;
     s->bounds[size_t(2 * a + 1)] = s->mesh.vertexCount() ? s->mesh.V.col(a).maxCoeff() : 0.0;
   }
-  s->graph = std::make_unique<SurfaceGraph>(s->mesh, 3);
-  s->locator = std::make_unique<SurfaceLocator>(toPolyData(s->mesh));
   cached = s;
   return *cached;
 }
 
+const ResectionLogic::Surface& ResectionLogic::tracingOf(Node* liver) const {
+  surfaceOf(liver);
+  Surface& s = *surfaces_.at(liver->id());
+  if (!s.graph) s.graph = std::make_unique<SurfaceGraph>(s.mesh, 3);
+  if (!s.locator) s.locator = std::make_unique<SurfaceLocator>(toPolyData(s.mesh));
+  return s;
+}
+
+size_t ResectionLogic::cachedTracingCount() const {
+  size_t n = 0;
+  for (const auto& [id, s] : surfaces_) n += s && s->graph && s->locator;
+  return n;
+}
+
 DrawnCurveNodes ResectionLogic::newDrawnCurve(const std::string& liverID) {
   Node* liver = scene_->nodeByID(liverID);
-  surfaceOf(liver); // refuses a liver without a surface before anything is added
+  tracingOf(liver); // refuses a liver without a surface before anything is added; ready for the first point
   UndoStep step(scene_, "New resection curve");
   auto* curve = scene_->addNew<MarkupsNode>(scene_->uniqueName("Resection curve"));
   curve->setType(MarkupsNode::Type::OpenCurve);
@@ -299,7 +331,7 @@ MarkupsNode* ResectionLogic::drawnCurve(Node* node) const {
 std::vector<std::string> ResectionLogic::retrace(MarkupsNode* points) {
   MarkupsNode* curve = drawnCurve(points);
   if (!curve || retracing_) return {};
-  const Surface& surface = surfaceOf(scene_->nodeByID(points->attribute(attr::Liver)));
+  const Surface& surface = tracingOf(scene_->nodeByID(points->attribute(attr::Liver)));
   std::vector<Vec3> anchors;
   for (const ControlPoint& p : points->points()) anchors.push_back(p.position);
   const DrawnCurve traced =
@@ -356,7 +388,7 @@ std::vector<std::string> ResectionLogic::setDrawnClosed(MarkupsNode* points, boo
 }
 
 void ResectionLogic::onSceneEvent(unsigned long event, Node* node) {
-  if (event == Scene::NodeRemovedEvent && node) surfaces_.erase(node->id());
+  if (event == Scene::NodeRemovedEvent && node) surfaces_.erase(node->id()), handleFits_.erase(node->id());
   if (event == Scene::NodeModifiedEvent && !retracing_ && node && node->hasAttribute(attr::SurfaceModel)) {
     try {
       lastWarnings_.clear();
@@ -498,9 +530,7 @@ void ResectionLogic::rebuildSurface(MarkupsNode* handles) {
   const std::string key = anchorKey(*handles);
   if (model->attribute(attr::BuiltFrom) == key && model->polyData()) return;
   const Surface& s = surfaceOf(scene_->nodeByID(handles->attribute(attr::Liver)));
-  const ResectionSurface surface =
-      ResectionSurface::throughPoints(positionsOf(*handles), parseVec3(handles->attribute(attr::SurfaceNormal)));
-  vtkSmartPointer<vtkPolyData> mesh = resectionSurfaceMesh(surface, s.bounds);
+  vtkSmartPointer<vtkPolyData> mesh = resectionSurfaceMesh(handleSurface(*handles), s.bounds);
   UndoStep step(scene_, "Bend resection surface");
   step.save(model);
   ModifyScope batch(model);
@@ -512,19 +542,27 @@ bool ResectionLogic::holdHandleOnOwnSurface(MarkupsNode* node, int index, const 
   if (!node || !node->hasAttribute(attr::SurfaceModel) || index < 0 || index >= node->pointCount()) return false;
   if (view == "axial" || view == "sagittal" || view == "coronal") return false; // slice views: on the slice plane
   try {
-    const ResectionSurface surface =
-        ResectionSurface::throughPoints(positionsOf(*node), parseVec3(node->attribute(attr::SurfaceNormal)));
-    return std::abs(surface.height(world)) < 0.5;
+    return std::abs(handleSurface(*node).height(world)) < 0.5;
   } catch (const std::invalid_argument&) {
     return false;
   }
+}
+
+const ResectionSurface& ResectionLogic::handleSurface(const MarkupsNode& handles) const {
+  const std::vector<Vec3> positions = positionsOf(handles);
+  const std::string normal = handles.attribute(attr::SurfaceNormal);
+  auto& fit = handleFits_[handles.id()];
+  if (!fit || fit->handles != positions || fit->normal != normal)
+    fit = std::make_shared<HandleFit>(
+        HandleFit{positions, normal, ResectionSurface::throughPoints(positions, parseVec3(normal))});
+  return fit->surface;
 }
 
 // --- curves from elsewhere ------------------------------------------------------
 
 std::vector<std::string> ResectionLogic::curveSnap(const MarkupsNode& curve, const std::string& liverID,
                                                    const std::string& action, std::vector<Vec3>* snapped) const {
-  const Surface& s = surfaceOf(scene_->nodeByID(liverID));
+  const Surface& s = tracingOf(scene_->nodeByID(liverID));
   SnappedPoints r = snapPointsToSurface(*s.locator, positionsOf(curve), snapTolerance_, "curve '" + curve.name() + "': point",
                                         action);
   if (snapped) *snapped = std::move(r.positions);
@@ -586,7 +624,6 @@ ResectionInput ResectionLogic::gatherResection(const ResectionParameters& p) con
     in.tumour = onPlanGrid(sourceOf(scene_, tumourID, "tumours"), in.liver);
   }
   Node* liver = scene_->nodeByID(seg->attribute(attr::Liver));
-  if (liver) in.surface = surfaceOf(liver).mesh;
   static const char* byName[] = {"segments", "plane", "curves", "surface"};
   in.choice.by = byName[int(p.by)];
   if (p.by == ResectBy::Segments) {
@@ -617,6 +654,14 @@ ResectionInput ResectionLogic::gatherResection(const ResectionParameters& p) con
       }
     }
   }
+  if (liver) {
+    // A cached mesh is copied; otherwise the task extracts it, off the GUI thread.
+    const auto cached = surfaces_.find(liver->id());
+    if (cached != surfaces_.end() && cached->second && cached->second->mtime == surfaceTime(liver))
+      in.surface = cached->second->mesh;
+    else
+      in.surfaceSource = sourceOf(scene_, liver->id(), "liver");
+  }
   in.planReport = nlohmann::json::parse(seg->attribute(attr::Report, "{}"), nullptr, false);
   if (in.planReport.is_discarded()) in.planReport = nlohmann::json::object();
   return in;
@@ -644,7 +689,13 @@ ResectionResult ResectionLogic::computeResection(const ResectionInput& in, Progr
   }
   progress.report(0.6, "volumes per segment and part surfaces");
   r.split = splitBySegment(r.resection, in.segments);
-  if (in.surface.faceCount() > 0) r.surfaces = partSurfaces(in.surface, r.resection);
+  if (in.surface.faceCount() > 0) {
+    r.surfaces = partSurfaces(in.surface, r.resection);
+  } else if (in.surfaceSource.isMesh() || in.surfaceSource.mask.mask.size() > 0) {
+    progress.report(0.7, "liver surface");
+    const TriMesh liver = fromPolyData(in.surfaceSource.isMesh() ? in.surfaceSource.mesh : surfaceOfMask(in.surfaceSource.mask));
+    r.surfaces = partSurfaces(liver, r.resection);
+  }
   r.report = in.planReport;
   r.report["virtual_resection"] = virtualResectionReport(r.resection, in.choice, &in.segments);
   progress.report(1.0);

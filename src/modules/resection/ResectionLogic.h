@@ -88,7 +88,8 @@ struct ResectionInput {
   ResectionParameters parameters;
   PlacedMask liver, segments;
   Mask tumour; ///< empty when the plan has no tumour
-  TriMesh surface;                      ///< the liver's (for the parts' surfaces); may be empty
+  TriMesh surface;                      ///< the liver's (for the parts' surfaces) when it was cached; may be empty
+  PlanSource surfaceSource;             ///< otherwise the liver node's data: computeResection extracts the surface
   Plane plane;                          ///< ResectBy::Plane
   std::vector<Vec3> curvePoints;        ///< ResectBy::Curves: every point of the chosen curves; Surface: the handles
   Vec3 surfaceNormal{1, 0, 0};          ///< ResectBy::Surface: the side called positive
@@ -192,8 +193,10 @@ public:
   /// Warnings of the last automatic retrace (slice-view drags).
   const std::vector<std::string>& lastWarnings() const { return lastWarnings_; }
   double snapToleranceMM() const { return snapTolerance_; }
-  /// Livers whose surface (mesh, path graph, locator) is cached; a removed node's entry goes with it.
+  /// Livers whose surface mesh is cached; a removed node's entry goes with it.
   size_t cachedSurfaceCount() const { return surfaces_.size(); }
+  /// Livers whose path graph and locator (built for drawing, checking and snapping curves) are cached.
+  size_t cachedTracingCount() const;
   void setSnapToleranceMM(double mm) { snapTolerance_ = mm; }
 
   // --- virtual resection ------------------------------------------------------
@@ -209,7 +212,13 @@ public:
 
 private:
   struct Surface;
+  struct HandleFit;
+  /// The liver's mesh and bounds, cached until the liver changes.
   const Surface& surfaceOf(Node* liver) const;
+  /// The same, with the path graph and the locator built.
+  const Surface& tracingOf(Node* liver) const;
+  /// The spline through the handles, fitted once per handle positions.
+  const ResectionSurface& handleSurface(const MarkupsNode& handles) const;
   /// Names the curve in each snapping warning; `action` ends each one.
   std::vector<std::string> curveSnap(const MarkupsNode& curve, const std::string& liverID, const std::string& action,
                                      std::vector<Vec3>* snapped) const;
@@ -220,6 +229,7 @@ private:
   Scene* scene_;
   double snapTolerance_ = 2.0;
   mutable std::map<std::string, std::shared_ptr<Surface>> surfaces_;
+  mutable std::map<std::string, std::shared_ptr<HandleFit>> handleFits_; // by handles ID
   std::vector<std::string> lastWarnings_;
   bool retracing_ = false;
   std::unique_ptr<SceneObserver> observer_;

@@ -11,7 +11,7 @@
 #include "ResectionLogic.h"
 #include "ResectionTestScene.h"
 #include "TestData.h"
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 #include "scene/MarkupsNode.h"
 #include "scene/UndoStack.h"
 
@@ -411,4 +411,54 @@ TEST(ResectionLogic, RemovingALiverDropsItsCachedSurface) {
   EXPECT_EQ(logic.cachedSurfaceCount(), 2u);
   scene->removeNode(ball);
   EXPECT_EQ(logic.cachedSurfaceCount(), 1u);
+}
+
+TEST(ResectionLogic, ResectingAnUncachedLiverLeavesItsSurfaceToTheTask) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  const auto s = test::addSyntheticLiver(scene);
+  ResectionLogic logic(scene);
+  const PlanNodes plan = logic.runPlan(planOf(s));
+  ResectionParameters p;
+  p.segmentsID = plan.segmentsID;
+  p.removedSegments = {2, 3};
+  const ResectionInput uncached = logic.gatherResection(p);
+  EXPECT_EQ(logic.cachedSurfaceCount(), 0u) << "nothing extracted on the gathering (GUI) thread";
+  EXPECT_EQ(uncached.surface.faceCount(), 0);
+  ASSERT_GT(uncached.surfaceSource.mask.mask.size(), 0u) << "the liver segmentation, for the task to extract";
+  const ResectionResult fromSource = ResectionLogic::computeResection(uncached);
+  ASSERT_TRUE(fromSource.surfaces[0] && fromSource.surfaces[1]);
+
+  // Once cached (a plane only needs the mesh, not the path graph), the same parts from the copy.
+  logic.newResectionPlane(s.liverNode->id());
+  EXPECT_EQ(logic.cachedSurfaceCount(), 1u);
+  EXPECT_EQ(logic.cachedTracingCount(), 0u);
+  const ResectionInput cached = logic.gatherResection(p);
+  EXPECT_GT(cached.surface.faceCount(), 0);
+  EXPECT_FALSE(cached.surfaceSource.isMesh());
+  EXPECT_EQ(cached.surfaceSource.mask.mask.size(), 0u);
+  const ResectionResult fromCache = ResectionLogic::computeResection(cached);
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_TRUE(fromCache.surfaces[size_t(k)]);
+    EXPECT_EQ(fromCache.surfaces[size_t(k)]->GetNumberOfPoints(), fromSource.surfaces[size_t(k)]->GetNumberOfPoints());
+    EXPECT_EQ(fromCache.surfaces[size_t(k)]->GetNumberOfPolys(), fromSource.surfaces[size_t(k)]->GetNumberOfPolys());
+  }
+  logic.newDrawnCurve(s.liverNode->id());
+  EXPECT_EQ(logic.cachedTracingCount(), 1u);
+}
+
+TEST(ResectionLogic, AHandleIsHeldOnlyOnTheSurfaceThroughItsCurrentPositions) {
+  auto scene = vtkSmartPointer<Scene>::New();
+  ModelNode* ball = test::addSphereModel(scene, "Ball", 50);
+  ResectionLogic logic(scene);
+  const SurfaceNodes ids = logic.newResectionSurface(ball->id());
+  auto* handles = MarkupsNode::SafeDownCast(scene->nodeByID(ids.handlesID));
+  ASSERT_TRUE(handles);
+  const Vec3 old = handles->point(4).position;
+  EXPECT_TRUE(logic.holdHandleOnOwnSurface(handles, 4, old, "3D"));
+  EXPECT_FALSE(logic.holdHandleOnOwnSurface(handles, 4, old, "axial")) << "slice views place the point themselves";
+  EXPECT_FALSE(logic.holdHandleOnOwnSurface(handles, 4, {old[0] + 5, old[1], old[2]}, "3D"));
+  const Vec3 moved{old[0] + 15, old[1], old[2]};
+  drag(scene, handles, 4, {moved});
+  EXPECT_TRUE(logic.holdHandleOnOwnSurface(handles, 4, moved, "3D"));
+  EXPECT_FALSE(logic.holdHandleOnOwnSurface(handles, 4, old, "3D")) << "the fit follows the handles";
 }
