@@ -51,6 +51,8 @@ ResliceLayer::ResliceLayer() : reslice_(vtkSmartPointer<vtkImageReslice>::New())
 
 ResliceLayer::~ResliceLayer() = default;
 
+vtkImageReslice* ResliceLayer::reslice() const { return reslice_; }
+
 
 void ResliceLayer::setInput(vtkImageData* image, const vtkMatrix4x4* ijkToWorld, const SliceView& view,
                             bool nearest, double background) {

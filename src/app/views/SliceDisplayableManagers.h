@@ -65,7 +65,7 @@ public:
   void setInput(vtkImageData* image, const vtkMatrix4x4* ijkToWorld, const SliceView& view,
                 bool nearest, double background);
   void updateAxes(const vtkMatrix4x4* sliceToLPS);
-  vtkImageReslice* reslice() const { return reslice_; }
+  vtkImageReslice* reslice() const; // out of line: vtkImageReslice is only declared here
   /// Whether a plane at this offset along the scroll axis cuts the image.
   bool intersects(double offset) const { return offset >= alongMin_ && offset <= alongMax_; }
 
