@@ -50,6 +50,11 @@ target_compile_definitions(hepatica_bench_resection PRIVATE HEPATICA_SHARED_DATA
 add_executable(tsmcn_projection_bench tsmcn_projection_bench.cpp)
 target_link_libraries(tsmcn_projection_bench PRIVATE hepatica_core)
 
+# FLASH failures, landmark mismatch, distortion and time over many inputs (map-flash; docs/mapping.md "Session 5: FLASH robustness").
+add_executable(flash_robustness_bench flash_robustness_bench.cpp)
+target_link_libraries(flash_robustness_bench PRIVATE hepatica_core)
+target_include_directories(flash_robustness_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+
 # Cancel latency of the segmentation stages (editing engineer; docs/segmentation.md "Cancel latency").
 add_executable(cancel_latency_bench cancel_latency_bench.cpp)
 target_link_libraries(cancel_latency_bench PRIVATE hepatica_core)

@@ -8,6 +8,7 @@
 //   tsmcn_projection_bench --data ../shared/data/tsmcn-liver-meshes --out DIR
 //       [--pairs 60] [--seed 1] [--vertices 6000] [--gamma 1] [--sets a,b,...]
 //       [--reference-sets a,b,...|none] [--max-livers N] [--worst 5] [--pair A:B ...]
+//       [--dump-flash DIR]   (each direct route's FLASH input as a case file for flash_robustness_bench)
 //       [--shape-sets a,b,...] [--shape-reference-sets a,b,...]   (the same sets again with the
 //        shape-feature refinement after FLASH, routes "direct+shape" / "reference+shape")
 //       [--shape-iterations 20] [--shape-step 1] [--shape-smoothing 16] [--shape-field-smoothing 2]
@@ -42,6 +43,7 @@
 #include <vtkPolyData.h>
 #include <vtkStaticPointLocator.h>
 
+#include "FlashCaseFile.h"
 #include "io/TextFile.h"
 #include "landmarks/LandmarkProposal.h"
 #include "landmarks/LandmarkTemplate.h"
@@ -75,6 +77,7 @@ struct Options {
   int learnFrom = 8;   // annotated livers fused per learned landmark list (never A or B of the pair)
   int learnPoints = 5; // learned points per curve
   bool learnNearest = true; // --learn-choice nearest (by shapeDistance) | random
+  std::string dumpFlash; // --dump-flash DIR: each direct route's FLASH input, for bench/flash_robustness_bench
 };
 
 /// "depth,0.1,0.05": the hull-depth channel and concavity radii, in that order.
@@ -521,6 +524,12 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
     try {
       if (c == 0 || la[1] != la[0] || lb[1] != lb[0] || lr[1] != lr[0]) {
         route.reset();
+        if (!o.dumpFlash.empty() && !reference && !shape) {
+          Matrix3Xr targets(Eigen::Index(la[c].size()), 3);
+          for (size_t i = 0; i < la[c].size(); ++i) targets.row(Eigen::Index(i)) = a.mapped.sphere.row(la[c][i]);
+          bench::writeFlashCase(o.dumpFlash + "/" + b.name + "__" + a.name + "__" + set.name + "__" + kCurveNames[c] + ".txt",
+                                b.mapped.mesh, b.mapped.sphere, lb[c], targets);
+        }
         const auto start = std::chrono::steady_clock::now();
         route = reference ? referenceRoute(b.mapped, lb[c], reference->mapped, lr[c], a.mapped, la[c], align)
                           : directRoute(b.mapped, lb[c], a.mapped, la[c], align);
@@ -740,6 +749,7 @@ Options parse(int argc, char** argv) {
     }
     else if (a == "--learn-points") o.learnPoints = std::max(2, std::stoi(next()));
     else if (a == "--plot-from") o.plotFrom = next();
+    else if (a == "--dump-flash") o.dumpFlash = next();
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.out.empty() || (o.data.empty() && o.plotFrom.empty()))
@@ -786,6 +796,7 @@ int run(const Options& o) {
   }
   const auto start = std::chrono::steady_clock::now();
   fs::create_directories(o.out);
+  if (!o.dumpFlash.empty()) fs::create_directories(o.dumpFlash);
   TempFolder tmp;
   std::vector<LiverFiles> files = listLivers(o.data, tmp.path());
   if (o.maxLivers > 0 && int(files.size()) > o.maxLivers) files.resize(size_t(o.maxLivers));

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 
+#include "mapping/LandmarkFlow.h"
 #include "mapping/LinearBeltramiSolver.h"
 #include "mapping/MappingGeometry.h"
 #include "mapping/MobiusFit.h"
@@ -680,6 +682,36 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
     if (o.localRepair) r.notes.push_back("local repair did not succeed; bijectivity loop on the whole sphere");
     loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
   }
+  // Last resort when the loop left folds or soft landmarks: from the last
+  // bijective map (the loop's, else the aligned conformal map) the
+  // landmarks flow to their targets on the sphere (LandmarkFlow.h).
+  // (The loop's soft map is nearer the targets but already distorted; the
+  // conformal map is tried second.)
+  std::optional<Matrix3Xr> flowed;
+  if (o.exactLandmarks && (loop.overlaps > 0 || !loop.exact)) {
+    Matrix3Xr to = sphereFromNorthPlane(p.lmTargets);
+    normalizeRows(to);
+    std::vector<const Eigen::VectorXcd*> starts{&p.domain};
+    if (loop.overlaps == 0) starts.insert(starts.begin(), &loop.map);
+    for (const Eigen::VectorXcd* start : starts) {
+      Matrix3Xr from = sphereFromNorthPlane(*start);
+      normalizeRows(from);
+      if (countFlipped(from, source.F, orientation) > 0) continue;
+      Progress flowProgress = progress.sub(0.8, 0.85);
+      const LandmarkFlowResult f = flowLandmarks(source.F, orientation, std::move(from), landmarks, to, {}, flowProgress);
+      r.flowSteps += f.steps;
+      const std::string what = start == &p.domain ? "from the aligned conformal map" : "from the loop's map";
+      if (f.reached) {
+        flowed = f.sphere;
+        loop.overlaps = 0, loop.exact = true;
+        r.notes.push_back("landmarks carried to their targets by a flow on the sphere " + what + " (" +
+                          std::to_string(f.steps) + " steps, " + std::to_string(f.rejected) + " rejected)");
+        break;
+      }
+      r.notes.push_back("the landmark flow " + what + " stopped " + std::to_string(f.remaining) + " rad short after " +
+                        std::to_string(f.steps) + " steps");
+    }
+  }
   r.initialOverlaps = loop.initialOverlaps;
   r.iterations = loop.iterations;
   r.exactLandmarks = loop.exact;
@@ -687,7 +719,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   if (loop.overlaps > 0)
     r.notes.push_back("bijectivity loop stopped after " + std::to_string(loop.iterations) + " iterations with " +
                       std::to_string(loop.overlaps) + " folded triangles");
-  Matrix3Xr S = sphereFromNorthPlane(loop.map);
+  Matrix3Xr S = flowed ? std::move(*flowed) : sphereFromNorthPlane(loop.map);
   normalizeRows(S);
   stage("bijectivity");
 

@@ -65,6 +65,7 @@ struct FlashResult {
   bool poleFixApplied = false;
   int patches = 0;                // local systems solved by the local repair (0: the whole-sphere loop)
   int largestPatch = 0;           // free vertices of the largest
+  int flowSteps = 0;              // of the landmark flow, the last resort (0: not needed)
   std::vector<std::string> notes;
   double seconds = 0.0;
   SolveStats solves;              // of every sparse system FLASH solved

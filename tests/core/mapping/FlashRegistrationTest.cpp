@@ -158,6 +158,24 @@ TEST(FlashMapTest, FoldedMapIsRefusedWithTheCount) {
   EXPECT_GT(r.flippedTriangles, 0);
 }
 
+// A twist three times the other tests' (0.024 rad/mm): the local repair and
+// the whole-sphere loop leave hundreds of folds (FoldedMapError before
+// session 5); the landmark flow on the sphere carries the landmarks from the
+// aligned conformal map to their targets instead.
+TEST(FlashMapTest, LargeTwistThatFoldedIsCarriedToExactLandmarks) {
+  const TriMesh source = test::liverLike(24);
+  const TriMesh target = twisted(source, 0.024);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)));
+  EXPECT_GT(r.flowSteps, 0);
+  EXPECT_EQ(r.flippedTriangles, 0);
+  EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
+  EXPECT_TRUE(r.exactLandmarks);
+  EXPECT_LT(r.after.mean, 0.01 * meanEdgeLength(r.sphere, source.F));
+  EXPECT_NE(std::find_if(r.notes.begin(), r.notes.end(), [](const std::string& n) { return n.find("flow on the sphere") != std::string::npos; }),
+            r.notes.end());
+}
+
 TEST(FlashMapTest, RefusesBadLandmarks) {
   const TriMesh m = test::liverLike(8);
   const auto s = sphericalConformalMap(m);

@@ -1,0 +1,41 @@
+#pragma once
+// Landmarks carried to their targets on the sphere by the flow of a smooth
+// tangent vector field (FLASH's last resort, docs/mapping.md "Session 5:
+// FLASH robustness"). Each step moves every vertex by exp_x(v(x)), with
+// v a sum of Gaussian bumps centred on the landmarks that interpolates the
+// landmarks' steps along their geodesics. A step whose field is Lipschitz
+// below 1 is a diffeomorphism of the sphere, so the steps compose to one;
+// a step is kept only when it turns no triangle over (the mesh samples the
+// flow), halved otherwise. Unlike harmonic or Beltrami solves with the
+// landmarks as constraints, nothing here has an energy that large
+// displacements drive to fold: the landmarks may move far and past each
+// other, the map only gets more distorted between them.
+#include <vector>
+
+#include "mapping/TriMesh.h"
+#include "util/Progress.h"
+
+namespace hepatica {
+
+struct LandmarkFlowOptions {
+  double width = 0.7;      // of the Gaussian bumps, radians (docs/mapping.md: 0.7 unfolds more tsmcn pairs than 0.3 or landmark-spacing widths)
+  double maxStrain = 0.5;  // bound on the field's Lipschitz estimate per step (an overestimate: the fold check decides)
+  int maxSteps = 4000;     // steps tried (kept or not)
+  double minStep = 1e-7;   // fraction of the remaining way; below it the flow gives up
+};
+
+struct LandmarkFlowResult {
+  Matrix3Xr sphere;
+  bool reached = false;     // every landmark on its target (to round-off) and no triangle turned over
+  int steps = 0, rejected = 0;
+  double remaining = 0.0;   // largest angle (rad) still between a landmark and its target
+};
+
+/// `sphere`: a bijective map onto the unit sphere (no face turned over for
+/// `orientation`, the sign of the surface's volume); `targets`: one row per
+/// landmark vertex, unit vectors.
+LandmarkFlowResult flowLandmarks(const Faces& F, double orientation, Matrix3Xr sphere, const std::vector<int>& landmarks,
+                                 const Matrix3Xr& targets, const LandmarkFlowOptions& options = {},
+                                 Progress& progress = noProgress());
+
+} // namespace hepatica
