@@ -1,6 +1,7 @@
 #include "mapping/FlashMap.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -587,6 +588,46 @@ LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const 
   return out;
 }
 
+// Triples of landmarks in opposite order on the two spheres: faces of the
+// convex hull of the (aligned) source landmarks - their spherical Delaunay
+// triangles, which a Möbius transform keeps with their orientation - that
+// the targets turn over (seen from outside). A bijective map then has to
+// turn that triangle of landmarks inside out, dragging one landmark past
+// the edge between the other two: the maps FLASH makes fold there or
+// distort without bound (the landmark flow manages some such cases, not
+// most; docs/mapping.md). It usually means mislabelled or misplaced
+// landmarks, and the error message says which. Positions are 1-based.
+std::vector<std::array<int, 3>> crossedLandmarks(const Matrix3Xr& source, const Matrix3Xr& targets) {
+  const int k = int(source.rows());
+  std::vector<std::array<int, 3>> out;
+  for (int a = 0; a < k; ++a)
+    for (int b = a + 1; b < k; ++b)
+      for (int c = b + 1; c < k; ++c) {
+        const Eigen::Vector3d pa = source.row(a), pb = source.row(b), pc = source.row(c);
+        const Eigen::Vector3d n = (pb - pa).cross(pc - pa);
+        int above = 0, below = 0;
+        for (int q = 0; q < k; ++q)
+          if (q != a && q != b && q != c) (n.dot(source.row(q).transpose() - pa) > 0 ? above : below)++;
+        if (above > 0 && below > 0) continue; // not a hull face
+        const Eigen::Vector3d ta = targets.row(a), tb = targets.row(b), tc = targets.row(c);
+        if (n.dot(pa + pb + pc) * (tb - ta).cross(tc - ta).dot(ta + tb + tc) < 0) out.push_back({a + 1, b + 1, c + 1});
+      }
+  return out;
+}
+
+std::string crossedMessage(const std::vector<std::array<int, 3>>& crossed) {
+  if (crossed.empty()) return "";
+  std::string list;
+  for (size_t i = 0; i < crossed.size() && i < 4; ++i)
+    list += (i ? ", (" : "(") + std::to_string(crossed[i][0]) + ", " + std::to_string(crossed[i][1]) + ", " +
+            std::to_string(crossed[i][2]) + ")";
+  if (crossed.size() > 4) list += " and " + std::to_string(crossed.size() - 4) + " more";
+  return "; the landmarks do not lie in the same order on the two surfaces: the triangle" +
+         std::string(crossed.size() > 1 ? "s of landmarks " : " of landmarks ") + list +
+         (crossed.size() > 1 ? " are" : " is") + " turned over on the target (landmark numbers in the order given; check "
+                                                 "their labels, or leave one of each triangle out)";
+}
+
 // Step 6: conformal to the surface north of the highest landmark (landmarks
 // and everything south of them stay).
 bool northPoleFix(const TriMesh& mesh, Matrix3Xr& S, const std::vector<int>& landmarks, double orientation,
@@ -735,11 +776,13 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   r.after = landmarkMismatch(r.sphere, source.F, landmarks, targets);
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   progress.report(1.0, "FLASH done");
-  if (o.requireBijective && r.flippedTriangles > 0)
+  if (o.requireBijective && r.flippedTriangles > 0) {
+    const std::string crossed = crossedMessage(crossedLandmarks(rowsOf(aligned, landmarks), targetsR));
     throw FoldedMapError("FLASH could not make the map bijective: " + std::to_string(r.flippedTriangles) +
-                             " triangles stay folded after " + std::to_string(r.iterations) +
-                             " iterations; try fewer or more consistent landmarks, or a smaller --gamma",
+                             " triangles stay folded after " + std::to_string(r.iterations) + " iterations" +
+                             (crossed.empty() ? "; try fewer or more consistent landmarks, or a smaller --gamma" : crossed),
                          r.flippedTriangles);
+  }
   return r;
 }
 

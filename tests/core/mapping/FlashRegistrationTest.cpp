@@ -176,6 +176,25 @@ TEST(FlashMapTest, LargeTwistThatFoldedIsCarriedToExactLandmarks) {
             r.notes.end());
 }
 
+// Two landmarks' targets swapped: the map would have to turn triangles of
+// landmarks inside out. FLASH refuses with a message naming them.
+TEST(FlashMapTest, SwappedLandmarksAreNamedInTheError) {
+  const TriMesh source = test::liverLike(10);
+  const auto s1 = sphericalConformalMap(source);
+  const std::vector<int> lm = extremeVertices(source);
+  std::vector<int> swapped = lm;
+  std::swap(swapped[0], swapped[2]); // +x and +y
+  try {
+    const FlashResult r = flashMap(source, s1.sphere, lm, rowsOf(s1.sphere, swapped));
+    FAIL() << "a map was returned for swapped landmarks (flips " << r.flippedTriangles << ")";
+  } catch (const FoldedMapError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("do not lie in the same order"), std::string::npos) << m;
+    EXPECT_NE(m.find("(1, "), std::string::npos) << m;
+    std::printf("swapped landmarks: %s\n", m.c_str());
+  }
+}
+
 TEST(FlashMapTest, RefusesBadLandmarks) {
   const TriMesh m = test::liverLike(8);
   const auto s = sphericalConformalMap(m);
