@@ -20,7 +20,7 @@ namespace hepatica {
 struct LandmarkFlowOptions {
   double width = 0.7;      // of the Gaussian bumps, radians (docs/mapping.md: 0.7 unfolds more tsmcn pairs than 0.3 or landmark-spacing widths)
   double maxStrain = 0.5;  // bound on the field's Lipschitz estimate per step (an overestimate: the fold check decides)
-  int maxSteps = 4000;     // steps tried (kept or not)
+  int maxSteps = 1500;     // steps tried (kept or not); the successes measured took at most 603
   double minStep = 1e-7;   // fraction of the remaining way; below it the flow gives up
 };
 
