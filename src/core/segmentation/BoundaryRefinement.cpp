@@ -31,25 +31,30 @@ void convolveLine(const float* in, float* out, int n, std::ptrdiff_t stride, con
   }
 }
 
-// Box dilation (x, y, z radii) of a mask via running counts: O(1) per voxel and axis.
-Mask dilateBox(const Mask& m, int rx, int ry, int rz) {
+// Box dilation (x, y, z radii) of a mask via running counts: O(1) per voxel
+// and axis; the lines of an axis in parallel (each writes only its own voxels).
+Mask dilateBox(const Mask& m, int rx, int ry, int rz, int threads) {
   Mask cur = m;
-  const int n[3] = {m.nx, m.ny, m.nz}, rad[3] = {rx, ry, rz};
-  const std::ptrdiff_t stride[3] = {1, m.nx, std::ptrdiff_t(m.nx) * m.ny};
+  const std::array<int, 3> n{m.nx, m.ny, m.nz}, rad{rx, ry, rz};
+  const std::array<std::ptrdiff_t, 3> stride{1, m.nx, std::ptrdiff_t(m.nx) * m.ny};
   for (int axis = 0; axis < 3; ++axis) {
     if (rad[axis] <= 0) continue;
     Mask next = cur;
     const int a1 = axis == 0 ? 1 : 0, a2 = axis == 2 ? 1 : 2;
-    std::vector<int> prefix(size_t(n[axis]) + 1);
-    for (int v = 0; v < n[a2]; ++v)
-      for (int u = 0; u < n[a1]; ++u) {
-        const std::ptrdiff_t base = u * stride[a1] + v * stride[a2];
-        for (int i = 0; i < n[axis]; ++i) prefix[size_t(i + 1)] = prefix[size_t(i)] + (cur.data[size_t(base + i * stride[axis])] != 0);
-        for (int i = 0; i < n[axis]; ++i) {
-          const int lo = std::max(0, i - rad[axis]), hi = std::min(n[axis], i + rad[axis] + 1);
-          next.data[size_t(base + i * stride[axis])] = prefix[size_t(hi)] > prefix[size_t(lo)];
+    const int len = n[size_t(axis)], r = rad[size_t(axis)];
+    const std::ptrdiff_t step = stride[size_t(axis)], s1 = stride[size_t(a1)], s2 = stride[size_t(a2)];
+    const int lines = n[size_t(a1)];
+    parallelFor(0, n[size_t(a2)], threads, [&cur, &next, len, r, step, s1, s2, lines](int v) {
+      std::vector<int> prefix(size_t(len) + 1);
+      for (int u = 0; u < lines; ++u) {
+        const std::ptrdiff_t base = u * s1 + v * s2;
+        for (int i = 0; i < len; ++i) prefix[size_t(i + 1)] = prefix[size_t(i)] + (cur.data[size_t(base + i * step)] != 0);
+        for (int i = 0; i < len; ++i) {
+          const int lo = std::max(0, i - r), hi = std::min(len, i + r + 1);
+          next.data[size_t(base + i * step)] = prefix[size_t(hi)] > prefix[size_t(lo)];
         }
       }
+    });
     cur = std::move(next);
   }
   return cur;
@@ -62,9 +67,10 @@ Mask invert(const Mask& m) {
 }
 
 // Median and MAD-sigma of S over the mask voxels whose in-plane box of radius r lies inside the mask.
-void interiorStatistics(const Volume<float>& s, const Mask& mask, int r, double& mu, double& sigma) {
-  const Mask outside = dilateBox(invert(mask), r, r, 0);
-  std::vector<float> v;
+void interiorStatistics(const Volume<float>& s, const Mask& mask, int r, int threads, double& mu, double& sigma) {
+  const Mask outside = dilateBox(invert(mask), r, r, 0, threads);
+  VoxelStorage<float> v;
+  v.reserve(countNonZero(mask));
   for (size_t i = 0; i < mask.size(); ++i)
     if (mask.data[i] && !outside.data[i]) v.push_back(s.data[i]);
   if (v.size() < 100)
@@ -84,12 +90,23 @@ Volume<float> smoothInPlane(const Volume<float>& v, double sigmaMM, int threads)
   if (!(sigmaMM > 0)) return v;
   const auto kx = gaussianKernel(sigmaMM / v.spacing[0]), ky = gaussianKernel(sigmaMM / v.spacing[1]);
   Volume<float> out(v.nx, v.ny, v.nz, v.spacing);
+  const int ry = int(ky.size() / 2);
   parallelFor(0, v.nz, threads, [&](int z) {
     std::vector<float> tmp(v.sliceSize());
     const float* in = v.slice(z);
     float* o = out.slice(z);
     for (int y = 0; y < v.ny; ++y) convolveLine(in + size_t(y) * v.nx, tmp.data() + size_t(y) * v.nx, v.nx, 1, kx);
-    for (int x = 0; x < v.nx; ++x) convolveLine(tmp.data() + x, o + x, v.ny, v.nx, ky);
+    // Along y row by row (contiguous, vectorisable), the taps summed in the
+    // order of convolveLine.
+    for (int y = 0; y < v.ny; ++y) {
+      float* row = o + size_t(y) * v.nx;
+      std::fill(row, row + v.nx, 0.f);
+      for (int j = -ry; j <= ry; ++j) {
+        const float kj = ky[size_t(j + ry)];
+        const float* src = tmp.data() + size_t(std::clamp(y + j, 0, v.ny - 1)) * v.nx;
+        for (int x = 0; x < v.nx; ++x) row[x] += kj * src[x];
+      }
+    }
   });
   return out;
 }
@@ -196,14 +213,16 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
   const Volume<float> s = smoothInPlane(ct, p.smoothingMM, threads);
   double mu = 0, sigma = 1;
   const int ri = std::max(1, int(std::lround(p.interiorMM / ct.spacing[0])));
-  interiorStatistics(s, mask, ri, mu, sigma);
+  interiorStatistics(s, mask, ri, threads, mu, sigma);
   // Band: inside voxels near the background and outside voxels near the liver.
   auto px = [&](double mm, int axis) { return std::max(0, int(std::lround(mm / ct.spacing[axis]))); };
   VoxelStorage<int> node(mask.size(), -1);  // volume-sized: on huge pages
   int count = 0;
   {
-    const Mask nearBg = dilateBox(invert(mask), px(p.bandInsideMM, 0), px(p.bandInsideMM, 1), px(p.bandInsideMM, 2));
-    const Mask nearLiver = dilateBox(mask, px(p.bandOutsideMM, 0), px(p.bandOutsideMM, 1), px(p.bandOutsideMM, 2));
+    const Mask nearBg =
+        dilateBox(invert(mask), px(p.bandInsideMM, 0), px(p.bandInsideMM, 1), px(p.bandInsideMM, 2), threads);
+    const Mask nearLiver =
+        dilateBox(mask, px(p.bandOutsideMM, 0), px(p.bandOutsideMM, 1), px(p.bandOutsideMM, 2), threads);
     for (size_t i = 0; i < mask.size(); ++i)
       if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i]) node[i] = count++;
   }
@@ -263,6 +282,11 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
       }
   });
   FlowGraph graph(count, count * 3);
+  // The arc array (6 arcs of 32 bytes per node, > 100 MB on a CT) is still
+  // untouched: let its first touch use huge pages.
+  FlowGraph::arc_id first = graph.get_first_arc();
+  adviseHugePages(first, size_t(6) * size_t(count) *
+                             size_t(reinterpret_cast<char*>(graph.get_next_arc(first)) - reinterpret_cast<char*>(first)));
   graph.add_node(count);
   for (size_t i = 0; i < mask.size(); ++i) {
     const int id = node[i];

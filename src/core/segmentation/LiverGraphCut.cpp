@@ -112,10 +112,15 @@ size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, co
   for (size_t i = first; i < last; ++i)
     if (!c.band.data[i]) out.data[i] = pr.data[i] > 0.5f ? 1 : 0;
   if (count == 0) return 0;
-  if (reuse)
+  if (reuse) {
     reuse->reset();
-  else
-    reuse = std::make_unique<FlowGraph>(count, int(std::min<size_t>(size_t(count) * c.offsets.size(), 1u << 30)));
+  } else {
+    const int edges = int(std::min<size_t>(size_t(count) * c.offsets.size(), 1u << 30));
+    reuse = std::make_unique<FlowGraph>(count, edges);
+    FlowGraph::arc_id first = reuse->get_first_arc();  // untouched yet: first touch on huge pages
+    adviseHugePages(first, 2 * size_t(edges) *
+                               size_t(reinterpret_cast<char*>(reuse->get_next_arc(first)) - reinterpret_cast<char*>(first)));
+  }
   FlowGraph& graph = *reuse;
   graph.add_node(count);
   for (int z = z0; z < z1; ++z) {
@@ -183,7 +188,10 @@ double estimateNoiseSigma(const Volume<float>& ct, const Volume<float>& weight, 
         r.push_back(std::fabs(l));
       }
   });
-  std::vector<float> all;
+  size_t total = 0;
+  for (const auto& v : perSlice) total += v.size();
+  VoxelStorage<float> all;
+  all.reserve(total);
   for (auto& v : perSlice) all.insert(all.end(), v.begin(), v.end());
   if (all.empty()) return 0;
   auto mid = all.begin() + all.size() / 2;

@@ -1,6 +1,7 @@
 #include "util/HugePageAllocator.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 
 #ifdef __linux__
@@ -25,5 +26,14 @@ void* allocateVoxelMemory(size_t bytes) {
 }
 
 void freeVoxelMemory(void* p) noexcept { std::free(p); }
+
+void adviseHugePages(void* p, size_t bytes) noexcept {
+#ifdef MADV_HUGEPAGE
+  constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
+  const uintptr_t lo = (reinterpret_cast<uintptr_t>(p) + kHugePage - 1) & ~(kHugePage - 1);
+  const uintptr_t hi = (reinterpret_cast<uintptr_t>(p) + bytes) & ~(kHugePage - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#endif
+}
 
 } // namespace hepatica

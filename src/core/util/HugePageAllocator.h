@@ -13,6 +13,10 @@ namespace hepatica {
 /// smaller ones come from malloc. Throws std::bad_alloc.
 void* allocateVoxelMemory(size_t bytes);
 void freeVoxelMemory(void* p) noexcept;
+/// Marks the whole 2 MiB pages inside [p, p + bytes) of memory allocated
+/// elsewhere (e.g. a library's malloc) for huge pages; call it before the
+/// memory is first touched. A hint only.
+void adviseHugePages(void* p, size_t bytes) noexcept;
 
 template <class T> struct HugePageAllocator {
   using value_type = T;

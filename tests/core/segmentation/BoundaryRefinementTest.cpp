@@ -1,5 +1,7 @@
 // The boundary refinement's session-4 rules (docs/segmentation.md, "Fifth
 // round B"), each on a small generated volume with a known answer.
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <iostream>
 
@@ -60,3 +62,56 @@ TEST(BoundaryRefinement, SplitForeignRemovesAMuscleRimInFrontOfFat) {
   EXPECT_LT(voe(split, truth), 8.0);
 }
 
+
+// The row-wise y pass of smoothInPlane gives exactly the separable
+// convolution with replicated borders, tap by tap in the same order.
+TEST(BoundaryRefinement, SmoothInPlaneIsTheSeparableGaussianWithReplicatedBorders) {
+  Volume<float> v(23, 17, 3, {0.7, 0.8, 2.0});
+  for (size_t i = 0; i < v.size(); ++i) v.data[i] = float((i * 2654435761u) % 997) - 400.f;
+  const double sigmaMM = 1.0;
+  auto kernel = [&](double sigmaPx) {
+    const int r = std::max(1, int(std::ceil(3 * sigmaPx)));
+    std::vector<float> k(size_t(2 * r + 1));
+    double sum = 0;
+    for (int i = -r; i <= r; ++i) sum += k[size_t(i + r)] = float(std::exp(-0.5 * i * i / (sigmaPx * sigmaPx)));
+    for (auto& x : k) x = float(x / sum);
+    return k;
+  };
+  const auto kx = kernel(sigmaMM / v.spacing[0]), ky = kernel(sigmaMM / v.spacing[1]);
+  const int rx = int(kx.size() / 2), ry = int(ky.size() / 2);
+  Volume<float> tmp = v, expected = v;
+  for (int z = 0; z < v.nz; ++z)
+    for (int y = 0; y < v.ny; ++y)
+      for (int x = 0; x < v.nx; ++x) {
+        float s = 0;
+        for (int j = -rx; j <= rx; ++j) s += kx[size_t(j + rx)] * v.at(std::clamp(x + j, 0, v.nx - 1), y, z);
+        tmp.at(x, y, z) = s;
+      }
+  for (int z = 0; z < v.nz; ++z)
+    for (int y = 0; y < v.ny; ++y)
+      for (int x = 0; x < v.nx; ++x) {
+        float s = 0;
+        for (int j = -ry; j <= ry; ++j) s += ky[size_t(j + ry)] * tmp.at(x, std::clamp(y + j, 0, v.ny - 1), z);
+        expected.at(x, y, z) = s;
+      }
+  const auto got = smoothInPlane(v, sigmaMM, 2);
+  for (size_t i = 0; i < v.size(); ++i) ASSERT_EQ(got.data[i], expected.data[i]) << "voxel " << i;
+}
+
+// The band, the local levels and the capacities are computed in parallel:
+// the labels must not depend on the thread count.
+TEST(BoundaryRefinement, SameLabelsOnAnyThreadCount) {
+  auto r2 = [](double x, double y, double z) { return sq(x - 20) + sq(y - 22) + sq(z - 8); };
+  const auto ct = partialVolumeCT(40, 44, 16, [&](double x, double y, double z) {
+    return r2(x, y, z) <= 10 * 10 ? 100.0 : r2(x, y, z) <= 12 * 12 ? 50.0 : -100.0;
+  }, 8.0);
+  const Mask start = maskOf(40, 44, 16, [&](int x, int y, int z) { return r2(x, y, z) <= 11.5 * 11.5; });
+  RefinementParameters p;
+  p.enabled = p.twoSided = p.splitForeign = true;
+  p.localRadiusMM = 2.5;
+  Mask one = start, three = start;
+  refineBoundary(ct, one, p, 1);
+  refineBoundary(ct, three, p, 3);
+  EXPECT_NE(countNonZero(one), countNonZero(start));  // the refinement did something
+  EXPECT_EQ(one.data, three.data);
+}
