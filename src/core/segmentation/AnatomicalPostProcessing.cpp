@@ -579,21 +579,22 @@ std::vector<size_t> flood(const Mask& grid, std::vector<size_t> start, Mask& rea
   return all;
 }
 
-// Voxels of `within` no farther than reachMM (6-connected paths inside `within`) from `from`.
-std::vector<size_t> voxelsWithin(const Mask& from, const Mask& within, double reachMM) {
-  std::vector<float> dist(from.size(), std::numeric_limits<float>::infinity());
-  std::vector<size_t> queue;
-  for (size_t i = 0; i < from.size(); ++i)
-    if (from.data[i]) dist[i] = 0, queue.push_back(i);
-  const float step[3] = {float(from.spacing[0]), float(from.spacing[1]), float(from.spacing[2])};
+// Voxels of `within` (not in `from`) no farther than reachMM (6-connected
+// paths inside `within`) from the voxels `from`. `dist` is scratch of the
+// grid's size, all infinite; it is left so.
+std::vector<size_t> voxelsWithin(const Mask& grid, const std::vector<size_t>& from, const Mask& within, double reachMM,
+                                 std::vector<float>& dist) {
+  std::vector<size_t> queue = from;
+  for (size_t i : from) dist[i] = 0;
+  const float step[3] = {float(grid.spacing[0]), float(grid.spacing[1]), float(grid.spacing[2])};
   std::vector<size_t> out;
   for (size_t h = 0; h < queue.size(); ++h) {
     const size_t i = queue[h];
-    const int x = int(i % from.nx), y = int((i / from.nx) % from.ny), z = int(i / from.sliceSize());
+    const int x = int(i % grid.nx), y = int((i / grid.nx) % grid.ny), z = int(i / grid.sliceSize());
     for (int k = 0; k < 6; ++k) {
       const int qx = x + kStep[k][0], qy = y + kStep[k][1], qz = z + kStep[k][2];
-      if (!from.contains(qx, qy, qz)) continue;
-      const size_t j = from.index(qx, qy, qz);
+      if (!grid.contains(qx, qy, qz)) continue;
+      const size_t j = grid.index(qx, qy, qz);
       const float nd = dist[i] + step[k / 2];
       if (!within.data[j] || nd >= dist[j] || nd > reachMM) continue;
       if (std::isinf(dist[j])) out.push_back(j);
@@ -601,6 +602,8 @@ std::vector<size_t> voxelsWithin(const Mask& from, const Mask& within, double re
       queue.push_back(j);
     }
   }
+  for (size_t i : from) dist[i] = std::numeric_limits<float>::infinity();
+  for (size_t i : out) dist[i] = std::numeric_limits<float>::infinity();
   return out;
 }
 
@@ -680,6 +683,7 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
       if (erased.data[i]) level.data[i] = cut.data[i];
   }
   Mask drop(mask.nx, mask.ny, mask.nz, mask.spacing, 0), zone = drop, reached = drop;
+  std::vector<float> dist(mask.size(), std::numeric_limits<float>::infinity());
   for (const auto& piece : pieces) {
     std::vector<float> v;
     for (size_t i : piece)
@@ -696,7 +700,7 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     // The kept voxels within reach that continue it nearer its level than the liver's.
     const float mid = float(0.5 * (hi + liver));
     for (size_t i : piece) zone.data[i] = 1;
-    const std::vector<size_t> near = voxelsWithin(zone, mask, p.pieceReachMM);
+    const std::vector<size_t> near = voxelsWithin(mask, piece, mask, p.pieceReachMM, dist);
     for (size_t i : near) zone.data[i] = 1;
     std::vector<size_t> start;
     for (size_t i : piece)

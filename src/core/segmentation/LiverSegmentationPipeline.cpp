@@ -41,6 +41,7 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   p.postProcessing.maxHoleAreaMM2 = 0;  // 250 measured: VOE equal, ASD worse (docs)
   p.postProcessing.seedProtectionMM = 20;  // docs: seed protection
   p.postProcessing.interSliceFromSeeds = true;  // docs: third round (full grid 13.00 -> see table)
+  p.postProcessing.splitPieceHU = 3;  // docs: sixth round A (full grid VOE 10.49 -> 9.74 %)
   p.adaptiveModel.enabled = true;  // docs: fourth round (real CT; the phantoms' seeds need no global model)
   return p;
 }
