@@ -51,7 +51,14 @@ const std::vector<std::pair<QString, QString>>& layoutChoices() {
       {"dual3d", QObject::tr("Two 3D views")},       {"dual3dOnly", QObject::tr("Two 3D views only")}};
   return layouts;
 }
+
+std::function<Phantom(Progress&)>& demoCaseSource() {
+  static std::function<Phantom(Progress&)> source;
+  return source;
+}
 } // namespace
+
+void MainWindow::setDemoCaseSource(std::function<Phantom(Progress&)> source) { demoCaseSource() = std::move(source); }
 
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent), scene_(vtkSmartPointer<Scene>::New()), tasks_(new TaskRunner(this)) {
@@ -277,7 +284,8 @@ void MainWindow::openNext() {
 
 void MainWindow::openDemoCase(std::function<void()> done) {
   auto started = tasks_->run(tr("Generating demo case"), [this](Progress& progress) {
-    auto phantom = std::make_shared<Phantom>(generatePhantom(PhantomOptions{}, progress));
+    const auto& source = demoCaseSource();
+    auto phantom = std::make_shared<Phantom>(source ? source(progress) : generatePhantom(PhantomOptions{}, progress));
     return TaskRunner::Apply([this, phantom] {
       scene_->startBatch();
       addPhantomToScene(*scene_, *phantom);

@@ -1,6 +1,7 @@
 #pragma once
 // The application window: module selector, module panel, views, status
 // bar with progress and Cancel, and the File/Edit/View/Modules/Help menus.
+#include <functional>
 #include <map>
 #include <memory>
 
@@ -23,8 +24,10 @@ class QToolBar;
 
 namespace hepatica {
 
+class Progress;
 class Scene;
 class TaskRunner;
+struct Phantom;
 class ViewLayout;
 
 class MainWindow : public QMainWindow, public ModuleContext {
@@ -49,6 +52,9 @@ public:
   /// Opens files one after the other (background); `done` runs at the end.
   void openFiles(const QStringList& paths, std::function<void()> done = {});
   void openDemoCase(std::function<void()> done = {});
+  /// Where openDemoCase gets its phantom (it shows the CT, the liver label and
+  /// the seeds); empty: generated with the default options. GUI tests install a cache.
+  static void setDemoCaseSource(std::function<Phantom(Progress&)> source);
   void openScene(const QString& path);
   void saveScene(const QString& path);
   QString currentModuleName() const;

@@ -2,6 +2,7 @@
 #include <QApplication>
 #include <gtest/gtest.h>
 
+#include "app/DemoCaseCache.h"
 #include "views/VtkOpenGLWidget.h"
 
 int main(int argc, char** argv) {
@@ -11,5 +12,6 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName("HepaticaTests");
   QApplication::setApplicationName("test_shell");
+  hepatica::test::installDemoCaseCache();
   return RUN_ALL_TESTS();
 }

@@ -4,6 +4,7 @@ hepatica_add_gtest(test_shell
     ${CMAKE_CURRENT_LIST_DIR}/QtTestMain.cpp
     ${CMAKE_CURRENT_LIST_DIR}/TaskRunnerTest.cpp
     ${CMAKE_CURRENT_LIST_DIR}/MainWindowTest.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/DemoCaseCacheTest.cpp
   LIBS hepatica_gui Qt6::Test
   GUI)
 # The main window test loads the real module plugins.
