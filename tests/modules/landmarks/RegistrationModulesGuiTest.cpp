@@ -19,6 +19,7 @@
 #include <set>
 
 #include "DemoLivers.h"
+#include "app/MainWindowTestUtils.h"
 #include "app/ViewTestUtils.h"
 #include "landmarks/SurfaceLandmarks.h"
 #include "mesh/SurfaceLocator.h"
@@ -26,6 +27,7 @@
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
+#include "scene/VectorMath.h"
 #include "shell/MainWindow.h"
 #include "shell/TaskRunner.h"
 #include "scene/UndoStack.h"
@@ -39,8 +41,6 @@ using namespace hepatica;
 
 namespace {
 
-QString moduleDir() { return QString(HEPATICA_BINARY_DIR) + "/lib/hepatica/modules"; }
-
 // The widget of the shown module panel (several panels use the same names).
 template <class T>
 T* shown(QWidget* window, const char* name) {
@@ -49,17 +49,8 @@ T* shown(QWidget* window, const char* name) {
   return nullptr;
 }
 
-bool selectText(QComboBox* combo, const QString& text) {
-  const int i = combo ? combo->findText(text) : -1;
-  if (i >= 0) combo->setCurrentIndex(i);
-  return i >= 0;
-}
-
-bool selectData(QComboBox* combo, const QString& data) {
-  const int i = combo ? combo->findData(data) : -1;
-  if (i >= 0) combo->setCurrentIndex(i);
-  return i >= 0;
-}
+using test::selectData;
+using test::selectText;
 
 ModelNode* addLiver(Scene* scene, const std::string& name, vtkPolyData* poly) {
   auto* m = scene->addNew<ModelNode>(name);
@@ -68,13 +59,11 @@ ModelNode* addLiver(Scene* scene, const std::string& name, vtkPolyData* poly) {
   return m;
 }
 
-// The main window with the real plugins, shown at a fixed size.
+// The main window with the real plugins this test drives.
 bool showWithModules(MainWindow& window) {
-  window.setNonInteractive(true);
-  window.loadModules({moduleDir()});
-  window.resize(1400, 900);
-  window.show();
-  return QTest::qWaitForWindowExposed(&window);
+  static const QString plugins =
+      test::pluginFolder("registration-gui-modules", {"landmarks", "spheremapping", "data", "models", "markups"});
+  return test::showWithModules(window, plugins);
 }
 
 } // namespace
@@ -202,13 +191,6 @@ TEST(RegistrationModulesGui, PlaceLandmarksOnTwoLiversAndMapThemThroughTheMainWi
     }
   EXPECT_TRUE(flippedRow);
 }
-
-namespace {
-double distance(const Vec3& a, const Vec3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-}
-
-} // namespace
 
 TEST(RegistrationModulesGui, LandmarkPlacedByAnAxialClickDraggedInSliceAnd3DViewsLabelledInSlices) {
   MainWindow window;

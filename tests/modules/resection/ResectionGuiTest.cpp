@@ -33,6 +33,7 @@
 
 #include <QListWidget>
 
+#include "app/MainWindowTestUtils.h"
 #include "app/ViewTestUtils.h"
 #include <vtkCamera.h>
 #include <vtkRenderer.h>
@@ -41,20 +42,10 @@ using namespace hepatica;
 
 namespace {
 
-// The plugins this test drives, linked into a folder of their own: a plugin
-// of another module left stale in the build tree by parallel work must not
-// take this test down.
+// The plugins this test drives.
 QString moduleDir() {
-  static const std::filesystem::path dir = [] {
-    const std::filesystem::path built = std::filesystem::path(HEPATICA_BINARY_DIR) / "lib/hepatica/modules";
-    const std::filesystem::path d = test::tempDir("resection-gui-modules");
-    for (const char* m : {"resection", "data", "volumes", "models", "markups"}) {
-      const std::string name = std::string("libhepatica-module-") + m + ".so";
-      std::filesystem::create_symlink(built / name, d / name);
-    }
-    return d;
-  }();
-  return QString::fromStdString(dir.string());
+  static const QString dir = test::pluginFolder("resection-gui-modules", {"resection", "data", "volumes", "models", "markups"});
+  return dir;
 }
 
 // The widget in the Resection panel (other panels use the same names).
@@ -64,11 +55,7 @@ T* inPanel(MainWindow& window, const char* name) {
   return panel ? panel->findChild<T*>(name) : nullptr;
 }
 
-bool selectText(QComboBox* combo, const QString& text) {
-  const int i = combo ? combo->findText(text) : -1;
-  if (i >= 0) combo->setCurrentIndex(i);
-  return i >= 0;
-}
+using test::selectText;
 
 std::set<std::string> nodeIDs(Scene* scene) {
   std::set<std::string> ids;

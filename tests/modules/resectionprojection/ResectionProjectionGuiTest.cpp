@@ -18,6 +18,7 @@
 
 #include "ProjectionScene.h"
 #include "TestData.h"
+#include "app/MainWindowTestUtils.h"
 #include "resection/projection/CurveProjection.h"
 #include "scene/SegmentationNode.h"
 #include "scene/UndoStack.h"
@@ -28,26 +29,10 @@ using namespace hepatica;
 
 namespace {
 
-// Only this module's plugin (a folder of its own): the test must not depend
-// on the other plugins of the build folder being up to date.
-QString moduleDir() {
-  static const QString dir = [] {
-    const std::filesystem::path d = test::tempDir("resectionprojection-plugin");
-    const std::filesystem::path plugin =
-        std::filesystem::path(HEPATICA_BINARY_DIR) / "lib/hepatica/modules/libhepatica-module-resectionprojection.so";
-    std::filesystem::copy_file(plugin, d / plugin.filename(), std::filesystem::copy_options::overwrite_existing);
-    return QString::fromStdString(d.string());
-  }();
-  return dir;
-}
-
 /// The main window with only this module's plugin, shown and exposed.
 bool showWithPlugin(MainWindow& window) {
-  window.setNonInteractive(true);
-  window.loadModules({moduleDir()});
-  window.resize(1400, 900);
-  window.show();
-  return QTest::qWaitForWindowExposed(&window);
+  static const QString plugins = test::pluginFolder("resectionprojection-plugin", {"resectionprojection"});
+  return test::showWithModules(window, plugins);
 }
 
 template <class T>
@@ -56,11 +41,7 @@ T* inPanel(MainWindow& window, const char* name) {
   return panel ? panel->findChild<T*>(name) : nullptr;
 }
 
-bool selectText(QComboBox* combo, const QString& text) {
-  const int i = combo ? combo->findText(text) : -1;
-  if (i >= 0) combo->setCurrentIndex(i);
-  return i >= 0;
-}
+using test::selectText;
 
 void check(QListWidget* list, const std::vector<MarkupsNode*>& nodes) {
   for (int i = 0; i < list->count(); ++i)
