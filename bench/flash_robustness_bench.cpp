@@ -7,7 +7,7 @@
 //   flash_robustness_bench --generated [--vertices 10000]   (30 generated cases:
 //       a liver-like blob onto its twisted copy, twist 0.004-0.024 rad/mm,
 //       6 or 11 landmarks, gamma 1 / 10 / 100)
-//   [--filter SUBSTRING] [--no-local-repair] [--csv FILE]
+//   [--filter SUBSTRING] [--no-local-repair] [--flow-soft] [--csv FILE]
 #include <algorithm>
 #include <ctime>
 #include <cstdio>
@@ -32,7 +32,7 @@ double processCpuSeconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
 
 struct Options {
   std::string cases, filter, csv;
-  bool generated = false, localRepair = true;
+  bool generated = false, localRepair = true, flowSoft = false;
   int vertices = 10000;
   double gamma = 10.0;
 };
@@ -75,6 +75,7 @@ Outcome runCase(const bench::FlashCase& c, double gamma, const Options& opt) {
   FlashOptions o;
   o.gamma = gamma;
   o.localRepair = opt.localRepair;
+  o.flowSoftLandmarks = opt.flowSoft;
   o.requireBijective = false;
   const auto [faces, inverted] = delaunayInversions(c);
   out.delaunayFaces = faces, out.delaunayInverted = inverted;
@@ -153,6 +154,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--filter") o.filter = next();
     else if (a == "--csv") o.csv = next();
     else if (a == "--no-local-repair") o.localRepair = false;
+    else if (a == "--flow-soft") o.flowSoft = true;
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.cases.empty() && !o.generated) throw std::invalid_argument("--cases DIR or --generated is required");

@@ -723,13 +723,13 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
     if (o.localRepair) r.notes.push_back("local repair did not succeed; bijectivity loop on the whole sphere");
     loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
   }
-  // Last resort when the loop left folds or soft landmarks: from the last
+  // Last resort when the loop left folds (or soft landmarks, when asked): from the last
   // bijective map (the loop's, else the aligned conformal map) the
   // landmarks flow to their targets on the sphere (LandmarkFlow.h).
   // (The loop's soft map is nearer the targets but already distorted; the
   // conformal map is tried second.)
   std::optional<Matrix3Xr> flowed;
-  if (o.exactLandmarks && (loop.overlaps > 0 || !loop.exact)) {
+  if (o.exactLandmarks && (loop.overlaps > 0 || (o.flowSoftLandmarks && !loop.exact))) {
     Matrix3Xr to = sphereFromNorthPlane(p.lmTargets);
     normalizeRows(to);
     std::vector<const Eigen::VectorXcd*> starts{&p.domain};

@@ -51,6 +51,11 @@ struct FlashOptions {
   bool localRepair = true;
   int patchRings = 4;              // first patch: the folds and this many rings of vertices around them
   double landmarkPatchRadius = 3.0; // disk around a landmark, in units of the distance it still has to move
+  /// The landmark flow on the sphere (LandmarkFlow.h) runs when the loop
+  /// leaves folds; with this also when it leaves a bijective map whose
+  /// landmarks it could not make exact (off: such maps are returned with
+  /// soft landmarks as before; docs/mapping.md "Session 5: FLASH robustness").
+  bool flowSoftLandmarks = false;
 };
 
 struct FlashResult {
