@@ -29,7 +29,7 @@
 #include <Eigen/Dense>
 
 #include "landmarks/LandmarkTemplate.h"
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 #include "util/Progress.h"
 
 class vtkPolyData;

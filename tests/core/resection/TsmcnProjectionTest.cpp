@@ -11,7 +11,7 @@
 #include "TestData.h"
 #include "core/mapping/MappingTestMeshes.h"
 #include "landmarks/LandmarkProposal.h"
-#include "landmarks/SurfaceLocator.h"
+#include "mesh/SurfaceLocator.h"
 #include "resection/CurveSnapping.h"
 #include "resection/LabelledLiverPreparation.h"
 #include "mapping/MappingGeometry.h"
