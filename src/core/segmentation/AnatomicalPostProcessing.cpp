@@ -639,9 +639,6 @@ Mask largestComponentOf(const Mask& m) {
 }
 
 namespace {
-} // namespace
-
-namespace {
 // The class means of Otsu's two-class split of the values (0.25 HU bins).
 void otsu(const std::vector<float>& v, double& lo, double& hi) {
   const auto [mn, mx] = std::minmax_element(v.begin(), v.end());
@@ -739,9 +736,7 @@ bool touches(const Mask& m, size_t i) {
     if (m.contains(x + d[0], y + d[1], z + d[2]) && m.at(x + d[0], y + d[1], z + d[2])) return true;
   return false;
 }
-} // namespace
 
-namespace {
 // The bounding box of the nonzero voxels grown by `pad` (clamped; empty when none).
 Box boundingBox(const Mask& m, int pad) {
   Box b{{m.nx, m.ny, m.nz}, {0, 0, 0}};
