@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <tuple>
+#include <vector>
 
 #include "mapping/TriMesh.h"
 
@@ -104,6 +105,20 @@ inline TriMesh openSphere(int n) {
       if (m.F(f, k) == last) m.F(f, k) = 0;
   m.V.conservativeResize(last, 3);
   return m;
+}
+
+/// The six extreme vertices along the axes, lowest then highest per axis
+/// (the same ids on rigid copies that keep the axes' order).
+inline std::vector<int> axisExtremes(const TriMesh& m) {
+  std::vector<int> lm;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Index lo, hi;
+    m.V.col(a).minCoeff(&lo);
+    m.V.col(a).maxCoeff(&hi);
+    lm.push_back(int(lo));
+    lm.push_back(int(hi));
+  }
+  return lm;
 }
 
 } // namespace hepatica::test

@@ -11,21 +11,11 @@
 
 using namespace hepatica;
 
+using test::axisExtremes;
+
 namespace {
 
 double distance(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
-
-std::vector<int> axisExtremes(const TriMesh& m) {
-  std::vector<int> lm;
-  for (int a = 0; a < 3; ++a) {
-    Eigen::Index lo, hi;
-    m.V.col(a).minCoeff(&lo);
-    m.V.col(a).maxCoeff(&hi);
-    lm.push_back(int(lo));
-    lm.push_back(int(hi));
-  }
-  return lm;
-}
 
 struct Moved {
   Eigen::Matrix3d R;

@@ -13,22 +13,7 @@
 
 using namespace hepatica;
 
-namespace {
-
-/// The six extreme vertices along the axes (the same ids on rigid copies).
-std::vector<int> axisExtremes(const TriMesh& m) {
-  std::vector<int> lm;
-  for (int a = 0; a < 3; ++a) {
-    Eigen::Index lo, hi;
-    m.V.col(a).minCoeff(&lo);
-    m.V.col(a).maxCoeff(&hi);
-    lm.push_back(int(lo));
-    lm.push_back(int(hi));
-  }
-  return lm;
-}
-
-} // namespace
+using test::axisExtremes;
 
 TEST(CurveDistance, ParallelSegmentsAndItself) {
   const std::vector<Vec3> a{{0, 0, 0}, {10, 0, 0}, {20, 0, 0}}, b{{0, 3, 0}, {20, 3, 0}};
