@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "mapping/LandmarkFlow.h"
+#include "mapping/MeshAdjacency.h"
 #include "mapping/LinearBeltramiSolver.h"
 #include "mapping/MappingGeometry.h"
 #include "mapping/MobiusFit.h"
@@ -424,31 +425,18 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   return out;
 }
 
-// Vertex -> incident faces (compressed rows).
-struct VertexFaces {
-  std::vector<int> start, faces;
-  VertexFaces(const Faces& F, int n) : start(size_t(n) + 1, 0), faces(size_t(3 * F.rows())) {
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) ++start[size_t(F(f, k)) + 1];
-    for (int v = 0; v < n; ++v) start[size_t(v) + 1] += start[size_t(v)];
-    std::vector<int> next(start.begin(), start.end() - 1);
-    for (Eigen::Index f = 0; f < F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) faces[size_t(next[size_t(F(f, k))]++)] = int(f);
-  }
-};
-
 // The seeds and every vertex within `rings` edges of one.
-std::vector<int> rings(const Faces& F, const VertexFaces& vf, const std::vector<int>& seeds, int count) {
-  std::vector<char> seen(vf.start.size() - 1, 0);
+std::vector<int> rings(const Faces& F, const CompressedRows& vf, const std::vector<int>& seeds, int count) {
+  std::vector<char> seen(size_t(vf.rows()), 0);
   std::vector<int> all, frontier, next;
   for (int v : seeds)
     if (!seen[size_t(v)]) seen[size_t(v)] = 1, all.push_back(v), frontier.push_back(v);
   for (int r = 0; r < count && !frontier.empty(); ++r, frontier.swap(next)) {
     next.clear();
     for (int v : frontier)
-      for (int i = vf.start[size_t(v)]; i < vf.start[size_t(v) + 1]; ++i)
+      for (int i = vf.begin(v); i < vf.end(v); ++i)
         for (int k = 0; k < 3; ++k) {
-          const int u = F(vf.faces[size_t(i)], k);
+          const int u = F(vf.at(i), k);
           if (!seen[size_t(u)]) seen[size_t(u)] = 1, all.push_back(u), next.push_back(u);
         }
   }
@@ -480,7 +468,7 @@ struct Patch {
   int freeCount = 0;
 };
 
-Patch makePatch(const PlaneProblem& p, const VertexFaces& vf, const std::vector<char>& pinned,
+Patch makePatch(const PlaneProblem& p, const CompressedRows& vf, const std::vector<char>& pinned,
                 const std::vector<int>& moving, const Eigen::VectorXcd& current) {
   Patch patch;
   std::vector<int> local(pinned.size(), -1);
@@ -490,7 +478,7 @@ Patch makePatch(const PlaneProblem& p, const VertexFaces& vf, const std::vector<
   std::vector<int> faces;
   for (int i = 0; i < patch.freeCount; ++i) {
     const int v = patch.global[size_t(i)];
-    for (int j = vf.start[size_t(v)]; j < vf.start[size_t(v) + 1]; ++j) faces.push_back(vf.faces[size_t(j)]);
+    for (int j = vf.begin(v); j < vf.end(v); ++j) faces.push_back(vf.at(j));
   }
   std::sort(faces.begin(), faces.end());
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
@@ -535,7 +523,7 @@ LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const 
                          SolveStats& solves) {
   LocalOutcome out;
   const int n = int(p.domain.size());
-  const VertexFaces vf(p.faces, n);
+  const CompressedRows vf = vertexFaces(p.faces, n);
   std::vector<char> pinned(size_t(n), 0);
   for (int v : p.boundary) pinned[size_t(v)] = 1;
   const size_t maxPatch = size_t(n) / 2; // beyond that the global loop is as cheap
@@ -570,8 +558,8 @@ LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const 
         if (offset == 0.0) continue;
         double edge = 0.0;
         int count = 0;
-        for (int j = vf.start[size_t(v)]; j < vf.start[size_t(v) + 1]; ++j)
-          for (int k = 0; k < 3; ++k) edge += std::abs(current[p.faces(vf.faces[size_t(j)], k)] - current[v]), ++count;
+        for (int j = vf.begin(v); j < vf.end(v); ++j)
+          for (int k = 0; k < 3; ++k) edge += std::abs(current[p.faces(vf.at(j), k)] - current[v]), ++count;
         edge = count > 0 ? edge * 1.5 / count : offset; // each neighbour is counted twice, v itself once per face
         const int r = ringCount + int(std::ceil(scale * o.landmarkPatchRadius * offset / edge));
         const std::vector<int> disk = rings(p.faces, vf, {v}, r);
