@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   hepatica::cli::addResectionCommand(app, exitCode);
   hepatica::cli::addProjectCommand(app, exitCode);
   hepatica::cli::addLearnLandmarksCommand(app, exitCode);
+  hepatica::cli::addLandmarksCommand(app, exitCode);
+  hepatica::cli::addAtlasCommand(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
