@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include <vtkDataArray.h>
 #include <vtkPointData.h>
@@ -231,15 +233,17 @@ std::string extentOf(const SegmentationNode& seg, const Segment& s) {
   int dims[3];
   seg.dimensions(dims);
   int lo[3] = {dims[0], dims[1], dims[2]}, hi[3] = {-1, -1, -1};
-  auto* p = static_cast<const unsigned char*>(seg.layer(s.layer)->GetScalarPointer());
-  size_t i = 0;
-  for (int z = 0; z < dims[2]; ++z)
-    for (int y = 0; y < dims[1]; ++y)
-      for (int x = 0; x < dims[0]; ++x, ++i)
-        if (p[i] == s.labelValue) {
-          const int v[3] = {x, y, z};
-          for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], v[a]), hi[a] = std::max(hi[a], v[a]);
-        }
+  const auto* row = static_cast<const unsigned char*>(seg.layer(s.layer)->GetScalarPointer());
+  const int label = s.labelValue;
+  for (int z = 0; z < dims[2] && label >= 0 && label <= 255; ++z)
+    for (int y = 0; y < dims[1]; ++y, row += dims[0]) {
+      const auto* first = static_cast<const unsigned char*>(std::memchr(row, label, size_t(dims[0])));
+      if (!first) continue;
+      const auto* last = static_cast<const unsigned char*>(memrchr(row, label, size_t(dims[0])));
+      lo[0] = std::min(lo[0], int(first - row)), hi[0] = std::max(hi[0], int(last - row));
+      lo[1] = std::min(lo[1], y), hi[1] = std::max(hi[1], y);
+      lo[2] = std::min(lo[2], z), hi[2] = z;
+    }
   if (hi[0] < 0) return "0 -1 0 -1 0 -1";
   return std::to_string(lo[0]) + " " + std::to_string(hi[0]) + " " + std::to_string(lo[1]) + " " +
          std::to_string(hi[1]) + " " + std::to_string(lo[2]) + " " + std::to_string(hi[2]);
@@ -302,57 +306,99 @@ std::string segNrrdHeader(const SegmentationNode& seg, bool compress, const std:
   return h.str();
 }
 
-/// Layers interleaved voxel by voxel (the list axis is the fastest).
-std::vector<unsigned char> interleavedLayers(const SegmentationNode& seg) {
-  const int L = seg.layerCount();
-  const size_t n = seg.layer(0)->GetNumberOfPoints();
-  std::vector<unsigned char> data(n * L);
-  for (int l = 0; l < L; ++l) {
-    auto* p = static_cast<const unsigned char*>(seg.layer(l)->GetScalarPointer());
-    for (size_t i = 0; i < n; ++i) data[i * L + l] = p[i];
+/// The voxel bytes of the file, a slab at a time: one layer is passed
+/// through as it is, several are interleaved voxel by voxel (the list axis is
+/// the fastest) into a small buffer, so no copy of the whole grid is made.
+class LayerBytes {
+public:
+  explicit LayerBytes(const SegmentationNode& seg) : seg_(seg), layers_(seg.layerCount()) {
+    voxels_ = size_t(seg.layer(0)->GetNumberOfPoints());
+    if (layers_ > 1) buffer_.resize(kSlabVoxels * layers_);
   }
-  return data;
+  /// Next slab (empty at the end); valid until the next call.
+  std::pair<const unsigned char*, size_t> next() {
+    const size_t n = std::min(kSlabVoxels, voxels_ - done_);
+    const size_t first = done_;
+    done_ += n;
+    if (layers_ == 1) return {layer(0) + first, n};
+    for (int l = 0; l < layers_; ++l) {
+      const unsigned char* p = layer(l) + first;
+      for (size_t i = 0; i < n; ++i) buffer_[i * layers_ + l] = p[i];
+    }
+    return {buffer_.data(), n * layers_};
+  }
+
+private:
+  static constexpr size_t kSlabVoxels = size_t(1) << 20;
+  const unsigned char* layer(int l) const { return static_cast<const unsigned char*>(seg_.layer(l)->GetScalarPointer()); }
+  const SegmentationNode& seg_;
+  int layers_;
+  size_t voxels_ = 0, done_ = 0;
+  std::vector<unsigned char> buffer_;
+};
+
+void checkStream(const std::ostream& out, const std::string& path) {
+  if (!out) throw IOError(path, "write failed (disk full or no permission?)");
 }
 
-std::string gzipBytes(const std::vector<unsigned char>& data, const std::string& path) {
+/// One gzip member. Z_RLE: label maps are long runs of one value; it is
+/// faster than the default string matching and the files come out smaller.
+void writeGzip(std::ostream& out, LayerBytes& bytes, const std::string& path) {
   z_stream z{};
-  if (deflateInit2(&z, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+  if (deflateInit2(&z, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15 + 16, 8, Z_RLE) != Z_OK)
     throw IOError(path, "zlib initialisation failed");
-  std::string out(deflateBound(&z, data.size()) + 64, '\0');
-  z.next_in = const_cast<unsigned char*>(data.data());
-  z.avail_in = static_cast<uInt>(data.size());
-  z.next_out = reinterpret_cast<unsigned char*>(out.data());
-  z.avail_out = static_cast<uInt>(out.size());
-  const int rc = deflate(&z, Z_FINISH);
-  out.resize(z.total_out);
+  std::vector<unsigned char> buf(size_t(1) << 18);
+  int rc = Z_OK, flush = Z_NO_FLUSH;
+  do {
+    const auto slab = bytes.next();
+    flush = slab.second ? Z_NO_FLUSH : Z_FINISH;
+    z.next_in = const_cast<unsigned char*>(slab.first);
+    z.avail_in = static_cast<uInt>(slab.second);
+    do {
+      z.next_out = buf.data();
+      z.avail_out = static_cast<uInt>(buf.size());
+      rc = deflate(&z, flush);
+      out.write(reinterpret_cast<const char*>(buf.data()), std::streamsize(buf.size() - z.avail_out));
+    } while (rc != Z_STREAM_ERROR && z.avail_out == 0);
+  } while (rc != Z_STREAM_ERROR && flush != Z_FINISH);
   deflateEnd(&z);
   if (rc != Z_STREAM_END) throw IOError(path, "gzip compression failed");
-  return out;
+  checkStream(out, path);
 }
 
-void writeBytes(const std::string& file, const std::string& a, const std::string& b, const std::string& errPath) {
+void writeVoxels(const std::string& file, const std::string& header, const SegmentationNode& seg, bool compress,
+                 const std::string& errPath) {
   std::ofstream out(file, std::ios::binary);
-  out.write(a.data(), std::streamsize(a.size()));
-  out.write(b.data(), std::streamsize(b.size()));
+  out.write(header.data(), std::streamsize(header.size()));
+  LayerBytes bytes(seg);
+  if (compress) {
+    writeGzip(out, bytes, errPath);
+  } else {
+    for (auto slab = bytes.next(); slab.second; slab = bytes.next())
+      out.write(reinterpret_cast<const char*>(slab.first), std::streamsize(slab.second));
+  }
   out.close();
-  if (!out) throw IOError(errPath, "write failed (disk full or no permission?)");
+  checkStream(out, errPath);
 }
 
 void writeSegNrrd(const SegmentationNode& seg, const std::string& path, const WriteOptions& options) {
   if (!seg.hasGrid()) throw IOError(path, "segmentation '" + seg.name() + "' has no voxel grid");
-  if (seg.layer(0)->GetNumberOfPoints() * uint64_t(seg.layerCount()) > 0xFFFFFFFFull)
-    throw IOError(path, "segmentation too large for one gzip block");
   const bool detached = detail::fullExtension(path) == ".seg.nhdr";
-  const std::vector<unsigned char> raw = interleavedLayers(seg);
-  const std::string data = options.compress ? gzipBytes(raw, path) : std::string(raw.begin(), raw.end());
   detail::AtomicWrite w(path, options);
   std::string dataName;
   if (detached) {
     dataName = stem(path) + (options.compress ? ".seg.raw.gz" : ".seg.raw");
-    writeBytes((fs::path(w.tempPath()).parent_path() / dataName).string(), data, {}, path);
+    writeVoxels((fs::path(w.tempPath()).parent_path() / dataName).string(), {}, seg, options.compress, path);
   }
   const std::string header = segNrrdHeader(seg, options.compress, dataName) + "\n";
-  writeBytes(w.tempPath(), header, detached ? std::string() : data, path);
+  if (detached) {
+    std::ofstream out(w.tempPath(), std::ios::binary);
+    out << header;
+    out.close();
+    checkStream(out, path);
+  } else {
+    writeVoxels(w.tempPath(), header, seg, options.compress, path);
+  }
   w.commit();
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 #include <stdexcept>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <vtkObjectFactory.h>
@@ -182,20 +183,36 @@ vtkSmartPointer<vtkImageData> SegmentationNode::segmentMask(const std::string& i
   return mask;
 }
 
+namespace {
+/// The mask's first component as bytes, nonzero = inside: an unsigned char
+/// mask is read in place (a virtual call per voxel was most of the time of
+/// setting a CT-sized mask), any other type is converted into `storage`.
+const unsigned char* nonzeroBytes(vtkImageData* mask, std::vector<unsigned char>& storage) {
+  vtkDataArray* a = mask->GetPointData()->GetScalars();
+  if (!a) throw std::invalid_argument("the mask has no voxel data");
+  if (a->GetDataType() == VTK_UNSIGNED_CHAR && a->GetNumberOfComponents() == 1)
+    return static_cast<const unsigned char*>(a->GetVoidPointer(0));
+  storage.resize(size_t(mask->GetNumberOfPoints()));
+  for (size_t i = 0; i < storage.size(); ++i) storage[i] = a->GetComponent(vtkIdType(i), 0) != 0;
+  return storage.data();
+}
+} // namespace
+
 void SegmentationNode::setSegmentMask(const std::string& id, vtkImageData* mask) {
   Segment* s = find(id);
   if (!s) throw std::invalid_argument("no segment '" + id + "' in " + name());
   int md[3];
   mask->GetDimensions(md);
   if (!std::equal(md, md + 3, dims_)) throw std::invalid_argument("mask grid differs from segmentation grid");
-  vtkDataArray* m = mask->GetPointData()->GetScalars();
+  std::vector<unsigned char> converted;
+  const unsigned char* m = nonzeroBytes(mask, converted);
   const size_t n = mask->GetNumberOfPoints();
   const unsigned char label = static_cast<unsigned char>(s->labelValue);
 
   auto overlaps = [&](int layerIndex) {
     auto* p = static_cast<const unsigned char*>(layers_[layerIndex]->GetScalarPointer());
     for (size_t i = 0; i < n; ++i)
-      if (p[i] != 0 && p[i] != (layerIndex == s->layer ? label : 0) && m->GetComponent(i, 0) != 0) return true;
+      if (p[i] != 0 && p[i] != (layerIndex == s->layer ? label : 0) && m[i] != 0) return true;
     return false;
   };
   int target = s->layer;
@@ -221,7 +238,7 @@ void SegmentationNode::setSegmentMask(const std::string& id, vtkImageData* mask)
   auto* dst = static_cast<unsigned char*>(layers_[target]->GetScalarPointer());
   const unsigned char newLabel = static_cast<unsigned char>(s->labelValue);
   for (size_t i = 0; i < n; ++i)
-    if (m->GetComponent(i, 0) != 0) dst[i] = newLabel;
+    if (m[i] != 0) dst[i] = newLabel;
   layers_[target]->Modified();
   Modified();
 }

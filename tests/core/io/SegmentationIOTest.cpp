@@ -73,6 +73,42 @@ TEST(SegmentationIO, SegNrrdTwoLayersRoundTrip) {
   fs::remove_all(dir);
 }
 
+// The writer streams the voxels a slab (2^20 voxels) at a time: a grid of
+// several slabs, one and two layers, gzip and raw, attached and detached data,
+// with an uncompressed file's bytes checked against the layers directly.
+TEST(SegmentationIO, SegNrrdStreamsGridsLargerThanOneSlab) {
+  const int dims[3] = {160, 130, 120};  // 2.5 M voxels
+  auto s = vtkSmartPointer<SegmentationNode>::New();
+  s->setName("big");
+  s->setGrid(dims, obliqueGeometry());
+  const std::string liver = s->addSegment("Liver", {0.8, 0.4, 0.3});
+  s->setSegmentMask(liver, box(dims, 10, 150));
+  const auto dir = tempDir("segstream");
+  for (int layers : {1, 2}) {
+    if (layers == 2) s->setSegmentMask(s->addSegment("Tumour", {0.9, 0.9, 0.1}), box(dims, 40, 60));
+    ASSERT_EQ(s->layerCount(), layers);
+    for (bool compress : {true, false})
+      for (const char* name : {"a.seg.nrrd", "b.seg.nhdr"}) {
+        SCOPED_TRACE(std::string(name) + (compress ? " gzip " : " raw ") + std::to_string(layers));
+        io::WriteOptions o;
+        o.compress = compress;
+        const std::string path = (dir / name).string();
+        io::writeSegmentation(*s, path, o);
+        expectSameSegmentation(*s, *io::readSegmentation(path), 1e-12);
+        if (compress || std::string(name) != "a.seg.nrrd") continue;
+        const std::string text = readFile(path);
+        const size_t n = size_t(dims[0]) * dims[1] * dims[2];
+        ASSERT_EQ(text.size() - (text.find("\n\n") + 2), n * layers);
+        const char* voxels = text.data() + text.find("\n\n") + 2;
+        for (size_t i = 0; i < n; i += 4099)
+          for (int l = 0; l < layers; ++l)
+            ASSERT_EQ(static_cast<unsigned char>(voxels[i * layers + l]),
+                      static_cast<const unsigned char*>(s->layer(l)->GetScalarPointer())[i]) << "voxel " << i;
+      }
+  }
+  fs::remove_all(dir);
+}
+
 TEST(SegmentationIO, SegNrrdHeaderHasSlicerKeys) {
   auto s = twoLayerSegmentation();
   const auto dir = tempDir("seghdr");

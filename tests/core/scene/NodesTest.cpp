@@ -115,6 +115,31 @@ TEST(SegmentationNode, MasksVolumesAndOverlapGoesToANewLayer) {
   EXPECT_EQ(seg->segmentByName("Liver")->id, liver);
 }
 
+// Masks of any scalar type: nonzero (first component) is inside, as for
+// unsigned char masks, which are read in place.
+TEST(SegmentationNode, MaskOfAnyScalarTypeSetsItsNonzeroVoxels) {
+  vtkNew<SegmentationNode> seg;
+  int dims[3] = {6, 5, 4};
+  seg->setGrid(dims, ImageGeometry{});
+  const std::string id = seg->addSegment("Liver", segmentPaletteColor(0));
+  for (int type : {VTK_UNSIGNED_CHAR, VTK_FLOAT, VTK_SHORT}) {
+    vtkNew<vtkImageData> m;
+    m->SetDimensions(dims);
+    m->AllocateScalars(type, 1);
+    m->GetPointData()->GetScalars()->Fill(0);
+    m->SetScalarComponentFromDouble(1, 1, 1, 0, type == VTK_FLOAT ? 0.25 : 7);
+    m->SetScalarComponentFromDouble(5, 4, 3, 0, type == VTK_SHORT ? -3 : 2);
+    seg->setSegmentMask(id, m);
+    EXPECT_EQ(seg->voxelCount(id), 2u) << type;
+    const auto* layer = static_cast<const unsigned char*>(seg->layer(0)->GetScalarPointer());
+    EXPECT_EQ(layer[(1 * 5 + 1) * 6 + 1], seg->segment(id)->labelValue);
+    EXPECT_EQ(layer[(3 * 5 + 4) * 6 + 5], seg->segment(id)->labelValue);
+  }
+  vtkNew<vtkImageData> none;
+  none->SetDimensions(dims);
+  EXPECT_THROW(seg->setSegmentMask(id, none), std::invalid_argument);
+}
+
 TEST(MarkupsNode, LabelsLockingAndLimits) {
   vtkNew<Scene> scene;
   auto* m = scene->addNew<MarkupsNode>("Seed");
