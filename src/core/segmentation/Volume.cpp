@@ -23,20 +23,25 @@ Volume<float> volumeFromImage(vtkImageData* image, const std::array<double, 3>& 
   if (s->GetNumberOfComponents() != 1)
     throw std::invalid_argument("volume must have one scalar component (a CT), it has " +
                                 std::to_string(s->GetNumberOfComponents()));
-  Volume<float> v(d[0], d[1], d[2], spacing);
-  const vtkIdType n = static_cast<vtkIdType>(v.size());
+  // Filled straight from the image: zero-filling the (CT-sized) buffer first
+  // would write it twice.
+  Volume<float> v;
+  v.nx = d[0], v.ny = d[1], v.nz = d[2];
+  v.spacing = spacing;
+  const vtkIdType n = vtkIdType(d[0]) * d[1] * d[2];
   switch (s->GetDataType()) {
   case VTK_SHORT: {
     auto* p = static_cast<const short*>(s->GetVoidPointer(0));
-    std::copy(p, p + n, v.data.begin());
+    v.data.assign(p, p + n);
     break;
   }
   case VTK_FLOAT: {
     auto* p = static_cast<const float*>(s->GetVoidPointer(0));
-    std::copy(p, p + n, v.data.begin());
+    v.data.assign(p, p + n);
     break;
   }
   default:
+    v.data.resize(size_t(n));
     for (vtkIdType i = 0; i < n; ++i) v.data[i] = static_cast<float>(s->GetComponent(i, 0));
   }
   return v;

@@ -1,7 +1,12 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <vtkFlyingEdges3D.h>
+#include <vtkIdList.h>
+#include <vtkImageCast.h>
+#include <vtkImageConstantPad.h>
 #include <vtkImageData.h>
+#include <vtkImageGaussianSmooth.h>
 #include <vtkMassProperties.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
@@ -83,4 +88,81 @@ TEST(LabelSurface, EmptyMaskGivesEmptySurface) {
   m->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
   std::fill_n(static_cast<unsigned char*>(m->GetScalarPointer()), 125, 0);
   EXPECT_EQ(surfaceFromMask(m, ImageGeometry{})->GetNumberOfPoints(), 0);
+}
+
+namespace {
+// The field as the first version built it: the whole image cast to float,
+// padded by two voxels, binarised and smoothed, then the iso-surface.
+vtkSmartPointer<vtkPolyData> wholeImageIsoSurface(vtkImageData* mask, double sigma) {
+  vtkNew<vtkImageCast> cast;
+  cast->SetInputData(mask);
+  cast->SetOutputScalarTypeToFloat();
+  vtkNew<vtkImageConstantPad> pad;
+  pad->SetInputConnection(cast->GetOutputPort());
+  int e[6];
+  mask->GetExtent(e);
+  pad->SetOutputWholeExtent(e[0] - 2, e[1] + 2, e[2] - 2, e[3] + 2, e[4] - 2, e[5] + 2);
+  pad->Update();
+  vtkSmartPointer<vtkImageData> field = pad->GetOutput();
+  auto* f = static_cast<float*>(field->GetScalarPointer());
+  for (vtkIdType i = 0; i < field->GetNumberOfPoints(); ++i) f[i] = f[i] != 0.0f ? 1.0f : 0.0f;
+  vtkNew<vtkImageGaussianSmooth> smooth;
+  smooth->SetInputData(field);
+  smooth->SetStandardDeviations(sigma, sigma, sigma);
+  smooth->SetRadiusFactors(2.5, 2.5, 2.5);
+  smooth->Update();
+  vtkNew<vtkFlyingEdges3D> iso;
+  iso->SetInputData(smooth->GetOutput());
+  iso->SetValue(0, 0.5);
+  iso->ComputeNormalsOff();
+  iso->ComputeGradientsOff();
+  iso->ComputeScalarsOff();
+  iso->Update();
+  return iso->GetOutput();
+}
+
+void expectSameMesh(vtkPolyData* a, vtkPolyData* b) {
+  ASSERT_EQ(a->GetNumberOfPoints(), b->GetNumberOfPoints());
+  ASSERT_EQ(a->GetNumberOfCells(), b->GetNumberOfCells());
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i) {
+    double p[3], q[3];
+    a->GetPoint(i, p);
+    b->GetPoint(i, q);
+    ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) << "point " << i;
+  }
+  vtkNew<vtkIdList> ca, cb;
+  for (vtkIdType c = 0; c < a->GetNumberOfCells(); ++c) {
+    a->GetCellPoints(c, ca);
+    b->GetCellPoints(c, cb);
+    ASSERT_EQ(ca->GetNumberOfIds(), cb->GetNumberOfIds());
+    for (vtkIdType k = 0; k < ca->GetNumberOfIds(); ++k) ASSERT_EQ(ca->GetId(k), cb->GetId(k)) << "cell " << c;
+  }
+}
+} // namespace
+
+// surfaceFromMask smooths only the object's box (plus twice the kernel radius):
+// the iso-surface must be exactly the one of the whole padded image, for an
+// object far from the border, one cut by it, another label type and sigma.
+TEST(LabelSurface, BoxAroundTheObjectGivesTheWholeImageSurfaceExactly) {
+  ImageGeometry g;
+  struct Case { int n; Vec3 centre; double r, sigma; int type; };
+  for (const Case& c : {Case{60, {20, 24, 30}, 8, 0.8, VTK_UNSIGNED_CHAR}, Case{40, {20, 20, 38}, 9, 0.8, VTK_UNSIGNED_CHAR},
+                        Case{50, {30, 12, 20}, 7, 1.5, VTK_UNSIGNED_CHAR}, Case{40, {3, 20, 20}, 8, 0.8, VTK_SHORT}}) {
+    SCOPED_TRACE(c.n);
+    vtkSmartPointer<vtkImageData> mask = ballMask(g, c.n, c.centre, c.r);
+    if (c.type != VTK_UNSIGNED_CHAR) {
+      vtkNew<vtkImageCast> cast;
+      cast->SetInputData(mask);
+      cast->SetOutputScalarType(c.type);
+      cast->Update();
+      mask = cast->GetOutput();
+    }
+    LabelSurfaceOptions o;
+    o.maskSmoothingVoxels = c.sigma;
+    o.smoothingIterations = 0;
+    o.computeNormals = false;
+    vtkSmartPointer<vtkPolyData> surface = surfaceFromMask(mask, g, o);
+    EXPECT_GT(surface->GetNumberOfPoints(), 100);
+    expectSameMesh(surface, wholeImageIsoSurface(mask, c.sigma));
+  }
 }
