@@ -15,6 +15,9 @@
 //       [--shape-landmark-weight 0.5] [--shape-channels depth,0.1,0.05,0.025] [--shape-levels 64,16,0]
 //       [--learn-from 8] [--learn-points 5] [--learn-choice nearest|random]   (sets "*learned*": points along the ligament and ridge of 8 OTHER livers,
 //        never A or B, transferred and fused onto each liver, AnnotationTransfer.h)
+//       [--atlas-folds 3] [--atlas-iterations 2] [--atlas-sets a,b,...]   (route "atlas": A -> mean-shape atlas -> B,
+//        the atlas built without the folds of A and B, MeanShapeAtlas.h; sets "*atlas-learned*": the atlas's
+//        members' curve points fused on the atlas, carried onto each liver)
 //   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
 // The tarballs are unpacked into a temporary folder that is removed at exit.
@@ -30,6 +33,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -54,6 +58,9 @@
 #include "resection/LabelledLiverPreparation.h"
 #include "resection/projection/AnnotationTransfer.h"
 #include "resection/projection/CurveProjection.h"
+#include "resection/projection/MeanShapeAtlas.h"
+#include "io/ModelIO.h"
+#include "scene/ModelNode.h"
 
 namespace fs = std::filesystem;
 using namespace hepatica;
@@ -78,6 +85,9 @@ struct Options {
   int learnPoints = 5; // learned points per curve
   bool learnNearest = true; // --learn-choice nearest (by shapeDistance) | random
   std::string dumpFlash; // --dump-flash DIR: each direct route's FLASH input, for bench/flash_robustness_bench
+  int atlasFolds = 0;      // > 0: livers in folds; the atlas of a pair is built without the folds of A and B
+  int atlasIterations = 2; // align-average-remap rounds of each atlas
+  std::vector<std::string> atlasSets; // sets also projected through the atlas (route "atlas")
 };
 
 /// "depth,0.1,0.05": the hull-depth channel and concavity radii, in that order.
@@ -287,7 +297,8 @@ std::optional<Liver> prepareLiver(const LiverFiles& f, const Options& o, Prepara
 struct LandmarkSet {
   std::string name, description;
   std::function<std::vector<int>(const Liver&, int curve)> pick;
-  /// Followed by the learned landmarks (leave-out of the pair's livers): 1 those of both curves, 2 the ligament's only.
+  /// Followed by the learned landmarks (leave-out of the pair's livers): 1 those of both curves, 2 the ligament's
+  /// only, 3 those learned on the pair's mean-shape atlas (both curves).
   int learned = 0;
 };
 
@@ -345,61 +356,28 @@ std::vector<LandmarkSet> allSets() {
          return concat(l.proposed, std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6));
        },
        2},
+      {"atlas-learned-10",
+       "5 ligament and 5 ridge points learned on the mean-shape atlas (its member livers' curve points carried onto it "
+       "and fused), carried onto each liver through its proposed+extremal-17 alignment to the atlas; the atlas "
+       "excludes the folds of A and B",
+       [](const Liver&, int) { return std::vector<int>{}; }, 3},
+      {"proposed+extremal+atlas-learned-27", "proposed+extremal-17 and atlas-learned-10",
+       [concat](const Liver& l, int) {
+         return concat(l.proposed, std::vector<int>(l.extremal.begin(), l.extremal.begin() + 6));
+       },
+       3},
   };
 }
 
-/// Drops landmark k where its vertex repeats an earlier one on any of the
-/// livers (FLASH needs distinct constrained vertices); the lists stay in correspondence.
-void distinctLandmarks(std::vector<std::vector<int>*> lists) {
-  std::vector<std::set<int>> seen(lists.size());
-  std::vector<std::vector<int>> kept(lists.size());
-  for (size_t k = 0; k < lists.front()->size(); ++k) {
-    bool fresh = true;
-    for (size_t i = 0; i < lists.size(); ++i) fresh = seen[i].insert((*lists[i])[k]).second && fresh;
-    if (fresh)
-      for (size_t i = 0; i < lists.size(); ++i) kept[i].push_back((*lists[i])[k]);
-  }
-  for (size_t i = 0; i < lists.size(); ++i) *lists[i] = kept[i];
-}
+void distinctLandmarks(std::vector<std::vector<int>*> lists) { dropRepeatedLandmarks(std::move(lists)); }
 
 // ---------------------------------------------------------------- the reference liver
 
-/// Centred symmetric mean closest-vertex distance between two surfaces (mm):
-/// how unlike two livers are in shape and size, position removed.
-double shapeDistance(const Liver& a, const Liver& b, vtkStaticPointLocator* locB, const Eigen::RowVector3d& ca,
-                     const Eigen::RowVector3d& cb, int stride) {
-  double sum = 0;
-  int n = 0;
-  for (Eigen::Index i = 0; i < a.mesh.V.rows(); i += stride, ++n) {
-    const Eigen::RowVector3d q = a.mesh.V.row(i) - ca + cb;
-    const vtkIdType j = locB->FindClosestPoint(q.data());
-    sum += (b.mesh.V.row(j) - q).norm();
-  }
-  return sum / n;
-}
-
-/// The medoid: the liver with the smallest mean shapeDistance to all others
-/// (`pairwise`: every pair's distance, for choosing the nearest annotated livers).
+/// The medoid by centred surface distance (`pairwise`: every pair's, for choosing the nearest annotated livers).
 size_t medoid(const std::vector<Liver>& livers, std::vector<double>& meanDistance, Eigen::MatrixXd& pairwise) {
-  const size_t n = livers.size();
-  std::vector<vtkSmartPointer<vtkStaticPointLocator>> loc(n);
-  std::vector<Eigen::RowVector3d> centre(n);
-  for (size_t i = 0; i < n; ++i) {
-    loc[i] = vtkSmartPointer<vtkStaticPointLocator>::New();
-    loc[i]->SetDataSet(livers[i].surface);
-    loc[i]->BuildLocator();
-    centre[i] = livers[i].mesh.V.colwise().mean();
-  }
-  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(Eigen::Index(n), Eigen::Index(n));
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = i + 1; j < n; ++j)
-      d(Eigen::Index(i), Eigen::Index(j)) = d(Eigen::Index(j), Eigen::Index(i)) =
-          0.5 * (shapeDistance(livers[i], livers[j], loc[j], centre[i], centre[j], 4) +
-                 shapeDistance(livers[j], livers[i], loc[i], centre[j], centre[i], 4));
-  meanDistance.assign(n, 0);
-  for (size_t i = 0; i < n; ++i) meanDistance[i] = d.row(Eigen::Index(i)).sum() / double(n - 1);
-  pairwise = d;
-  return size_t(std::min_element(meanDistance.begin(), meanDistance.end()) - meanDistance.begin());
+  std::vector<const TriMesh*> meshes;
+  for (const Liver& l : livers) meshes.push_back(&l.mesh);
+  return shapeMedoid(meshes, &pairwise, &meanDistance);
 }
 
 // ---------------------------------------------------------------- projections
@@ -494,11 +472,217 @@ std::vector<int> learnedVertices(const Liver& l, const std::vector<std::string>&
   return out;
 }
 
+// ---------------------------------------------------------------- the mean-shape atlas
+
+/// One atlas: built from every prepared liver outside the held-out folds (the
+/// reference, in no fold, is its template), so a pair whose livers lie in
+/// those folds has no information of its own in it.
+struct FoldAtlas {
+  std::string name;
+  std::set<int> heldOut;
+  MeanShapeAtlas built;
+  Liver liver;                     // the atlas as a liver, for the landmark sets
+  std::vector<FusedPoint> learned; // the members' annotated points, fused on the atlas
+  double seconds = 0;
+};
+
+/// The folds, the atlases and every liver's alignment to them (computed once, reused by every pair).
+struct AtlasContext {
+  std::vector<int> foldOf; // per liver; -1: the reference (in no fold)
+  std::vector<std::unique_ptr<FoldAtlas>> atlases;
+  std::map<std::string, std::shared_ptr<const ProjectionRoute>> legs; // null: the alignment failed
+  std::map<std::string, std::string> legErrors;
+  std::map<std::string, std::vector<int>> learnedOn; // "liver|atlas": the atlas-learned landmarks on the liver
+  std::vector<double> learnedCurveMean[2];           // atlas-learned points as a polyline vs the liver's own curve
+  double legSeconds = 0;
+};
+
+std::string key(const std::vector<int>& v) {
+  std::string k;
+  for (int x : v) k += std::to_string(x) + ' ';
+  return k;
+}
+
+/// The liver aligned to the atlas at the given lists (cached by liver, atlas and lists).
+std::shared_ptr<const ProjectionRoute> atlasLeg(AtlasContext& ctx, const Liver& l, const FoldAtlas& f,
+                                                const std::vector<int>& onLiver, const std::vector<int>& onAtlas,
+                                                const Options& o, std::string& error) {
+  const std::string k = l.name + '|' + f.name + '|' + key(onLiver) + '|' + key(onAtlas);
+  if (auto it = ctx.legs.find(k); it != ctx.legs.end()) {
+    error = ctx.legErrors[k];
+    return it->second;
+  }
+  AlignmentOptions align;
+  align.gamma = o.gamma;
+  const auto start = std::chrono::steady_clock::now();
+  std::shared_ptr<const ProjectionRoute> leg;
+  try {
+    leg = std::make_shared<const ProjectionRoute>(directRoute(l.mapped, onLiver, f.liver.mapped, onAtlas, align));
+  } catch (const std::exception& e) {
+    ctx.legErrors[k] = error = l.name + " to " + f.name + ": " + e.what();
+  }
+  ctx.legSeconds += seconds(start);
+  return ctx.legs[k] = leg;
+}
+
+const FoldAtlas& atlasFor(const AtlasContext& ctx, const Liver& a, const Liver& b, const std::vector<Liver>& livers) {
+  const std::set<int> held{ctx.foldOf[size_t(&a - livers.data())], ctx.foldOf[size_t(&b - livers.data())]};
+  for (const auto& f : ctx.atlases)
+    if (f->heldOut == held) return *f;
+  throw std::runtime_error("no atlas without the folds of " + a.name + " and " + b.name);
+}
+
+/// The atlas's learned points carried onto `l` through its proposed+extremal-17 alignment to the atlas.
+const std::vector<int>& atlasLearnedVertices(AtlasContext& ctx, const Liver& l, const FoldAtlas& f, const Options& o) {
+  const std::string k = l.name + '|' + f.name;
+  if (auto it = ctx.learnedOn.find(k); it != ctx.learnedOn.end()) {
+    if (it->second.empty()) throw std::runtime_error(k + ": its alignment to the atlas failed");
+    return it->second;
+  }
+  std::vector<int> lx = trainingLandmarks(l), lf = trainingLandmarks(f.liver);
+  distinctLandmarks({&lx, &lf});
+  std::string error;
+  const auto leg = atlasLeg(ctx, l, f, lx, lf, o, error);
+  std::vector<int>& out = ctx.learnedOn[k];
+  if (!leg) throw std::runtime_error(error);
+  Matrix3Xr pts(Eigen::Index(f.learned.size()), 3);
+  for (size_t i = 0; i < f.learned.size(); ++i)
+    pts.row(Eigen::Index(i)) << f.learned[i].position[0], f.learned[i].position[1], f.learned[i].position[2];
+  const Matrix3Xr moved = projectTargetPoints(*leg, pts);
+  std::vector<Vec3> curve[2];
+  for (Eigen::Index i = 0; i < moved.rows(); ++i) {
+    const Vec3 p{moved(i, 0), moved(i, 1), moved(i, 2)};
+    out.push_back(closestVertex(l.mesh, p));
+    curve[size_t(i) / size_t(o.learnPoints)].push_back(p);
+  }
+  for (int c = 0; c < 2; ++c) ctx.learnedCurveMean[c].push_back(curveDistance(curve[c], l.curves[c].points).mean);
+  return out;
+}
+
+/// The atlas as a liver: its landmarks for proposed+extremal-17 are the template's vertex ids on the mean (the
+/// group-wise mean of the members' landmarks); the diagonal extremes are the mean surface's own.
+Liver atlasLiver(const FoldAtlas& f) {
+  Liver l;
+  l.name = f.name;
+  l.mapped = f.built.atlas;
+  l.mesh = l.mapped.mesh;
+  l.surface = toPolyData(l.mesh);
+  l.proposed.assign(f.built.landmarks.begin(), f.built.landmarks.begin() + 11);
+  l.extremal = extremalVertices(l.mesh, true);
+  std::copy(f.built.landmarks.begin() + 11, f.built.landmarks.begin() + 17, l.extremal.begin());
+  return l;
+}
+
+/// Folds of the non-reference livers (seeded), and one atlas per set of held-out folds that a pair needs.
+AtlasContext buildAtlases(const std::vector<Liver>& livers, size_t ref, const std::vector<std::pair<size_t, size_t>>& pairs,
+                          const Options& o) {
+  AtlasContext ctx;
+  ctx.foldOf.assign(livers.size(), -1);
+  std::vector<size_t> order;
+  for (size_t i = 0; i < livers.size(); ++i)
+    if (i != ref) order.push_back(i);
+  std::mt19937 rng(unsigned(o.seed) + 104729u);
+  std::shuffle(order.begin(), order.end(), rng);
+  for (size_t k = 0; k < order.size(); ++k) ctx.foldOf[order[k]] = int(k % size_t(o.atlasFolds));
+  std::ostringstream csv;
+  csv << "atlas,member,used,mean_distance_mm,rms_distance_mm,scale,reason\n";
+  for (const auto& [i, j] : pairs) {
+    const std::set<int> held{ctx.foldOf[i], ctx.foldOf[j]};
+    bool have = false;
+    for (const auto& f : ctx.atlases) have = have || f->heldOut == held;
+    if (have) continue;
+    auto f = std::make_unique<FoldAtlas>();
+    f->heldOut = held;
+    f->name = "atlas-without";
+    for (int h : held) f->name += "-f" + std::to_string(h);
+    std::vector<AtlasInput> in;
+    std::vector<size_t> member;
+    size_t tmpl = 0;
+    for (size_t k = 0; k < livers.size(); ++k) {
+      if (held.count(ctx.foldOf[k])) continue;
+      if (k == ref) tmpl = in.size();
+      in.push_back({&livers[k].mapped, trainingLandmarks(livers[k]), livers[k].name});
+      member.push_back(k);
+    }
+    AtlasOptions options;
+    options.iterations = o.atlasIterations;
+    options.alignment.gamma = o.gamma;
+    const auto start = std::chrono::steady_clock::now();
+    f->built = buildMeanShapeAtlas(in, tmpl, options);
+    std::vector<std::vector<Vec3>> annotated;
+    for (size_t k : member) annotated.push_back(annotatedPoints(livers[k], o.learnPoints));
+    f->learned = fuseTransfers(f->built.atlas.mesh, annotationsOntoAtlas(f->built, annotated));
+    f->liver = atlasLiver(*f);
+    f->seconds = seconds(start);
+    std::vector<double> d;
+    for (const AtlasMember& m : f->built.members) {
+      csv << f->name << ',' << m.name << ',' << m.used << ',' << m.meanDistance << ',' << m.rmsDistance << ',' << m.scale
+          << ',' << m.reason << '\n';
+      if (m.used) d.push_back(m.meanDistance);
+    }
+    const auto b = plot::boxStatistics(d);
+    std::string change;
+    for (double c : f->built.meanChange) change += " " + std::to_string(c).substr(0, 5);
+    std::printf("%s: %d of %zu livers (template %s), %d rounds (mean change%s mm), members to the atlas after Procrustes "
+                "median %.2f [%.2f-%.2f] mm, %.0f s\n",
+                f->name.c_str(), f->built.usedCount(), in.size(), livers[ref].name.c_str(), f->built.iterations,
+                change.c_str(), b.median, b.q1, b.q3, f->seconds);
+    for (const std::string& w : f->built.warnings) std::printf("  warning: %s\n", w.c_str());
+    std::fflush(stdout);
+    auto model = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
+    model->setPolyData(f->liver.surface);
+    io::writeModel(*model, o.out + "/" + f->name + ".vtk");
+    ctx.atlases.push_back(std::move(f));
+  }
+  io::writeTextFile(o.out + "/atlas.csv", csv.str());
+  return ctx;
+}
+
+/// A's curves onto B through the pair's atlas: A and B each aligned to the atlas, A's points pulled back onto the
+/// atlas and carried onto B (throughAtlas).
+void projectPairThroughAtlas(const Liver& a, const Liver& b, const std::vector<Liver>& livers, AtlasContext& ctx,
+                             const LandmarkSet& set, const Options& o, std::vector<Row>& rows) {
+  const FoldAtlas& f = atlasFor(ctx, a, b, livers);
+  for (int c = 0; c < 2; ++c) {
+    try {
+      std::vector<int> la = set.pick(a, c), lb = set.pick(b, c), lf = set.pick(f.liver, c);
+      if (set.learned == 3) {
+        const std::vector<int>& xa = atlasLearnedVertices(ctx, a, f, o);
+        const std::vector<int>& xb = atlasLearnedVertices(ctx, b, f, o);
+        la.insert(la.end(), xa.begin(), xa.end()), lb.insert(lb.end(), xb.begin(), xb.end());
+        for (const FusedPoint& p : f.learned) lf.push_back(p.vertex);
+      } else if (set.learned) {
+        throw std::runtime_error("the per-liver learned sets do not go through the atlas");
+      }
+      distinctLandmarks({&la, &lb, &lf});
+      const double before = ctx.legSeconds;
+      std::string error;
+      const auto legA = atlasLeg(ctx, a, f, la, lf, o, error);
+      if (!legA) throw std::runtime_error(error);
+      const auto legB = atlasLeg(ctx, b, f, lb, lf, o, error);
+      if (!legB) throw std::runtime_error(error);
+      const std::vector<Vec3>& own = a.curves[c].points;
+      Matrix3Xr pts(Eigen::Index(own.size()), 3);
+      for (size_t i = 0; i < own.size(); ++i) pts.row(Eigen::Index(i)) << own[i][0], own[i][1], own[i][2];
+      const Matrix3Xr moved = throughAtlas(*legA, *legB, pts);
+      std::vector<Vec3> curve(size_t(moved.rows()));
+      for (Eigen::Index i = 0; i < moved.rows(); ++i) curve[size_t(i)] = {moved(i, 0), moved(i, 1), moved(i, 2)};
+      rows.push_back(compare(a, b, "atlas", set.name, c, curve, int(la.size()),
+                             legA->landmarkMismatchAfter() + legB->landmarkMismatchAfter(), ctx.legSeconds - before));
+    } catch (const std::exception& e) {
+      Row r{a.name, b.name, "atlas", set.name, kCurveNames[c]};
+      r.error = e.what();
+      r.d.max = r.d.min = r.d.mean = r.d.rms = std::nan("");
+      rows.push_back(r);
+    }
+  }
+}
+
 /// A's curves onto B with one landmark set, directly (reference == nullptr)
 /// or through the reference liver: one route per distinct landmark list
 /// (sets built from the other curve differ per curve).
 void projectPair(const Liver& a, const Liver& b, const Liver* reference, const LandmarkSet& set, const Options& o,
-                 bool shape, std::vector<Row>& rows) {
+                 bool shape, std::vector<Row>& rows, AtlasContext* atlas = nullptr, const std::vector<Liver>* livers = nullptr) {
   const std::string routeName = std::string(reference ? "reference" : "direct") + (shape ? "+shape" : "");
   AlignmentOptions align;
   align.gamma = o.gamma;
@@ -507,10 +691,21 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
   std::vector<int> la[2], lb[2], lr[2];
   const std::vector<std::string> pair{a.name, b.name};
   auto append = [](std::vector<int>& to, const std::vector<int>& more) { to.insert(to.end(), more.begin(), more.end()); };
+  std::string learnError;
   for (int c = 0; c < 2; ++c) {
     la[c] = set.pick(a, c), lb[c] = set.pick(b, c);
     if (reference) lr[c] = set.pick(*reference, c);
-    if (set.learned) {
+    if (set.learned == 3) {
+      try {
+        if (!atlas) throw std::runtime_error("atlas-learned sets need --atlas-folds");
+        const FoldAtlas& f = atlasFor(*atlas, a, b, *livers);
+        append(la[c], atlasLearnedVertices(*atlas, a, f, o));
+        append(lb[c], atlasLearnedVertices(*atlas, b, f, o));
+        if (reference) append(lr[c], atlasLearnedVertices(*atlas, *reference, f, o));
+      } catch (const std::exception& e) {
+        learnError = e.what();
+      }
+    } else if (set.learned) {
       append(la[c], learnedVertices(a, pair, set.learned, o));
       append(lb[c], learnedVertices(b, pair, set.learned, o));
       if (reference) append(lr[c], learnedVertices(*reference, pair, set.learned, o));
@@ -522,6 +717,7 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
   double routeSeconds = 0;
   for (int c = 0; c < 2; ++c) {
     try {
+      if (!learnError.empty()) throw std::runtime_error(learnError);
       if (c == 0 || la[1] != la[0] || lb[1] != lb[0] || lr[1] != lr[0]) {
         route.reset();
         if (!o.dumpFlash.empty() && !reference && !shape) {
@@ -750,6 +946,9 @@ Options parse(int argc, char** argv) {
     else if (a == "--learn-points") o.learnPoints = std::max(2, std::stoi(next()));
     else if (a == "--plot-from") o.plotFrom = next();
     else if (a == "--dump-flash") o.dumpFlash = next();
+    else if (a == "--atlas-folds") o.atlasFolds = std::stoi(next());
+    else if (a == "--atlas-iterations") o.atlasIterations = std::stoi(next());
+    else if (a == "--atlas-sets") o.atlasSets = commaList(next());
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.out.empty() || (o.data.empty() && o.plotFrom.empty()))
@@ -855,12 +1054,23 @@ int run(const Options& o) {
   if (!o.referenceSets.empty()) routes.push_back("reference");
   if (!o.shapeSets.empty()) routes.push_back("direct+shape");
   if (!o.shapeReferenceSets.empty()) routes.push_back("reference+shape");
+  if (!o.atlasSets.empty()) routes.push_back("atlas");
   for (const auto& s : sets) setNames.push_back(s.name);
 
   // 2b. Learned landmarks, for the livers the learned sets need.
-  bool anyLearned = false;
-  for (const LandmarkSet& s : sets) anyLearned = anyLearned || s.learned > 0;
-  if (anyLearned) learnAll(livers, all, ref, shapeDistances, o);
+  bool anyPerLiverLearned = false, anyAtlasLearned = false;
+  for (const LandmarkSet& s : sets) anyPerLiverLearned = anyPerLiverLearned || s.learned == 1 || s.learned == 2,
+                                    anyAtlasLearned = anyAtlasLearned || s.learned == 3;
+  if (anyPerLiverLearned) learnAll(livers, all, ref, shapeDistances, o);
+  if ((anyAtlasLearned || !o.atlasSets.empty()) && o.atlasFolds < 2)
+    throw std::invalid_argument("--atlas-sets and the atlas-learned sets need --atlas-folds 2 or more");
+  std::optional<AtlasContext> atlas;
+  if (o.atlasFolds >= 2) {
+    const auto t0 = std::chrono::steady_clock::now();
+    atlas = buildAtlases(livers, ref, all, o);
+    std::printf("%zu atlases (%d folds, strict leave-out: each without the folds of its pairs' livers) in %.0f s\n",
+                atlas->atlases.size(), o.atlasFolds, seconds(t0));
+  }
 
   // 3. Projections.
   std::vector<Row> rows;
@@ -870,9 +1080,11 @@ int run(const Options& o) {
     auto listed = [](const std::vector<std::string>& names, const std::string& n) {
       return std::find(names.begin(), names.end(), n) != names.end();
     };
+    AtlasContext* ctx = atlas ? &*atlas : nullptr;
     for (const LandmarkSet& s : sets) {
-      projectPair(a, b, nullptr, s, o, false, rows);
-      if (listed(o.referenceSets, s.name)) projectPair(a, b, &livers[ref], s, o, false, rows);
+      projectPair(a, b, nullptr, s, o, false, rows, ctx, &livers);
+      if (listed(o.referenceSets, s.name)) projectPair(a, b, &livers[ref], s, o, false, rows, ctx, &livers);
+      if (listed(o.atlasSets, s.name)) projectPairThroughAtlas(a, b, livers, *ctx, s, o, rows);
       if (listed(o.shapeSets, s.name)) projectPair(a, b, nullptr, s, o, true, rows);
       if (listed(o.shapeReferenceSets, s.name)) projectPair(a, b, &livers[ref], s, o, true, rows);
     }
@@ -880,6 +1092,12 @@ int run(const Options& o) {
     writeCsv(rows, o.out + "/pairs.csv"); // after every pair: a long run can be read while it goes on
   }
 
+  if (atlas && !atlas->learnedCurveMean[0].empty())
+    for (int c = 0; c < 2; ++c) {
+      const auto b = plot::boxStatistics(atlas->learnedCurveMean[c]);
+      std::printf("atlas-learned %d points as a polyline against the own %-8s (%d livers): median %.1f [%.1f-%.1f], "
+                  "mean %.1f mm\n", o.learnPoints, kCurveNames[c], b.count, b.median, b.q1, b.q3, b.mean);
+    }
   // 4. Distribution.
   json summary = {{"pairs", all.size()},
                   {"livers_prepared", livers.size()},
@@ -933,6 +1151,14 @@ int run(const Options& o) {
     std::printf("  %-12s -> %-12s %6.1f %6.1f   %5.0f %5.0f %5.0f   %5.1f  %.3f\n", lig[i]->a.c_str(), lig[i]->b.c_str(),
                 lig[i]->d.mean, lig[i]->d.max, lig[i]->lengthA, lig[i]->lengthB, lig[i]->lengthProjected, lig[i]->endGap,
                 lig[i]->mismatch);
+  if (atlas) {
+    summary["atlas_folds"] = o.atlasFolds, summary["atlas_iterations"] = o.atlasIterations;
+    summary["atlas_leg_seconds"] = atlas->legSeconds;
+    for (const auto& f : atlas->atlases)
+      summary["atlases"][f->name] = {{"members", f->built.members.size()}, {"used", f->built.usedCount()},
+                                     {"rounds", f->built.iterations}, {"mean_change_mm", f->built.meanChange},
+                                     {"seconds", f->seconds}};
+  }
   summary["seconds"] = seconds(start);
   io::writeTextFile(o.out + "/summary.json", summary.dump(2));
   writeBoxPlots(rows, o.out);

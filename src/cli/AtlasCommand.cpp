@@ -146,6 +146,7 @@ int runAtlas(const AtlasArgs& a) {
     throw BadInputError(e.what());
   }
 
+  warnings.insert(warnings.end(), atlas.warnings.begin(), atlas.warnings.end());
   auto model = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
   model->setName("mean-shape atlas");
   model->setPolyData(toPolyData(atlas.atlas.mesh));

@@ -9,6 +9,8 @@
 #include <vtkSmartPointer.h>
 #include <vtkStaticPointLocator.h>
 
+#include "mapping/MapQuality.h"
+
 namespace hepatica {
 
 namespace {
@@ -201,7 +203,17 @@ MeanShapeAtlas buildMeanShapeAtlas(const std::vector<AtlasInput>& livers, size_t
     TriMesh next = out.atlas.mesh;
     next.V = mean;
     progress.report(perRound * (double(round) + 1.0) - 1e-9, "mapping the mean shape");
-    out.atlas = mapLiver(next, noProgress(), "mean shape");
+    try {
+      out.atlas = mapLiver(next, noProgress(), "mean shape");
+    } catch (const FoldedMapError& e) {
+      // Averaging can leave a few thin triangles the conformal map folds; the
+      // previous sphere is still a bijective map of this connectivity, and the
+      // very one the livers were corresponded through.
+      out.warnings.push_back("round " + std::to_string(round + 1) + ": the mean shape's conformal map folds (" + e.what() +
+                             "); kept the previous sphere");
+      out.atlas.mesh = next;
+      out.atlas.features = std::make_shared<ShapeFeatureCache>();
+    }
     ++out.iterations;
   }
   progress.report(1.0, "atlas built from " + std::to_string(out.usedCount()) + " livers");
