@@ -120,21 +120,4 @@ PlacedMask cropPlaced(const PlacedMask& m, const Box& box) {
   return out;
 }
 
-Box nonzeroBox(const Mask& m, int margin) {
-  Box b{{m.nx, m.ny, m.nz}, {0, 0, 0}};
-  for (int k = 0; k < m.nz; ++k)
-    for (int j = 0; j < m.ny; ++j) {
-      const uint8_t* row = &m.at(0, j, k);
-      for (int i = 0; i < m.nx; ++i)
-        if (row[i]) {
-          b.lo = {std::min(b.lo[0], i), std::min(b.lo[1], j), std::min(b.lo[2], k)};
-          b.hi = {std::max(b.hi[0], i + 1), std::max(b.hi[1], j + 1), std::max(b.hi[2], k + 1)};
-        }
-    }
-  if (b.empty()) return Box{};
-  const int n[3] = {m.nx, m.ny, m.nz};
-  for (int a = 0; a < 3; ++a) b.lo[a] = std::max(0, b.lo[a] - margin), b.hi[a] = std::min(n[a], b.hi[a] + margin);
-  return b;
-}
-
 } // namespace hepatica

@@ -8,6 +8,7 @@
 #include <vtkSmartPointer.h>
 
 #include "scene/ImageGeometry.h"
+#include "segmentation/MaskBox.h"  // nonzeroBox, used with these grids
 #include "segmentation/Volume.h"
 
 class vtkImageData;
@@ -43,8 +44,5 @@ Mask resampleNearest(const PlacedMask& source, const PlacedMask& target);
 
 /// The sub-grid [lo, hi) with its placement.
 PlacedMask cropPlaced(const PlacedMask& m, const Box& box);
-
-/// Bounding box of the nonzero voxels grown by `margin` voxels (clamped); empty when none.
-Box nonzeroBox(const Mask& m, int margin);
 
 } // namespace hepatica

@@ -1,5 +1,6 @@
 target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/Volume.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MaskBox.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SeedProbabilityModel.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MultiSliceRelaxationLabeling.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LocalAnisotropy.cpp

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <vtkImageData.h>
 
+#include "segmentation/MaskBox.h"
 #include "segmentation/Volume.h"
 
 using namespace hepatica;
@@ -36,4 +37,20 @@ TEST(SegVolume, ParallelForCoversEveryIndexOnceAndRethrows) {
   parallelFor(0, 101, 3, [&](int i) { hit[size_t(i)]++; });
   for (int h : hit) EXPECT_EQ(h, 1);
   EXPECT_THROW(parallelFor(0, 10, 2, [](int i) { if (i == 7) throw std::runtime_error("x"); }), std::runtime_error);
+}
+
+TEST(SegVolume, NonzeroBoxIsTheClampedGrownBoundingBox) {
+  Mask m(8, 6, 5, {1, 1, 1}, 0);
+  EXPECT_TRUE(nonzeroBox(m, 2).empty());
+  m.at(2, 1, 3) = 1;
+  m.at(5, 4, 1) = 7;  // any nonzero value
+  Box b = nonzeroBox(m, 0);
+  EXPECT_EQ(b.lo, (std::array<int, 3>{2, 1, 1}));
+  EXPECT_EQ(b.hi, (std::array<int, 3>{6, 5, 4}));
+  b = nonzeroBox(m, 1);
+  EXPECT_EQ(b.lo, (std::array<int, 3>{1, 0, 0}));
+  EXPECT_EQ(b.hi, (std::array<int, 3>{7, 6, 5}));
+  b = nonzeroBox(m, 10);  // clamped to the grid
+  EXPECT_EQ(b.lo, (std::array<int, 3>{0, 0, 0}));
+  EXPECT_EQ(b.hi, (std::array<int, 3>{8, 6, 5}));
 }
