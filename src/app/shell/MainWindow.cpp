@@ -115,6 +115,8 @@ MainWindow::~MainWindow() {
   scene_->RemoveObserver(layoutObserver_);
 }
 
+Scene* MainWindow::scene() { return scene_; }
+
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(tr("&Open data…"), QKeySequence::Open, this, [this] {

@@ -41,7 +41,7 @@ public:
   const ModuleRegistry& registry() const { return registry_; }
 
   // ModuleContext
-  Scene* scene() override { return scene_; }
+  Scene* scene() override;  // out of line: Scene is only declared here
   ViewLayout* views() override { return views_; }
   TaskRunner* tasks() override { return tasks_; }
   void showError(const QString& title, const QString& message) override;
