@@ -11,14 +11,13 @@
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/TransformNode.h"
+#include "scene/VectorMath.h"
 #include "views/SliceView.h"
 
 namespace hepatica {
 
 namespace {
 constexpr double kPickTolerancePx = 6; // as SliceView's own markup picking
-
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 } // namespace
 
 SeedViewInteractor::SeedViewInteractor(SeedsLogic* logic, CurrentList current, QObject* parent)

@@ -8,14 +8,13 @@
 
 #include "core/mapping/MappingTestMeshes.h"
 #include "resection/projection/AnnotationTransfer.h"
+#include "scene/VectorMath.h"
 
 using namespace hepatica;
 
 using test::axisExtremes;
 
 namespace {
-
-double distance(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
 
 struct Moved {
   Eigen::Matrix3d R;
