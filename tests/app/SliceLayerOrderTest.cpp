@@ -36,12 +36,7 @@ struct LayerOrder : SliceViewFixture {
     d->setFillOpacity2D(1.0);
     d->setOutline2D(false);
     const std::string id = seg->addSegment("all", {0, 1, 0});
-    auto mask = vtkSmartPointer<vtkImageData>::New();
-    mask->SetDimensions(dims);
-    mask->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
-    auto* m = static_cast<unsigned char*>(mask->GetScalarPointer());
-    std::fill(m, m + mask->GetNumberOfPoints(), 1);
-    seg->setSegmentMask(id, mask);
+    seg->setSegmentMask(id, maskWhere(dims, [](int, int, int) { return true; }));
   }
   // A white overlay volume on the CT's grid (blended at half opacity).
   void addOverlay() {

@@ -137,14 +137,7 @@ TEST_F(SliceFixture, SegmentationOverlayColour) {
   d->setOutline2D(false);
   const std::string id = seg->addSegment("lesion", {0, 1, 0});
   // Label a block in the air (black under the overlay): index 2..12 in i, j.
-  auto mask = vtkSmartPointer<vtkImageData>::New();
-  mask->SetDimensions(dims);
-  mask->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
-  auto* m = static_cast<unsigned char*>(mask->GetScalarPointer());
-  for (int k = 0; k < dims[2]; ++k)
-    for (int j = 0; j < dims[1]; ++j)
-      for (int i = 0; i < dims[0]; ++i) *m++ = (i >= 2 && i <= 12 && j >= 2 && j <= 12) ? 1 : 0;
-  seg->setSegmentMask(id, mask);
+  seg->setSegmentMask(id, maskWhere(dims, [](int i, int j, int) { return i >= 2 && i <= 12 && j >= 2 && j <= 12; }));
   view.jumpTo({0, 0, 0});
   const QPointF inside = view.lpsToWidget(ct->geometry().indexToPhysical({7, 7, 10}));
   const QPointF outside = view.lpsToWidget(ct->geometry().indexToPhysical({7, 20, 10}));

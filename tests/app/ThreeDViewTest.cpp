@@ -6,7 +6,6 @@
 #include <vtkDoubleArray.h>
 #include <vtkImageData.h>
 #include <vtkPointData.h>
-#include <vtkSphereSource.h>
 
 #include "ViewTestUtils.h"
 #include "scene/MarkupsNode.h"
@@ -28,19 +27,7 @@ struct ThreeDFixture : ::testing::Test {
     view.setScene(scene);
     QApplication::processEvents();
   }
-  ModelNode* addSphere(const Vec3& c, double r, const Color& color) {
-    vtkNew<vtkSphereSource> src;
-    src->SetCenter(c[0], c[1], c[2]);
-    src->SetRadius(r);
-    src->SetThetaResolution(48);
-    src->SetPhiResolution(48);
-    src->Update();
-    auto model = vtkSmartPointer<ModelNode>::New();
-    model->setPolyData(src->GetOutput());
-    scene->addNode(model);
-    model->ensureDisplayNode()->setColor(color);
-    return model;
-  }
+  ModelNode* addSphere(const Vec3& c, double r, const Color& color) { return test::addSphere(scene, c, r, color); }
 };
 
 bool isRed(QRgb c) { return qRed(c) > 150 && qGreen(c) < 60 && qBlue(c) < 60; }
@@ -166,16 +153,10 @@ TEST_F(ThreeDFixture, LargeLabelMapIsMeshedInTheBackground) {
   scene->addNode(seg);
   seg->ensureDisplayNode();
   const std::string id = seg->addSegment("ball", {0, 1, 0});
-  auto mask = vtkSmartPointer<vtkImageData>::New();
-  mask->SetDimensions(dims);
-  mask->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
-  auto* m = static_cast<unsigned char*>(mask->GetScalarPointer());
-  for (int k = 0; k < dims[2]; ++k)
-    for (int j = 0; j < dims[1]; ++j)
-      for (int i = 0; i < dims[0]; ++i) {
-        const Vec3 p = g.indexToPhysical({double(i), double(j), double(k)});
-        *m++ = p[0] * p[0] + p[1] * p[1] + p[2] * p[2] <= 15 * 15;
-      }
+  auto mask = maskWhere(dims, [&](int i, int j, int k) {
+    const Vec3 p = g.indexToPhysical({double(i), double(j), double(k)});
+    return p[0] * p[0] + p[1] * p[1] + p[2] * p[2] <= 15 * 15;
+  });
   seg->setSegmentMask(id, mask);
   view.waitForSegmentSurfaces();
   view.resetCamera();

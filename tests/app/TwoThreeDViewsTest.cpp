@@ -11,7 +11,6 @@
 #include <vtkCamera.h>
 #include <vtkMatrix4x4.h>
 #include <vtkRenderer.h>
-#include <vtkSphereSource.h>
 
 #include "ViewTestUtils.h"
 #include "io/SceneBundle.h"
@@ -28,19 +27,6 @@ using namespace hepatica;
 using namespace hepatica::test;
 
 namespace {
-
-ModelNode* addSphere(Scene* scene, const Vec3& c, double r, const Color& color) {
-  vtkNew<vtkSphereSource> src;
-  src->SetCenter(c[0], c[1], c[2]);
-  src->SetRadius(r);
-  src->SetThetaResolution(48);
-  src->SetPhiResolution(48);
-  src->Update();
-  auto* model = scene->addNew<ModelNode>("sphere");
-  model->setPolyData(src->GetOutput());
-  model->ensureDisplayNode()->setColor(color);
-  return model;
-}
 
 TransformNode* addTranslation(Scene* scene, const Vec3& t) {
   auto* transform = scene->addNew<TransformNode>("shift");

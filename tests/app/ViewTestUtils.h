@@ -8,9 +8,12 @@
 #include <QImage>
 #include <QMouseEvent>
 #include <vtkImageData.h>
+#include <vtkNew.h>
 #include <vtkSmartPointer.h>
+#include <vtkSphereSource.h>
 
 #include "scene/DisplayNode.h"
+#include "scene/ModelNode.h"
 #include "scene/Scene.h"
 #include "scene/VolumeNode.h"
 #include "views/VtkOpenGLWidget.h"
@@ -54,6 +57,33 @@ inline VolumeNode* addPhantomCT(Scene* scene, const Phantom& ph = {}) {
   auto* d = VolumeDisplayNode::SafeDownCast(volume->ensureDisplayNode());
   d->setWindowLevel(400, 40);
   return volume;
+}
+
+/// An unsigned char mask on the grid `dims`: 1 where inside(i, j, k).
+template <class Inside>
+vtkSmartPointer<vtkImageData> maskWhere(const int dims[3], Inside inside) {
+  auto mask = vtkSmartPointer<vtkImageData>::New();
+  mask->SetDimensions(dims);
+  mask->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* m = static_cast<unsigned char*>(mask->GetScalarPointer());
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i) *m++ = inside(i, j, k) ? 1 : 0;
+  return mask;
+}
+
+/// A sphere model (48 x 48 facets) of radius r mm at c, shown in `color`.
+inline ModelNode* addSphere(Scene* scene, const Vec3& c, double r, const Color& color) {
+  vtkNew<vtkSphereSource> src;
+  src->SetCenter(c[0], c[1], c[2]);
+  src->SetRadius(r);
+  src->SetThetaResolution(48);
+  src->SetPhiResolution(48);
+  src->Update();
+  auto* model = scene->addNew<ModelNode>("sphere");
+  model->setPolyData(src->GetOutput());
+  model->ensureDisplayNode()->setColor(color);
+  return model;
 }
 
 /// Shows the widget and returns its rendered frame.
