@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "segmentation/MaskBox.h"
+
 namespace hepatica {
 
 namespace {
@@ -530,9 +532,13 @@ namespace {
 // in-plane over the mask eroded by one pixel, then over three slices), so
 // the partial-volume border and the tissue outside do not pull the level.
 // Voxels with too little mask weight around them get NaN. With `core`, the
-// eroded mask (erodePx in-plane) is written there.
+// eroded mask (erodePx in-plane) is written there. Voxels whose CT number
+// lies outside `window` weigh nothing (vessels, gas: not the tissue's level).
+struct HUWindow {
+  float lo = -std::numeric_limits<float>::infinity(), hi = std::numeric_limits<float>::infinity();
+};
 Volume<float> smoothedInMask(const Volume<float>& ct, const Mask& mask, double sigmaMM, int erodePx = 1,
-                             Mask* core = nullptr) {
+                             Mask* core = nullptr, HUWindow window = {}) {
   Volume<float> num(ct.nx, ct.ny, ct.nz, ct.spacing, 0.f), den = num;
   const double sigmaPx = std::max(0.5, sigmaMM / ct.spacing[0]);
   const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * erodePx + 1, 2 * erodePx + 1});
@@ -543,6 +549,7 @@ Volume<float> smoothedInMask(const Volume<float>& ct, const Mask& mask, double s
     if (core) std::copy(w.data, w.data + ct.sliceSize(), core->slice(z));
     w.convertTo(w, CV_32F);
     const cv::Mat c(ct.ny, ct.nx, CV_32F, const_cast<float*>(ct.slice(z)));
+    if (std::isfinite(window.lo) || std::isfinite(window.hi)) w.setTo(0.f, (c < window.lo) | (c > window.hi));
     cv::Mat n(ct.ny, ct.nx, CV_32F, num.slice(z)), d(ct.ny, ct.nx, CV_32F, den.slice(z));
     cv::GaussianBlur(c.mul(w), n, {0, 0}, sigmaPx);
     cv::GaussianBlur(w, d, {0, 0}, sigmaPx);
@@ -668,14 +675,19 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
   if (pieces.empty()) return;
   // Each side smoothed on its own: the level of a kept voxel does not see the
   // cut-off organ next to it, nor the reverse.
-  Volume<float> level = smoothedInMask(ct, mask, p.pieceSmoothingMM);
+  HUWindow window;
+  if (p.pieceWindowHU > 0) {
+    const float raw = float(medianInMask(ct, mask));
+    window = {raw - float(p.pieceWindowHU), raw + float(p.pieceWindowHU)};
+  }
+  Volume<float> level = smoothedInMask(ct, mask, p.pieceSmoothingMM, 1, nullptr, window);
   std::vector<float> keptLevels;
   for (size_t i = 0; i < mask.size(); ++i)
     if (mask.data[i] && !std::isnan(level.data[i])) keptLevels.push_back(level.data[i]);
   const float liver = medianOf(std::move(keptLevels));
   if (std::isnan(liver)) return;
   {
-    const Volume<float> cut = smoothedInMask(ct, erased, p.pieceSmoothingMM);
+    const Volume<float> cut = smoothedInMask(ct, erased, p.pieceSmoothingMM, 1, nullptr, window);
     for (size_t i = 0; i < level.size(); ++i)
       if (erased.data[i]) level.data[i] = cut.data[i];
   }
@@ -694,6 +706,8 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     double lo = 0, hi = 0;
     otsu(v, lo, hi);
     if (lo - liver <= p.pieceContrastHU) continue;
+    // An organ is homogeneous; liver tissue brightened by its vessels is not.
+    if (p.pieceMaxSpreadHU > 0 && hi - lo > p.pieceMaxSpreadHU) continue;
     // The kept voxels within reach that continue it nearer its level than the liver's.
     const float mid = float(0.5 * (hi + liver));
     for (size_t i : piece) zone.data[i] = 1;
@@ -735,24 +749,6 @@ bool touches(const Mask& m, size_t i) {
   for (const auto& d : kStep)
     if (m.contains(x + d[0], y + d[1], z + d[2]) && m.at(x + d[0], y + d[1], z + d[2])) return true;
   return false;
-}
-
-// The bounding box of the nonzero voxels grown by `pad` (clamped; empty when none).
-Box boundingBox(const Mask& m, int pad) {
-  Box b{{m.nx, m.ny, m.nz}, {0, 0, 0}};
-  for (int z = 0; z < m.nz; ++z)
-    for (int y = 0; y < m.ny; ++y) {
-      const uint8_t* r = &m.at(0, y, z);
-      for (int x = 0; x < m.nx; ++x)
-        if (r[x]) {
-          const int q[3] = {x, y, z};
-          for (int a = 0; a < 3; ++a) b.lo[a] = std::min(b.lo[a], q[a]), b.hi[a] = std::max(b.hi[a], q[a] + 1);
-        }
-    }
-  if (b.empty()) return Box{};
-  const int n[3] = {m.nx, m.ny, m.nz};
-  for (int a = 0; a < 3; ++a) b.lo[a] = std::max(0, b.lo[a] - pad), b.hi[a] = std::min(n[a], b.hi[a] + pad);
-  return b;
 }
 
 // Median of the CT smoothed within the mask's core (eroded in-plane by
@@ -830,7 +826,7 @@ void splitCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, con
   for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = before.data[i] && !mask.data[i];
   // Everything below works on the pieces' box (one voxel more for their
   // neighbours): the pieces are small next to the volume of interest.
-  const Box box = boundingBox(erased, 1);
+  const Box box = nonzeroBox(erased, 1);
   if (box.empty()) return;
   const double voxelMM3 = mask.spacing[0] * mask.spacing[1] * mask.spacing[2];
   const size_t minVoxels = size_t(std::max(1.0, std::ceil(p.pieceMinVolumeMM3 / voxelMM3)));

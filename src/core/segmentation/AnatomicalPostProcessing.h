@@ -84,6 +84,14 @@ struct PostProcessingParameters {
   double pieceSmoothingMM = 3;
   double pieceReachMM = 40;
   double pieceMinVolumeMM3 = 2000;
+  /// Our addition (docs: seventh round A): a piece whose two Otsu classes lie
+  /// more than this apart (HU) is no organ for pieceContrastHU (the liver
+  /// brightened by its vessels' partial volume). 0 = no limit.
+  double pieceMaxSpreadHU = 0;
+  /// Our addition: the levels of pieceContrastHU ignore voxels whose CT
+  /// number differs from the kept mask's median by more than this (HU):
+  /// vessels, gas. 0 = all voxels count.
+  double pieceWindowHU = 0;
   /// Our addition (docs: sixth round A): a 3D piece the per-slice cuts erased
   /// that holds a part brighter than the kept liver's level by more than
   /// splitPieceHU (at least pieceMinVolumeMM3 of it: an organ such as the

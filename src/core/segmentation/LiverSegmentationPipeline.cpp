@@ -117,7 +117,8 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"sameTissueHU", q.sameTissueHU}, {"sameTissueRadiusMM", q.sameTissueRadiusMM},
         {"interSliceFromSeeds", q.interSliceFromSeeds}, {"pieceContrastHU", q.pieceContrastHU},
         {"pieceSmoothingMM", q.pieceSmoothingMM}, {"pieceReachMM", q.pieceReachMM},
-        {"pieceMinVolumeMM3", q.pieceMinVolumeMM3}, {"splitPieceHU", q.splitPieceHU},
+        {"pieceMinVolumeMM3", q.pieceMinVolumeMM3}, {"pieceMaxSpreadHU", q.pieceMaxSpreadHU},
+        {"pieceWindowHU", q.pieceWindowHU}, {"splitPieceHU", q.splitPieceHU},
         {"splitPieceLowHU", q.splitPieceLowHU}, {"splitPieceErodeMM", q.splitPieceErodeMM},
         {"splitPieceSmoothingMM", q.splitPieceSmoothingMM},
         {"splitPieceMinFraction", q.splitPieceMinFraction}}},
@@ -217,6 +218,8 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("pieceSmoothingMM", q.pieceSmoothingMM);
     r("pieceReachMM", q.pieceReachMM);
     r("pieceMinVolumeMM3", q.pieceMinVolumeMM3);
+    r("pieceMaxSpreadHU", q.pieceMaxSpreadHU);
+    r("pieceWindowHU", q.pieceWindowHU);
     r("splitPieceHU", q.splitPieceHU);
     r("splitPieceLowHU", q.splitPieceLowHU);
     r("splitPieceErodeMM", q.splitPieceErodeMM);

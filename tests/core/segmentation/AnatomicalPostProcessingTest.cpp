@@ -171,6 +171,64 @@ TEST(PostProcessing, CutOffPieceAtTheLiversLevelOrDarkerTakesNothingWithIt) {
   }
 }
 
+TEST(PostProcessing, CutOffPieceOfUnevenLevelTakesNothingWithIt) {
+  // The cut-off part rises from 104 to 124 HU across x (liver tissue brightened
+  // unevenly, as by its vessels' partial volume): its Otsu classes are both
+  // brighter than the liver but ~10 HU apart. An organ is even: with
+  // pieceMaxSpreadHU 6 nothing of the kept ramp goes; without, its bright half does.
+  CutOrgan c(100.f);
+  for (int z = 0; z < 12; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 30; x < 60; ++x) c.ct.at(x, y, z) += 4.f + 20.f * float(std::min(x, 49) - 30) / 19.f;
+  PostProcessingParameters p;
+  p.pieceContrastHU = 3;
+  p.pieceReachMM = 30;
+  Mask unbounded = c.after;
+  reassessCutPieces(unbounded, c.before, c.ct, p);
+  EXPECT_EQ(unbounded.at(46, 30, 1), 0) << "the rule without the spread limit should take the kept ramp's bright end";
+  p.pieceMaxSpreadHU = 6;
+  Mask m = c.after;
+  reassessCutPieces(m, c.before, c.ct, p);
+  EXPECT_EQ(m.data, c.after.data);
+}
+
+TEST(PostProcessing, WindowIgnoresTheLiversVesselsInTheLevels) {
+  // The liver next to the organ (20 <= x < 30) holds a vessel in every other
+  // column (190 HU). Smoothed with them the kept liver's level rises to the
+  // 110 HU organ's and the rule no longer sees the organ as brighter. With
+  // pieceWindowHU 50 the vessels weigh nothing: the organ's kept part goes,
+  // the liver with its vessels stays.
+  CutOrgan c(110.f);
+  for (int z = 0; z < 12; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 20; x < 30; x += 2) c.ct.at(x, y, z) += 90.f;
+  PostProcessingParameters p;
+  p.pieceContrastHU = 3;
+  p.pieceReachMM = 30;
+  Mask all = c.after;
+  reassessCutPieces(all, c.before, c.ct, p);
+  EXPECT_EQ(all.at(40, 30, 1), 1) << "without the window the vessels should hide the organ";
+  p.pieceWindowHU = 50;
+  Mask m = c.after;
+  reassessCutPieces(m, c.before, c.ct, p);
+  for (int z = 0; z < 12; ++z)
+    for (int x = 4; x < 28; ++x) EXPECT_EQ(m.at(x, 30, z), 1) << "liver lost at x " << x << ", slice " << z;
+  for (int z = 0; z < 4; ++z)
+    for (int x = 32; x < 50; ++x) EXPECT_EQ(m.at(x, 30, z), 0) << "organ kept at x " << x << ", slice " << z;
+}
+
+TEST(PostProcessing, SpreadLimitKeepsAnEvenOrganAnOrgan) {
+  PostProcessingParameters p;
+  p.pieceContrastHU = 3;
+  p.pieceReachMM = 30;
+  p.pieceMaxSpreadHU = 6;
+  CutOrgan c(110.f);
+  Mask m = c.after;
+  reassessCutPieces(m, c.before, c.ct, p);
+  for (int z = 0; z < 4; ++z)
+    for (int x = 34; x < 50; ++x) EXPECT_EQ(m.at(x, 30, z), 0) << "organ kept at x " << x << ", slice " << z;
+}
+
 namespace {
 // The liver (x < 30) continues into a lobe (30 <= x < 42, also liver, 100 HU)
 // pressed into a brighter organ (42 <= x < 58, organHU); the per-slice cuts
