@@ -11,6 +11,7 @@
 #include <QLineEdit>
 #include <QPointer>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -24,6 +25,8 @@
 #include "shell/TaskRunner.h"
 #include "common/ViewsAdapter.h"
 #if __has_include("views/ThreeDView.h")
+#include <vtkRenderer.h>
+
 #include "views/ThreeDView.h"
 #endif
 
@@ -113,7 +116,14 @@ SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext*
   notes_ = new QLabel(this);
   notes_->setObjectName("notesLabel");
   notes_->setWordWrap(true);
-  layout->addWidget(notes_);
+  notes_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  // FLASH's warnings name every landmark: scrolled, so the report stays readable.
+  auto* notesArea = new QScrollArea(this);
+  notesArea->setWidget(notes_);
+  notesArea->setWidgetResizable(true);
+  notesArea->setFrameShape(QFrame::NoFrame);
+  notesArea->setMaximumHeight(110);
+  layout->addWidget(notesArea);
 
   connect(run_, &QPushButton::clicked, this, &SphereMappingPanel::run);
   connect(histogramOf_, &QComboBox::currentIndexChanged, this, &SphereMappingPanel::showHistogram);
@@ -172,21 +182,47 @@ void SphereMappingPanel::run() {
 }
 
 namespace {
-void resetThreeDCameras(ModuleContext* context) {
+std::string shownID(const SphereMappingNodes& ids, MappingShown what) {
+  switch (what) {
+    case MappingShown::SourceSphere: return ids.sourceSphereID;
+    case MappingShown::TargetSphere: return ids.targetSphereID;
+    case MappingShown::SourceLiver: return ids.sourceModelID;
+    case MappingShown::TargetLiver: return ids.targetModelID;
+    case MappingShown::Registered: return ids.registeredID;
+  }
+  return {};
+}
+
+// Each 3D view framed on what it was chosen to show: the unit spheres are
+// lost in a camera that also frames the livers, seeds or volumes (in mm)
+// other nodes still show in every 3D view.
+void frameThreeDViews(ModuleContext* context, Scene* scene, const SphereMappingNodes& ids, MappingShown left,
+                      MappingShown right) {
 #ifdef HEPATICA_HAVE_VIEW_LAYOUT
-  if (views::available(context))
-    for (ThreeDView* v : context->views()->threeDViews()) v->resetCamera();
+  if (!views::available(context)) return;
+  for (ThreeDView* v : context->views()->threeDViews()) {
+    const MappingShown what = v->viewName() == kRightThreeDView ? right : left;
+    auto* model = ModelNode::SafeDownCast(scene->nodeByID(shownID(ids, what)));
+    if (!model || !model->polyData() || model->polyData()->GetNumberOfPoints() == 0) {
+      v->resetCamera();
+      continue;
+    }
+    double b[6];
+    model->polyData()->GetBounds(b);
+    v->renderer()->ResetCamera(b);
+    v->requestRender();
+  }
 #else
-  (void)context;
+  (void)context, (void)scene, (void)ids, (void)left, (void)right;
 #endif
 }
 } // namespace
 
 void SphereMappingPanel::showInViews() {
   if (last_->sourceSphereID.empty()) return;
-  logic_->showInViews(*last_, MappingShown(leftView_->currentData().toInt()),
-                      MappingShown(rightView_->currentData().toInt()));
-  resetThreeDCameras(context_);
+  const auto left = MappingShown(leftView_->currentData().toInt()), right = MappingShown(rightView_->currentData().toInt());
+  logic_->showInViews(*last_, left, right);
+  frameThreeDViews(context_, context_->scene(), *last_, left, right);
 }
 
 void SphereMappingPanel::showResult(const SphereMappingResult& r, const SphereMappingNodes& ids, bool separateViews) {
@@ -197,7 +233,7 @@ void SphereMappingPanel::showResult(const SphereMappingResult& r, const SphereMa
     // apply() showed the default pair; other choices are a step of their own.
     const auto left = MappingShown(leftView_->currentData().toInt()), right = MappingShown(rightView_->currentData().toInt());
     if (left != MappingShown::SourceSphere || right != MappingShown::TargetSphere) logic_->showInViews(ids, left, right);
-    resetThreeDCameras(context_);
+    frameThreeDViews(context_, scene, ids, left, right);
   }
   const auto rows = SphereMappingLogic::reportRows(r);
   report_->setRowCount(int(rows.size()));

@@ -34,12 +34,18 @@ inline vtkSmartPointer<vtkPolyData> deformedCopy(vtkPolyData* liver) {
   return out;
 }
 
-/// Built once per test binary (the phantom takes a few seconds). The label
-/// surface is decimated; like a user, the tests prepare it (repair and
-/// isotropic remeshing to 12k vertices) before mapping.
+/// The phantom's decimated label surface as it comes (built once per test
+/// binary: the phantom takes a few seconds).
+inline const PhantomLiver& rawDemoLiver() {
+  static const PhantomLiver liver = makePhantomLiver();
+  return liver;
+}
+
+/// Like a user, the tests prepare the label surface (repair and isotropic
+/// remeshing to 12k vertices) before mapping.
 inline const PhantomLiver& demoLiver() {
   static const PhantomLiver liver = [] {
-    PhantomLiver l = makePhantomLiver();
+    PhantomLiver l = rawDemoLiver();
     l.surface = prepareSurface(l.surface).mesh;
     return l;
   }();

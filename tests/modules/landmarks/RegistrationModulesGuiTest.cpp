@@ -18,7 +18,18 @@
 #include <iostream>
 #include <set>
 
+#include <QCheckBox>
+#include <QLabel>
+#include <QSpinBox>
+#include <QStatusBar>
+#include <map>
+
 #include "DemoLivers.h"
+#include "io/ModelIO.h"
+#include "mesh/CgalMeshOps.h"
+#include "mesh/MeshTopology.h"
+#include "phantom/AbdominalPhantom.h"
+#include "scene/SegmentationNode.h"
 #include "app/MainWindowTestUtils.h"
 #include "app/ViewTestUtils.h"
 #include "landmarks/SurfaceLandmarks.h"
@@ -62,7 +73,7 @@ ModelNode* addLiver(Scene* scene, const std::string& name, vtkPolyData* poly) {
 // The main window with the real plugins this test drives.
 bool showWithModules(MainWindow& window) {
   static const QString plugins =
-      test::pluginFolder("registration-gui-modules", {"landmarks", "spheremapping", "data", "models", "markups"});
+      test::pluginFolder("registration-gui-modules", {"surface", "landmarks", "spheremapping", "data", "models", "markups"});
   return test::showWithModules(window, plugins);
 }
 
@@ -298,4 +309,173 @@ TEST(RegistrationModulesGui, LandmarkPlacedByAnAxialClickDraggedInSliceAnd3DView
   lm = scene->nodesOfType<MarkupsNode>().front();
   EXPECT_LT(distance(lm->point(0).position, p0), 1e-9);
   EXPECT_EQ(liver->referenceID(role::Transform), lm->referenceID(role::Transform));
+}
+
+// As a new user would: the demo case's liver segmentation and a raw second
+// liver file (with a hole), both prepared in the Surface module (a cancelled
+// run and a refused one first), landmarks proposed and accepted on both in
+// the Landmarks module, then the Spherical Mapping module.
+TEST(RegistrationModulesGui, NewUserPreparesTwoLiversProposesLandmarksAndMapsThem) {
+  // File > Open demo case, with the phantom of the demo livers (no noise or tumours).
+  MainWindow::setDemoCaseSource([](Progress& progress) {
+    PhantomOptions o;
+    o.size = {384, 384, 80};
+    o.spacing = {0.75, 0.75, 3.0};
+    o.noiseSigma = 0;
+    o.tumourCount = 0;
+    return generatePhantom(o, progress);
+  });
+  MainWindow window;
+  ASSERT_TRUE(showWithModules(window));
+  Scene* scene = window.scene();
+  window.openDemoCase();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  MainWindow::setDemoCaseSource({});
+  ASSERT_EQ(scene->nodesOfType<SegmentationNode>().size(), 1u);
+
+  // The second liver: a raw export with a hole, opened from a file.
+  TriangleSoup soup = soupFromPolyData(test::deformedCopy(test::rawDemoLiver().surface));
+  soup.triangles.resize(soup.triangles.size() - 30);
+  const std::string file = (test::tempDir("new-user-livers") / "second-liver.vtk").string();
+  {
+    auto m = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
+    m->setPolyData(polyDataFromSoup(soup));
+    io::writeModel(*m, file);
+  }
+  window.openFiles({QString::fromStdString(file)});
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  ASSERT_EQ(scene->nodesOfType<ModelNode>().size(), 1u);
+  ModelNode* raw = scene->nodesOfType<ModelNode>().front();
+
+  // Surface module: the segmentation's liver segment.
+  window.selectModule("Surface");
+  QCoreApplication::processEvents();
+  auto* input = shown<QComboBox>(&window, "inputCombo");
+  ASSERT_TRUE(input);
+  ASSERT_TRUE(selectText(input, "Liver (ground truth)"));
+  auto* segment = shown<QComboBox>(&window, "segmentCombo");
+  ASSERT_TRUE(segment && segment->isEnabled());
+  EXPECT_EQ(segment->currentText(), "Liver") << "the liver segment is chosen";
+  EXPECT_EQ(shown<QSpinBox>(&window, "verticesSpin")->value(), 12000);
+  auto* run = shown<QPushButton>(&window, "runButton");
+  run->click();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  ModelNode* first = nullptr;
+  for (auto* m : scene->nodesOfType<ModelNode>())
+    if (m->hasAttribute("surface.preparedFrom")) first = m;
+  ASSERT_TRUE(first) << window.statusBar()->currentMessage().toStdString();
+  EXPECT_EQ(first->name(), "Liver (ground truth) Liver prepared") << "named after the segmentation and its segment";
+  EXPECT_EQ(analyzeTopology(first->polyData()).genus(), 0);
+  EXPECT_GT(shown<QTableWidget>(&window, "reportTable")->rowCount(), 3);
+
+  // The raw file: Check lists the hole; a run without repair is refused
+  // saying what to do; a cancelled run leaves the scene as it was.
+  ASSERT_TRUE(selectText(input, "second-liver"));
+  EXPECT_FALSE(segment->isEnabled());
+  shown<QPushButton>(&window, "checkButton")->click();
+  auto* report = shown<QTableWidget>(&window, "reportTable");
+  ASSERT_GE(report->rowCount(), 1);
+  EXPECT_TRUE(report->item(0, 1)->text().contains("boundary edges")) << report->item(0, 1)->text().toStdString();
+  const size_t nodes = scene->nodes().size(), steps = scene->undoStack().size();
+  auto* repair = shown<QCheckBox>(&window, "repairCheck");
+  repair->setChecked(false);
+  run->click();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  EXPECT_TRUE(window.statusBar()->currentMessage().contains("tick 'Repair defects'"))
+      << window.statusBar()->currentMessage().toStdString();
+  EXPECT_EQ(scene->nodes().size(), nodes);
+  repair->setChecked(true);
+  run->click();
+  ASSERT_TRUE(window.tasks()->busy());
+  shown<QPushButton>(&window, "cancelButton")->click();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  EXPECT_EQ(scene->nodes().size(), nodes);
+  EXPECT_EQ(scene->undoStack().size(), steps);
+  EXPECT_TRUE(raw->displayNode()->visible());
+  EXPECT_TRUE(run->isEnabled());
+  run->click();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  ModelNode* second = nullptr;
+  for (auto* m : scene->nodesOfType<ModelNode>())
+    if (m->attribute("surface.preparedFrom") == "second-liver") second = m;
+  ASSERT_TRUE(second) << window.statusBar()->currentMessage().toStdString();
+  EXPECT_FALSE(raw->displayNode()->visible()) << "the raw input is hidden";
+  const MeshTopology t = analyzeTopology(second->polyData());
+  EXPECT_TRUE(t.closed());
+  EXPECT_EQ(t.genus(), 0);
+  EXPECT_NEAR(double(t.vertices), 12000.0, 600.0);
+
+  // Landmarks module: propose and accept on both prepared livers.
+  window.selectModule("Landmarks");
+  QCoreApplication::processEvents();
+  for (ModelNode* liver : {first, second}) {
+    ASSERT_TRUE(selectText(shown<QComboBox>(&window, "modelCombo"), QString::fromStdString(liver->name())));
+    ASSERT_TRUE(selectData(shown<QComboBox>(&window, "templateCombo"), "hepatectomy-11"));
+    shown<QPushButton>(&window, "newLandmarksButton")->click();
+    shown<QPushButton>(&window, "proposeButton")->click();
+    shown<QPushButton>(&window, "acceptAllButton")->click();
+  }
+  std::map<std::string, MarkupsNode*> landmarksOf;
+  for (auto* n : scene->nodesOfType<MarkupsNode>())
+    if (!n->referenceID(role::LandmarksOf).empty()) landmarksOf[n->referenceID(role::LandmarksOf)] = n;
+  ASSERT_TRUE(landmarksOf.count(first->id()) && landmarksOf.count(second->id()));
+  EXPECT_EQ(nextUnplaced(*landmarksOf[first->id()]), -1);
+  EXPECT_EQ(nextUnplaced(*landmarksOf[second->id()]), -1);
+
+  // Spherical Mapping: the prepared livers are offered, their landmarks picked.
+  window.selectModule("Spherical Mapping");
+  QCoreApplication::processEvents();
+  ASSERT_TRUE(selectText(shown<QComboBox>(&window, "sourceModelCombo"), QString::fromStdString(first->name())));
+  ASSERT_TRUE(selectText(shown<QComboBox>(&window, "targetModelCombo"), QString::fromStdString(second->name())));
+  EXPECT_EQ(shown<QComboBox>(&window, "sourceLandmarksCombo")->currentText().toStdString(),
+            landmarksOf[first->id()]->name());
+  EXPECT_EQ(shown<QComboBox>(&window, "targetLandmarksCombo")->currentText().toStdString(),
+            landmarksOf[second->id()]->name());
+  auto* histogram = shown<QWidget>(&window, "histogramWidget");
+  ASSERT_TRUE(histogram);
+  const QImage emptyHistogram = histogram->grab().toImage();
+  shown<QPushButton>(&window, "runButton")->click();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  int spheres = 0, registered = 0;
+  for (auto* m : scene->nodesOfType<ModelNode>()) {
+    spheres += m->hasAttribute("mapping.sphereOf");
+    registered += m->hasAttribute("mapping.registeredOnto");
+  }
+  ASSERT_EQ(spheres, 2) << window.statusBar()->currentMessage().toStdString();
+  EXPECT_EQ(registered, 1);
+  const QImage drawn = histogram->grab().toImage();
+  int changed = 0;
+  for (int y = 0; y < std::min(drawn.height(), emptyHistogram.height()); ++y)
+    for (int x = 0; x < std::min(drawn.width(), emptyHistogram.width()); ++x)
+      changed += drawn.pixel(x, y) != emptyHistogram.pixel(x, y);
+  EXPECT_GT(changed, 200) << "the angle-distortion histogram is drawn";
+  auto* mapReport = shown<QTableWidget>(&window, "reportTable");
+  bool flippedRow = false;
+  for (int r = 0; r < mapReport->rowCount(); ++r)
+    if (mapReport->item(r, 0)->text().startsWith("flipped triangles")) {
+      flippedRow = true;
+      EXPECT_EQ(mapReport->item(r, 1)->text(), "0 / 0");
+    }
+  EXPECT_TRUE(flippedRow);
+  // Each 3D view is framed on its sphere, not on the seeds and livers (mm)
+  // that the other views show too.
+  for (ThreeDView* v : window.views()->threeDViews()) {
+    v->renderNow();
+    double focal[3];
+    v->renderer()->GetActiveCamera()->GetFocalPoint(focal);
+    EXPECT_LT(std::hypot(focal[0], focal[1], focal[2]), 0.5) << v->viewName() << ": looks at the unit sphere";
+    EXPECT_LT(v->renderer()->GetActiveCamera()->GetDistance(), 20.0) << v->viewName();
+  }
+  std::cout << "[ new user ] notes: " << shown<QLabel>(&window, "notesLabel")->text().toStdString() << "\n";
+  if (!qEnvironmentVariableIsEmpty("HEPATICA_SCREENSHOT_DIR")) { // for looking at the result, not a check
+    QCoreApplication::processEvents();
+    window.grab().save(qEnvironmentVariable("HEPATICA_SCREENSHOT_DIR") + "/new-user-mapping.png");
+  }
 }
