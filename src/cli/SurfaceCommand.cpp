@@ -120,10 +120,9 @@ int runSurface(const SurfaceArgs& a) {
     report["refused"] = e.what();
     report["repair"] = toJson(e.report);
     if (!a.json.empty()) writeJson(report, a.json);
-    throw;
+    throw BadInputError(a.input + ": " + e.what());
   } catch (const std::invalid_argument& e) {
-    if (a.repair) throw;
-    throw BadInputError(std::string(e.what()) + " (add --repair)");
+    throw BadInputError(a.input + ": " + e.what() + (a.repair ? "" : " (add --repair)"));
   }
   auto model = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
   model->setPolyData(result.mesh);

@@ -75,6 +75,7 @@ TEST(SurfaceCli, DefectiveMeshIsRefusedWithoutRepair) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("boundary edges"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("--repair"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(in + ": "), std::string::npos) << "names the file: " << r.err;
   EXPECT_FALSE(fs::exists(dir / "out.vtk"));
 }
 
@@ -140,6 +141,7 @@ TEST(SurfaceCli, TorusIsRefusedWithGenus) {
                  (dir / "r.json").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("genus 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(in + ": "), std::string::npos) << "names the file: " << r.err;
   const nlohmann::json j = readJson(dir / "r.json");
   EXPECT_NE(j["refused"].get<std::string>().find("genus 1"), std::string::npos);
   EXPECT_EQ(j["repair"]["genus"], 1);
