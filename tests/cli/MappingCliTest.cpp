@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <sys/wait.h>
+#include <vtkIntArray.h>
+#include <vtkPointData.h>
 #include <vtkPolyData.h>
 
 #include "TestData.h"
@@ -17,6 +19,7 @@
 #include "io/MarkupsIO.h"
 #include "io/ModelIO.h"
 #include "mapping/MappingPipeline.h"
+#include "mesh/SurfaceLocator.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "cli/CliRunner.h"
@@ -304,4 +307,90 @@ TEST(MappingCliTest, MapWarnsAboutLandmarksOffTheMesh) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: landmark 'far' is"), std::string::npos) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["warnings"].size(), 1u);
+}
+
+// The promise of docs/mapping.md: on a mesh that needs no repair, map and
+// register keep the input's vertices and triangles in their order, so
+// per-vertex data line up with the input.
+TEST(MappingCliTest, MapAndRegisterKeepTheInputsVertexAndTriangleOrder) {
+  const fs::path dir = test::tempDir("map-cli-order");
+  const TriMesh source = test::liverLike(12), target = twisted(source);
+  vtkSmartPointer<vtkPolyData> poly = toPolyData(source);
+  vtkNew<vtkIntArray> index;
+  index->SetName("InputIndex");
+  for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) index->InsertNextValue(int(i));
+  poly->GetPointData()->AddArray(index);
+  const std::string mesh = test::writeMeshFile(poly, dir / "s.vtp");
+  const auto sameOrder = [&](const fs::path& file) {
+    const auto model = io::readModel(file.string());
+    vtkPolyData* out = model->polyData();
+    ASSERT_EQ(out->GetNumberOfPoints(), poly->GetNumberOfPoints()) << file;
+    ASSERT_EQ(out->GetNumberOfPolys(), poly->GetNumberOfPolys()) << file;
+    const TriMesh m = fromPolyData(out);
+    EXPECT_TRUE((m.F.array() == source.F.array()).all()) << file << ": the triangles in the input's order";
+    auto* kept = vtkIntArray::SafeDownCast(out->GetPointData()->GetArray("InputIndex"));
+    ASSERT_TRUE(kept) << file << ": the input's point arrays are carried";
+    for (vtkIdType i = 0; i < kept->GetNumberOfValues(); ++i) ASSERT_EQ(kept->GetValue(i), i) << file;
+  };
+  CliRun r = cli("map --quiet --mesh " + mesh + " --output " + (dir / "sphere.vtp").string() + " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["repairs"].empty());
+  sameOrder(dir / "sphere.vtp");
+  const std::vector<std::string> labels{"1", "2", "3", "4", "5", "6"};
+  r = cli("register --quiet --source " + mesh + " --source-landmarks " + writeLandmarks(source, dir / "s.mrk.json", labels) +
+          " --target " + test::writeMeshFile(target, dir / "t.vtp") + " --target-landmarks " +
+          writeLandmarks(target, dir / "t.mrk.json", labels) + " --output-dir " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  sameOrder(dir / "out" / "source_sphere.vtp");
+  const TriMesh registered = fromPolyData(io::readModel((dir / "out" / "registered_source.vtp").string())->polyData());
+  EXPECT_TRUE((registered.F.array() == source.F.array()).all()) << "the registered source has the source's triangles";
+}
+
+// hepatica-cli landmarks: the Landmarks module's proposal as a file that map
+// and register read; --compare reports the distance to hand-placed ones.
+TEST(MappingCliTest, LandmarksProposesATemplateOnTheSurfaceForMapAndRegister) {
+  const fs::path dir = test::tempDir("landmarks-cli");
+  const TriMesh liver = test::liverLike(16);
+  const std::string mesh = test::writeMeshFile(liver, dir / "liver.vtp");
+  const std::string out = (dir / "liver.mrk.json").string();
+  CliRun r = cli("landmarks --quiet --mesh " + mesh + " --output " + out + " --json " + (dir / "r.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(slurp(dir / "r.json"));
+  EXPECT_EQ(report["template"], "hepatectomy-11");
+  ASSERT_EQ(report["landmarks"].size(), 11u);
+  const int proposed = report["proposed"].get<int>();
+  EXPECT_GE(proposed, 3);
+  auto lists = io::readMarkups(out);
+  ASSERT_EQ(lists.size(), 1u);
+  ASSERT_EQ(lists[0]->pointCount(), 11);
+  const SurfaceLocator surface(toPolyData(liver));
+  int defined = 0;
+  for (int i = 0; i < lists[0]->pointCount(); ++i) {
+    const ControlPoint& p = lists[0]->point(i);
+    EXPECT_EQ(p.label, std::to_string(i + 1));
+    if (p.status != PositionStatus::Defined) continue;
+    ++defined;
+    EXPECT_LT(surface.closest(p.position).distance, 1e-6) << "landmark " << p.label << " lies on the surface";
+  }
+  EXPECT_EQ(defined, proposed);
+
+  // Compared with themselves the proposals are 0 mm away.
+  r = cli("landmarks --quiet --mesh " + mesh + " --output " + (dir / "again.mrk.json").string() + " --compare " + out +
+          " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto compared = nlohmann::json::parse(r.out);
+  EXPECT_EQ(compared["distance_to_placed_mm"].size(), size_t(proposed));
+  EXPECT_NEAR(compared["distance_to_placed_mean_mm"].get<double>(), 0.0, 1e-9);
+
+  // map reads them (the landmarks' sphere positions are written beside the sphere).
+  r = cli("map --quiet --mesh " + mesh + " --landmarks " + out + " --output " + (dir / "sphere.vtp").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(io::readMarkups((dir / "sphere.landmarks.mrk.json").string()).at(0)->pointCount(), proposed);
+
+  r = cli("landmarks --quiet --mesh " + mesh + " --output " + (dir / "x.mrk.json").string() + " --template nope");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("hepatectomy-11"), std::string::npos) << "lists the built-in templates: " << r.err;
+  r = cli("landmarks --quiet --mesh " + (dir / "missing.vtp").string() + " --output " + (dir / "x.mrk.json").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("missing.vtp"), std::string::npos) << r.err;
 }
