@@ -26,6 +26,10 @@ target_compile_definitions(hepatica_bench_surface PRIVATE HEPATICA_SHARED_DATA_D
 add_executable(hepatica_bench_mapping mapping_bench.cpp)
 target_link_libraries(hepatica_bench_mapping PRIVATE hepatica_core benchmark::benchmark)
 target_include_directories(hepatica_bench_mapping PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+# The same on the livers of ../shared/data prepared to 12k/50k/200k vertices (docs/mapping.md, acceptance).
+add_executable(shared_liver_mapping_bench shared_liver_mapping_bench.cpp)
+target_link_libraries(shared_liver_mapping_bench PRIVATE hepatica_core benchmark::benchmark)
+target_compile_definitions(shared_liver_mapping_bench PRIVATE HEPATICA_SHARED_DATA_DIR="${HEPATICA_SHARED_DATA_DIR}")
 
 # Segment editing and the review distance map (segment editor engineer; docs/editing.md).
 add_executable(hepatica_bench_editing editing_bench.cpp)

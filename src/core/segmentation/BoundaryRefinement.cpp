@@ -199,6 +199,35 @@ float nearestForeign(const BandLevels& l, int id, float v) {
   return best;
 }
 
+// S at the band voxels from only the in-plane neighbours whose raw CT lies
+// within `range` of the voxel's own (same Gaussian weights as smoothInPlane):
+// the Gaussian alone pulls a liver voxel next to fat 30-40 HU toward the fat.
+void edgeStoppedAtBand(const Volume<float>& ct, Volume<float>& s, const VoxelStorage<int>& node, double sigmaMM,
+                       double range, int threads) {
+  const auto kx = gaussianKernel(sigmaMM / ct.spacing[0]), ky = gaussianKernel(sigmaMM / ct.spacing[1]);
+  const int rx = int(kx.size() / 2), ry = int(ky.size() / 2);
+  const float r = float(range);
+  parallelFor(0, ct.nz, threads, [&](int z) {
+    for (int y = 0; y < ct.ny; ++y)
+      for (int x = 0; x < ct.nx; ++x) {
+        const size_t i = ct.index(x, y, z);
+        if (node[i] < 0) continue;
+        const float c = ct.data[i];
+        double sum = 0, wsum = 0;
+        for (int dy = -ry; dy <= ry; ++dy) {
+          const float* row = ct.slice(z) + size_t(std::clamp(y + dy, 0, ct.ny - 1)) * ct.nx;
+          for (int dx = -rx; dx <= rx; ++dx) {
+            const float v = row[std::clamp(x + dx, 0, ct.nx - 1)];
+            if (std::fabs(v - c) > r) continue;
+            const double w = double(kx[size_t(dx + rx)]) * ky[size_t(dy + ry)];
+            sum += w * v, wsum += w;
+          }
+        }
+        s.data[i] = float(sum / wsum);  // wsum > 0: the voxel itself always counts
+      }
+  });
+}
+
 // A band voxel's terminal capacities and its links to the next voxel along
 // x, y and z (< 0: that neighbour is no band voxel, or lies outside).
 struct NodeTerms {
@@ -208,8 +237,9 @@ struct NodeTerms {
 } // namespace
 
 void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParameters& p, int threads,
-                    RefinementInfo* info) {
+                    RefinementInfo* info, const Mask* graphCut) {
   if (!ct.sameGrid(mask) || mask.size() == 0) return;
+  const bool keepErasedOut = p.keepErasedOut && graphCut && graphCut->sameGrid(mask);
   const Volume<float> s = smoothInPlane(ct, p.smoothingMM, threads);
   double mu = 0, sigma = 1;
   const int ri = std::max(1, int(std::lround(p.interiorMM / ct.spacing[0])));
@@ -224,10 +254,19 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
     const Mask nearLiver =
         dilateBox(mask, px(p.bandOutsideMM, 0), px(p.bandOutsideMM, 1), px(p.bandOutsideMM, 2), threads);
     for (size_t i = 0; i < mask.size(); ++i)
-      if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i]) node[i] = count++;
+      if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i] && !(keepErasedOut && graphCut->data[i])) node[i] = count++;
   }
   if (info) *info = {mu, sigma, size_t(count)};
   if (count == 0) return;
+  Volume<float> sEdge;
+  if (p.edgeStopSigma > 0 && p.smoothingMM > 0) {
+    double rawMu = 0, rawSigma = 1;
+    interiorStatistics(ct, mask, ri, threads, rawMu, rawSigma);
+    sEdge = s;
+    edgeStoppedAtBand(ct, sEdge, node, p.smoothingMM, p.edgeStopSigma * rawSigma, threads);
+  }
+  // The band's data and boundary terms read sEdge (the class levels around a voxel keep S).
+  const Volume<float>& sb = sEdge.size() ? sEdge : s;
   // Local liver and foreign levels of the two-sided model, at the band voxels.
   BandLevels levels;
   if (p.twoSided) {
@@ -253,13 +292,13 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
         const double level = p.twoSided && std::isfinite(liverLevel) ? double(liverLevel) : mu;
         float bg = dBg;
         if (p.twoSided) {
-          const float foreign = nearestForeign(levels, id, s.data[i]);
+          const float foreign = nearestForeign(levels, id, sb.data[i]);
           if (std::isfinite(foreign)) {
-            const double e = (s.data[i] - foreign) / sigma;
+            const double e = (sb.data[i] - foreign) / sigma;
             bg = float(std::min(cap, 0.5 * e * e));
           }
         }
-        const double d = (s.data[i] - level) / sigma;
+        const double d = (sb.data[i] - level) / sigma;
         // Source = liver: the source capacity is paid when the voxel is background.
         NodeTerms& t = terms[size_t(id)];
         t.src = bg;
@@ -270,7 +309,7 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
             if (!ct.contains(qx, qy, qz)) continue;
             const size_t j = ct.index(qx, qy, qz);
             if (node[j] >= 0 && sgn < 0) continue;
-            const float diff = s.data[i] - s.data[j];
+            const float diff = sb.data[i] - sb.data[j];
             const float w = float(p.beta * unit / ct.spacing[k]) * std::exp(-diff * diff * inv2e);
             if (node[j] >= 0)
               t.link[size_t(k)] = w;

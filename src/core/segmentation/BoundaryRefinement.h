@@ -41,6 +41,16 @@ struct RefinementParameters {
   /// own and pulls that border inward (docs/segmentation.md, fifth round B).
   bool splitForeign = false;
   double fatHU = -30.0;
+  /// Session 6: voxels of the graph-cut result that the post-processing
+  /// erased (a piece cut off at a neck) never join: the band would otherwise
+  /// grow them back, the spleen most of all (same CT number as the liver).
+  /// Needs the graph-cut mask (refineBoundary's `graphCut`).
+  bool keepErasedOut = false;
+  /// Session 6 (0 = off): at the band voxels S is smoothed only over the
+  /// in-plane neighbours whose raw CT lies within edgeStopSigma raw-noise
+  /// sigmas (MAD over the interior) of the voxel's own, so a liver voxel next
+  /// to fat keeps the liver's level instead of a value between the two.
+  double edgeStopSigma = 0.0;
 };
 
 struct RefinementInfo {
@@ -51,8 +61,9 @@ struct RefinementInfo {
 /// In-plane Gaussian smoothing (separable, truncated at 3 sigma).
 Volume<float> smoothInPlane(const Volume<float>& v, double sigmaMM, int threads = 2);
 
-/// Refines `mask` (same grid as `ct`) in place.
+/// Refines `mask` (same grid as `ct`) in place. `graphCut` (same grid, or
+/// null) is the main cut's result before the post-processing (keepErasedOut).
 void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParameters& p, int threads = 2,
-                    RefinementInfo* info = nullptr);
+                    RefinementInfo* info = nullptr, const Mask* graphCut = nullptr);
 
 } // namespace hepatica

@@ -131,7 +131,8 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"outlierSigma", p.refinement.outlierSigma}, {"beta", p.refinement.beta},
         {"edgeScale", p.refinement.edgeScale}, {"interiorMM", p.refinement.interiorMM},
         {"twoSided", p.refinement.twoSided}, {"localRadiusMM", p.refinement.localRadiusMM},
-        {"splitForeign", p.refinement.splitForeign}, {"fatHU", p.refinement.fatHU}}},
+        {"splitForeign", p.refinement.splitForeign}, {"fatHU", p.refinement.fatHU},
+        {"keepErasedOut", p.refinement.keepErasedOut}, {"edgeStopSigma", p.refinement.edgeStopSigma}}},
       {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}, {"stride", p.voiStride}}},
       {"seedCheck", {{"minHU", p.minSeedHU}, {"maxHU", p.maxSeedHU}}},
       {"adaptiveModel",
@@ -246,6 +247,8 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("localRadiusMM", q.localRadiusMM);
     r("splitForeign", q.splitForeign);
     r("fatHU", q.fatHU);
+    r("keepErasedOut", q.keepErasedOut);
+    r("edgeStopSigma", q.edgeStopSigma);
   });
   readSection(j, "adaptiveModel", [&](Reader& r) {
     r("enabled", p.adaptiveModel.enabled);
@@ -578,7 +581,7 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
                            liverRegion.size() ? &liverRegion : nullptr, postProgress);
   if (p.refinement.enabled) {
     timer.begin("boundary refinement", 0.8);
-    refineBoundary(ctVoi, liver, p.refinement, threads);
+    refineBoundary(ctVoi, liver, p.refinement, threads, nullptr, &cut);
     if (p.postProcessing.fillHoles) fillHolesVolume(liver, p.postProcessing, threads, &ctVoi);
     if (p.postProcessing.largestComponent) keepLargestComponent(liver);
   }

@@ -63,6 +63,71 @@ TEST(BoundaryRefinement, SplitForeignRemovesAMuscleRimInFrontOfFat) {
 }
 
 
+// A liver block and an organ of the same CT number pressed against it (the
+// spleen), both in fat; the graph cut held both, the post-processing erased
+// the organ, and the mask misses the liver's outer voxel layer on the fat
+// side. The band grows the organ back along the whole contact face unless
+// keepErasedOut keeps the erased voxels out; the liver's missed layer is
+// added back in both cases.
+TEST(BoundaryRefinement, KeepErasedOutDoesNotGrowAnErasedOrganBack) {
+  const int nx = 60, ny = 40, nz = 24;
+  auto liver = [](double x, double y, double z) { return x > 7.5 && x < 33.5 && y > 7.5 && y < 31.5 && z > 3.5 && z < 19.5; };
+  auto organ = [](double x, double y, double z) { return x > 33.5 && x < 51.5 && y > 7.5 && y < 31.5 && z > 3.5 && z < 19.5; };
+  const auto ct = partialVolumeCT(nx, ny, nz, [&](double x, double y, double z) {
+    return liver(x, y, z) || organ(x, y, z) ? 100.0 : -100.0;
+  }, 15.0);
+  const Mask truth = maskOf(nx, ny, nz, [&](int x, int y, int z) { return liver(x, y, z); });
+  const Mask organMask = maskOf(nx, ny, nz, [&](int x, int y, int z) { return organ(x, y, z); });
+  // Voxel boundaries at half-integers: no voxel is partial. One voxel short
+  // of the liver on the fat sides (x = 8, y = 8 and y = 31).
+  const Mask start = maskOf(nx, ny, nz, [&](int x, int y, int z) { return liver(x, y, z) && x > 8 && y > 8 && y < 31; });
+  Mask cut = start;
+  for (size_t i = 0; i < cut.size(); ++i) cut.data[i] |= organMask.data[i];
+  RefinementParameters p;
+  p.enabled = p.twoSided = p.splitForeign = true;
+  p.localRadiusMM = 2.5;
+  p.edgeStopSigma = 3;
+  Mask grown = start, bounded = start;
+  refineBoundary(ct, grown, p, 2, nullptr, &cut);
+  p.keepErasedOut = true;
+  refineBoundary(ct, bounded, p, 2, nullptr, &cut);
+  auto inOrgan = [&](const Mask& m) {
+    size_t n = 0;
+    for (size_t i = 0; i < m.size(); ++i) n += m.data[i] && organMask.data[i];
+    return n;
+  };
+  std::cout << "organ voxels grown " << inOrgan(grown) << ", bounded " << inOrgan(bounded) << "; VOE start "
+            << voe(start, truth) << " %, grown " << voe(grown, truth) << " %, bounded " << voe(bounded, truth) << " %\n";
+  EXPECT_GT(inOrgan(grown), size_t(200));  // the face is 24 x 16 voxels: at least a layer of it
+  EXPECT_EQ(inOrgan(bounded), size_t(0));
+  EXPECT_LT(voe(bounded, truth), 0.5 * voe(start, truth));  // the missed layer came back
+}
+
+
+// A liver ball (100 HU) in fat (-100 HU) with partial volume, the mask
+// exact. The in-plane smoothing pulls the ball's outer voxel layer 30-40 HU
+// toward the fat, the ramp forms splitForeign's soft class and the layer is
+// cut away; smoothed only over neighbours of a similar raw CT number
+// (edgeStopSigma) the layer keeps the liver's level and stays.
+TEST(BoundaryRefinement, EdgeStopKeepsTheOuterLayerAgainstFat) {
+  auto r2 = [](double x, double y, double z) { return sq(x - 30) + sq(y - 30) + sq(z - 12); };
+  const auto ct = partialVolumeCT(60, 60, 24, [&](double x, double y, double z) {
+    return r2(x, y, z) <= 15 * 15 ? 100.0 : -100.0;
+  }, 10.0);
+  const Mask truth = maskOf(60, 60, 24, [&](int x, int y, int z) { return r2(x, y, z) <= 15 * 15; });
+  RefinementParameters p;
+  p.enabled = p.twoSided = p.splitForeign = true;
+  p.localRadiusMM = 2.5;
+  Mask plain = truth, stopped = truth;
+  refineBoundary(ct, plain, p, 2);
+  p.edgeStopSigma = 3;
+  refineBoundary(ct, stopped, p, 2);
+  std::cout << "VOE plain " << voe(plain, truth) << " %, edge-stopped " << voe(stopped, truth) << " %\n";
+  EXPECT_GT(voe(plain, truth), 10.0);
+  EXPECT_LT(voe(stopped, truth), 0.5 * voe(plain, truth));
+}
+
+
 // The row-wise y pass of smoothInPlane gives exactly the separable
 // convolution with replicated borders, tap by tap in the same order.
 TEST(BoundaryRefinement, SmoothInPlaneIsTheSeparableGaussianWithReplicatedBorders) {
