@@ -63,6 +63,10 @@ target_include_directories(flash_robustness_bench PRIVATE ${CMAKE_SOURCE_DIR}/te
 add_executable(cancel_latency_bench cancel_latency_bench.cpp)
 target_link_libraries(cancel_latency_bench PRIVATE hepatica_core)
 
+# The read / surface / write steps of `hepatica-cli segment` (hygiene; docs/segmentation.md "Seventh round C").
+add_executable(segment_io_bench segment_io_bench.cpp)
+target_link_libraries(segment_io_bench PRIVATE hepatica_core ${VTK_LIBRARIES})
+
 # The bendable resection surface per handle drag (resection-features; docs/resection.md).
 if(TARGET hepatica_resection_logic)
   add_executable(resection_surface_bench resection_surface_bench.cpp)

@@ -51,8 +51,19 @@ for k in "${!builds[@]}"; do
   printf '%s: median wall time of %d runs: %.2f s\n' "${builds[$k]}" "$runs" "$median"
 done
 echo "load average now $(cut -d' ' -f1-3 /proc/loadavg)"
+# Same labels = same header and same voxels once inflated (builds may
+# compress differently).
+same_labels() {
+  python3 - "$1" "$2" <<'PY'
+import gzip, sys
+def load(p):
+    head, _, data = open(p, "rb").read().partition(b"\n\n")
+    return head, gzip.decompress(data) if b"encoding: gzip" in head else data
+sys.exit(0 if load(sys.argv[1]) == load(sys.argv[2]) else 1)
+PY
+}
 for k in "${!builds[@]}"; do
-  if [[ $k -gt 0 ]] && cmp -s "$work/liver0.seg.nrrd" "$work/liver$k.seg.nrrd"; then
+  if [[ $k -gt 0 ]] && same_labels "$work/liver0.seg.nrrd" "$work/liver$k.seg.nrrd"; then
     echo "${builds[$k]}: the same labels as ${builds[0]}"
     continue
   fi

@@ -3,6 +3,7 @@
 // memory and the parameters used in an optional JSON report.
 #include <chrono>
 #include <fstream>
+#include <future>
 #include <iostream>
 
 #include <sys/resource.h>
@@ -81,13 +82,20 @@ std::vector<Vec3> seedPoints(const SegmentArgs& a) {
 void writeOutputs(const SegmentArgs& a, const VolumeNode& ct, const LiverSegmentationResult& r) {
   io::WriteOptions w;
   w.protectedInputs = {a.ct};
-  io::writeSegmentation(*liverSegmentationNode(ct, r.mask), a.output, w);
-  if (!a.surface.empty() && r.surface) {
+  auto writeSurface = [&] {
     auto model = vtkSmartPointer<ModelNode>::New();
     model->setName("Liver");
     model->setPolyData(r.surface);
     io::writeModel(*model, a.surface, w);
-  }
+  };
+  // The two files are independent: with a second thread the surface is
+  // written while the segmentation is built and deflated.
+  const bool withSurface = !a.surface.empty() && r.surface;
+  std::future<void> surface;
+  if (withSurface && resolveThreads(a.threads) > 1) surface = std::async(std::launch::async, writeSurface);
+  io::writeSegmentation(*liverSegmentationNode(ct, r.mask), a.output, w);
+  if (surface.valid()) surface.get();
+  else if (withSurface) writeSurface();
 }
 
 nlohmann::json report(const SegmentArgs& a, const LiverSegmentationParameters& p, const LiverSegmentationResult& r,

@@ -22,6 +22,7 @@
 #include <zlib.h>
 
 #include "scene/VectorMath.h"
+#include "util/HugePageAllocator.h"
 
 namespace fs = std::filesystem;
 
@@ -159,6 +160,8 @@ vtkSmartPointer<vtkImageData> allocate(const std::vector<size_t>& dims, int vtkT
     throw IOError(path, "out of memory allocating " + std::to_string(bytes) + " bytes");
   }
   if (!img->GetScalarPointer()) throw IOError(path, "out of memory allocating " + std::to_string(bytes) + " bytes");
+  // Before the reader first touches it: a 512 x 512 x 200 CT is 25k page faults on 4 KiB pages.
+  adviseHugePages(img->GetScalarPointer(), size_t(bytes));
   return img;
 }
 

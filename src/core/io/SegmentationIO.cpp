@@ -17,6 +17,7 @@
 
 #include "io/ItkImageIO.h"
 #include "scene/SegmentationNode.h"
+#include "util/HugePageAllocator.h"
 
 namespace fs = std::filesystem;
 
@@ -59,6 +60,7 @@ vtkSmartPointer<vtkImageData> newLayer(const int dims[3]) {
   img->SetDimensions(dims);
   img->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
   auto* p = static_cast<unsigned char*>(img->GetScalarPointer());
+  adviseHugePages(p, size_t(img->GetNumberOfPoints()));
   std::fill(p, p + img->GetNumberOfPoints(), 0);
   return img;
 }

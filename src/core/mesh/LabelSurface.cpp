@@ -16,6 +16,8 @@
 #include <vtkTransformPolyDataFilter.h>
 #include <vtkWindowedSincPolyDataFilter.h>
 
+#include "util/HugePageAllocator.h"
+
 namespace hepatica {
 
 namespace {
@@ -62,6 +64,7 @@ vtkSmartPointer<vtkImageData> paddedBinaryField(vtkImageData* mask, int margin) 
   field->SetSpacing(mask->GetSpacing());
   field->AllocateScalars(VTK_FLOAT, 1);
   auto* out = static_cast<float*>(field->GetScalarPointer());
+  adviseHugePages(out, size_t(field->GetNumberOfPoints()) * sizeof(float));
   std::fill_n(out, field->GetNumberOfPoints(), 0.0f);
   vtkDataArray* a = mask->GetPointData()->GetScalars();
   const bool bytes = a->GetDataType() == VTK_UNSIGNED_CHAR && a->GetNumberOfComponents() == 1;

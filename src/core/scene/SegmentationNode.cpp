@@ -10,6 +10,8 @@
 #include <vtkDataArray.h>
 #include <vtkPointData.h>
 
+#include "util/HugePageAllocator.h"
+
 namespace hepatica {
 
 vtkStandardNewMacro(SegmentationNode);
@@ -50,6 +52,7 @@ vtkSmartPointer<vtkImageData> SegmentationNode::newLayer() const {
   img->SetDimensions(dims_);
   img->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
   auto* p = static_cast<unsigned char*>(img->GetScalarPointer());
+  adviseHugePages(p, size_t(img->GetNumberOfPoints()));  // a CT-sized layer: fewer first-touch faults
   std::fill(p, p + img->GetNumberOfPoints(), 0);
   return img;
 }

@@ -63,6 +63,7 @@ vtkSmartPointer<vtkImageData> imageFromMask(const Mask& mask) {
   auto img = vtkSmartPointer<vtkImageData>::New();
   img->SetDimensions(mask.nx, mask.ny, mask.nz);
   img->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  adviseHugePages(img->GetScalarPointer(), mask.size());
   std::copy(mask.data.begin(), mask.data.end(), static_cast<uint8_t*>(img->GetScalarPointer()));
   return img;
 }
@@ -71,6 +72,7 @@ vtkSmartPointer<vtkImageData> imageFromFloat(const Volume<float>& v) {
   auto img = vtkSmartPointer<vtkImageData>::New();
   img->SetDimensions(v.nx, v.ny, v.nz);
   img->AllocateScalars(VTK_FLOAT, 1);
+  adviseHugePages(img->GetScalarPointer(), v.size() * sizeof(float));
   std::copy(v.data.begin(), v.data.end(), static_cast<float*>(img->GetScalarPointer()));
   return img;
 }
