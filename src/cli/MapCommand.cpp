@@ -88,12 +88,15 @@ int runMap(const MapArgs& a, Progress& progress) {
       Progress flashProgress = progress.sub(0.4, 0.9);
       const FlashResult f = namingMesh(a.mesh, [&] { return flashMap(m.mesh, sphere, ids, pairs.target, fo, flashProgress); });
       for (const auto& n : f.notes) std::cerr << "map: note: " << n << "\n";
+      warnings.insert(warnings.end(), f.warnings.begin(), f.warnings.end());
       sphere = f.sphere;
       report["landmarks"] = pairs.labels;
       report["landmark_mismatch_before"] = f.before.mean;
       report["landmark_mismatch_after"] = f.after.mean;
       report["flash_iterations"] = f.iterations;
       report["exact_landmarks"] = f.exactLandmarks;
+      report["closest_fold_free"] = f.closestFoldFree;
+      report["unmet_landmarks"] = unmetJson(f, pairs.labels);
     }
     for (const auto& w : warnings) std::cerr << "map: warning: " << w << "\n";
     report["warnings"] = warnings;

@@ -79,6 +79,8 @@ int runRegister(const RegisterArgs& a, Progress& progress) {
   const FlashResult f =
       namingMesh(a.source, [&] { return flashMap(source.mesh, s1.sphere, lmSource, rowsOf(s2.sphere, lmTarget), fo, p3); });
   for (const auto& n : f.notes) std::cerr << "register: note: " << n << "\n";
+  for (const auto& w : f.warnings) std::cerr << "register: warning: " << w << "\n";
+  warnings.insert(warnings.end(), f.warnings.begin(), f.warnings.end());
   progress.report(0.8, "registering through the sphere");
   const SphericalCorrespondence correspondence(target.mesh, s2.sphere);
   const RegistrationResult reg = registerThroughSphere(source.mesh, f.sphere, correspondence);
@@ -103,6 +105,8 @@ int runRegister(const RegisterArgs& a, Progress& progress) {
   report["sphere_mean_edge_length"] = f.after.meanEdgeLength;
   report["flash_iterations"] = f.iterations;
   report["exact_landmarks"] = f.exactLandmarks;
+  report["closest_fold_free"] = f.closestFoldFree;
+  report["unmet_landmarks"] = unmetJson(f, pairs.labels);
   report["registration"] = registrationJson(reg);
   report["warnings"] = warnings;
   report["outputs"] = {"source_sphere.vtp", "target_sphere.vtp", "registered_source.vtp", "report.json"};

@@ -4,12 +4,14 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <set>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
 
+#include "mapping/BeltramiRelaxation.h"
 #include "mapping/LandmarkFlow.h"
 #include "mapping/MeshAdjacency.h"
 #include "mapping/LinearBeltramiSolver.h"
@@ -640,6 +642,81 @@ bool northPoleFix(const TriMesh& mesh, Matrix3Xr& S, const std::vector<int>& lan
   return true;
 }
 
+
+// The landmark term of eq. 13 (without gamma) for a flow's end: squared
+// chord distances to the targets.
+double landmarkCost(const LandmarkFlowResult& f) {
+  double sum = 0.0;
+  for (double angle : f.remainingPerLandmark) sum += std::pow(2.0 * std::sin(0.5 * angle), 2);
+  return sum;
+}
+
+// After the landmark flow: its map is bijective, but its distortion comes
+// from the shape of the flow's bumps; Beltrami relaxation in the plane with
+// the landmarks and the pinned vertices held spreads it. The flow moved the
+// sphere near the pole too, so the plane is re-centred on the north face
+// (a rotation: conformal, no change in distortion). Kept only when fold-free
+// and lower in mean angle distortion.
+void relaxAfterFlow(const TriMesh& mesh, const PlaneProblem& p, int northIndex, Matrix3Xr& S, const FlashOptions& o,
+                    FlashResult& r) {
+  const Eigen::Matrix3d Q = rotationToNorth(poleDirection(S, mesh.F, northIndex, p.orientation));
+  const Eigen::VectorXcd z = projectFromNorth(rotated(S, Q));
+  // Folds are judged on the sphere only: the flow leaves slivers thinner
+  // than the bend of their edges' images in the plane (great circles project
+  // to circles), which the plane shows turned over though they are not.
+  const int north = northIndex; // p.faces skips the north face
+  auto foldedFaces = [&](const Eigen::VectorXcd& c) {
+    std::vector<int> out;
+    Matrix3Xr T = sphereFromNorthPlane(c);
+    normalizeRows(T);
+    const Eigen::VectorXd side = sphereOrientation(T, p.sphereFaces);
+    for (Eigen::Index f = 0; f < side.size(); ++f)
+      if (!(side[f] * p.orientation > 0.0)) out.push_back(int(f == north ? 0 : f < north ? f : f - 1));
+    return out;
+  };
+  if (!foldedFaces(z).empty()) {
+    r.notes.push_back("no relaxation after the flow: its map, re-centred, turns faces over");
+    return;
+  }
+  std::vector<int> heldIds = p.boundary;
+  heldIds.insert(heldIds.end(), p.landmarks.begin(), p.landmarks.end());
+  BeltramiRelaxationOptions ro;
+  ro.backend = o.backend, ro.factorReuse = o.factorReuse, ro.muBound = o.muBound;
+  const BeltramiRelaxationResult rel = relaxBeltrami(p.domain, p.faces, heldIds, z, foldedFaces, ro);
+  add(r.solves, rel.stats);
+  if (rel.kept == 0) {
+    r.notes.push_back("relaxation after the flow: no fold-free gain (" + std::to_string(rel.solves) + " solves)");
+    return;
+  }
+  Matrix3Xr relaxed = rotated(sphereFromNorthPlane(rel.map), Q.transpose());
+  normalizeRows(relaxed);
+  r.relaxedAngleBefore = evaluateMap(mesh, S).angleDistortionMean;
+  const double after = evaluateMap(mesh, relaxed).angleDistortionMean;
+  const bool keep = after < r.relaxedAngleBefore && countFlipped(relaxed, mesh.F, p.orientation) == 0;
+  r.relaxedAngleAfter = keep ? after : r.relaxedAngleBefore;
+  r.notes.push_back("relaxation after the flow: mean angle distortion " + std::to_string(r.relaxedAngleBefore) + " -> " +
+                    std::to_string(after) + " deg (" + std::to_string(rel.kept) + " of " + std::to_string(rel.solves) +
+                    " solves kept)" + (keep ? "" : ", not kept"));
+  if (keep) S = std::move(relaxed);
+}
+
+// The landmarks the map does not meet (beyond 1 % of the mean edge), how far
+// they are, and why they could not be met, for FlashResult::warnings.
+std::string unmetWarning(const FlashResult& r, double gamma) {
+  std::string list;
+  for (size_t i = 0; i < r.unmetLandmarks.size(); ++i) {
+    const double chord = r.unmetLandmarks[i].distance;
+    char item[160];
+    std::snprintf(item, sizeof item, "%s%d (%.1f deg from its target, %.1f mean edges)", i ? ", " : "",
+                  r.unmetLandmarks[i].index + 1, 2.0 * std::asin(std::min(1.0, 0.5 * chord)) * 180.0 / M_PI,
+                  chord / r.after.meanEdgeLength);
+    list += item;
+  }
+  const std::string why = r.closestFoldFree ? "they cannot all be met without folding the map; the closest fold-free map is returned"
+                                            : "soft landmarks at gamma = " + std::to_string(gamma).substr(0, 6);
+  return "landmarks not met (" + why + "): " + list + " (landmark numbers in the order given)" +
+         crossedMessage(r.crossedTriangles);
+}
 } // namespace
 
 FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const std::vector<int>& landmarks,
@@ -717,6 +794,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   // (The loop's soft map is nearer the targets but already distorted; the
   // conformal map is tried second.)
   std::optional<Matrix3Xr> flowed;
+  std::optional<LandmarkFlowResult> closest; // of the flows that stopped short, the one nearest the targets (eq. 13's landmark term)
   if (o.exactLandmarks && (loop.overlaps > 0 || (o.flowSoftLandmarks && !loop.exact))) {
     Matrix3Xr to = sphereFromNorthPlane(p.lmTargets);
     normalizeRows(to);
@@ -727,8 +805,17 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
       normalizeRows(from);
       if (countFlipped(from, source.F, orientation) > 0) continue;
       Progress flowProgress = progress.sub(0.8, 0.85);
-      const LandmarkFlowResult f = flowLandmarks(source.F, orientation, std::move(from), landmarks, to, {}, flowProgress);
+      LandmarkFlowResult f = flowLandmarks(source.F, orientation, std::move(from), landmarks, to, {}, flowProgress);
       r.flowSteps += f.steps;
+      if (!f.reached && o.closestFoldFree && loop.overlaps > 0) {
+        // Where it stopped, and on from there with the landmarks it is blocked at released.
+        LandmarkFlowOptions release;
+        release.releaseBlocked = true;
+        LandmarkFlowResult g = flowLandmarks(source.F, orientation, f.sphere, landmarks, to, release, flowProgress);
+        r.flowSteps += g.steps;
+        if (!closest || landmarkCost(f) < landmarkCost(*closest)) closest = f;
+        if (landmarkCost(g) < landmarkCost(*closest)) closest = std::move(g);
+      }
       const std::string what = start == &p.domain ? "from the aligned conformal map" : "from the loop's map";
       if (f.reached) {
         flowed = f.sphere;
@@ -741,6 +828,20 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
                         std::to_string(f.steps) + " steps");
     }
   }
+  if (!flowed && loop.overlaps > 0 && o.closestFoldFree) {
+    // No fold-free map meets every landmark: the closest one found.
+    if (closest) {
+      flowed = closest->sphere;
+      r.flowReleased = int(closest->released.size());
+      r.notes.push_back("the flow's map nearest the targets returned (" + std::to_string(r.flowReleased) + " landmarks released)");
+    } else if (Matrix3Xr conformal = sphereFromNorthPlane(p.domain); (normalizeRows(conformal), countFlipped(conformal, source.F, orientation) == 0)) {
+      flowed = std::move(conformal);
+      r.flowSteps = 0; // nothing to relax: the conformal map itself
+      r.notes.push_back("the aligned conformal map returned: the landmarks cannot be met without folding");
+    }
+    if (flowed) loop.overlaps = 0, loop.exact = false, r.closestFoldFree = true;
+  }
+  if (flowed && o.relaxFlow && r.flowSteps > 0) relaxAfterFlow(source, p, frame.north, *flowed, o, r);
   r.initialOverlaps = loop.initialOverlaps;
   r.iterations = loop.iterations;
   r.exactLandmarks = loop.exact;
@@ -762,10 +863,15 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   r.sphere = S * R; // back to the target sphere's frame
   r.flippedTriangles = countFlipped(r.sphere, source.F, orientation);
   r.after = landmarkMismatch(r.sphere, source.F, landmarks, targets);
+  r.crossedTriangles = crossedLandmarks(rowsOf(aligned, landmarks), targetsR);
+  for (size_t i = 0; i < landmarks.size(); ++i)
+    if (const double d = (r.sphere.row(landmarks[i]) - targets.row(Eigen::Index(i))).norm(); !(d <= 0.01 * r.after.meanEdgeLength))
+      r.unmetLandmarks.push_back({int(i), d});
+  if (!r.unmetLandmarks.empty() && r.flippedTriangles == 0) r.warnings.push_back(unmetWarning(r, o.gamma));
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   progress.report(1.0, "FLASH done");
   if (o.requireBijective && r.flippedTriangles > 0) {
-    const std::string crossed = crossedMessage(crossedLandmarks(rowsOf(aligned, landmarks), targetsR));
+    const std::string crossed = crossedMessage(r.crossedTriangles);
     throw FoldedMapError("FLASH could not make the map bijective: " + std::to_string(r.flippedTriangles) +
                              " triangles stay folded after " + std::to_string(r.iterations) + " iterations" +
                              (crossed.empty() ? "; try fewer or more consistent landmarks, or a smaller --gamma" : crossed),

@@ -19,8 +19,14 @@
 //     that does not succeed;
 //  6. the north-pole conformality fix above the landmarks, kept only if it
 //     folds nothing.
-// A map that still folds triangles is never returned silently: it throws
-// (or, with requireBijective off, reports flippedTriangles > 0).
+// When folds remain, the landmark flow on the sphere (LandmarkFlow.h) carries
+// the landmarks to their targets, then a Beltrami relaxation with them held
+// lowers its distortion. Where no fold-free map meets every landmark
+// (closestFoldFree, the default), the fold-free map nearest the targets is
+// returned with `warnings` naming the landmarks not met. A folded map is
+// never returned silently: it throws (or, with requireBijective off,
+// reports flippedTriangles > 0).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -56,6 +62,22 @@ struct FlashOptions {
   /// landmarks it could not make exact (off: such maps are returned with
   /// soft landmarks as before; docs/mapping.md "Session 5: FLASH robustness").
   bool flowSoftLandmarks = false;
+  /// gamma is a soft weight (eq. 13): where the landmarks cannot all be met
+  /// without folding (e.g. landmark triangles in opposite order on the two
+  /// spheres), return the fold-free map that comes closest - the landmark
+  /// flow with the landmarks it is blocked at released, else the aligned
+  /// conformal map - with `FlashResult::warnings` naming the landmarks not
+  /// met. Off: such maps throw FoldedMapError (requireBijective).
+  bool closestFoldFree = true;
+  /// After the landmark flow: Beltrami relaxation with the landmarks held
+  /// (BeltramiRelaxation.h), kept when fold-free and lower in angle distortion.
+  bool relaxFlow = true;
+};
+
+/// A landmark the returned map does not meet (farther than 1 % of the mean edge).
+struct UnmetLandmark {
+  int index = 0;         // position in the landmark list (0-based)
+  double distance = 0.0; // chord distance to its target on the unit sphere
 };
 
 struct FlashResult {
@@ -71,6 +93,12 @@ struct FlashResult {
   int patches = 0;                // local systems solved by the local repair (0: the whole-sphere loop)
   int largestPatch = 0;           // free vertices of the largest
   int flowSteps = 0;              // of the landmark flow, the last resort (0: not needed)
+  int flowReleased = 0;           // landmarks the flow was blocked at and left short (closestFoldFree)
+  bool closestFoldFree = false;   // the landmarks could not all be met without folding: the closest fold-free map
+  std::vector<UnmetLandmark> unmetLandmarks;
+  std::vector<std::array<int, 3>> crossedTriangles; // landmark triangles turned over on the target (1-based positions)
+  double relaxedAngleBefore = 0.0, relaxedAngleAfter = 0.0; // mean angle distortion (deg) around the relaxation; 0: not run
+  std::vector<std::string> warnings; // for the user: landmarks not met, how far, and why
   std::vector<std::string> notes;
   double seconds = 0.0;
   SolveStats solves;              // of every sparse system FLASH solved

@@ -70,19 +70,54 @@ Field makeField(const std::vector<Eigen::Vector3d>& P, const std::vector<Eigen::
   return f;
 }
 
+// The active landmark a stalled flow is blocked at: the one nearest the
+// faces its last rejected step turned over, else (the step was too small
+// to try: a steep field) the one whose bump makes the field steepest.
+size_t blockingLandmark(const Matrix3Xr& S, const std::vector<int>& landmarks, const std::vector<size_t>& active,
+                        const Field& field, const std::vector<int>& turned) {
+  size_t best = 0;
+  double bestScore = -1.0;
+  for (size_t a = 0; a < active.size(); ++a) {
+    double score;
+    if (!turned.empty()) {
+      double nearest = 1e300;
+      for (int v : turned) nearest = std::min(nearest, (S.row(v) - S.row(landmarks[active[a]])).norm());
+      score = 1.0 / (nearest + 1e-300);
+    } else {
+      score = field.coefficients.row(Eigen::Index(a)).norm() / field.sigma[a];
+    }
+    if (score > bestScore) bestScore = score, best = a;
+  }
+  return best;
+}
+
+std::vector<int> turnedCorners(const Matrix3Xr& S, const Faces& F, double orientation) {
+  std::vector<int> out;
+  const Eigen::VectorXd side = sphereOrientation(S, F);
+  for (Eigen::Index t = 0; t < side.size(); ++t)
+    if (!(side[t] * orientation > 0.0))
+      for (int c = 0; c < 3; ++c) out.push_back(F(t, c));
+  return out;
+}
+
 } // namespace
 
 LandmarkFlowResult flowLandmarks(const Faces& F, double orientation, Matrix3Xr S, const std::vector<int>& landmarks,
                                  const Matrix3Xr& targets, const LandmarkFlowOptions& o, Progress& progress) {
   LandmarkFlowResult r;
   const size_t k = landmarks.size();
+  std::vector<size_t> active(k); // the landmarks still pulled to their targets
+  for (size_t i = 0; i < k; ++i) active[i] = i;
+  auto angleOf = [&](const Matrix3Xr& X, size_t i) {
+    const Eigen::Vector3d p = X.row(landmarks[i]).transpose(), t = targets.row(Eigen::Index(i)).transpose().normalized();
+    return logarithm(p, t);
+  };
   auto remaining = [&](const Matrix3Xr& X, std::vector<Eigen::Vector3d>* P, std::vector<Eigen::Vector3d>* u) {
     double worst = 0.0;
-    for (size_t i = 0; i < k; ++i) {
-      const Eigen::Vector3d p = X.row(landmarks[i]).transpose(), t = targets.row(Eigen::Index(i)).transpose().normalized();
-      const Eigen::Vector3d l = logarithm(p, t);
+    for (size_t i : active) {
+      const Eigen::Vector3d l = angleOf(X, i);
       worst = std::max(worst, l.norm());
-      if (P) P->push_back(p), u->push_back(l);
+      if (P) P->push_back(X.row(landmarks[i]).transpose()), u->push_back(l);
     }
     return worst;
   };
@@ -92,38 +127,55 @@ LandmarkFlowResult flowLandmarks(const Faces& F, double orientation, Matrix3Xr S
       for (size_t i = 0; i < k; ++i)
         if (F(t, c) == landmarks[i]) ring[i].push_back(F(t, (c + 1) % 3)), ring[i].push_back(F(t, (c + 2) % 3));
   auto widths = [&] {
-    std::vector<double> w(k, 0.0);
-    for (size_t i = 0; i < k; ++i)
-      for (int u : ring[i]) w[i] = std::max(w[i], 2.0 * (S.row(u) - S.row(landmarks[i])).norm());
+    std::vector<double> w(active.size(), 0.0);
+    for (size_t a = 0; a < active.size(); ++a)
+      for (int u : ring[active[a]]) w[a] = std::max(w[a], 2.0 * (S.row(u) - S.row(landmarks[active[a]])).norm());
     return w;
   };
   const double start = std::max(remaining(S, nullptr, nullptr), 1e-300);
   double step = 1.0;
-  while (r.steps < o.maxSteps) {
+  int phaseSteps = 0;
+  std::vector<int> turned; // corners of the faces the last rejected step turned over
+  // Releases the landmark the flow is blocked at; false: the flow stops.
+  auto release = [&](const Field& field) {
+    if (!o.releaseBlocked || active.empty()) return false;
+    const size_t a = blockingLandmark(S, landmarks, active, field, turned);
+    r.released.push_back(int(active[a]));
+    active.erase(active.begin() + std::ptrdiff_t(a));
+    step = 1.0, phaseSteps = 0, turned.clear();
+    return !active.empty();
+  };
+  while (true) {
     std::vector<Eigen::Vector3d> P, u;
     r.remaining = remaining(S, &P, &u);
     if (r.remaining < 1e-14) break;
     progress.report(std::clamp(1.0 - r.remaining / start, 0.0, 1.0), "moving the landmarks along the sphere");
     const Field unit = makeField(P, u, widths(), o.width); // the field is linear in the step
     const double h = std::min(step, o.maxStrain / std::max(unit.lipschitz, 1e-300));
-    if (h < o.minStep) break;
+    if (h < o.minStep || phaseSteps >= o.maxSteps) {
+      if (release(unit)) continue;
+      break;
+    }
     Matrix3Xr next(S.rows(), 3);
     for (Eigen::Index v = 0; v < S.rows(); ++v) next.row(v) = exponential(S.row(v).transpose(), h * unit.at(S.row(v).transpose())).normalized().transpose();
-    ++r.steps;
+    ++r.steps, ++phaseSteps;
     if (countFlipped(next, F, orientation) == 0) {
       S = std::move(next);
       step = std::min(1.0, 2.0 * h);
     } else {
       ++r.rejected;
       step = 0.5 * h;
+      if (o.releaseBlocked) turned = turnedCorners(next, F, orientation);
     }
   }
-  r.remaining = remaining(S, nullptr, nullptr);
-  if (r.remaining < 1e-9) { // round-off of the last steps: put the landmarks on their targets
+  if (remaining(S, nullptr, nullptr) < 1e-9) { // round-off of the last steps: put the landmarks on their targets
     Matrix3Xr snapped = S;
-    for (size_t i = 0; i < k; ++i) snapped.row(landmarks[i]) = targets.row(Eigen::Index(i)).normalized();
-    if (countFlipped(snapped, F, orientation) == 0) S = std::move(snapped), r.remaining = 0.0;
+    for (size_t i : active) snapped.row(landmarks[i]) = targets.row(Eigen::Index(i)).normalized();
+    if (countFlipped(snapped, F, orientation) == 0) S = std::move(snapped);
   }
+  r.remainingPerLandmark.resize(k);
+  for (size_t i = 0; i < k; ++i) r.remainingPerLandmark[i] = angleOf(S, i).norm();
+  r.remaining = k > 0 ? *std::max_element(r.remainingPerLandmark.begin(), r.remainingPerLandmark.end()) : 0.0;
   r.reached = r.remaining < 1e-9 && countFlipped(S, F, orientation) == 0;
   r.sphere = std::move(S);
   return r;

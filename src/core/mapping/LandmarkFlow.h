@@ -22,6 +22,11 @@ struct LandmarkFlowOptions {
   double maxStrain = 0.5;  // bound on the field's Lipschitz estimate per step (an overestimate: the fold check decides)
   int maxSteps = 1500;     // steps tried (kept or not); the successes measured took at most 603
   double minStep = 1e-7;   // fraction of the remaining way; below it the flow gives up
+  /// Where the flow would give up (step below minStep, or maxSteps steps
+  /// since the last release), the landmark it is blocked at is released (no
+  /// longer pulled; it moves with its surroundings) and the others go on;
+  /// off, the flow stops there. The flow is the same up to the first stall.
+  bool releaseBlocked = false;
 };
 
 struct LandmarkFlowResult {
@@ -29,6 +34,8 @@ struct LandmarkFlowResult {
   bool reached = false;     // every landmark on its target (to round-off) and no triangle turned over
   int steps = 0, rejected = 0;
   double remaining = 0.0;   // largest angle (rad) still between a landmark and its target
+  std::vector<int> released; // positions in `landmarks` (releaseBlocked), in the order released
+  std::vector<double> remainingPerLandmark; // angle (rad) between each landmark and its target at the end
 };
 
 /// `sphere`: a bijective map onto the unit sphere (no face turned over for

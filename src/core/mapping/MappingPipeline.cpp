@@ -8,6 +8,7 @@
 
 #include "io/MarkupsIO.h"
 #include "io/ModelIO.h"
+#include "mapping/FlashMap.h"
 #include "mesh/MeshRepair.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
@@ -97,6 +98,15 @@ nlohmann::json qualityJson(const TriMesh& mesh, const MapQuality& q) {
   j["flipped_triangles"] = q.flippedTriangles;
   j["angle_histogram"] = {{"edges_deg", q.histogramEdges}, {"counts", q.histogramCounts},
                           {"quantity", "sphere angle - surface angle per corner"}};
+  return j;
+}
+
+nlohmann::json unmetJson(const FlashResult& f, const std::vector<std::string>& labels) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const UnmetLandmark& u : f.unmetLandmarks)
+    j.push_back({{"label", size_t(u.index) < labels.size() ? labels[size_t(u.index)] : std::to_string(u.index + 1)},
+                 {"distance", u.distance},
+                 {"mean_edges", u.distance / f.after.meanEdgeLength}});
   return j;
 }
 

@@ -51,6 +51,11 @@ vtkSmartPointer<vtkPolyData> sphereMesh(const MappingMesh& m, const Matrix3Xr& s
 /// angle_distortion_max_deg, area_distortion_mean, flipped_triangles, histogram.
 nlohmann::json qualityJson(const TriMesh& mesh, const MapQuality& q);
 
+struct FlashResult;
+/// FLASH's landmarks not met, for a report: [{label, distance (chord on the
+/// unit sphere), mean_edges}] (empty when every landmark is met).
+nlohmann::json unmetJson(const FlashResult& f, const std::vector<std::string>& labels);
+
 /// Snaps `points` to vertices, appending snapping warnings to `warnings`.
 std::vector<int> landmarkVertices(const TriMesh& mesh, const Matrix3Xr& points, const std::vector<std::string>& labels,
                                   std::vector<std::string>& warnings);

@@ -15,6 +15,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/MobiusFit.cpp
   ${CMAKE_CURRENT_LIST_DIR}/FlashMap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LandmarkFlow.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/BeltramiRelaxation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MappingLandmarks.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MappingPipeline.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SphereLocator.cpp

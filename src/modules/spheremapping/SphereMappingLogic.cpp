@@ -145,6 +145,7 @@ SphereMappingResult SphereMappingLogic::compute(const SphereMappingInput& in, Pr
   p3.report(0.0, "landmark-aligned map (FLASH)");
   const FlashResult f = flashMap(in.source.mesh, s1.sphere, lmS, rowsOf(s2.sphere, lmT), fo, p3);
   r.notes.insert(r.notes.end(), f.notes.begin(), f.notes.end());
+  r.warnings.insert(r.warnings.end(), f.warnings.begin(), f.warnings.end()); // landmarks FLASH could not meet
   p4.report(0.0, "registering through the sphere");
   const SphericalCorrespondence correspondence(in.target.mesh, s2.sphere);
   const RegistrationResult reg = registerThroughSphere(in.source.mesh, f.sphere, correspondence, p4);

@@ -145,6 +145,7 @@ TEST(FlashMapTest, FoldedMapIsRefusedWithTheCount) {
   o.maxIterations = 0;
   o.exactLandmarks = false;
   o.poleFix = false;
+  o.closestFoldFree = false; // the strict behaviour: no fold-free fallback
   try {
     flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
     FAIL() << "a folded map was returned";
@@ -156,6 +157,26 @@ TEST(FlashMapTest, FoldedMapIsRefusedWithTheCount) {
   o.requireBijective = false;
   const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
   EXPECT_GT(r.flippedTriangles, 0);
+}
+
+// The same switched-off FLASH by default: no flow to run (exactLandmarks
+// off), so the fold-free map it returns is the aligned conformal map, with
+// the landmarks it leaves short named.
+TEST(FlashMapTest, FoldedMapFallsBackToTheAlignedConformalMap) {
+  const TriMesh source = test::liverLike(10);
+  const TriMesh target = twisted(source, 0.008);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  FlashOptions o;
+  o.maxIterations = 0;
+  o.exactLandmarks = false;
+  o.poleFix = false;
+  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
+  EXPECT_EQ(r.flippedTriangles, 0);
+  EXPECT_TRUE(r.closestFoldFree);
+  EXPECT_EQ(r.flowSteps, 0);
+  EXPECT_NEAR(r.after.mean, r.afterSimilarity.mean, 1e-9) << "not the aligned conformal map";
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings.front().find("landmarks not met"), std::string::npos) << r.warnings.front();
 }
 
 // A twist three times the other tests' (0.024 rad/mm): the local repair and
@@ -177,22 +198,101 @@ TEST(FlashMapTest, LargeTwistThatFoldedIsCarriedToExactLandmarks) {
 }
 
 // Two landmarks' targets swapped: the map would have to turn triangles of
-// landmarks inside out. FLASH refuses with a message naming them.
-TEST(FlashMapTest, SwappedLandmarksAreNamedInTheError) {
+// landmarks inside out, so no fold-free map meets them all. gamma being a
+// soft weight, FLASH returns the closest fold-free map it finds, with a
+// warning naming the landmarks not met and the turned-over triangles.
+TEST(FlashMapTest, SwappedLandmarksGiveTheClosestFoldFreeMapWithAWarning) {
   const TriMesh source = test::liverLike(10);
   const auto s1 = sphericalConformalMap(source);
   const std::vector<int> lm = extremeVertices(source);
   std::vector<int> swapped = lm;
   std::swap(swapped[0], swapped[2]); // +x and +y
+  const Matrix3Xr targets = rowsOf(s1.sphere, swapped);
+  const FlashResult r = flashMap(source, s1.sphere, lm, targets);
+  EXPECT_EQ(r.flippedTriangles, 0);
+  EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
+  EXPECT_TRUE(r.closestFoldFree);
+  EXPECT_FALSE(r.exactLandmarks);
+  ASSERT_FALSE(r.unmetLandmarks.empty());
+  ASSERT_FALSE(r.crossedTriangles.empty());
+  const double edge = meanEdgeLength(r.sphere, source.F);
+  for (size_t i = 0; i < lm.size(); ++i) {
+    const double d = (r.sphere.row(lm[i]) - targets.row(Eigen::Index(i))).norm();
+    const bool listed = std::any_of(r.unmetLandmarks.begin(), r.unmetLandmarks.end(), [&](const UnmetLandmark& u) {
+      return u.index == int(i) && std::abs(u.distance - d) < 1e-12;
+    });
+    EXPECT_EQ(listed, d > 0.01 * edge) << "landmark " << i + 1 << " at " << d / edge << " mean edges";
+  }
+  ASSERT_EQ(r.warnings.size(), 1u);
+  const std::string& w = r.warnings.front();
+  EXPECT_NE(w.find("landmarks not met"), std::string::npos) << w;
+  EXPECT_NE(w.find("closest fold-free map"), std::string::npos) << w;
+  EXPECT_NE(w.find(std::to_string(r.unmetLandmarks.front().index + 1) + " ("), std::string::npos) << w;
+  EXPECT_NE(w.find("do not lie in the same order"), std::string::npos) << w;
+  std::printf("swapped landmarks: %s\n", w.c_str());
+}
+
+// With closestFoldFree off, the same pair is refused with the turned-over
+// landmark triangles named, as before.
+TEST(FlashMapTest, SwappedLandmarksAreNamedInTheErrorWhenStrict) {
+  const TriMesh source = test::liverLike(10);
+  const auto s1 = sphericalConformalMap(source);
+  const std::vector<int> lm = extremeVertices(source);
+  std::vector<int> swapped = lm;
+  std::swap(swapped[0], swapped[2]);
+  FlashOptions o;
+  o.closestFoldFree = false;
   try {
-    const FlashResult r = flashMap(source, s1.sphere, lm, rowsOf(s1.sphere, swapped));
+    const FlashResult r = flashMap(source, s1.sphere, lm, rowsOf(s1.sphere, swapped), o);
     FAIL() << "a map was returned for swapped landmarks (flips " << r.flippedTriangles << ")";
   } catch (const FoldedMapError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("do not lie in the same order"), std::string::npos) << m;
     EXPECT_NE(m.find("(1, "), std::string::npos) << m;
-    std::printf("swapped landmarks: %s\n", m.c_str());
   }
+}
+
+// Where FLASH meets the landmarks without the flow, the new fallbacks do not
+// run: the same map to the last bit with closestFoldFree and relaxFlow on or
+// off, and no warning.
+TEST(FlashMapTest, ConsistentPairIsUnchangedByTheFallbacks) {
+  const TriMesh source = test::liverLike(24);
+  const TriMesh target = twisted(source, 0.009);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
+  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), targets);
+  FlashOptions off;
+  off.closestFoldFree = false, off.relaxFlow = false;
+  const FlashResult strict = flashMap(source, s1.sphere, extremeVertices(source), targets, off);
+  EXPECT_EQ(r.flowSteps, 0);
+  EXPECT_FALSE(r.closestFoldFree);
+  EXPECT_TRUE(r.warnings.empty());
+  EXPECT_TRUE(r.unmetLandmarks.empty());
+  EXPECT_EQ((r.sphere - strict.sphere).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// A map the landmark flow rescued (the large twist above) is relaxed with the
+// landmarks held: lower angle distortion, still no flip, landmarks exact.
+TEST(FlashMapTest, RelaxationAfterTheFlowLowersTheDistortion) {
+  const TriMesh source = test::liverLike(24);
+  const TriMesh target = twisted(source, 0.024);
+  const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
+  const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
+  FlashOptions noRelax;
+  noRelax.relaxFlow = false;
+  const FlashResult flowOnly = flashMap(source, s1.sphere, extremeVertices(source), targets, noRelax);
+  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), targets);
+  ASSERT_GT(r.flowSteps, 0);
+  std::string notes;
+  for (const std::string& n : r.notes) notes += n + "; ";
+  ASSERT_GT(r.relaxedAngleBefore, 0.0) << "relaxation did not run: " << notes;
+  EXPECT_LT(r.relaxedAngleAfter, r.relaxedAngleBefore);
+  const double before = evaluateMap(source, flowOnly.sphere).angleDistortionMean, after = evaluateMap(source, r.sphere).angleDistortionMean;
+  EXPECT_LT(after, before);
+  EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
+  EXPECT_TRUE(r.exactLandmarks);
+  EXPECT_LT(r.after.max, 0.01 * meanEdgeLength(r.sphere, source.F));
+  std::printf("relaxation after the flow: angle distortion %.3f -> %.3f deg\n", before, after);
 }
 
 TEST(FlashMapTest, RefusesBadLandmarks) {

@@ -65,3 +65,30 @@ TEST(LandmarkFlowTest, StopsShortWhenTwoLandmarksWouldMeet) {
   EXPECT_GT(r.remaining, 0.0);
   EXPECT_EQ(countFlipped(r.sphere, m.F, orientation), 0);
 }
+
+// The same blocked flow with releaseBlocked: the landmark it is blocked at is
+// released, the others arrive; still fold-free.
+TEST(LandmarkFlowTest, ReleasesTheBlockedLandmarkAndCarriesTheOthers) {
+  TriMesh m = test::icosphere(8);
+  Matrix3Xr S = m.V;
+  normalizeRows(S);
+  const double orientation = surfaceOrientationSign(m.V, m.F);
+  const std::vector<int> lm = {nearestVertex(S, {1, 0, 0}), nearestVertex(S, {0, 1, 0}), nearestVertex(S, {0, 0, 1}),
+                               nearestVertex(S, {-1, 0, 0})};
+  Matrix3Xr targets(4, 3);
+  targets.row(0) = S.row(lm[1]);
+  targets.row(1) = S.row(lm[1]);
+  targets.row(2) = S.row(lm[2]);
+  targets.row(3) = rotatedAbout(S.row(lm[3]).transpose(), {0, 0, 1}, 40 * M_PI / 180).transpose();
+  LandmarkFlowOptions o;
+  o.maxSteps = 300;
+  o.releaseBlocked = true;
+  const LandmarkFlowResult r = flowLandmarks(m.F, orientation, S, lm, targets, o);
+  EXPECT_FALSE(r.reached);
+  ASSERT_EQ(r.released.size(), 1u);
+  EXPECT_TRUE(r.released[0] == 0 || r.released[0] == 1) << r.released[0];
+  EXPECT_EQ(countFlipped(r.sphere, m.F, orientation), 0);
+  ASSERT_EQ(r.remainingPerLandmark.size(), 4u);
+  for (int i = 0; i < 4; ++i)
+    if (i != r.released[0]) EXPECT_LT(r.remainingPerLandmark[size_t(i)], 1e-9) << "landmark " << i;
+}
