@@ -190,8 +190,9 @@ SphericalConformalResult sphericalConformalMap(const TriMesh& mesh, const Spheri
   progress.report(1.0, "spherical map done");
   if (options.requireBijective && r.flippedTriangles > 0)
     throw FoldedMapError("the spherical map folds " + std::to_string(r.flippedTriangles) +
-                             " triangles; the mesh is probably badly triangulated: remesh it "
-                             "(hepatica-cli surface --repair)",
+                             " triangles: the surface has slivers or a sharp crease there; smooth it before "
+                             "remeshing (hepatica-cli surface --repair --smooth 20, or Smoothing 20 in the "
+                             "Surface module)",
                          r.flippedTriangles);
   return r;
 }

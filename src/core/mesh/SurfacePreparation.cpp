@@ -2,7 +2,14 @@
 
 #include <chrono>
 
+#include <vector>
+
 #include <nlohmann/json.hpp>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
 
 namespace hepatica {
@@ -24,6 +31,37 @@ void requireClean(vtkPolyData* input, SurfacePreparationResult& r) {
                                 "; repair it first");
 }
 
+/// The mesh without the points no triangle uses, the others in their order
+/// (with their point data).
+vtkSmartPointer<vtkPolyData> withoutUnusedPoints(vtkPolyData* input) {
+  const vtkIdType n = input->GetNumberOfPoints();
+  std::vector<vtkIdType> newId(size_t(n), -1);
+  vtkIdType npts = 0;
+  const vtkIdType* ids = nullptr;
+  vtkCellArray* polys = input->GetPolys();
+  for (polys->InitTraversal(); polys->GetNextCell(npts, ids);)
+    for (vtkIdType k = 0; k < npts; ++k) newId[size_t(ids[k])] = 0;
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> points;
+  out->GetPointData()->CopyAllocate(input->GetPointData());
+  for (vtkIdType i = 0; i < n; ++i) {
+    if (newId[size_t(i)] < 0) continue;
+    newId[size_t(i)] = points->InsertNextPoint(input->GetPoint(i));
+    out->GetPointData()->CopyData(input->GetPointData(), i, newId[size_t(i)]);
+  }
+  vtkNew<vtkCellArray> cells;
+  std::vector<vtkIdType> cell;
+  for (polys->InitTraversal(); polys->GetNextCell(npts, ids);) {
+    cell.assign(ids, ids + npts);
+    for (vtkIdType& id : cell) id = newId[size_t(id)];
+    cells->InsertNextCell(npts, cell.data());
+  }
+  out->SetPoints(points);
+  out->SetPolys(cells);
+  out->GetCellData()->ShallowCopy(input->GetCellData());
+  return out;
+}
+
 } // namespace
 
 SurfacePreparationResult prepareSurface(vtkPolyData* input, const SurfacePreparationOptions& options,
@@ -42,6 +80,9 @@ SurfacePreparationResult prepareSurface(vtkPolyData* input, const SurfacePrepara
   } else {
     progress.report(0.0, "checking the surface");
     requireClean(input, r);
+    // Harmless, but the remesher carries them through, and the mapping would
+    // then have to clean the mesh and lose its vertex order.
+    if (r.defects.unusedVertices > 0) mesh = withoutUnusedPoints(input);
   }
   if (options.smoothingIterations > 0) {
     Progress sub = progress.sub(repairEnd, repairEnd + 0.1);

@@ -9,6 +9,9 @@
 #include "SurfaceShapes.h"
 #include "TestData.h"
 #include "io/ModelIO.h"
+#include "mapping/MapQuality.h"
+#include "mapping/SphericalConformalMap.h"
+#include "mapping/TriMesh.h"
 #include "mesh/SurfacePreparation.h"
 #include "scene/ModelNode.h"
 
@@ -54,6 +57,34 @@ TEST(SurfacePreparation, WithoutRepairDefectsAreRefusedByName) {
   EXPECT_NO_THROW(prepareSurface(sphere(), options));
 }
 
+// sofa-liver/liver.obj has 42 points no triangle uses: `surface` without
+// --repair carried them through the remesher, and `map` then had to clean
+// its output (losing the vertex order).
+TEST(SurfacePreparation, WithoutRepairUnusedPointsDoNotReachTheOutput) {
+  TriangleSoup s = soupFromPolyData(sphere());
+  s.points.insert(s.points.begin(), {{50.0, 0.0, 0.0}, {0.0, 50.0, 0.0}});
+  for (auto& t : s.triangles)
+    for (auto& i : t) i += 2;
+  SurfacePreparationOptions options;
+  options.repair = false;
+  options.remesh = false;
+  SurfacePreparationResult kept = prepareSurface(fromSoup(s), options);
+  EXPECT_EQ(kept.defects.unusedVertices, 2u);
+  const vtkSmartPointer<vtkPolyData> original = sphere();
+  ASSERT_EQ(kept.mesh->GetNumberOfPoints(), original->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < original->GetNumberOfPoints(); i += 97) {
+    double a[3], b[3];
+    original->GetPoint(i, a);
+    kept.mesh->GetPoint(i, b);
+    EXPECT_EQ(std::vector<double>(a, a + 3), std::vector<double>(b, b + 3)) << "used points keep their order";
+  }
+  options.remesh = true;
+  options.remeshOptions.targetVertices = 2000;
+  SurfacePreparationResult remeshed = prepareSurface(fromSoup(s), options);
+  EXPECT_EQ(size_t(remeshed.mesh->GetNumberOfPoints()), remeshed.topology.vertices);
+  EXPECT_EQ(findSurfaceDefects(remeshed.mesh, false).unusedVertices, 0u);
+}
+
 TEST(SurfacePreparation, CancelStops) {
   Progress progress;
   progress.cancel();
@@ -64,7 +95,10 @@ TEST(SurfacePreparation, CancelStops) {
 
 class SharedLiverMesh : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(SharedLiverMesh, ComesOutClosedGenusZeroOrIsRefusedClearly) {
+// Prepared as the paper does (repair, 12k vertices), every liver that can be
+// made genus 0 also maps onto the sphere without a flipped triangle (the
+// conformal map of the mapping module, as `hepatica-cli map` runs it).
+TEST_P(SharedLiverMesh, ComesOutClosedGenusZeroAndMapsWithoutFlipsOrIsRefusedClearly) {
   HEPATICA_REQUIRE_SHARED(path, GetParam());
   auto model = io::readModel(path.string());
   try {
@@ -74,8 +108,40 @@ TEST_P(SharedLiverMesh, ComesOutClosedGenusZeroOrIsRefusedClearly) {
     EXPECT_EQ(r.topology.genus(), 0);
     EXPECT_GT(r.volume, 0);
     EXPECT_NEAR(double(r.topology.vertices), 12000.0, 600.0);
-    std::cout << "[prepared] " << GetParam() << ": " << ::testing::PrintToString(r.repair.fixes()) << " in "
-              << r.seconds << " s\n";
+    TriMeshConversion conversion;
+    const TriMesh mesh = fromPolyData(r.mesh, &conversion);
+    EXPECT_TRUE(conversion.changes.empty()) << "the prepared mesh needs no cleaning: "
+                                            << ::testing::PrintToString(conversion.changes);
+    SphericalConformalOptions o;
+    o.requireBijective = false;
+    const SphericalConformalResult map = sphericalConformalMap(mesh, o);
+    const MapQuality q = evaluateMap(mesh, map.sphere);
+    // The other organs of patient_liver_models (vessel trees, gallbladder,
+    // tumours, cysts) only have to come out genus 0: tubes fold on the sphere.
+    const std::string name = GetParam();
+    const bool liver = name.find("patient_liver_models/") == std::string::npos ||
+                       name.find("patient_liver_models/liver.vtk") != std::string::npos;
+    // Known to fold (docs/mapping.md, "Acceptance (session 6)"): the repair of
+    // their self-intersections leaves a pleat (faces folded back by over 120
+    // degrees) that the remesher keeps; 8, 8 and 1 flipped triangles. The map
+    // must then refuse, naming the remedy, never return a folded sphere silently.
+    const bool knownToFold = name == "sofa-liver/liver-smooth.obj" || name == "sofa-liver/liver-smoothUV.obj" ||
+                             name == "tsmcn-liver-meshes/3dircadb_obj/3Dircadb-20.obj";
+    if (liver && !knownToFold) EXPECT_EQ(q.flippedTriangles, 0) << GetParam();
+    if (knownToFold) {
+      EXPECT_GT(q.flippedTriangles, 0) << GetParam() << " maps without flips now: take it off the known list";
+      try {
+        sphericalConformalMap(mesh);
+        ADD_FAILURE() << "a folded map was returned without a refusal";
+      } catch (const FoldedMapError& e) {
+        EXPECT_NE(std::string(e.what()).find("--smooth"), std::string::npos) << e.what();
+      }
+    }
+    std::cout << "[prepared] " << GetParam() << ": " << ::testing::PrintToString(r.repair.fixes()) << " "
+              << ::testing::PrintToString(r.repair.notes) << " in "
+              << r.seconds << " s; sphere: angle distortion " << q.angleDistortionMean << " (SD "
+              << q.angleDistortionSd << ") deg, area " << q.areaDistortionMean << ", " << q.flippedTriangles
+              << " flipped, " << map.seconds << " s\n";
   } catch (const MeshRepairRefused& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("cannot make a closed genus-0 surface: "), std::string::npos) << what;
