@@ -43,6 +43,10 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   p.postProcessing.interSliceFromSeeds = true;  // docs: third round (full grid 13.00 -> see table)
   p.postProcessing.splitPieceHU = 3;  // docs: sixth round A (full grid VOE 10.49 -> 9.74 %)
   p.adaptiveModel.enabled = true;  // docs: fourth round (real CT; the phantoms' seeds need no global model)
+  // docs: seventh round B (full grid VOE 9.74 -> 8.74 %, ASD 2.64 -> 2.20 mm; real CT DICOM 12.88 -> 8.44 %)
+  p.refinement.enabled = p.refinement.twoSided = p.refinement.splitForeign = true;
+  p.refinement.localRadiusMM = 2.5;
+  p.refinement.edgeStopSigma = 3;
   return p;
 }
 
