@@ -841,7 +841,6 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
     }
     if (flowed) loop.overlaps = 0, loop.exact = false, r.closestFoldFree = true;
   }
-  if (flowed && o.relaxFlow && r.flowSteps > 0) relaxAfterFlow(source, p, frame.north, *flowed, o, r);
   r.initialOverlaps = loop.initialOverlaps;
   r.iterations = loop.iterations;
   r.exactLandmarks = loop.exact;
@@ -849,6 +848,7 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
   if (loop.overlaps > 0)
     r.notes.push_back("bijectivity loop stopped after " + std::to_string(loop.iterations) + " iterations with " +
                       std::to_string(loop.overlaps) + " folded triangles");
+  const bool relax = flowed && o.relaxFlow && r.flowSteps > 0; // the flow's map (not the conformal fallback)
   Matrix3Xr S = flowed ? std::move(*flowed) : sphereFromNorthPlane(loop.map);
   normalizeRows(S);
   stage("bijectivity");
@@ -859,6 +859,13 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
     r.poleFixApplied = northPoleFix(source, S, landmarks, orientation, o.backend, r.solves);
     if (!r.poleFixApplied) r.notes.push_back("north pole fix not applied (no gain in angle distortion, or it would fold)");
     stage("pole fix");
+  }
+  // After the pole fix, so that the relaxed map is never more distorted than
+  // the flow's map with its pole fixed.
+  if (relax) {
+    progress.report(0.9, "relaxing the flow's map");
+    relaxAfterFlow(source, p, frame.north, S, o, r);
+    stage("relaxation");
   }
   r.sphere = S * R; // back to the target sphere's frame
   r.flippedTriangles = countFlipped(r.sphere, source.F, orientation);
