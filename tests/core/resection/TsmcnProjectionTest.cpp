@@ -16,6 +16,7 @@
 #include "resection/LabelledLiverPreparation.h"
 #include "mapping/MappingGeometry.h"
 #include "resection/projection/CurveProjection.h"
+#include "resection/projection/MeanShapeAtlas.h"
 
 using namespace hepatica;
 
@@ -163,4 +164,38 @@ TEST(TsmcnProjection, MissingLabelIsRefusedNamingTheFile) {
     EXPECT_EQ(e.stage, LiverPreparationRefused::Stage::Curves);
     EXPECT_NE(std::string(e.what()).find("3Dircadb-18.obj"), std::string::npos) << e.what();
   }
+}
+
+TEST(TsmcnProjection, TheAtlasOfTwoRealLiversLiesBetweenThemInCorrespondence) {
+  HEPATICA_REQUIRE_SHARED(dir, "tsmcn-liver-meshes/3dircadb_obj/3Dircadb-18.obj");
+  const std::filesystem::path data = dir.parent_path().parent_path();
+  const LabelledLiver a = prepare(files(data, "3Dircadb-18")), b = prepare(files(data, "3Dircadb-20"));
+  const std::vector<AtlasInput> in{{&a.mapped, proposedLandmarks(a), "18"}, {&b.mapped, proposedLandmarks(b), "20"}};
+  AtlasOptions none;
+  none.iterations = 0; // the template itself: the distance of 18's corresponded vertices to 20's
+  const double apart = buildMeanShapeAtlas(in, 1, none).members[0].meanDistance;
+  const MeanShapeAtlas atlas = buildMeanShapeAtlas(in, 1);
+  ASSERT_EQ(atlas.usedCount(), 2) << atlas.members[0].reason;
+  EXPECT_EQ(atlas.atlas.mesh.vertexCount(), b.mapped.mesh.vertexCount()); // the template's connectivity
+  Eigen::MatrixXd d;
+  shapeMedoid({&a.mapped.mesh, &b.mapped.mesh, &atlas.atlas.mesh}, &d);
+  std::printf("corresponded distance 18-20 %.2f mm, 18-atlas %.2f, 20-atlas %.2f mm; centred surface distance 18-20 "
+              "%.2f, 18-atlas %.2f, 20-atlas %.2f mm\n",
+              apart, atlas.members[0].meanDistance, atlas.members[1].meanDistance, d(0, 1), d(0, 2), d(1, 2));
+  // The mean lies between the two in correspondence (about halfway; measured 27.4 against 11.6 / 12.9 mm). Not
+  // in surface distance: the correspondence slides tangentially by more than the surfaces lie apart, and the
+  // average of mismatched points is a shape unlike either (docs/resection.md "Through a mean-shape atlas").
+  EXPECT_LT(atlas.members[0].meanDistance, 0.6 * apart);
+  EXPECT_LT(atlas.members[1].meanDistance, 0.6 * apart);
+  // Each liver's ligament through the atlas lands on the other liver's surface.
+  const ProjectionRoute toA = alignToAtlas(atlas, a.mapped, proposedLandmarks(a));
+  const ProjectionRoute toB = alignToAtlas(atlas, b.mapped, proposedLandmarks(b));
+  const std::vector<Vec3>& lig = a.curves[0].curve.points;
+  Matrix3Xr pts(Eigen::Index(lig.size()), 3);
+  for (size_t i = 0; i < lig.size(); ++i) pts.row(Eigen::Index(i)) << lig[i][0], lig[i][1], lig[i][2];
+  const Matrix3Xr onB = throughAtlas(toA, toB, pts);
+  std::vector<Vec3> moved;
+  for (Eigen::Index i = 0; i < onB.rows(); ++i) moved.push_back({onB(i, 0), onB(i, 1), onB(i, 2)});
+  EXPECT_LT(farthestFromSurface(moved, b.surface), 1e-6);
+  EXPECT_LT(curveDistance(moved, b.curves[0].curve.points).mean, 60.0);
 }
