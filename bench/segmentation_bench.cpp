@@ -130,18 +130,17 @@ void BM_MRL(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(relaxationLabeling(p, MRLParameters{}, 2).data.data());
 }
 
-// The two-sided refinement with splitForeign (docs: fifth round B, E.json)
-// alone, on the default pipeline's mask of the 512x512x200 phantom.
+// The default's refinement (docs: seventh round B) alone, on the default
+// pipeline's mask before it, of the 512x512x200 phantom.
 void BM_BoundaryRefinement(benchmark::State& state) {
   auto& b = BigPhantom::get();
   auto p = LiverSegmentationParameters::best();
   p.computeSurface = false;
+  p.refinement.enabled = false;
   const auto r = segmentLiver(*b.ph.ct, b.ph.seeds, p);
   const Volume<float> ct = crop(b.ct, r.voi);
   const Mask start = crop(r.mask, r.voi);
-  RefinementParameters q;
-  q.enabled = q.twoSided = q.splitForeign = true;
-  q.localRadiusMM = 2.5;
+  const RefinementParameters q = LiverSegmentationParameters::best().refinement;
   for (auto _ : state) {
     Mask m = start;
     RefinementInfo info;
