@@ -1,7 +1,8 @@
 // hepatica-cli atlas: the atlas of similar copies of one shape is that shape
 // up to similarity, with its landmarks for project --reference; a liver that
 // cannot be mapped or lacks a landmark label is refused in the report while
-// the others make the atlas; bad option values exit 2.
+// the others make the atlas; bad option values exit 2; the atlas and its
+// landmarks are the reference liver of project.
 #include <filesystem>
 #include <fstream>
 
@@ -14,6 +15,7 @@
 #include "core/mapping/MappingTestMeshes.h"
 #include "io/MarkupsIO.h"
 #include "mapping/MappingPipeline.h"
+#include "resection/SurfaceGeodesic.h"
 #include "scene/MarkupsNode.h"
 
 using namespace hepatica;
@@ -116,4 +118,39 @@ TEST(AtlasCli, BadOptionValuesExitTwo) {
   EXPECT_EQ(tmpl.code, 2);
   EXPECT_NE(tmpl.err.find("nowhere.vtk"), std::string::npos) << tmpl.err;
   EXPECT_FALSE(fs::exists(dir / "atlas.vtk"));
+}
+
+TEST(AtlasCli, TheAtlasIsTheReferenceLiverOfProject) {
+  const fs::path dir = test::tempDir("cli-atlas-project");
+  const TriMesh shape = test::ellipsoid(12, 80, 60, 45);
+  const std::string args = copies(dir, shape);
+  ASSERT_EQ(cli("atlas" + args + " --iterations 1 --output " + (dir / "atlas.vtk").string() + " --output-landmarks " +
+                (dir / "atlas.mrk.json").string() + " --quiet")
+                .code,
+            0);
+  // A curve between two landmarks on copy 1, and the same curve on copy 0 (the copies keep the vertex order).
+  const std::vector<int> lm = test::axisExtremes(shape);
+  auto curveFile = [&](const std::string& mesh, const fs::path& out) {
+    const TriMesh m = readMappingMesh((dir / mesh).string()).mesh;
+    const SurfaceGraph g(m);
+    auto at = [&](int v) { return Vec3{m.V(v, 0), m.V(v, 1), m.V(v, 2)}; };
+    auto n = vtkSmartPointer<MarkupsNode>::Take(MarkupsNode::New());
+    n->setName("LHV");
+    n->setType(MarkupsNode::Type::OpenCurve);
+    for (const Vec3& p : g.shortestPath(at(lm[0]), at(lm[4]))) n->addPoint(p);
+    io::writeMarkups(Nodes{n}, out.string());
+  };
+  curveFile("copy1.vtk", dir / "tc.mrk.json");
+  curveFile("copy0.vtk", dir / "sc.mrk.json");
+  const auto r = cli("project --source " + (dir / "copy0.vtk").string() + " --source-landmarks " +
+                     (dir / "copy0.mrk.json").string() + " --target " + (dir / "copy1.vtk").string() +
+                     " --target-landmarks " + (dir / "copy1.mrk.json").string() + " --target-curves " +
+                     (dir / "tc.mrk.json").string() + " --source-curves " + (dir / "sc.mrk.json").string() +
+                     " --reference " + (dir / "atlas.vtk").string() + " --reference-landmarks " +
+                     (dir / "atlas.mrk.json").string() + " --output " + (dir / "pc.mrk.json").string() + " --json " +
+                     (dir / "r.json").string() + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = readJson(dir / "r.json");
+  EXPECT_EQ(j["route"], "reference");
+  EXPECT_LT(j["curves"]["LHV"]["mean"].get<double>(), 0.5) << j.dump();
 }
