@@ -23,8 +23,8 @@ namespace hepatica::cli {
 namespace {
 
 struct AtlasArgs {
-  std::vector<std::string> livers, landmarks;
-  std::string output, outputLandmarks, json, templateLiver;
+  std::vector<std::string> livers, landmarks, annotations;
+  std::string output, outputLandmarks, outputAnnotations, json, templateLiver;
   int iterations = 2;
   double gamma = 1.0;
   bool rigid = false, quiet = false;
@@ -61,6 +61,36 @@ std::vector<std::string> proposedLandmarks(InputLiver& l) {
   return labels;
 }
 
+/// Each atlas liver's annotated points in the order of the first annotated file's labels (empty: none or a
+/// missing label, with a warning), fused on the atlas through the livers' final alignments.
+std::vector<FusedPoint> fuseAnnotations(const AtlasArgs& a, const MeanShapeAtlas& atlas, const std::vector<size_t>& inputOf,
+                                        std::vector<std::string>& labels, std::vector<std::string>& warnings) {
+  std::vector<std::vector<Vec3>> points;
+  for (size_t k = 0; k < inputOf.size(); ++k) {
+    const std::string& file = a.annotations[inputOf[k]];
+    const LabeledPoints p = readLandmarkFile(file);
+    if (labels.empty()) labels = p.labels;
+    std::vector<Vec3> own;
+    for (const std::string& l : labels) {
+      const auto it = std::find(p.labels.begin(), p.labels.end(), l);
+      if (it == p.labels.end()) {
+        warnings.push_back(file + ": no annotated point labelled '" + l + "': its annotations are left out");
+        own.clear();
+        break;
+      }
+      const Eigen::Index i = it - p.labels.begin();
+      own.push_back({p.points(i, 0), p.points(i, 1), p.points(i, 2)});
+    }
+    points.push_back(own);
+  }
+  if (labels.empty()) throw BadInputError("--annotations: no annotated points in " + a.annotations.front());
+  try {
+    return fuseTransfers(atlas.atlas.mesh, annotationsOntoAtlas(atlas, points));
+  } catch (const std::invalid_argument& e) {
+    throw BadInputError(std::string("--annotations: ") + e.what());
+  }
+}
+
 size_t templateOf(const AtlasArgs& a, const std::vector<InputLiver>& in, const std::vector<size_t>& usable) {
   if (!a.templateLiver.empty()) {
     for (size_t k = 0; k < usable.size(); ++k)
@@ -79,6 +109,11 @@ int runAtlas(const AtlasArgs& a) {
   if (!a.landmarks.empty() && a.landmarks.size() != a.livers.size())
     throw BadInputError("--landmarks: " + std::to_string(a.landmarks.size()) + " files for " +
                         std::to_string(a.livers.size()) + " livers (one per liver, in the same order)");
+  if (!a.annotations.empty() && a.annotations.size() != a.livers.size())
+    throw BadInputError("--annotations: " + std::to_string(a.annotations.size()) + " files for " +
+                        std::to_string(a.livers.size()) + " livers (one per liver, in the same order)");
+  if (a.annotations.empty() != a.outputAnnotations.empty())
+    throw BadInputError("--annotations and --output-annotations go together");
   if (a.iterations < 1) throw BadInputError("--iterations " + std::to_string(a.iterations) + ": at least 1");
   Progress reading = progress.progress().sub(0.0, 0.2);
   std::vector<InputLiver> in(a.livers.size());
@@ -147,6 +182,9 @@ int runAtlas(const AtlasArgs& a) {
   }
 
   warnings.insert(warnings.end(), atlas.warnings.begin(), atlas.warnings.end());
+  std::vector<std::string> annotationLabels;
+  std::vector<FusedPoint> fused;
+  if (!a.annotations.empty()) fused = fuseAnnotations(a, atlas, inputOf, annotationLabels, warnings);
   auto model = vtkSmartPointer<ModelNode>::Take(ModelNode::New());
   model->setName("mean-shape atlas");
   model->setPolyData(toPolyData(atlas.atlas.mesh));
@@ -157,10 +195,24 @@ int runAtlas(const AtlasArgs& a) {
     writeLandmarkFile(a.outputLandmarks, "atlas landmarks", labels, pts);
   }
 
+  if (!fused.empty()) {
+    Matrix3Xr pts(Eigen::Index(fused.size()), 3);
+    for (size_t k = 0; k < fused.size(); ++k) pts.row(Eigen::Index(k)) = atlas.atlas.mesh.V.row(fused[k].vertex);
+    writeLandmarkFile(a.outputAnnotations, "annotations fused on the atlas", annotationLabels, pts);
+  }
   nlohmann::json report = {{"template", tmpl.path}, {"iterations", atlas.iterations}, {"mean_change_mm", atlas.meanChange},
                            {"landmarks", labels}, {"vertices", atlas.atlas.mesh.vertexCount()},
                            {"scaling", !a.rigid}, {"gamma", a.gamma}, {"warnings", warnings}};
   report["livers"] = nlohmann::json::array();
+  if (!fused.empty()) {
+    report["annotations"] = nlohmann::json::array();
+    for (size_t k = 0; k < fused.size(); ++k) {
+      const auto v = atlas.atlas.mesh.V.row(fused[k].vertex);
+      report["annotations"].push_back({{"label", annotationLabels[k]}, {"position", {v[0], v[1], v[2]}},
+                                       {"vertex", fused[k].vertex}, {"spread_mm", fused[k].spread},
+                                       {"votes", fused[k].votes}});
+    }
+  }
   int used = 0;
   for (size_t i = 0; i < in.size(); ++i) {
     nlohmann::json l = {{"file", in[i].path}, {"used", false}, {"reason", in[i].reason}};
@@ -204,6 +256,12 @@ void addAtlasCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--output", a->output, "The atlas surface (.vtk, .vtp, .stl, .obj, .ply)")->required();
   cmd->add_option("--output-landmarks", a->outputLandmarks,
                   "The atlas's landmarks (.mrk.json), for project --reference-landmarks");
+  cmd->add_option("--annotations", a->annotations,
+                  "One file of annotated points per liver, same order (e.g. points along its ligament), matched by label "
+                  "to the first: carried onto the atlas and fused (geometric median)");
+  cmd->add_option("--output-annotations", a->outputAnnotations,
+                  "The fused annotations on the atlas (.mrk.json; with the atlas and its landmarks an --annotated "
+                  "liver of learn-landmarks)");
   cmd->add_option("--template", a->templateLiver, "The liver whose connectivity the atlas takes (default: the medoid by shape)");
   cmd->add_option("--iterations", a->iterations, "Align-average-remap rounds")->capture_default_str();
   cmd->add_option("--gamma", a->gamma, "FLASH landmark weight (1: on real livers 10 often cannot unfold)")

@@ -2,7 +2,8 @@
 // up to similarity, with its landmarks for project --reference; a liver that
 // cannot be mapped or lacks a landmark label is refused in the report while
 // the others make the atlas; bad option values exit 2; the atlas and its
-// landmarks are the reference liver of project.
+// landmarks are the reference liver of project; annotations of its livers are
+// fused on it and learned from it by learn-landmarks.
 #include <filesystem>
 #include <fstream>
 
@@ -153,4 +154,42 @@ TEST(AtlasCli, TheAtlasIsTheReferenceLiverOfProject) {
   const nlohmann::json j = readJson(dir / "r.json");
   EXPECT_EQ(j["route"], "reference");
   EXPECT_LT(j["curves"]["LHV"]["mean"].get<double>(), 0.5) << j.dump();
+}
+
+TEST(AtlasCli, AnnotationsAreFusedOnTheAtlasAndLearnedFromIt) {
+  const fs::path dir = test::tempDir("cli-atlas-annotations");
+  const TriMesh shape = test::liverLike(12);
+  const std::string args = copies(dir, shape);
+  std::string ann = " --annotations";
+  for (int i = 0; i < 3; ++i) {
+    const TriMesh m = readMappingMesh((dir / ("copy" + std::to_string(i) + ".vtk")).string()).mesh;
+    writeLandmarks(dir / ("ann" + std::to_string(i) + ".mrk.json"), m, {17, 900}, {"top", "bottom"});
+    ann += " " + (dir / ("ann" + std::to_string(i) + ".mrk.json")).string();
+  }
+  const std::string out = " --output " + (dir / "atlas.vtk").string() + " --output-landmarks " +
+                          (dir / "atlas.mrk.json").string() + " --iterations 1 --quiet";
+  const auto r = cli("atlas" + args + ann + " --output-annotations " + (dir / "atlas-ann.mrk.json").string() + out +
+                     " --json " + (dir / "r.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = readJson(dir / "r.json");
+  ASSERT_EQ(j["annotations"].size(), 2u);
+  EXPECT_EQ(j["annotations"][0]["label"], "top");
+  EXPECT_EQ(j["annotations"][0]["vertex"].get<int>(), 17);
+  EXPECT_EQ(j["annotations"][1]["vertex"].get<int>(), 900);
+  EXPECT_EQ(j["annotations"][0]["votes"].get<int>(), 3);
+  // The atlas as the one annotated liver of learn-landmarks: the points land on a copy's same vertices.
+  const auto l = cli("learn-landmarks --liver " + (dir / "copy2.vtk").string() + " --landmarks " +
+                     (dir / "copy2.mrk.json").string() + " --annotated " + (dir / "atlas.vtk").string() + "," +
+                     (dir / "atlas.mrk.json").string() + "," + (dir / "atlas-ann.mrk.json").string() + " --output " +
+                     (dir / "learned.mrk.json").string() + " --json " + (dir / "l.json").string() + " --quiet");
+  ASSERT_EQ(l.code, 0) << l.err;
+  const nlohmann::json lj = readJson(dir / "l.json");
+  EXPECT_EQ(lj["points"][0]["vertex"].get<int>(), 17);
+  EXPECT_EQ(lj["points"][1]["vertex"].get<int>(), 900);
+  // Annotations need their output, and one file per liver.
+  EXPECT_EQ(cli("atlas" + args + ann + out).code, 2);
+  const auto count = cli("atlas" + args + " --annotations " + (dir / "ann0.mrk.json").string() + " --output-annotations " +
+                         (dir / "x.mrk.json").string() + out);
+  EXPECT_EQ(count.code, 2);
+  EXPECT_NE(count.err.find("1 files for 3 livers"), std::string::npos) << count.err;
 }
