@@ -427,7 +427,12 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
   return out;
 }
 
-// The seeds and every vertex within `rings` edges of one.
+// The seeds and every vertex within `rings` edges of one, in the order the
+// faces reach them. Not MeshAdjacency's ringsFrom: it visits each level in
+// sorted-neighbour order, and the visiting order numbers the patch's
+// unknowns, which changes the factorisation's round-off: with it the maps of
+// 12 generated cases (5.8k-50k vertices, twist 0.004-0.012) moved by up to
+// 1.2e-12 (same patches and decisions), so it would not keep them identical.
 std::vector<int> rings(const Faces& F, const CompressedRows& vf, const std::vector<int>& seeds, int count) {
   std::vector<char> seen(size_t(vf.rows()), 0);
   std::vector<int> all, frontier, next;
