@@ -62,7 +62,7 @@ std::string adviceFor(const std::string& reason, const SurfaceInput& in) {
                    : "make the surface from the liver's segmentation instead (Segment Editor, then this module), "
                      "or re-export the mesh without the tunnel";
   if (reason.find("self-intersecting") != std::string::npos)
-    return "tick 'Rebuild from voxels where folds are large', or make the surface from the liver's segmentation";
+    return "tick 'Voxel rebuild for large folds', or make the surface from the liver's segmentation";
   return "check the input in the Models module or make the surface from the liver's segmentation";
 }
 

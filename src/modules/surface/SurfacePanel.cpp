@@ -53,7 +53,7 @@ SurfacePanel::SurfacePanel(SurfaceLogic* logic, ModuleContext* context, QWidget*
   repair_->setChecked(true);
   repair_->setToolTip(tr("Duplicate and degenerate faces, smaller pieces, self-intersections, holes, orientation; "
                          "off: a surface with any defect is refused"));
-  volumetric_ = new QCheckBox(tr("Rebuild from voxels where folds are large"), this);
+  volumetric_ = new QCheckBox(tr("Voxel rebuild for large folds"), this);
   volumetric_->setObjectName("volumetricCheck");
   volumetric_->setToolTip(tr("Where cutting out self-intersections would lose over 3 % of the area, rebuild the "
                              "surface from a voxelisation instead of refusing"));
