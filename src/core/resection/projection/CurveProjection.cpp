@@ -144,6 +144,7 @@ LiverCorrespondence alignLivers(const MappedLiver& source, const std::vector<int
   c.sourceSphere = f.sphere;
   c.targetSphere = target.sphere;
   c.landmarkMismatchAfter = f.after.mean;
+  c.warnings = f.warnings;
   if (options.refineByShape) {
     progress.report(0.5, "shape features");
     std::shared_ptr<const ShapeFeatures> keepS, keepT;

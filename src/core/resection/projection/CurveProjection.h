@@ -81,6 +81,7 @@ struct LiverCorrespondence {
   Matrix3Xr sourceSphere; ///< FLASH map of the source, aligned to the target's landmarks
   Matrix3Xr targetSphere; ///< conformal map of the target
   double landmarkMismatchAfter = 0; ///< mean landmark distance on the sphere after alignment
+  std::vector<std::string> warnings; ///< FLASH's: landmarks it could not meet (FlashResult::warnings)
   /// Filled when the alignment was refined by shape features (AlignmentOptions::refineByShape).
   std::vector<FeatureStage> refinementStages;
   double refinementMeanDisplacement = 0; ///< radians on the sphere, from the FLASH map

@@ -113,6 +113,10 @@ SubsetProjection projectSubset(const ProjectionStudyInput& in, const LandmarkSub
   r.route = in.reference ? referenceRoute(*in.source, lm.source, *in.reference, lm.reference, *in.target, lm.target,
                                           in.alignment, progress)
                          : directRoute(*in.source, lm.source, *in.target, lm.target, in.alignment, progress);
+  for (size_t leg = 0; leg < r.route.legs.size(); ++leg)
+    for (const std::string& w : r.route.legs[leg].warnings)
+      warnings.push_back(subset.name + (r.route.throughReference() ? (leg == 0 ? " (reference onto target)" : " (source onto reference)") : "") +
+                         ": " + w);
   std::vector<vtkSmartPointer<MarkupsNode>> kept;
   std::vector<std::vector<Vec3>> curves;
   for (const auto& curve : in.targetCurves) {
