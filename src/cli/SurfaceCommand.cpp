@@ -84,14 +84,7 @@ SurfacePreparationOptions preparationOptions(const SurfaceArgs& a) {
   if (a.vertices > 0 && a.vertices < 100) throw BadInputError("--vertices must be at least 100");
   if (a.edgeLength < 0) throw BadInputError("--edge-length must be > 0");
   if (a.smooth < 0) throw BadInputError("--smooth must be >= 0");
-  SurfacePreparationOptions o;
-  o.repair = a.repair;
-  o.repairOptions.volumetricFallback = a.volumetric;
-  o.smoothingIterations = a.smooth;
-  o.remesh = a.vertices > 0 || a.edgeLength > 0;
-  o.remeshOptions.targetVertices = a.vertices > 0 ? a.vertices : 12000;
-  o.remeshOptions.targetEdgeLength = a.edgeLength;
-  return o;
+  return surfacePreparationOptions(a.repair, a.volumetric, a.smooth, a.vertices, a.edgeLength);
 }
 
 void printSummary(const SurfacePreparationResult& r, const std::string& output) {

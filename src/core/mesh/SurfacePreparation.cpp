@@ -64,6 +64,18 @@ vtkSmartPointer<vtkPolyData> withoutUnusedPoints(vtkPolyData* input) {
 
 } // namespace
 
+SurfacePreparationOptions surfacePreparationOptions(bool repair, bool volumetricFallback, int smoothingIterations,
+                                                    int targetVertices, double targetEdgeLength) {
+  SurfacePreparationOptions o;
+  o.repair = repair;
+  o.repairOptions.volumetricFallback = volumetricFallback;
+  o.smoothingIterations = smoothingIterations;
+  o.remesh = targetVertices > 0 || targetEdgeLength > 0;
+  o.remeshOptions.targetVertices = targetVertices > 0 ? targetVertices : 12000;
+  o.remeshOptions.targetEdgeLength = targetEdgeLength;
+  return o;
+}
+
 SurfacePreparationResult prepareSurface(vtkPolyData* input, const SurfacePreparationOptions& options,
                                         Progress& progress) {
   const auto start = std::chrono::steady_clock::now();

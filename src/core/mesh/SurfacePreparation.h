@@ -42,6 +42,12 @@ struct SurfacePreparationResult {
 SurfacePreparationResult prepareSurface(vtkPolyData* input, const SurfacePreparationOptions& options = {},
                                         Progress& progress = noProgress());
 
+/// The options the Surface module and `hepatica-cli surface` expose: remeshing
+/// to `targetVertices` or to `targetEdgeLength` (vertices 12,000 when only an
+/// edge length is given; both 0 = no remeshing), smoothing iterations (0 = none).
+SurfacePreparationOptions surfacePreparationOptions(bool repair, bool volumetricFallback, int smoothingIterations,
+                                                    int targetVertices, double targetEdgeLength);
+
 /// Keys: repaired, repair{...fix counts...}, smoothed, remeshed, remesh{...},
 /// vertices, faces, genus, euler_characteristic, closed, volume, area, seconds.
 nlohmann::json toJson(const SurfacePreparationResult& result);

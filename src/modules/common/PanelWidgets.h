@@ -1,10 +1,13 @@
 #pragma once
 // Pieces several module panels build the same way: the Run / Cancel row of a
-// task, and a landmark list that follows the liver chosen beside it.
+// task, the read-only "Quantity / Value" report table, and a landmark list
+// that follows the liver chosen beside it.
 // Header-only and moc-free, like the rest of common/.
 #include <QBoxLayout>
 #include <QHBoxLayout>
+#include <QHeaderView>
 #include <QPushButton>
+#include <QTableWidget>
 
 #include "common/NodeComboBox.h"
 #include "scene/MarkupsNode.h"
@@ -33,6 +36,19 @@ inline RunCancelButtons addRunCancelRow(QWidget* parent, QBoxLayout* layout, Tas
   layout->addLayout(row);
   QObject::connect(b.cancel, &QPushButton::clicked, tasks, &TaskRunner::cancel);
   return b;
+}
+
+/// A read-only two-column "Quantity / Value" table (object name reportTable)
+/// added to `layout` with stretch, for a run's figures.
+inline QTableWidget* addReportTable(QWidget* parent, QBoxLayout* layout) {
+  auto* t = new QTableWidget(0, 2, parent);
+  t->setObjectName("reportTable");
+  t->setHorizontalHeaderLabels({QObject::tr("Quantity"), QObject::tr("Value")});
+  t->horizontalHeader()->setStretchLastSection(true);
+  t->verticalHeader()->hide();
+  t->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  layout->addWidget(t, 1);
+  return t;
 }
 
 /// Selects in `landmarks` the first point list bound to the liver chosen in

@@ -6,7 +6,6 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
-#include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPointer>
@@ -106,13 +105,7 @@ SphereMappingPanel::SphereMappingPanel(SphereMappingLogic* logic, ModuleContext*
   histogram_->setObjectName("histogramWidget");
   layout->addWidget(histogramOf_);
   layout->addWidget(histogram_);
-  report_ = new QTableWidget(0, 2, this);
-  report_->setObjectName("reportTable");
-  report_->setHorizontalHeaderLabels({tr("Quantity"), tr("Value")});
-  report_->horizontalHeader()->setStretchLastSection(true);
-  report_->verticalHeader()->hide();
-  report_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  layout->addWidget(report_, 1);
+  report_ = addReportTable(this, layout);
   notes_ = new QLabel(this);
   notes_->setObjectName("notesLabel");
   notes_->setWordWrap(true);

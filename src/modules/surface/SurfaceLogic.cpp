@@ -114,13 +114,8 @@ SurfaceResult SurfaceLogic::compute(const SurfaceInput& in, Progress& progress) 
     start = 0.3;
   }
   const SurfaceParameters& p = in.parameters;
-  SurfacePreparationOptions o;
-  o.repair = p.repair;
-  o.repairOptions.volumetricFallback = p.volumetric;
-  o.smoothingIterations = p.smoothingIterations;
-  o.remesh = p.targetVertices > 0 || p.targetEdgeLength > 0;
-  o.remeshOptions.targetVertices = p.targetVertices > 0 ? p.targetVertices : 12000;
-  o.remeshOptions.targetEdgeLength = p.targetEdgeLength;
+  const SurfacePreparationOptions o =
+      surfacePreparationOptions(p.repair, p.volumetric, p.smoothingIterations, p.targetVertices, p.targetEdgeLength);
   Progress sub = progress.sub(start, 1.0);
   try {
     r.preparation = prepareSurface(mesh, o, sub);

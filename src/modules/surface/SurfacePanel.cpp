@@ -7,7 +7,6 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
-#include <QHeaderView>
 #include <QLabel>
 #include <QPointer>
 #include <QPushButton>
@@ -98,13 +97,7 @@ SurfacePanel::SurfacePanel(SurfaceLogic* logic, ModuleContext* context, QWidget*
   message_->setObjectName("messageLabel");
   message_->setWordWrap(true);
   layout->addWidget(message_);
-  report_ = new QTableWidget(0, 2, this);
-  report_->setObjectName("reportTable");
-  report_->setHorizontalHeaderLabels({tr("Quantity"), tr("Value")});
-  report_->horizontalHeader()->setStretchLastSection(true);
-  report_->verticalHeader()->hide();
-  report_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  layout->addWidget(report_, 1);
+  report_ = addReportTable(this, layout);
 
   connect(input_, &QComboBox::currentIndexChanged, this, &SurfacePanel::fillSegments);
   connect(repair_, &QCheckBox::toggled, volumetric_, &QWidget::setEnabled);
