@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
-#include <set>
+#include <map>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -31,12 +31,15 @@ void validate(const TriMesh& source, const Matrix3Xr& sphere, const std::vector<
   if (Eigen::Index(lm.size()) != targets.rows())
     throw std::invalid_argument("mismatched landmark sets: " + std::to_string(lm.size()) + " source landmarks, " +
                                 std::to_string(targets.rows()) + " targets");
-  std::set<int> seen;
-  for (int v : lm) {
+  std::map<int, size_t> firstAt; // vertex -> the first landmark on it
+  for (size_t i = 0; i < lm.size(); ++i) {
+    const int v = lm[i];
     if (v < 0 || v >= source.vertexCount()) throw std::invalid_argument("landmark vertex " + std::to_string(v) + " is not on the mesh");
-    if (!seen.insert(v).second)
-      throw std::invalid_argument("two landmarks snap to the same vertex " + std::to_string(v) +
-                                  "; they are closer than the mesh resolution");
+    const auto [at, added] = firstAt.emplace(v, i);
+    if (!added)
+      throw std::invalid_argument("landmarks " + std::to_string(at->second + 1) + " and " + std::to_string(i + 1) +
+                                  " (in the order given) snap to the same vertex " + std::to_string(v) +
+                                  ": they are closer than the mesh resolution; move one or leave it out");
   }
   if (!targets.allFinite()) throw std::invalid_argument("non-finite landmark targets");
 }

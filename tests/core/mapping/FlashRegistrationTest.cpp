@@ -302,6 +302,13 @@ TEST(FlashMapTest, RefusesBadLandmarks) {
   EXPECT_THROW(flashMap(m, s.sphere, {1, 2, 3}, rowsOf(s.sphere, {1, 2})), std::invalid_argument);
   EXPECT_THROW(flashMap(m, s.sphere, {1, 1, 3}, rowsOf(s.sphere, {1, 2, 3})), std::invalid_argument);
   EXPECT_THROW(flashMap(m, s.sphere, {1, 2, 1 << 30}, rowsOf(s.sphere, {1, 2, 3})), std::invalid_argument);
+  try {
+    flashMap(m, s.sphere, {4, 1, 2, 1}, rowsOf(s.sphere, {4, 1, 2, 3}));
+    ADD_FAILURE() << "two landmarks on one vertex were accepted";
+  } catch (const std::invalid_argument& e) {
+    // The user has to know which two of their landmarks collide.
+    EXPECT_NE(std::string(e.what()).find("landmarks 2 and 4"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LandmarksTest, MatchByLabelAndSubset) {
