@@ -1,6 +1,7 @@
 // Spherical conformal map speed and quality on the liver meshes of
 // ../shared/data, each prepared as a user would (prepareSurface: repair,
-// isotropic remeshing to 12k / 50k / 200k vertices; docs/mapping.md,
+// isotropic remeshing to 10,671 (the size of the reference's 10k mesh) /
+// 12k / 50k / 200k vertices; docs/mapping.md,
 // "Acceptance (session 6)"). The preparation runs once per mesh and size,
 // outside the timing; meshes that cannot be prepared are skipped with the reason.
 //
@@ -75,7 +76,7 @@ void conformal(benchmark::State& state) {
 } // namespace
 
 BENCHMARK(conformal)
-    ->ArgsProduct({{0, 1, 2, 3}, {12000, 50000, 200000}})
+    ->ArgsProduct({{0, 1, 2, 3}, {10671, 12000, 50000, 200000}})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();
