@@ -9,6 +9,7 @@
 
 #include "scene/Scene.h"
 #include "shell/MainWindow.h"
+#include "views/ThreeDView.h"
 #include "views/ViewLayout.h"
 #include "views/VtkOpenGLWidget.h"
 
@@ -38,6 +39,9 @@ Options parse(QApplication& app) {
 void saveScreenshotAndQuit(hepatica::MainWindow& window, const QString& path) {
   // Let the views render the loaded data before grabbing.
   QTimer::singleShot(300, &window, [&window, path] {
+    // Segment surfaces of large grids are meshed in the background: wait for
+    // them, so the picture shows what the user sees a moment after loading.
+    for (hepatica::ThreeDView* view : window.views()->threeDViews()) view->waitForSegmentSurfaces();
     QApplication::processEvents();
     bool ok = window.grab().save(path);
     std::fprintf(ok ? stdout : stderr, ok ? "screenshot saved: %s\n" : "could not save screenshot: %s\n",

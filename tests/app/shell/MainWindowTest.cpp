@@ -1,4 +1,5 @@
 #include <QAction>
+#include <QColor>
 #include <QImage>
 #include <QMenuBar>
 #include <QProcess>
@@ -143,6 +144,16 @@ TEST(MainWindow, ApplicationScreenshotShowsTheDemoCase) {
   for (int y = 0; y < image.height(); y += 7)
     for (int x = 0; x < image.width(); x += 7) colours.insert(image.pixel(x, y));
   EXPECT_GT(colours.size(), 50);
+  // The 3D view (upper right of the default layout) shows the liver
+  // segmentation's surface, which is meshed in the background: a shot taken
+  // before it arrived showed only the seeds (they cover < 1 % of the view).
+  int liverLike = 0, sampled = 0;
+  for (int y = image.height() * 6 / 100; y < image.height() * 58 / 100; y += 3)
+    for (int x = image.width() * 30 / 100; x < image.width(); x += 3, ++sampled) {
+      const QColor c(image.pixel(x, y));
+      if (c.red() > 120 && c.red() - c.blue() > 50 && c.green() > c.blue()) ++liverLike;
+    }
+  EXPECT_GT(liverLike, sampled / 12) << liverLike << " of " << sampled << " samples liver-coloured";
 }
 
 // The whole path a user takes: Markups module, Place, click in the axial view.
