@@ -70,6 +70,7 @@ void conformal(benchmark::State& state) {
   state.counters["angle_sd_deg"] = q.angleDistortionSd;
   state.counters["area_mean"] = q.areaDistortionMean;
   state.counters["flipped"] = q.flippedTriangles;
+  for (const auto& [stage, seconds] : r.stageSeconds) state.counters["ms_" + stage] = 1e3 * seconds;
   state.SetLabel(kLivers[liver]);
 }
 
