@@ -134,6 +134,18 @@ TEST(FlashMapTest, CoarseMeshIsFoldFreeOnTheSphere) {
   EXPECT_LT(r.after.mean, 0.01 * meanEdgeLength(r.sphere, source.F));
 }
 
+// FLASH with the bijectivity loop, the continuations and the pole fix off:
+// at a twist of 0.008 rad/mm the landmark-constrained harmonic map folds.
+namespace {
+FlashOptions switchedOffFlash() {
+  FlashOptions o;
+  o.maxIterations = 0;
+  o.exactLandmarks = false;
+  o.poleFix = false;
+  return o;
+}
+} // namespace
+
 // With the bijectivity loop and the continuations switched off the
 // landmark-constrained harmonic map folds: it is refused with the count,
 // never returned.
@@ -141,10 +153,7 @@ TEST(FlashMapTest, FoldedMapIsRefusedWithTheCount) {
   const TriMesh source = test::liverLike(10);
   const TriMesh target = twisted(source, 0.008);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  FlashOptions o;
-  o.maxIterations = 0;
-  o.exactLandmarks = false;
-  o.poleFix = false;
+  FlashOptions o = switchedOffFlash();
   o.closestFoldFree = false; // the strict behaviour: no fold-free fallback
   try {
     flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
@@ -166,10 +175,7 @@ TEST(FlashMapTest, FoldedMapFallsBackToTheAlignedConformalMap) {
   const TriMesh source = test::liverLike(10);
   const TriMesh target = twisted(source, 0.008);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  FlashOptions o;
-  o.maxIterations = 0;
-  o.exactLandmarks = false;
-  o.poleFix = false;
+  const FlashOptions o = switchedOffFlash();
   const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
   EXPECT_EQ(r.flippedTriangles, 0);
   EXPECT_TRUE(r.closestFoldFree);
