@@ -289,6 +289,45 @@ FaceSet facesAtCoincidentVertices(const Mesh& mesh) {
   return faces;
 }
 
+double faceQuality(const Mesh& mesh, Face f) {
+  const Halfedge h = mesh.halfedge(f);
+  const Point &a = mesh.point(mesh.source(h)), &b = mesh.point(mesh.target(h)),
+              &c = mesh.point(mesh.target(mesh.next(h)));
+  const double lengths = CGAL::squared_distance(a, b) + CGAL::squared_distance(b, c) + CGAL::squared_distance(c, a);
+  return lengths > 0 ? 4 * std::sqrt(3.0) * std::sqrt(Kernel::Compute_squared_area_3()(a, b, c)) / lengths : 0;
+}
+
+Kernel::Vector_3 unitNormal(const Mesh& mesh, Face f) {
+  const Halfedge h = mesh.halfedge(f);
+  const Point &a = mesh.point(mesh.source(h)), &b = mesh.point(mesh.target(h)),
+              &c = mesh.point(mesh.target(mesh.next(h)));
+  const Kernel::Vector_3 n = CGAL::cross_product(b - a, c - a);
+  const double length = std::sqrt(n.squared_length());
+  return length > 0 ? n / length : n;
+}
+
+/// Faces on either side of a pleat: an edge where the surface turns back on
+/// itself, its two faces' normals more than 150 degrees apart, or more than
+/// 120 with a sliver (quality < 0.1) among them. Exports leave them where a
+/// few triangles are folded over their neighbours (3Dircadb-20), and the
+/// outer surface of crossing sheets keeps slivers of the folded faces (sofa
+/// liver-smooth.obj). The remesher keeps them, and the conformal map folds
+/// there; sharp but honest edges of coarse meshes turn by 120-148 degrees
+/// between well-shaped faces (docs/surface.md).
+FaceSet pleatFaces(const Mesh& mesh) {
+  static const double cos120 = -0.5, cos150 = -std::sqrt(3.0) / 2;
+  FaceSet faces;
+  for (auto e : mesh.edges()) {
+    const Halfedge h = mesh.halfedge(e);
+    if (mesh.is_border(e)) continue;
+    const Face f = mesh.face(h), g = mesh.face(mesh.opposite(h));
+    const double turn = unitNormal(mesh, f) * unitNormal(mesh, g);
+    if (turn < cos150 || (turn < cos120 && std::min(faceQuality(mesh, f), faceQuality(mesh, g)) < 0.1))
+      faces.insert({f, g});
+  }
+  return faces;
+}
+
 void growByOneRing(const Mesh& mesh, FaceSet& faces) {
   FaceSet grown = faces;
   for (Face f : faces)
@@ -339,6 +378,9 @@ void cutAndRefill(Mesh& mesh, const RepairSettings& settings, RepairCounts& c, P
     FaceSet bad = selfIntersectingFaces(mesh);
     const FaceSet pinched = facesAtCoincidentVertices(mesh);
     bad.insert(pinched.begin(), pinched.end());
+    const FaceSet pleats = settings.cutPleats ? pleatFaces(mesh) : FaceSet{};
+    if (round == 0) c.pleatFacesFound = pleats.size();
+    bad.insert(pleats.begin(), pleats.end());
     if (bad.empty()) break;
     if (bad.size() >= previous) ++rings; // not converging: cut wider
     previous = bad.size();
@@ -386,8 +428,10 @@ bool autorefineOuterSurface(Mesh& mesh, RepairCounts& c) {
   return true;
 }
 
+/// Autorefinement first where it works; the cut-and-refill loop then takes
+/// what is left: intersections, pinches, and the pleats either can leave.
 void removeSelfIntersections(Mesh& mesh, const RepairSettings& settings, RepairCounts& c, Progress& progress) {
-  if (countSelfIntersections(mesh) > 0 && autorefineOuterSurface(mesh, c)) return;
+  if (countSelfIntersections(mesh) > 0) autorefineOuterSurface(mesh, c);
   cutAndRefill(mesh, settings, c, progress);
 }
 

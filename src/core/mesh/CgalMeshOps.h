@@ -38,6 +38,9 @@ struct RepairSettings {
   bool fairHoles = true;
   /// Remove-and-refill rounds for self-intersections (MeshFix's loop).
   int maxCleanupRounds = 10;
+  /// Cut out and refill pleats (faces folded back onto their neighbours) in
+  /// the same loop: the conformal map folds at them.
+  bool cutPleats = true;
 };
 
 /// What each step of cgal::repair changed (filled into MeshRepairReport).
@@ -54,7 +57,8 @@ struct RepairCounts {
   double areaDroppedWithComponents = 0;
   size_t selfIntersectionsFound = 0;     // intersecting face pairs in the input
   size_t selfIntersectionsRemaining = 0; // after repair
-  size_t facesRemovedAroundDefects = 0;  // cut out around intersections and pinches, then refilled
+  size_t facesRemovedAroundDefects = 0;  // cut out around intersections, pinches and pleats, then refilled
+  size_t pleatFacesFound = 0;            // faces at pleats (folded back) before the cut
   int cleanupRounds = 0;                 // remove-and-refill rounds that were needed
   size_t holesFound = 0, holesClosed = 0, holesFairingFailed = 0;
   size_t holeFacesAdded = 0;

@@ -65,9 +65,11 @@ std::vector<std::string> MeshRepairReport::fixes() const {
   if (selfIntersectionsFound)
     out.push_back(plural(selfIntersectionsFound, "self-intersecting face pair") + " found, " +
                   std::to_string(selfIntersectionsRemaining) + " left");
+  if (pleatFacesFound)
+    out.push_back(plural(pleatFacesFound, "face") + " at pleats (folded back onto their neighbours) found");
   if (facesRemovedAroundDefects)
-    out.push_back(plural(facesRemovedAroundDefects, "face") + " around self-intersections and pinches cut out and " +
-                  "refilled (" + plural(size_t(cleanupRounds), "round") + ")");
+    out.push_back(plural(facesRemovedAroundDefects, "face") + " around self-intersections, pinches and pleats cut out " +
+                  "and refilled (" + plural(size_t(cleanupRounds), "round") + ")");
   if (holesFound) out.push_back(plural(holesClosed, "hole") + " closed of " + std::to_string(holesFound));
   if (orientationReversed) out.push_back("orientation reversed to face outward");
   if (volumetricRebuild)
@@ -165,6 +167,7 @@ cgal::RepairSettings settingsOf(const MeshRepairOptions& o) {
   cgal::RepairSettings s;
   s.keepLargestComponent = o.keepLargestComponent;
   s.removeSelfIntersections = o.removeSelfIntersections;
+  s.cutPleats = o.cutPleats;
   s.fillHoles = o.fillHoles;
   s.fairHoles = o.fairHoles;
   return s;

@@ -21,6 +21,9 @@ struct MeshRepairOptions {
   /// (and refuse when genus 0 is required, as a genus-0 surface is one piece).
   bool keepLargestComponent = true;
   bool removeSelfIntersections = true;
+  /// With removeSelfIntersections: also cut out and refill pleats, faces
+  /// folded back onto their neighbours (docs/surface.md).
+  bool cutPleats = true;
   bool fillHoles = true;
   /// Fair the hole patches (smooth fill matching the surroundings) rather
   /// than only triangulating and refining them.

@@ -135,6 +135,7 @@ nlohmann::json toJson(const MeshRepairReport& r) {
           {"self_intersections_found", r.selfIntersectionsFound},
           {"self_intersections_remaining", r.selfIntersectionsRemaining},
           {"faces_removed_around_defects", r.facesRemovedAroundDefects},
+          {"pleat_faces_found", r.pleatFacesFound},
           {"cleanup_rounds", r.cleanupRounds},
           {"area_loss_of_cut", r.areaLossOfCut},
           {"volumetric_rebuild", r.volumetricRebuild},

@@ -2,6 +2,11 @@
 // degenerate faces, several components, flipped orientation, handles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Dense>
 #include <vtkPolyData.h>
 
 #include "SurfaceShapes.h"
@@ -36,7 +41,81 @@ void expectClosedGenusZero(const MeshRepairResult& r) {
   EXPECT_GT(r.report.volume, 0);
 }
 
+/// The largest angle (degrees) between the normals of two faces sharing an edge.
+double largestNormalTurn(const TriangleSoup& s) {
+  std::map<std::pair<std::int64_t, std::int64_t>, size_t> faceOfEdge;
+  auto normal = [&](size_t f) {
+    const auto& t = s.triangles[f];
+    Eigen::Vector3d p[3];
+    for (int k = 0; k < 3; ++k) p[k] = Eigen::Vector3d(s.points[size_t(t[k])].data());
+    return Eigen::Vector3d((p[1] - p[0]).cross(p[2] - p[0]).normalized());
+  };
+  double largest = 0;
+  for (size_t f = 0; f < s.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto a = s.triangles[f][k], b = s.triangles[f][(k + 1) % 3];
+      const auto other = faceOfEdge.find({b, a});
+      if (other == faceOfEdge.end()) {
+        faceOfEdge[{a, b}] = f;
+        continue;
+      }
+      const double c = std::clamp(normal(f).dot(normal(other->second)), -1.0, 1.0);
+      largest = std::max(largest, std::acos(c) * 180 / M_PI);
+    }
+  return largest;
+}
+
+/// The sphere with its equatorial vertex at +x moved 2 mm along +y, past its
+/// neighbour (edges are 1.3 mm): the faces on that side fold over onto the
+/// ones beside them, as in the pleats of the shared 3Dircadb-20 export.
+vtkSmartPointer<vtkPolyData> sphereWithFoldedVertex() {
+  TriangleSoup s = soupFromPolyData(sphere());
+  size_t v = 0;
+  for (size_t i = 0; i < s.points.size(); ++i)
+    if (s.points[i][0] > s.points[v][0] + 1e-9 || (std::abs(s.points[i][0] - s.points[v][0]) <= 1e-9 && std::abs(s.points[i][2]) < std::abs(s.points[v][2])))
+      v = i;
+  s.points[v][1] += 2.0;
+  return fromSoup(s);
+}
+
 } // namespace
+
+TEST(MeshRepair, FoldedOverFacesAreCutOutAndRefilled) {
+  auto input = sphereWithFoldedVertex();
+  ASSERT_GT(largestNormalTurn(soupFromPolyData(input)), 150.0);
+  MeshRepairResult r = repairMesh(input);
+  expectClosedGenusZero(r);
+  EXPECT_GT(r.report.pleatFacesFound, 0u);
+  EXPECT_GT(r.report.facesRemovedAroundDefects, 0u);
+  EXPECT_LT(largestNormalTurn(soupFromPolyData(r.mesh)), 120.0);
+  EXPECT_NE(::testing::PrintToString(r.report.fixes()).find("pleats"), std::string::npos)
+      << ::testing::PrintToString(r.report.fixes());
+  // Without the pleat cut the fold stays.
+  MeshRepairOptions keep;
+  keep.cutPleats = false;
+  EXPECT_GT(largestNormalTurn(soupFromPolyData(repairMesh(input, keep).mesh)), 150.0);
+}
+
+TEST(MeshRepair, HonestSharpEdgesAreKept) {
+  // A flat hexagonal bipyramid: well-shaped faces whose normals turn by 135
+  // degrees across the rim, as on the sharp borders of coarse liver exports.
+  TriangleSoup s;
+  const double apothem = std::sqrt(3.0) / 2, height = apothem * std::tan(M_PI / 8);
+  for (int k = 0; k < 6; ++k) s.points.push_back({std::cos(k * M_PI / 3), std::sin(k * M_PI / 3), 0});
+  s.points.push_back({0, 0, height});
+  s.points.push_back({0, 0, -height});
+  for (std::int64_t k = 0; k < 6; ++k) {
+    s.triangles.push_back({k, (k + 1) % 6, 6});
+    s.triangles.push_back({(k + 1) % 6, k, 7});
+  }
+  auto input = fromSoup(s);
+  ASSERT_NEAR(largestNormalTurn(s), 135.0, 0.01);
+  MeshRepairResult r = repairMesh(input);
+  expectClosedGenusZero(r);
+  EXPECT_FALSE(r.report.changed()) << ::testing::PrintToString(r.report.fixes());
+  EXPECT_EQ(r.report.pleatFacesFound, 0u);
+  EXPECT_EQ(r.report.outputFaces, 12u);
+}
 
 TEST(MeshRepair, CleanSphereIsUnchanged) {
   auto input = sphere();

@@ -121,22 +121,9 @@ TEST_P(SharedLiverMesh, ComesOutClosedGenusZeroAndMapsWithoutFlipsOrIsRefusedCle
     const std::string name = GetParam();
     const bool liver = name.find("patient_liver_models/") == std::string::npos ||
                        name.find("patient_liver_models/liver.vtk") != std::string::npos;
-    // Known to fold (docs/mapping.md, "Acceptance (session 6)"): the repair of
-    // their self-intersections leaves a pleat (faces folded back by over 120
-    // degrees) that the remesher keeps; 8, 8 and 1 flipped triangles. The map
-    // must then refuse, naming the remedy, never return a folded sphere silently.
-    const bool knownToFold = name == "sofa-liver/liver-smooth.obj" || name == "sofa-liver/liver-smoothUV.obj" ||
-                             name == "tsmcn-liver-meshes/3dircadb_obj/3Dircadb-20.obj";
-    if (liver && !knownToFold) EXPECT_EQ(q.flippedTriangles, 0) << GetParam();
-    if (knownToFold) {
-      EXPECT_GT(q.flippedTriangles, 0) << GetParam() << " maps without flips now: take it off the known list";
-      try {
-        sphericalConformalMap(mesh);
-        ADD_FAILURE() << "a folded map was returned without a refusal";
-      } catch (const FoldedMapError& e) {
-        EXPECT_NE(std::string(e.what()).find("--smooth"), std::string::npos) << e.what();
-      }
-    }
+    // sofa liver-smooth(UV).obj and 3Dircadb-20 folded here (8, 8 and 1
+    // triangles) until the repair cut out their pleats (docs/surface.md).
+    if (liver) EXPECT_EQ(q.flippedTriangles, 0) << GetParam();
     std::cout << "[prepared] " << GetParam() << ": " << ::testing::PrintToString(r.repair.fixes()) << " "
               << ::testing::PrintToString(r.repair.notes) << " in "
               << r.seconds << " s; sphere: angle distortion " << q.angleDistortionMean << " (SD "
