@@ -666,7 +666,33 @@ void otsu(const std::vector<float>& v, double& lo, double& hi) {
 }
 } // namespace
 
-void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p) {
+namespace {
+// A voxel's coordinate along the patient's right-to-left axis (mm, up to a constant).
+double leftCoordinate(const Mask& m, size_t i, const LeftAxis& left) {
+  const double index[3] = {double(i % m.nx), double((i / m.nx) % m.ny), double(i / m.sliceSize())};
+  return left[0] * m.spacing[0] * index[0] + left[1] * m.spacing[1] * index[1] + left[2] * m.spacing[2] * index[2];
+}
+
+// Where a piece's centroid lies along the kept liver's right-to-left extent
+// (its 1st to 99th percentile, so a stray rim does not stretch it): 0 = the
+// right end, 1 = the left end. `keptLeft` holds the kept voxels' coordinates.
+double leftPosition(const Mask& m, const std::vector<size_t>& piece, std::vector<float>& keptLeft,
+                    const LeftAxis& left) {
+  if (keptLeft.size() < 2) return 0;
+  auto at = [&](double q) {
+    auto it = keptLeft.begin() + std::ptrdiff_t(q * double(keptLeft.size() - 1));
+    std::nth_element(keptLeft.begin(), it, keptLeft.end());
+    return double(*it);
+  };
+  const double lo = at(0.01), hi = at(0.99);
+  double sum = 0;
+  for (size_t i : piece) sum += leftCoordinate(m, i, left);
+  return hi > lo ? (sum / double(piece.size()) - lo) / (hi - lo) : 0;
+}
+} // namespace
+
+void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p,
+                       const LeftAxis& left) {
   if (p.pieceContrastHU <= 0 || p.pieceReachMM <= 0 || !ct.sameGrid(mask) || !before.sameGrid(mask)) return;
   Mask erased = before;
   for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = before.data[i] && !mask.data[i];
@@ -691,6 +717,10 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     for (size_t i = 0; i < level.size(); ++i)
       if (erased.data[i]) level.data[i] = cut.data[i];
   }
+  std::vector<float> keptLeft;
+  if (p.pieceMinLeftPosition > 0)
+    for (size_t i = 0; i < mask.size(); ++i)
+      if (mask.data[i]) keptLeft.push_back(float(leftCoordinate(mask, i, left)));
   Mask drop(mask.nx, mask.ny, mask.nz, mask.spacing, 0), zone = drop, reached = drop;
   std::vector<float> dist(mask.size(), std::numeric_limits<float>::infinity());
   for (const auto& piece : pieces) {
@@ -708,6 +738,7 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     if (lo - liver <= p.pieceContrastHU) continue;
     // An organ is homogeneous; liver tissue brightened by its vessels is not.
     if (p.pieceMaxSpreadHU > 0 && hi - lo > p.pieceMaxSpreadHU) continue;
+    if (p.pieceMinLeftPosition > 0 && leftPosition(mask, piece, keptLeft, left) < p.pieceMinLeftPosition) continue;
     // The kept voxels within reach that continue it nearer its level than the liver's.
     const float mid = float(0.5 * (hi + liver));
     for (size_t i : piece) zone.data[i] = 1;
@@ -862,7 +893,7 @@ void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads,
 
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
                               const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion,
-                              Progress& progress) {
+                              Progress& progress, const LeftAxis& left) {
   if (p.bottleneck) {
     const bool split = p.splitPieceHU > 0 && ct && ct->sameGrid(mask);
     const bool pieces = (p.pieceContrastHU > 0 || split) && ct && ct->sameGrid(mask);
@@ -873,7 +904,7 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
     if (pieces) {
       progress.report(0.6, "cut-off pieces");
       if (split) splitCutPieces(mask, before, *ct, p);
-      reassessCutPieces(mask, before, *ct, p);
+      reassessCutPieces(mask, before, *ct, p, left);
     }
   }
   if (p.fillHoles) {

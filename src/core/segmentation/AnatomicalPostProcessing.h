@@ -92,6 +92,13 @@ struct PostProcessingParameters {
   /// number differs from the kept mask's median by more than this (HU):
   /// vessels, gas. 0 = all voxels count.
   double pieceWindowHU = 0;
+  /// Our addition (docs: eighth round A): a piece is an organ for
+  /// pieceContrastHU only when its centroid lies at least this far along the
+  /// kept liver's extent from the patient's right to left (the 1st to 99th
+  /// percentile of the LPS L coordinate: 0 = right end, 1 = left end). The
+  /// spleen meets the liver at the left lobe's lateral end; an even, bright
+  /// piece near the hilum is liver. 0 = off.
+  double pieceMinLeftPosition = 0;
   /// Our addition (docs: sixth round A): a 3D piece the per-slice cuts erased
   /// that holds a part brighter than the kept liver's level by more than
   /// splitPieceHU (at least pieceMinVolumeMM3 of it: an organ such as the
@@ -110,6 +117,11 @@ struct PostProcessingParameters {
   /// the liver, are no lobe.
   double splitPieceMinFraction = 0.15;
 };
+
+/// The patient-left (LPS +L) component of each voxel axis: row 0 of the
+/// image's direction matrix. The default is an image whose axes are LPS.
+using LeftAxis = std::array<double, 3>;
+constexpr LeftAxis kIndexAxesLPS{1, 0, 0};
 
 /// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
 double interSliceThreshold(const PostProcessingParameters& p, double sliceDistanceMM);
@@ -159,10 +171,12 @@ Mask largestComponentOf(const Mask& mask);
 /// separation; cuts that would erase mostly that region are vetoed.
 /// Bottlenecks and holes report per slice (Cancelled stops them within one
 /// slice per thread); the other steps check for cancellation in between.
+/// `left`: the image's patient-left axis (see LeftAxis).
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads = 2,
                               const Volume<float>* ct = nullptr,
                               const std::vector<std::array<int, 3>>* seeds = nullptr,
-                              const Mask* liverRegion = nullptr, Progress& progress = noProgress());
+                              const Mask* liverRegion = nullptr, Progress& progress = noProgress(),
+                              const LeftAxis& left = kIndexAxesLPS);
 
 /// Bottleneck removal over all slices (in parallel, or outward from the
 /// seed slice of largest area with sliceConsistency); seeds are never cut off.
@@ -175,8 +189,10 @@ void removeBottlenecksVolume(Mask& mask, const PostProcessingParameters& p, int 
 void restoreConsistentPieces(Mask& mask, const Mask& before, double overlap);
 
 /// The pieceContrastHU rule: `mask` is the result of the per-slice cuts,
-/// `before` the mask they started from, `ct` on the same grid.
-void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p);
+/// `before` the mask they started from, `ct` on the same grid; `left` orients
+/// pieceMinLeftPosition.
+void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p,
+                       const LeftAxis& left = kIndexAxesLPS);
 
 /// The splitPieceHU rule: `mask` is the result of the per-slice cuts,
 /// `before` the mask they started from, `ct` on the same grid.

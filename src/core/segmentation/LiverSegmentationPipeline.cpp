@@ -122,7 +122,8 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"interSliceFromSeeds", q.interSliceFromSeeds}, {"pieceContrastHU", q.pieceContrastHU},
         {"pieceSmoothingMM", q.pieceSmoothingMM}, {"pieceReachMM", q.pieceReachMM},
         {"pieceMinVolumeMM3", q.pieceMinVolumeMM3}, {"pieceMaxSpreadHU", q.pieceMaxSpreadHU},
-        {"pieceWindowHU", q.pieceWindowHU}, {"splitPieceHU", q.splitPieceHU},
+        {"pieceWindowHU", q.pieceWindowHU}, {"pieceMinLeftPosition", q.pieceMinLeftPosition},
+        {"splitPieceHU", q.splitPieceHU},
         {"splitPieceLowHU", q.splitPieceLowHU}, {"splitPieceErodeMM", q.splitPieceErodeMM},
         {"splitPieceSmoothingMM", q.splitPieceSmoothingMM},
         {"splitPieceMinFraction", q.splitPieceMinFraction}}},
@@ -225,6 +226,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("pieceMinVolumeMM3", q.pieceMinVolumeMM3);
     r("pieceMaxSpreadHU", q.pieceMaxSpreadHU);
     r("pieceWindowHU", q.pieceWindowHU);
+    r("pieceMinLeftPosition", q.pieceMinLeftPosition);
     r("splitPieceHU", q.splitPieceHU);
     r("splitPieceLowHU", q.splitPieceLowHU);
     r("splitPieceErodeMM", q.splitPieceErodeMM);
@@ -582,7 +584,7 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
   }
   Progress postProgress = progress.sub(0.75, 0.8);
   anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi, &seedsVoi,
-                           liverRegion.size() ? &liverRegion : nullptr, postProgress);
+                           liverRegion.size() ? &liverRegion : nullptr, postProgress, geometry.direction[0]);
   if (p.refinement.enabled) {
     timer.begin("boundary refinement", 0.8);
     refineBoundary(ctVoi, liver, p.refinement, threads, nullptr, &cut);

@@ -217,6 +217,33 @@ TEST(PostProcessing, WindowIgnoresTheLiversVesselsInTheLevels) {
     for (int x = 32; x < 50; ++x) EXPECT_EQ(m.at(x, 30, z), 0) << "organ kept at x " << x << ", slice " << z;
 }
 
+TEST(PostProcessing, LeftPositionGateTakesOnlyAnOrganAtTheLiversLeftEnd) {
+  // The 110 HU organ lies at the kept liver's high-x end (its centroid ~0.8 of
+  // the way along the kept extent). With the image's x axis pointing to the
+  // patient's left that is the left end, where the spleen meets the liver: the
+  // organ's kept part goes. With x pointing to the patient's right (a NIfTI
+  // stored RAS) the same piece lies at the right end: nothing changes.
+  PostProcessingParameters p;
+  p.pieceContrastHU = 3;
+  p.pieceReachMM = 30;
+  p.pieceMaxSpreadHU = 6;
+  p.pieceMinLeftPosition = 0.75;
+  CutOrgan c(110.f);
+  Mask left = c.after;
+  reassessCutPieces(left, c.before, c.ct, p, {1, 0, 0});
+  for (int z = 0; z < 4; ++z)
+    for (int x = 34; x < 50; ++x) EXPECT_EQ(left.at(x, 30, z), 0) << "organ kept at x " << x << ", slice " << z;
+  for (int z = 0; z < 12; ++z)
+    for (int x = 4; x < 24; ++x) EXPECT_EQ(left.at(x, 30, z), 1) << "liver lost at x " << x << ", slice " << z;
+  Mask right = c.after;
+  reassessCutPieces(right, c.before, c.ct, p, {-1, 0, 0});
+  EXPECT_EQ(right.data, c.after.data);
+  // The y axis carries no left-right extent here: every piece sits mid-liver.
+  Mask sideways = c.after;
+  reassessCutPieces(sideways, c.before, c.ct, p, {0, 1, 0});
+  EXPECT_EQ(sideways.data, c.after.data);
+}
+
 TEST(PostProcessing, SpreadLimitKeepsAnEvenOrganAnOrgan) {
   PostProcessingParameters p;
   p.pieceContrastHU = 3;
