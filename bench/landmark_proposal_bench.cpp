@@ -5,7 +5,11 @@
 //   landmark_proposal_bench [first_seed=1] [last_seed=5] [--principal-axes]
 //   landmark_proposal_bench --models DIR   (sksurgery-liver/patient_liver_models:
 //     reference points from the gallbladder and portal vein models beside the liver)
-//   landmark_proposal_bench --tsmcn DIR    (tsmcn-liver-meshes: reference for "Falciform
+//   landmark_proposal_bench --learn-frame LITS  (LITS: the folder the tsmcn LiTS tarballs were
+//     unpacked into; prints the shape frame's learned constants, LandmarkProposal.cpp)
+//   landmark_proposal_bench --frames TSMCN LITS [MESH ...]  (the shape frame against the file's
+//     axes on every liver: phantom seeds 1-5, 3D-IRCADb, LiTS (pass "-" to leave a set out), MESH ...)
+//   landmark_proposal_bench --tsmcn DIR [patient|shape|principal-axes]   (tsmcn-liver-meshes: reference for "Falciform
 //     ligament" = the labelled ligament vertex closest to a labelled ridge vertex;
 //     the meshes have y growing anteriorly, so x and y are negated (RAS -> LPS))
 #include <algorithm>
@@ -122,7 +126,7 @@ int tsmcnCase(const std::string& dir, const ProposalOptions& options) {
     const auto proposals = proposeLandmarks(liver, *builtInLandmarkTemplate("shape-model-11"), options);
     const double d = distance(proposals[2].point.position, reference);
     all.push_back(d);
-    const SurfaceFrame f = surfaceFrame(liver, false);
+    const SurfaceFrame f = surfaceFrame(liver, ProposalFrame::Patient);
     const Eigen::Vector3d u = (Eigen::Vector3d(reference[0], reference[1], reference[2]) - f.centre - f.lo).cwiseQuotient(f.hi - f.lo);
     std::printf("%-14s falciform ligament %6.1f mm (ligament-ridge gap %.1f mm; reference at u = %.2f %.2f %.2f)\n",
                 name.c_str(), d, gap, u[0], u[1], u[2]);
@@ -134,16 +138,150 @@ int tsmcnCase(const std::string& dir, const ProposalOptions& options) {
   return all.empty() ? 1 : 0;
 }
 
+void rasToLps(vtkPolyData* liver) {
+  for (vtkIdType i = 0; i < liver->GetNumberOfPoints(); ++i) {
+    double p[3];
+    liver->GetPoint(i, p);
+    p[0] = -p[0], p[1] = -p[1];
+    liver->GetPoints()->SetPoint(i, p);
+  }
+}
+
+struct FrameLiver {
+  std::string name;
+  vtkSmartPointer<vtkPolyData> surface;
+  bool trusted; // in a patient (LPS) frame
+};
+
+// Every liver we have, for the shape frame: phantom seeds and the tsmcn
+// livers (3D-IRCADb + LiTS, RAS -> LPS) are in a patient frame; the other
+// shared meshes (prepared by `hepatica-cli surface --repair`) are not known to be.
+std::vector<FrameLiver> frameLivers(const std::string& tsmcn, const std::string& lits, const std::vector<std::string>& others,
+                                    bool phantoms = true) {
+  std::vector<FrameLiver> out;
+  for (int seed = 1; seed <= 5 && phantoms; ++seed) out.push_back({"phantom-" + std::to_string(seed), test::makePhantomLiver(seed).surface, true});
+  for (const auto& [base, sub] : {std::pair{tsmcn, "/3dircadb_obj"}, std::pair{lits, "/all_obj"}}) {
+    if (base.empty() || base == "-") continue;
+    const std::string dir = base + sub;
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".obj") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      auto liver = readMesh(f.string());
+      rasToLps(liver);
+      out.push_back({f.stem().string(), liver, true});
+    }
+  }
+  for (const auto& o : others) out.push_back({std::filesystem::path(o).stem().string(), readMesh(o), false});
+  return out;
+}
+
+double rotationAngleDeg(const Eigen::Matrix3d& r) {
+  return std::acos(std::clamp((r.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+Eigen::Matrix3d nearestRotation(const Eigen::Matrix3d& a) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+// The right-handed signing of the principal axes nearest a rotation (columns:
+// principal axes in the patient frame), and the signs it applies.
+Eigen::Matrix3d signedNearest(const Eigen::Matrix3d& axes, const Eigen::Matrix3d& target, Eigen::Vector3d& signs) {
+  static const int kSigns[4][3] = {{1, 1, 1}, {-1, -1, 1}, {-1, 1, -1}, {1, -1, -1}};
+  double best = -1e9;
+  Eigen::Matrix3d out = axes;
+  for (const auto& sg : kSigns) {
+    Eigen::Matrix3d e = axes;
+    for (int k = 0; k < 3; ++k) e.col(k) *= sg[k];
+    if ((e.transpose() * target).trace() > best) best = (e.transpose() * target).trace(), out = e, signs = {double(sg[0]), double(sg[1]), double(sg[2])};
+  }
+  return out;
+}
+
+const int kIndex[10][3] = {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 1, 1}, {0, 1, 2}, {0, 2, 2}, {1, 1, 1}, {1, 1, 2}, {1, 2, 2}, {2, 2, 2}};
+
+// The shape frame's prior from livers in a patient frame: the mean rotation
+// from their principal axes to the patient axes (each liver's axes signed
+// nearest the current mean, alternated to a fixed point), and their mean
+// third moments in the axes so signed. Printed as the constants of LandmarkProposal.cpp.
+int learnFrameCase(const std::vector<FrameLiver>& livers) {
+  std::vector<ShapeMoments> m;
+  for (const auto& l : livers) m.push_back(shapeMoments(l.surface));
+  // Start: the first liver's axes, its long axis to the patient's left, its thin axis up.
+  Eigen::Matrix3d mean = m[0].axes;
+  if (mean.col(0)[0] < 0) mean.col(0) *= -1.0;
+  if (mean.col(2)[2] < 0) mean.col(2) *= -1.0;
+  mean.col(1) = mean.col(2).cross(mean.col(0));
+  Eigen::Matrix<double, 10, 1> third;
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    third.setZero();
+    for (const auto& x : m) {
+      Eigen::Vector3d sg;
+      sum += signedNearest(x.axes, mean, sg);
+      for (int c = 0; c < 10; ++c) third[c] += sg[kIndex[c][0]] * sg[kIndex[c][1]] * sg[kIndex[c][2]] * x.third[c] / double(m.size());
+    }
+    mean = nearestRotation(sum);
+  }
+  std::printf("%zu livers\nkLiverThirdMoments:", m.size());
+  for (int c = 0; c < 10; ++c) std::printf(" %.4f,", third[c]);
+  const Eigen::Matrix3d toPatient = mean.transpose();
+  std::printf("\nkPrincipalToPatient (rows):\n");
+  for (int r = 0; r < 3; ++r) std::printf("  %.4f, %.4f, %.4f,\n", toPatient(r, 0), toPatient(r, 1), toPatient(r, 2));
+  return 0;
+}
+
+// For every liver: how far the shape frame is from the file's axes (for a
+// liver in a patient frame, the shape frame's error), whether its sign choice
+// is the one nearest the patient axes, and how clear the choice was.
+int framesCase(const std::vector<FrameLiver>& livers) {
+  std::map<bool, std::vector<double>> angles;
+  int wrongSigns = 0, trusted = 0;
+  for (const auto& l : livers) {
+    const ShapeMoments m = shapeMoments(l.surface);
+    Eigen::Vector2d agreement;
+    const Eigen::Matrix3d chosen = signedPrincipalAxes(m, liverThirdMoments(), &agreement);
+    Eigen::Vector3d sg;
+    const Eigen::Matrix3d nearest = signedNearest(m.axes, principalToPatient().transpose(), sg);
+    const bool signsRight = (chosen - nearest).norm() < 1e-9;
+    const double angle = rotationAngleDeg(shapeAxes(m));
+    angles[l.trusted].push_back(angle);
+    std::printf("%-18s %s spread %5.1f %5.1f %5.1f agreement %+.2f (next %+.2f) signs %s  shape frame vs file axes %6.1f deg\n",
+                l.name.c_str(), l.trusted ? "T" : "-", m.spread[0], m.spread[1], m.spread[2], agreement[0], agreement[1],
+                signsRight ? "as the file's" : "OTHER", angle);
+    if (l.trusted) ++trusted, wrongSigns += !signsRight;
+  }
+  for (auto& [t, v] : angles) {
+    std::sort(v.begin(), v.end());
+    std::printf("%s: median %.1f deg, 90th %.1f, max %.1f (n = %zu)\n", t ? "patient-frame livers" : "other meshes",
+                v[v.size() / 2], v[size_t(0.9 * (v.size() - 1))], v.back(), v.size());
+  }
+  std::printf("patient-frame livers whose signs differ from the file's: %d of %d\n", wrongSigns, trusted);
+  return trusted > 0 ? 0 : 1;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 3 && !std::strcmp(argv[1], "--tsmcn")) return tsmcnCase(argv[2], {});
-  if (argc >= 3 && !std::strcmp(argv[1], "--models")) return modelsCase(argv[2], {});
+  if (argc >= 3 && !std::strcmp(argv[1], "--learn-frame"))
+    return learnFrameCase(frameLivers("-", argv[2], {}, false));
+  if (argc >= 4 && !std::strcmp(argv[1], "--frames"))
+    return framesCase(frameLivers(argv[2], argv[3], std::vector<std::string>(argv + 4, argv + argc)));
+  ProposalOptions frameOption; // --tsmcn / --models DIR [FRAME]
+  if (argc >= 4 && (!std::strcmp(argv[1], "--tsmcn") || !std::strcmp(argv[1], "--models")))
+    frameOption.frame = proposalFrameFromString(argv[3]);
+  if (argc >= 3 && !std::strcmp(argv[1], "--tsmcn")) return tsmcnCase(argv[2], frameOption);
+  if (argc >= 3 && !std::strcmp(argv[1], "--models")) return modelsCase(argv[2], frameOption);
   int first = 1, last = 5;
   ProposalOptions options;
   std::vector<int> numbers;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--principal-axes")) options.principalAxes = true;
+    if (!std::strcmp(argv[i], "--principal-axes")) options.frame = ProposalFrame::PrincipalAxes;
+    else if (!std::strcmp(argv[i], "--shape-frame")) options.frame = ProposalFrame::Shape;
     else numbers.push_back(std::atoi(argv[i]));
   }
   if (numbers.size() > 0) first = numbers[0];

@@ -25,7 +25,7 @@ namespace hepatica::cli {
 namespace {
 
 struct LandmarksArgs {
-  std::string mesh, output, templateName = "hepatectomy-11", compare, json;
+  std::string mesh, output, templateName = "hepatectomy-11", compare, json, frame = "auto";
   bool principalAxes = false, quiet = false;
 };
 
@@ -36,6 +36,15 @@ LandmarkTemplate templateNamed(const std::string& name) {
   std::string ids;
   for (const auto& t : builtInLandmarkTemplates()) ids += (ids.empty() ? "" : ", ") + t.id;
   throw BadInputError("--template " + name + ": neither a built-in template (" + ids + ") nor a template file");
+}
+
+ProposalFrame requestedFrame(const LandmarksArgs& a) {
+  if (a.principalAxes) return ProposalFrame::PrincipalAxes;
+  try {
+    return proposalFrameFromString(a.frame);
+  } catch (const std::invalid_argument& e) {
+    throw BadInputError("--frame: " + std::string(e.what()));
+  }
 }
 
 /// The proposals as placed (Defined) landmarks bound to their triangles;
@@ -73,7 +82,8 @@ int runLandmarks(const LandmarksArgs& a) {
   if (!surface || surface->GetNumberOfPolys() == 0) throw io::IOError(a.mesh, "no triangles to place landmarks on");
   StderrProgress progress("landmarks", a.quiet);
   ProposalOptions options;
-  options.principalAxes = a.principalAxes;
+  const FrameChoice frame = chooseProposalFrame(surface, requestedFrame(a));
+  options.frame = frame.frame;
   const auto proposals = proposeLandmarks(surface, t, options, progress.progress());
   const std::string stem = std::filesystem::path(a.mesh).stem().string();
   auto node = landmarkList(t, proposals, stem + " landmarks");
@@ -82,7 +92,8 @@ int runLandmarks(const LandmarksArgs& a) {
   io::writeMarkups(std::vector<MarkupsNode*>{node.Get()}, a.output, write);
 
   nlohmann::json report = {{"mesh", a.mesh}, {"output", a.output}, {"template", t.id},
-                           {"principal_axes", a.principalAxes}, {"landmarks", proposalJson(proposals)}};
+                           {"frame", toString(options.frame)}, {"landmarks", proposalJson(proposals)}};
+  if (!frame.reason.empty()) report["frame_reason"] = frame.reason;
   int proposed = 0;
   for (const auto& p : proposals) proposed += p.valid();
   report["proposed"] = proposed;
@@ -102,7 +113,8 @@ int runLandmarks(const LandmarksArgs& a) {
   if (!a.json.empty()) writeJson(report, a.json);
   if (a.json != "-") {
     std::cout << proposed << " of " << t.landmarks.size() << " landmarks of " << t.id << " proposed on " << a.mesh
-              << "; wrote " << a.output << "\n";
+              << " (" << toString(options.frame) << " frame" << (frame.reason.empty() ? "" : ": " + frame.reason)
+              << "); wrote " << a.output << "\n";
     for (const auto& p : proposals)
       if (!p.note.empty()) std::cout << "  " << p.label << " (" << p.name << "): " << p.note << "\n";
     if (report.contains("distance_to_placed_mean_mm"))
@@ -123,8 +135,12 @@ void addLandmarksCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--template", a->templateName,
                   "Built-in template (hepatectomy-11, shape-model-11) or a template file")
       ->capture_default_str();
-  cmd->add_flag("--principal-axes", a->principalAxes,
-                "Read the surface in its principal axes (matched to L, P, S) instead of the LPS axes");
+  cmd->add_option("--frame", a->frame,
+                  "Frame the rules read the surface in: patient (the file's axes are L, P, S: surfaces from CT), "
+                  "shape (estimated from the liver's shape: the same proposals however the mesh is turned), "
+                  "principal-axes, or auto (patient unless the shape shows the file's axes are not the patient's)")
+      ->capture_default_str();
+  cmd->add_flag("--principal-axes", a->principalAxes, "Same as --frame principal-axes");
   cmd->add_option("--compare", a->compare, "Hand-placed landmarks (.mrk.json/.csv): report each proposal's distance");
   cmd->add_option("--json", a->json, "Write a report as JSON ('-' = stdout)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");

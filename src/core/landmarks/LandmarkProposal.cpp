@@ -47,11 +47,156 @@ Eigen::MatrixX3d vertexNormals(vtkPolyData* s) {
   return N;
 }
 
+// Third-moment components of ShapeMoments::third and how often each occurs in the full tensor.
+const int kThirdIndex[10][3] = {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 1, 1}, {0, 1, 2},
+                                {0, 2, 2}, {1, 1, 1}, {1, 1, 2}, {1, 2, 2}, {2, 2, 2}};
+const double kThirdMultiplicity[10] = {1, 3, 3, 3, 6, 3, 1, 3, 3, 1};
+
+double thirdNorm(const Eigen::Matrix<double, 10, 1>& t) {
+  double s = 0;
+  for (int c = 0; c < 10; ++c) s += kThirdMultiplicity[c] * t[c] * t[c];
+  return std::sqrt(s);
+}
+
+// Learned on the 108 LiTS livers of tsmcn-liver-meshes (RAS -> LPS), axes
+// signed by their patient frame: `landmark_proposal_bench --learn-frame`
+// prints both (docs/landmarks.md "Frame from the shape").
+const Eigen::Matrix<double, 10, 1> kLiverThirdMoments =
+    (Eigen::Matrix<double, 10, 1>() << 0.1739, 0.0596, -0.2565, -0.1679, -0.0897, -0.1814, -0.0414, -0.0579, 0.0529, 0.3942)
+        .finished();
+// Rounded to 4 digits, so made a rotation again.
+const Eigen::Matrix3d kPrincipalToPatient = [] {
+  Eigen::Matrix3d k;
+  k << 0.7854, -0.5479, 0.2878, 0.3057, 0.7478, 0.5894, -0.5382, -0.3749, 0.7549;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(k, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return Eigen::Matrix3d(svd.matrixU() * svd.matrixV().transpose());
+}();
+
+// chooseProposalFrame: below this agreement the shape frame is not trusted
+// (the phantom livers: 0.21-0.33, real CT livers: 0.33 once, else >= 0.49);
+// beyond this angle the file's axes are not taken for the patient's.
+constexpr double kLiverLikeAgreement = 0.4;
+constexpr double kFileFrameTolerance = 60.0;
+
 Eigen::Vector3d vec3(const json& v) { return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()}; }
 
 } // namespace
 
-SurfaceFrame surfaceFrame(vtkPolyData* surface, bool principalAxes) {
+std::string toString(ProposalFrame frame) {
+  switch (frame) {
+  case ProposalFrame::Patient: return "patient";
+  case ProposalFrame::Shape: return "shape";
+  case ProposalFrame::PrincipalAxes: return "principal-axes";
+  case ProposalFrame::Auto: return "auto";
+  }
+  return "patient";
+}
+
+ProposalFrame proposalFrameFromString(const std::string& name) {
+  for (ProposalFrame f : {ProposalFrame::Patient, ProposalFrame::Shape, ProposalFrame::PrincipalAxes, ProposalFrame::Auto})
+    if (name == toString(f)) return f;
+  throw std::invalid_argument("unknown landmark frame '" + name + "' (patient, shape, principal-axes, auto)");
+}
+
+ShapeMoments shapeMoments(vtkPolyData* surface) {
+  // Edge midpoints, a third of the triangle's area each: exact for the
+  // second moments, and the same rule on a moved copy (what invariance needs).
+  std::vector<std::pair<Eigen::Vector3d, double>> samples;
+  vtkNew<vtkIdList> ids;
+  double area = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (vtkIdType c = 0; c < surface->GetNumberOfCells(); ++c) {
+    surface->GetCellPoints(c, ids);
+    if (ids->GetNumberOfIds() != 3) continue;
+    const Eigen::Vector3d a = pointOf(surface, ids->GetId(0)), b = pointOf(surface, ids->GetId(1)),
+                          d = pointOf(surface, ids->GetId(2));
+    const double w = 0.5 * (b - a).cross(d - a).norm() / 3.0;
+    for (const Eigen::Vector3d& m : {Eigen::Vector3d(0.5 * (a + b)), Eigen::Vector3d(0.5 * (b + d)), Eigen::Vector3d(0.5 * (d + a))}) {
+      samples.emplace_back(m, w);
+      centre += w * m;
+      area += w;
+    }
+  }
+  if (!(area > 0)) throw std::invalid_argument("surface has no triangle with an area");
+  ShapeMoments out;
+  out.centre = centre / area;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& [p, w] : samples) cov += w * (p - out.centre) * (p - out.centre).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov / area);
+  for (int k = 0; k < 3; ++k) { // decreasing spread
+    out.axes.col(k) = eig.eigenvectors().col(2 - k);
+    out.spread[k] = std::sqrt(std::max(0.0, eig.eigenvalues()[2 - k]));
+  }
+  out.axes.col(2) = out.axes.col(0).cross(out.axes.col(1));
+  out.third.setZero();
+  for (const auto& [p, w] : samples) {
+    const Eigen::Vector3d y = (out.axes.transpose() * (p - out.centre)).cwiseQuotient(out.spread.cwiseMax(1e-12));
+    for (int c = 0; c < 10; ++c) out.third[c] += w * y[kThirdIndex[c][0]] * y[kThirdIndex[c][1]] * y[kThirdIndex[c][2]];
+  }
+  out.third /= area;
+  return out;
+}
+
+Eigen::Matrix3d signedPrincipalAxes(const ShapeMoments& m, const Eigen::Matrix<double, 10, 1>& reference,
+                                    Eigen::Vector2d* agreement) {
+  // Flipping axes i and j keeps the frame right-handed and multiplies each
+  // third moment by the signs of its indices.
+  static const int kSigns[4][3] = {{1, 1, 1}, {-1, -1, 1}, {-1, 1, -1}, {1, -1, -1}};
+  std::vector<std::pair<double, int>> score;
+  const double norm = std::max(1e-12, thirdNorm(m.third) * thirdNorm(reference));
+  for (int s = 0; s < 4; ++s) {
+    double dot = 0;
+    for (int c = 0; c < 10; ++c) {
+      const int* ijk = kThirdIndex[c];
+      dot += kThirdMultiplicity[c] * kSigns[s][ijk[0]] * kSigns[s][ijk[1]] * kSigns[s][ijk[2]] * m.third[c] * reference[c];
+    }
+    score.emplace_back(dot / norm, s);
+  }
+  std::sort(score.rbegin(), score.rend());
+  if (agreement) *agreement = {score[0].first, score[1].first};
+  Eigen::Matrix3d e = m.axes;
+  for (int k = 0; k < 3; ++k) e.col(k) *= kSigns[score[0].second][k];
+  return e;
+}
+
+const Eigen::Matrix<double, 10, 1>& liverThirdMoments() { return kLiverThirdMoments; }
+const Eigen::Matrix3d& principalToPatient() { return kPrincipalToPatient; }
+
+Eigen::Matrix3d shapeAxes(const ShapeMoments& m) {
+  return signedPrincipalAxes(m, kLiverThirdMoments) * kPrincipalToPatient;
+}
+
+FrameChoice chooseProposalFrame(vtkPolyData* surface, ProposalFrame requested) {
+  FrameChoice c;
+  c.frame = requested;
+  if (requested != ProposalFrame::Auto) return c;
+  const ShapeMoments m = shapeMoments(surface);
+  Eigen::Vector2d agreement;
+  signedPrincipalAxes(m, kLiverThirdMoments, &agreement);
+  c.agreement = agreement[0];
+  const Eigen::Matrix3d axes = shapeAxes(m);
+  c.angleToFile = std::acos(std::clamp((axes.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+  char text[200];
+  if (c.agreement >= kLiverLikeAgreement && c.angleToFile > kFileFrameTolerance) {
+    c.frame = ProposalFrame::Shape;
+    std::snprintf(text, sizeof text, "the file's axes are %.0f deg from the liver's frame estimated from its shape: "
+                                     "read in the shape frame", c.angleToFile);
+  } else {
+    c.frame = ProposalFrame::Patient;
+    if (c.agreement < kLiverLikeAgreement)
+      std::snprintf(text, sizeof text, "the shape's moments are not clearly a liver's (agreement %.2f): read in the "
+                                       "file's axes as L, P, S", c.agreement);
+    else
+      std::snprintf(text, sizeof text, "the file's axes agree with the liver's frame estimated from its shape (%.0f deg): "
+                                       "read in the file's axes as L, P, S", c.angleToFile);
+  }
+  c.reason = text;
+  return c;
+}
+
+SurfaceFrame surfaceFrame(vtkPolyData* surface, ProposalFrame requested) {
+  const ProposalFrame frame = chooseProposalFrame(surface, requested).frame;
+  const bool principalAxes = frame == ProposalFrame::PrincipalAxes;
   const vtkIdType n = surface->GetNumberOfPoints();
   if (n < 4) throw std::invalid_argument("surface has fewer than 4 points");
   SurfaceFrame f;
@@ -59,7 +204,11 @@ SurfaceFrame surfaceFrame(vtkPolyData* surface, bool principalAxes) {
   for (vtkIdType i = 0; i < n; ++i) f.centre += pointOf(surface, i);
   f.centre /= double(n);
   f.axes.setIdentity();
-  if (principalAxes) {
+  if (frame == ProposalFrame::Shape) {
+    const ShapeMoments m = shapeMoments(surface);
+    f.centre = m.centre;
+    f.axes = shapeAxes(m);
+  } else if (principalAxes) {
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (vtkIdType i = 0; i < n; ++i) {
       const Eigen::Vector3d d = pointOf(surface, i) - f.centre;
@@ -111,7 +260,7 @@ Eigen::VectorXd surfaceConcavity(vtkPolyData* surface, double radius) {
 std::vector<LandmarkProposal> proposeLandmarks(vtkPolyData* surface, const LandmarkTemplate& t,
                                                const ProposalOptions& options, Progress& progress) {
   const SurfaceLocator locator(surface); // validates the surface
-  const SurfaceFrame frame = surfaceFrame(surface, options.principalAxes);
+  const SurfaceFrame frame = surfaceFrame(surface, options.frame);
   const vtkIdType n = surface->GetNumberOfPoints();
   progress.report(0.1, "normals and concavity");
   const Eigen::MatrixX3d N = vertexNormals(surface);

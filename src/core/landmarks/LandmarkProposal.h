@@ -38,10 +38,22 @@ namespace hepatica {
 
 class MarkupsNode;
 
+/// The frame the rules read the surface in (docs/landmarks.md "Which frame").
+enum class ProposalFrame {
+  Patient,       // the file's own axes are L, P, S (surfaces from CT)
+  Shape,         // estimated from the shape alone: invariant to a rigid motion of the input
+  PrincipalAxes, // principal axes, each matched to the nearest file axis and signed like it
+  Auto,          // Patient, unless the shape says the file's axes are not the patient's (chooseProposalFrame)
+};
+
 struct ProposalOptions {
   double curvatureRadius = 0;    // mm; <= 0: 5 % of the bounding-box diagonal
-  bool principalAxes = false;    // true: principal axes matched to L, P, S
+  ProposalFrame frame = ProposalFrame::Patient;
 };
+
+/// "patient", "shape", "principal-axes", "auto" (for the CLI and reports); parse throws std::invalid_argument.
+std::string toString(ProposalFrame frame);
+ProposalFrame proposalFrameFromString(const std::string& name);
 
 struct SurfaceFrame {
   Eigen::Vector3d centre;
@@ -49,8 +61,51 @@ struct SurfaceFrame {
   Eigen::Vector3d lo, hi;        // extent of the surface along each axis (mm from centre)
 };
 
-/// Principal axes of the surface's points matched to L, P, S (or the LPS axes).
-SurfaceFrame surfaceFrame(vtkPolyData* surface, bool principalAxes = true);
+/// Area-weighted moments of a closed surface: centroid, principal axes
+/// (columns, by decreasing spread, right-handed; each axis's sign is
+/// arbitrary) and the third moments in those axes, of the coordinates divided
+/// by their spread: E[y_i y_j y_k] for (ijk) = 000 001 002 011 012 022 111
+/// 112 122 222.
+struct ShapeMoments {
+  Eigen::Vector3d centre, spread;
+  Eigen::Matrix3d axes;
+  Eigen::Matrix<double, 10, 1> third;
+};
+ShapeMoments shapeMoments(vtkPolyData* surface);
+
+/// The principal axes with the signs (one of the four right-handed choices)
+/// whose third moments agree best with `reference` (third moments in the
+/// same layout); `agreement` gets the normalised agreement of the best choice
+/// and of the runner-up, when given.
+Eigen::Matrix3d signedPrincipalAxes(const ShapeMoments& m, const Eigen::Matrix<double, 10, 1>& reference,
+                                    Eigen::Vector2d* agreement = nullptr);
+
+/// The liver's L, P, S axes estimated from its shape alone: the principal
+/// axes signed by the mean third moments of livers in a patient frame (the
+/// right lobe is thick, the left lobe thin), then turned by the mean rotation
+/// between those axes and their patient axes (docs/landmarks.md, learned on
+/// the 108 LiTS livers: `landmark_proposal_bench --learn-frame`).
+Eigen::Matrix3d shapeAxes(const ShapeMoments& moments);
+/// The two learned constants of shapeAxes.
+const Eigen::Matrix<double, 10, 1>& liverThirdMoments();
+const Eigen::Matrix3d& principalToPatient(); // estimated patient axes = signed principal axes * this
+
+/// What Auto resolves to, and why: the shape frame when the surface's third
+/// moments are clearly a liver's (agreement with the learned ones >= 0.4)
+/// and its shape frame is more than 60 degrees from the file's axes (on the
+/// 122 CT livers in a patient frame, 120 are within 55 degrees; the p2ilf
+/// export is 105 off, a 3D-IRCADb mesh read as LPS 176); otherwise the
+/// file's axes. Other requests are returned as they are.
+struct FrameChoice {
+  ProposalFrame frame = ProposalFrame::Patient;
+  double agreement = 0;     // of the surface's third moments with a liver's (1: the same)
+  double angleToFile = 0;   // degrees between the shape frame and the file's axes
+  std::string reason;       // one sentence for reports and notes (Auto only)
+};
+FrameChoice chooseProposalFrame(vtkPolyData* surface, ProposalFrame requested);
+
+/// The surface's frame for the proposal rules (Auto resolved as above).
+SurfaceFrame surfaceFrame(vtkPolyData* surface, ProposalFrame frame);
 
 struct LandmarkProposal {
   std::string label, name;

@@ -10,9 +10,12 @@
 #include <vtkTransformPolyDataFilter.h>
 
 #include "PhantomLiver.h"
+#include "TestData.h"
+#include "io/ModelIO.h"
 #include "landmarks/LandmarkProposal.h"
 #include "landmarks/SurfaceLandmarks.h"
 #include "scene/MarkupsNode.h"
+#include "scene/ModelNode.h"
 
 namespace hepatica {
 namespace {
@@ -85,6 +88,94 @@ TEST_F(PhantomProposal, ProposalsFollowARigidMotionOfTheSurface) {
     same += dist({q[0], q[1], q[2]}, after[i].point.position) < 15.0;
   }
   EXPECT_GE(same, 9) << "most proposals move with the surface";
+}
+
+vtkSmartPointer<vtkPolyData> moved(vtkPolyData* surface, vtkTransform* t) {
+  vtkNew<vtkTransformPolyDataFilter> f;
+  f->SetInputData(surface);
+  f->SetTransform(t);
+  f->Update();
+  return f->GetOutput();
+}
+
+// The shape frame depends on the surface alone: the demo liver turned any
+// way (small, quarter and half turns about each axis, an oblique one, moved)
+// gets the same vertices for every landmark of both templates.
+TEST_F(PhantomProposal, ShapeFrameProposalsAreTheSameVerticesHoweverTheLiverIsTurned) {
+  ProposalOptions shape;
+  shape.frame = ProposalFrame::Shape;
+  struct Turn {
+    const char* name;
+    double angle, x, y, z;
+  };
+  const Turn turns[] = {{"10 deg about S", 10, 0, 0, 1}, {"90 deg about L", 90, 1, 0, 0}, {"90 deg about P", 90, 0, 1, 0},
+                        {"180 deg about S", 180, 0, 0, 1}, {"180 deg about L", 180, 1, 0, 0},
+                        {"137 deg about (1, -2, 3)", 137, 1, -2, 3}};
+  for (const char* id : {"hepatectomy-11", "shape-model-11"}) {
+    const LandmarkTemplate t = *builtInLandmarkTemplate(id);
+    const auto before = proposeLandmarks(liver_->surface, t, shape);
+    for (const Turn& turn : turns) {
+      vtkNew<vtkTransform> move;
+      move->Translate(-40, 25, 300);
+      move->RotateWXYZ(turn.angle, turn.x, turn.y, turn.z);
+      const auto after = proposeLandmarks(moved(liver_->surface, move), t, shape);
+      ASSERT_EQ(after.size(), before.size());
+      for (size_t i = 0; i < before.size(); ++i) {
+        ASSERT_TRUE(after[i].valid()) << after[i].note;
+        EXPECT_EQ(after[i].vertex, before[i].vertex) << id << " landmark " << before[i].label << ", " << turn.name;
+      }
+    }
+  }
+}
+
+// The patient frame reads the file's axes, so a turned liver gets other
+// vertices: the reason the shape frame exists.
+TEST_F(PhantomProposal, PatientFrameProposalsChangeWhenTheLiverIsTurned) {
+  const LandmarkTemplate t = *builtInLandmarkTemplate("hepatectomy-11");
+  const auto before = proposeLandmarks(liver_->surface, t);
+  vtkNew<vtkTransform> move;
+  move->RotateWXYZ(90, 1, 0, 0);
+  const auto after = proposeLandmarks(moved(liver_->surface, move), t);
+  int same = 0;
+  for (size_t i = 0; i < before.size(); ++i) same += after[i].vertex == before[i].vertex;
+  EXPECT_LT(same, 6);
+}
+
+// Auto keeps a liver's patient frame and turns to the shape frame where the
+// file's axes are not the patient's: a 3D-IRCADb export (RAS) read as LPS is
+// a half turn about S away from its patient frame.
+TEST(LandmarkProposal, AutoFrameTrustsAPatientFrameAndNotAHalfTurnedOne) {
+  HEPATICA_REQUIRE_SHARED(path, "tsmcn-liver-meshes/3dircadb_obj/3Dircadb-18.obj");
+  vtkSmartPointer<vtkPolyData> ras = io::readModel(path.string())->polyData();
+  vtkNew<vtkTransform> toLps;
+  toLps->RotateZ(180); // x, y negated
+  const vtkSmartPointer<vtkPolyData> lps = moved(ras, toLps);
+  const FrameChoice inLps = chooseProposalFrame(lps, ProposalFrame::Auto);
+  EXPECT_EQ(inLps.frame, ProposalFrame::Patient) << inLps.reason;
+  EXPECT_LT(inLps.angleToFile, 40.0);
+  const FrameChoice inRas = chooseProposalFrame(ras, ProposalFrame::Auto);
+  EXPECT_EQ(inRas.frame, ProposalFrame::Shape) << inRas.reason;
+  EXPECT_GT(inRas.angleToFile, 140.0);
+  EXPECT_GE(inRas.agreement, 0.4);
+  EXPECT_EQ(chooseProposalFrame(ras, ProposalFrame::Patient).frame, ProposalFrame::Patient) << "only Auto chooses";
+
+  // In the shape frame both get the same vertices.
+  ProposalOptions shape;
+  shape.frame = ProposalFrame::Shape;
+  const LandmarkTemplate t = *builtInLandmarkTemplate("hepatectomy-11");
+  const auto a = proposeLandmarks(lps, t, shape), b = proposeLandmarks(ras, t, shape);
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].vertex, b[i].vertex) << "landmark " << a[i].label;
+}
+
+TEST(LandmarkProposal, FrameNamesRoundTripAndUnknownOnesAreRefused) {
+  for (ProposalFrame f : {ProposalFrame::Patient, ProposalFrame::Shape, ProposalFrame::PrincipalAxes, ProposalFrame::Auto})
+    EXPECT_EQ(proposalFrameFromString(toString(f)), f);
+  try {
+    proposalFrameFromString("ras");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'ras'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(LandmarkProposal, ExtremeRulesFindTheEndsOfAnEllipsoid) {
