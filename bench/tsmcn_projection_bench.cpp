@@ -18,6 +18,11 @@
 //       [--atlas-folds 3] [--atlas-iterations 2] [--atlas-sets a,b,...]   (route "atlas": A -> mean-shape atlas -> B,
 //        the atlas built without the folds of A and B, MeanShapeAtlas.h; sets "*atlas-learned*": the atlas's
 //        members' curve points fused on the atlas, carried onto each liver)
+//       [--refine-sets a,b,...] [--curve-folds 3] [--feature-auc]   (route "direct+curve": the direct projection refined
+//        on B by a curve likelihood trained without the folds of A and B, CurveLikelihood.h / CurveFeatureRefinement.h;
+//        --feature-auc: per-channel and model ROC AUC of the labelled curves first, auc.csv)
+//       [--curve-positive 3] [--curve-training-corridor 30] [--refine-corridor 25] [--refine-epsilon 0.1]
+//       [--refine-end-radius 0] [--refine-variants C:E[:EPS],...]   (more refinements, routes "direct+curve@C:E[:EPS]")
 //   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
 // The tarballs are unpacked into a temporary folder that is removed at exit.
@@ -57,6 +62,8 @@
 #include "plot/FigureFile.h"
 #include "resection/LabelledLiverPreparation.h"
 #include "resection/projection/AnnotationTransfer.h"
+#include "resection/projection/CurveFeatureRefinement.h"
+#include "resection/projection/CurveLikelihood.h"
 #include "resection/projection/CurveProjection.h"
 #include "resection/projection/MeanShapeAtlas.h"
 #include "io/ModelIO.h"
@@ -88,6 +95,16 @@ struct Options {
   int atlasFolds = 0;      // > 0: livers in folds; the atlas of a pair is built without the folds of A and B
   int atlasIterations = 2; // align-average-remap rounds of each atlas
   std::vector<std::string> atlasSets; // sets also projected through the atlas (route "atlas")
+  /// Sets whose direct projection is also refined by the curve likelihood (route "direct+curve"), the model of a
+  /// pair trained without the folds of A and B (curveFolds); featureAuc: the separability table first.
+  std::vector<std::string> refineSets;
+  int curveFolds = 3;
+  bool featureAuc = false;
+  CurveTrainingOptions curveTraining;
+  CurveRefinementOptions refinement;
+  /// --refine-variants C:E[:EPS],...: more refinements of the same projection, route "direct+curve@C:E[:EPS]"
+  /// (corridor mm, end radius mm, epsilon), for tuning in one run.
+  std::vector<std::pair<std::string, CurveRefinementOptions>> refineVariants;
 };
 
 /// "depth,0.1,0.05": the hull-depth channel and concavity radii, in that order.
@@ -185,6 +202,7 @@ struct Liver {
   /// that a pair can leave out both of its livers and keep learnFrom).
   std::vector<std::string> learnedFrom;
   AnnotationTransfer learned;
+  std::shared_ptr<const ShapeFeatures> curveFeatures; // CurveLikelihood's channels, for --refine-sets / --feature-auc
 };
 
 struct PreparationRecord {
@@ -474,6 +492,19 @@ std::vector<int> learnedVertices(const Liver& l, const std::vector<std::string>&
 
 // ---------------------------------------------------------------- the mean-shape atlas
 
+/// Folds of the livers other than the reference (seeded shuffle, round robin; the reference in none: -1).
+std::vector<int> seededFolds(size_t livers, size_t ref, int folds, int seed) {
+  std::vector<int> foldOf(livers, -1);
+  std::vector<size_t> order;
+  for (size_t i = 0; i < livers; ++i)
+    if (i != ref) order.push_back(i);
+  std::mt19937 rng(unsigned(seed) + 104729u);
+  std::shuffle(order.begin(), order.end(), rng);
+  for (size_t k = 0; k < order.size(); ++k) foldOf[order[k]] = int(k % size_t(folds));
+  return foldOf;
+}
+
+
 /// One atlas: built from every prepared liver outside the held-out folds (the
 /// reference, in no fold, is its template), so a pair whose livers lie in
 /// those folds has no information of its own in it.
@@ -577,13 +608,7 @@ Liver atlasLiver(const FoldAtlas& f) {
 AtlasContext buildAtlases(const std::vector<Liver>& livers, size_t ref, const std::vector<std::pair<size_t, size_t>>& pairs,
                           const Options& o) {
   AtlasContext ctx;
-  ctx.foldOf.assign(livers.size(), -1);
-  std::vector<size_t> order;
-  for (size_t i = 0; i < livers.size(); ++i)
-    if (i != ref) order.push_back(i);
-  std::mt19937 rng(unsigned(o.seed) + 104729u);
-  std::shuffle(order.begin(), order.end(), rng);
-  for (size_t k = 0; k < order.size(); ++k) ctx.foldOf[order[k]] = int(k % size_t(o.atlasFolds));
+  ctx.foldOf = seededFolds(livers.size(), ref, o.atlasFolds, o.seed);
   std::ostringstream csv;
   csv << "atlas,member,used,mean_distance_mm,rms_distance_mm,scale,reason\n";
   for (const auto& [i, j] : pairs) {
@@ -678,11 +703,120 @@ void projectPairThroughAtlas(const Liver& a, const Liver& b, const std::vector<L
   }
 }
 
+// ---------------------------------------------------------------- the curve-likelihood refinement
+
+/// Folds for the curve models (as the atlas's: seeded, round robin, the reference in none) and one model per
+/// curve and set of held-out folds, trained on every liver outside them: A's and B's labels never reach the
+/// model that refines A's curve on B.
+struct CurveModels {
+  std::vector<int> foldOf;
+  std::map<std::string, CurveLikelihoodModel> models; // "curve|folds"
+  std::vector<AnnotatedCurve> annotated[2];
+};
+
+CurveModels prepareCurveModels(std::vector<Liver>& livers, size_t ref, const Options& o) {
+  CurveModels ctx;
+  ctx.foldOf = seededFolds(livers.size(), ref, o.curveFolds, o.seed);
+  const auto start = std::chrono::steady_clock::now();
+  for (Liver& l : livers) {
+    l.curveFeatures = std::make_shared<const ShapeFeatures>(curveFeatures(l.mesh));
+    for (int c = 0; c < 2; ++c) ctx.annotated[c].push_back({l.name, &l.mesh, l.curveFeatures, l.curves[c].points});
+  }
+  std::printf("curve features of %zu livers in %.0f s\n", livers.size(), seconds(start));
+  return ctx;
+}
+
+/// The names of the livers in the given folds (the leave-out of a model).
+std::vector<std::string> inFolds(const CurveModels& ctx, const std::vector<Liver>& livers, const std::set<int>& folds) {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < livers.size(); ++i)
+    if (folds.count(ctx.foldOf[i])) out.push_back(livers[i].name);
+  return out;
+}
+
+const CurveLikelihoodModel& curveModel(CurveModels& ctx, const std::vector<Liver>& livers, const std::set<int>& held,
+                                       int curve, const Options& o) {
+  std::string k = std::string(kCurveNames[curve]) + '|';
+  for (int h : held) k += std::to_string(h) + ' ';
+  auto it = ctx.models.find(k);
+  if (it == ctx.models.end())
+    it = ctx.models.emplace(k, trainCurveLikelihood(kCurveNames[curve], ctx.annotated[curve], inFolds(ctx, livers, held),
+                                                    o.curveTraining)).first;
+  return it->second;
+}
+
+/// Separability of the labelled curves: per channel and for the model (trained without the liver's fold), the ROC
+/// AUC of curve vertices against the corridor around them, and against the whole surface, per liver; auc.csv.
+void featureAucTable(CurveModels& ctx, const std::vector<Liver>& livers, const Options& o) {
+  std::ostringstream csv;
+  csv << "liver,fold,curve,channel,auc_corridor,auc_surface\n";
+  CurveTrainingOptions whole = o.curveTraining;
+  whole.corridorRadius = 1e9;
+  for (int c = 0; c < 2; ++c) {
+    const std::vector<std::string>& names = livers.front().curveFeatures->names;
+    std::vector<std::vector<double>> corridor(names.size() + 1), surface(names.size() + 1);
+    for (size_t i = 0; i < livers.size(); ++i) {
+      const Liver& l = livers[i];
+      const std::vector<int> lc = curveLabels(l.mesh, l.curves[c].points, o.curveTraining);
+      const std::vector<int> ls = curveLabels(l.mesh, l.curves[c].points, whole);
+      for (size_t k = 0; k <= names.size(); ++k) {
+        Eigen::VectorXd score;
+        if (k < names.size()) score = l.curveFeatures->values.col(Eigen::Index(k));
+        else if (ctx.foldOf[i] >= 0) score = curveModel(ctx, livers, {ctx.foldOf[i]}, c, o).probability(*l.curveFeatures);
+        else continue; // the reference is in no fold: no model leaves it out
+        const double a = rocAuc(score, lc), b = rocAuc(score, ls);
+        corridor[k].push_back(a), surface[k].push_back(b);
+        csv << l.name << ',' << ctx.foldOf[i] << ',' << kCurveNames[c] << ','
+            << (k < names.size() ? names[k] : "model (fold left out)") << ',' << a << ',' << b << '\n';
+      }
+    }
+    std::printf("\n%s: ROC AUC of the labelled vertices (within %.1f mm) per liver, median [IQR] over %zu livers\n"
+                "  %-22s %-22s %-22s\n", kCurveNames[c], o.curveTraining.positiveRadius, livers.size(), "channel",
+                "vs corridor", "vs whole surface");
+    for (size_t k = 0; k <= names.size(); ++k) {
+      const auto a = plot::boxStatistics(corridor[k]), b = plot::boxStatistics(surface[k]);
+      std::printf("  %-22s %.3f [%.3f-%.3f]    %.3f [%.3f-%.3f]\n",
+                  k < names.size() ? names[k].c_str() : "model (fold left out)", a.median, a.q1, a.q3, b.median, b.q1,
+                  b.q3);
+    }
+  }
+  for (int f = 0; f < o.curveFolds; ++f)
+    for (int c = 0; c < 2; ++c) {
+      const CurveLikelihoodModel& m = curveModel(ctx, livers, {f}, c, o);
+      std::printf("model %s without fold %d (%zu livers): bias %.3f;", kCurveNames[c], f, m.trainedOn.size(), m.bias);
+      for (size_t k = 0; k < m.channels.size(); ++k) std::printf(" %s %.2f", m.channels[k].c_str(), m.weights[Eigen::Index(k)]);
+      std::printf("\n");
+    }
+  io::writeTextFile(o.out + "/auc.csv", csv.str());
+  std::fflush(stdout);
+}
+
+/// A's projected curve refined on B with the pair's model (trained without A's and B's folds).
+void refineRow(const Liver& a, const Liver& b, const std::vector<Liver>& livers, CurveModels& ctx, const std::string& set,
+               int c, const std::vector<Vec3>& moved, const Row& base, const Options& o, std::vector<Row>& rows,
+               const std::string& route, const CurveRefinementOptions& options) {
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    const std::set<int> held{ctx.foldOf[size_t(&a - livers.data())], ctx.foldOf[size_t(&b - livers.data())]};
+    const CurveLikelihoodModel& model = curveModel(ctx, livers, held, c, o);
+    for (const std::string& n : model.trainedOn)
+      if (n == a.name || n == b.name) throw std::logic_error("leave-out broken: " + n + " in the model of its own pair");
+    const CurveRefinement r = refineCurve(b.mesh, model.probability(*b.curveFeatures), moved, options);
+    rows.push_back(compare(a, b, route, set, c, r.curve, base.landmarks, base.mismatch, base.seconds + seconds(start)));
+  } catch (const std::exception& e) {
+    Row r{a.name, b.name, route, set, kCurveNames[c]};
+    r.error = e.what();
+    r.d.max = r.d.min = r.d.mean = r.d.rms = std::nan("");
+    rows.push_back(r);
+  }
+}
+
 /// A's curves onto B with one landmark set, directly (reference == nullptr)
 /// or through the reference liver: one route per distinct landmark list
 /// (sets built from the other curve differ per curve).
 void projectPair(const Liver& a, const Liver& b, const Liver* reference, const LandmarkSet& set, const Options& o,
-                 bool shape, std::vector<Row>& rows, AtlasContext* atlas = nullptr, const std::vector<Liver>* livers = nullptr) {
+                 bool shape, std::vector<Row>& rows, AtlasContext* atlas = nullptr, const std::vector<Liver>* livers = nullptr,
+                 CurveModels* curveModels = nullptr) {
   const std::string routeName = std::string(reference ? "reference" : "direct") + (shape ? "+shape" : "");
   AlignmentOptions align;
   align.gamma = o.gamma;
@@ -739,6 +873,12 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
       if (!route->legs.front().refinementStages.empty()) {
         rows.back().shapeResidualBefore = route->legs.front().refinementStages.back().residualBefore;
         rows.back().shapeResidualAfter = route->legs.front().refinementStages.back().residualAfter;
+      }
+      if (curveModels) {
+        const Row base = rows.back();
+        refineRow(a, b, *livers, *curveModels, set.name, c, moved, base, o, rows, "direct+curve", o.refinement);
+        for (const auto& [name, options] : o.refineVariants)
+          refineRow(a, b, *livers, *curveModels, set.name, c, moved, base, o, rows, "direct+curve@" + name, options);
       }
     } catch (const std::exception& e) {
       Row r{a.name, b.name, routeName, set.name, kCurveNames[c]};
@@ -949,6 +1089,25 @@ Options parse(int argc, char** argv) {
     else if (a == "--atlas-folds") o.atlasFolds = std::stoi(next());
     else if (a == "--atlas-iterations") o.atlasIterations = std::stoi(next());
     else if (a == "--atlas-sets") o.atlasSets = commaList(next());
+    else if (a == "--refine-sets") o.refineSets = commaList(next());
+    else if (a == "--curve-folds") o.curveFolds = std::stoi(next());
+    else if (a == "--feature-auc") o.featureAuc = true;
+    else if (a == "--curve-positive") o.curveTraining.positiveRadius = std::stod(next());
+    else if (a == "--curve-training-corridor") o.curveTraining.corridorRadius = std::stod(next());
+    else if (a == "--refine-corridor") o.refinement.corridorRadius = std::stod(next());
+    else if (a == "--refine-epsilon") o.refinement.epsilon = std::stod(next());
+    else if (a == "--refine-end-radius") o.refinement.endRadius = std::stod(next());
+    else if (a == "--refine-variants")
+      for (const std::string& v : commaList(next())) {
+        std::vector<std::string> f;
+        std::stringstream in(v);
+        for (std::string x; std::getline(in, x, ':');) f.push_back(x);
+        if (f.size() < 2 || f.size() > 3) throw std::invalid_argument("--refine-variants: C:E[:EPS], not " + v);
+        CurveRefinementOptions r = o.refinement;
+        r.corridorRadius = std::stod(f[0]), r.endRadius = std::stod(f[1]);
+        if (f.size() == 3) r.epsilon = std::stod(f[2]);
+        o.refineVariants.push_back({v, r});
+      }
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.out.empty() || (o.data.empty() && o.plotFrom.empty()))
@@ -1055,6 +1214,9 @@ int run(const Options& o) {
   if (!o.shapeSets.empty()) routes.push_back("direct+shape");
   if (!o.shapeReferenceSets.empty()) routes.push_back("reference+shape");
   if (!o.atlasSets.empty()) routes.push_back("atlas");
+  if (!o.refineSets.empty()) routes.push_back("direct+curve");
+  if (!o.refineSets.empty())
+    for (const auto& v : o.refineVariants) routes.push_back("direct+curve@" + v.first);
   for (const auto& s : sets) setNames.push_back(s.name);
 
   // 2b. Learned landmarks, for the livers the learned sets need.
@@ -1072,6 +1234,13 @@ int run(const Options& o) {
                 atlas->atlases.size(), o.atlasFolds, seconds(t0));
   }
 
+  std::optional<CurveModels> curveModels;
+  if (!o.refineSets.empty() || o.featureAuc) {
+    if (o.curveFolds < 2) throw std::invalid_argument("--curve-folds: 2 or more");
+    curveModels = prepareCurveModels(livers, ref, o);
+    if (o.featureAuc) featureAucTable(*curveModels, livers, o);
+  }
+
   // 3. Projections.
   std::vector<Row> rows;
   for (size_t k = 0; k < all.size(); ++k) {
@@ -1082,7 +1251,8 @@ int run(const Options& o) {
     };
     AtlasContext* ctx = atlas ? &*atlas : nullptr;
     for (const LandmarkSet& s : sets) {
-      projectPair(a, b, nullptr, s, o, false, rows, ctx, &livers);
+      projectPair(a, b, nullptr, s, o, false, rows, ctx, &livers,
+                  listed(o.refineSets, s.name) ? &*curveModels : nullptr);
       if (listed(o.referenceSets, s.name)) projectPair(a, b, &livers[ref], s, o, false, rows, ctx, &livers);
       if (listed(o.atlasSets, s.name)) projectPairThroughAtlas(a, b, livers, *ctx, s, o, rows);
       if (listed(o.shapeSets, s.name)) projectPair(a, b, nullptr, s, o, true, rows);

@@ -7,7 +7,7 @@ add_executable(hepatica_cli
   SegmentCommand.cpp
   MapCommand.cpp RegisterCommand.cpp
   ResectionCommand.cpp ProjectCommand.cpp LearnLandmarksCommand.cpp
-  AtlasCommand.cpp)
+  AtlasCommand.cpp CurveModelCommand.cpp)
 target_link_libraries(hepatica_cli PRIVATE hepatica_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(hepatica_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(hepatica_cli PRIVATE HEPATICA_VERSION="${PROJECT_VERSION}")

@@ -55,6 +55,7 @@ void addRegisterCommand(CLI::App& app, int& exitCode);
 void addResectionCommand(CLI::App& app, int& exitCode);
 void addProjectCommand(CLI::App& app, int& exitCode);
 void addLearnLandmarksCommand(CLI::App& app, int& exitCode);
+void addCurveModelCommand(CLI::App& app, int& exitCode);
 void addLandmarksCommand(CLI::App& app, int& exitCode);
 void addAtlasCommand(CLI::App& app, int& exitCode);
 

@@ -36,6 +36,8 @@ struct ProjectArgs {
   std::vector<std::string> subsets; // each a comma list or "all"
   double gamma = 10.0;
   bool refineShape = false;
+  std::string curveModels; // --refine-curves MODEL.json
+  CurveRefinementOptions curveRefinement;
   bool quiet = false;
 };
 
@@ -79,6 +81,10 @@ ProjectionStudyInput studyInput(const ProjectArgs& a) {
     in.subsets.push_back(parseSubset(s));
   in.alignment.gamma = a.gamma;
   in.alignment.refineByShape = a.refineShape;
+  if (!a.curveModels.empty()) {
+    in.curveModels = readCurveModels(a.curveModels);
+    in.curveRefinement = a.curveRefinement;
+  }
   return in;
 }
 
@@ -197,6 +203,10 @@ int runProject(const ProjectArgs& a) {
     for (const LiverCorrespondence& leg : first.route.legs) moved += leg.refinementMeanDisplacement * 180.0 / M_PI;
     report["shape_refinement"] = {{"mean_sphere_displacement_deg", moved / double(first.route.legs.size())}};
   }
+  if (!a.curveModels.empty())
+    report["curve_refinement"] = {{"model", a.curveModels}, {"refined", first.refined},
+                                  {"corridor_mm", a.curveRefinement.corridorRadius},
+                                  {"end_radius_mm", a.curveRefinement.endRadius}};
   if (!first.distances.empty()) report["average"] = toJson(first.average);
   if (study.subsets.size() > 1 && !in.sourceCurves.empty()) {
     nlohmann::json all = nlohmann::json::object();
@@ -246,6 +256,15 @@ void addProjectCommand(CLI::App& app, int& exitCode) {
   cmd->add_flag("--refine-shape", a->refineShape,
                 "After the landmark alignment, warp the source's sphere so that the two livers' hull depth and "
                 "concavity match (coarse to fine, fold-free; docs/mapping.md)");
+  cmd->add_option("--refine-curves", a->curveModels,
+                  "Curve-likelihood models (.json from hepatica-cli curve-model): each projected curve named like a "
+                  "model's curve is refined on the source to the likeliest path near it (docs/resection.md)");
+  cmd->add_option("--refine-corridor", a->curveRefinement.corridorRadius,
+                  "With --refine-curves: mm around the projected curve the refined one may use")
+      ->capture_default_str();
+  cmd->add_option("--refine-end-radius", a->curveRefinement.endRadius,
+                  "With --refine-curves: mm each end may move to the likeliest vertex (0: kept)")
+      ->capture_default_str();
   cmd->add_option("--json", a->json, "Write a report as JSON ('-' = stdout)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &exitCode] { exitCode = runGuarded("project", [&] { return runProject(*a); }); });

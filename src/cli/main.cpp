@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   hepatica::cli::addResectionCommand(app, exitCode);
   hepatica::cli::addProjectCommand(app, exitCode);
   hepatica::cli::addLearnLandmarksCommand(app, exitCode);
+  hepatica::cli::addCurveModelCommand(app, exitCode);
   hepatica::cli::addLandmarksCommand(app, exitCode);
   hepatica::cli::addAtlasCommand(app, exitCode);
   try {

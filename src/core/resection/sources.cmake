@@ -20,4 +20,6 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/projection/ProjectionStudy.cpp
   ${CMAKE_CURRENT_LIST_DIR}/projection/SegmentProjection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/projection/AnnotationTransfer.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/projection/MeanShapeAtlas.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/projection/MeanShapeAtlas.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/projection/CurveLikelihood.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/projection/CurveFeatureRefinement.cpp)

@@ -21,13 +21,6 @@ double pointToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
   return std::hypot(a[0] + t * d[0] - p[0], a[1] + t * d[1] - p[1], a[2] + t * d[2] - p[2]);
 }
 
-double pointToPolyline(const Vec3& p, const std::vector<Vec3>& c) {
-  if (c.size() == 1) return pointToSegment(p, c[0], c[0]);
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i + 1 < c.size(); ++i) best = std::min(best, pointToSegment(p, c[i], c[i + 1]));
-  return best;
-}
-
 Matrix3Xr rows(const std::vector<Vec3>& pts) {
   Matrix3Xr m(Eigen::Index(pts.size()), 3);
   for (size_t i = 0; i < pts.size(); ++i) m.row(Eigen::Index(i)) << pts[i][0], pts[i][1], pts[i][2];
@@ -84,6 +77,13 @@ std::shared_ptr<const ShapeFeatures> ShapeFeatureCache::get(const TriMesh& mesh,
 int ShapeFeatureCache::computed() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return computed_;
+}
+
+double pointToPolyline(const Vec3& p, const std::vector<Vec3>& c) {
+  if (c.size() == 1) return pointToSegment(p, c[0], c[0]);
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < c.size(); ++i) best = std::min(best, pointToSegment(p, c[i], c[i + 1]));
+  return best;
 }
 
 CurveDistance curveDistance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {

@@ -41,6 +41,8 @@ struct CurveDistance {
   double max = 0, min = 0, mean = 0, rms = 0;
 };
 CurveDistance curveDistance(const std::vector<Vec3>& a, const std::vector<Vec3>& b);
+/// Distance (mm) from p to the polyline c (its segments; a single point when c has one).
+double pointToPolyline(const Vec3& p, const std::vector<Vec3>& c);
 /// The mean of each statistic over curves (the tables' "Average" row).
 CurveDistance averageDistance(const std::vector<CurveDistance>& perCurve);
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "mapping/MappingPipeline.h"
+#include "resection/projection/CurveFeatureRefinement.h"
 #include "scene/MarkupsNode.h"
 
 namespace hepatica {
@@ -104,6 +105,24 @@ SubsetLandmarks subsetLandmarks(const ProjectionStudyInput& in, const LandmarkSu
   return out;
 }
 
+/// Each projected curve named like a model's curve, refined on the source by that model (CurveFeatureRefinement.h).
+void refineByModels(const ProjectionStudyInput& in, const std::vector<vtkSmartPointer<MarkupsNode>>& kept,
+                    std::vector<std::vector<Vec3>>& moved, SubsetProjection& r, std::vector<std::string>& warnings) {
+  if (in.curveModels.empty()) return;
+  const ShapeFeatures features = curveFeatures(in.source->mesh);
+  for (size_t k = 0; k < kept.size(); ++k)
+    for (const CurveLikelihoodModel& m : in.curveModels) {
+      if (m.curve != kept[k]->name()) continue;
+      try {
+        moved[k] = refineCurve(in.source->mesh, m.probability(features), moved[k], in.curveRefinement).curve;
+        r.refined.push_back(m.curve);
+      } catch (const std::invalid_argument& e) {
+        warnings.push_back(kept[k]->name() + ": not refined: " + e.what());
+      }
+      break;
+    }
+}
+
 SubsetProjection projectSubset(const ProjectionStudyInput& in, const LandmarkSubset& subset,
                                std::vector<std::string>& warnings, Progress& progress) {
   const SubsetLandmarks lm = subsetLandmarks(in, subset, warnings);
@@ -125,7 +144,8 @@ SubsetProjection projectSubset(const ProjectionStudyInput& in, const LandmarkSub
     kept.push_back(curve);
     curves.push_back(std::move(pts));
   }
-  const std::vector<std::vector<Vec3>> moved = projectTargetCurves(r.route, curves);
+  std::vector<std::vector<Vec3>> moved = projectTargetCurves(r.route, curves);
+  refineByModels(in, kept, moved, r, warnings);
   std::vector<CurveDistance> stats;
   for (size_t k = 0; k < kept.size(); ++k) {
     auto out = vtkSmartPointer<MarkupsNode>::Take(MarkupsNode::New());

@@ -13,6 +13,8 @@
 
 #include "mapping/MappingLandmarks.h"
 #include "plot/Figure.h"
+#include "resection/projection/CurveFeatureRefinement.h"
+#include "resection/projection/CurveLikelihood.h"
 #include "resection/projection/CurveProjection.h"
 
 namespace hepatica {
@@ -40,6 +42,10 @@ struct ProjectionStudyInput {
   /// FLASH's gamma, and optionally the shape-feature refinement of the sphere
   /// (refineByShape; docs/mapping.md "Shape-feature refinement"), for every leg.
   AlignmentOptions alignment;
+  /// Optional: projected curves named like a model's curve are refined on the
+  /// source by its likelihood (CurveFeatureRefinement.h) before the distances.
+  std::vector<CurveLikelihoodModel> curveModels;
+  CurveRefinementOptions curveRefinement;
 };
 
 struct NamedDistance {
@@ -55,6 +61,7 @@ struct SubsetProjection {
   std::vector<vtkSmartPointer<MarkupsNode>> projected;
   std::vector<NamedDistance> distances; ///< curves the source has a namesake of, in target order
   CurveDistance average;                ///< of `distances` (zero when there are none)
+  std::vector<std::string> refined;     ///< the curves refined by a curve model, in target order
 };
 
 struct ProjectionStudy {

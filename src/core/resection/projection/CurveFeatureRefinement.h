@@ -1,0 +1,40 @@
+#pragma once
+// Refinement of a projected curve on the liver it was projected onto, by a
+// per-vertex likelihood of the curve (CurveLikelihood.h): the cheapest edge
+// path between the curve's ends, each edge costing its length times
+// (epsilon + 1 - p), p the mean likelihood of its two vertices, inside a
+// corridor around the projected curve. The projection lands displaced as a
+// whole by about 2 cm on real livers (docs/resection.md), so the corridor is
+// that wide; the ends may move, within `endRadius`, to the most likely vertex.
+// Nothing of the liver's own annotation is used: only its surface and a
+// model learned on other livers.
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "mapping/TriMesh.h"
+#include "scene/ImageGeometry.h"
+
+namespace hepatica {
+
+struct CurveRefinementOptions {
+  double corridorRadius = 25.0; ///< mm around the projected curve the path may use
+  double epsilon = 0.1;         ///< cost floor per mm where p = 1 (keeps the path from wandering for free)
+  double endRadius = 0.0;       ///< mm the ends may move towards the most likely vertex (0: kept)
+  double spacing = 1.0;         ///< mm between the output's points (as the projected curves)
+};
+
+struct CurveRefinement {
+  std::vector<Vec3> curve;
+  double meanLikelihoodBefore = 0, meanLikelihoodAfter = 0; ///< at the vertices nearest the curve's points
+  int corridorVertices = 0;
+  double endShift[2] = {0, 0}; ///< mm each end moved
+};
+
+/// `likelihood`: one value in [0, 1] per mesh vertex. Throws
+/// std::invalid_argument for a size mismatch, a curve of fewer than two
+/// points, options out of range, or ends the corridor does not connect.
+CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& likelihood, const std::vector<Vec3>& projected,
+                            const CurveRefinementOptions& options = {});
+
+} // namespace hepatica
