@@ -106,6 +106,7 @@ struct ConstrainedSystem::Impl {
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt;
   TwoWayCholesky twoWay; // CholmodTwoThreads, once its analysis found a split
   bool manyFactorizations = false;
+  bool keepAll = false; // KeepAllVertices: constrained vertices are identity rows of A
   bool analysed = false, factorised = false;
   // Factor reuse: `haveFactor` a valid factor of some earlier values,
   // `current` of the values in A now.
@@ -316,6 +317,8 @@ struct ConstrainedSystem::Impl {
     for (int i = 0; i < nFree; ++i) diagonalSlot[size_t(i)] = outer[size_t(i)]; // the smallest row of column i
   }
 
+  void setConstrained(std::vector<int> list);
+
   void configureCholmod() {
     // Auto: measured on these meshes (docs/mapping.md, "Session 5"): since
     // CHOLMOD's OpenMP regions run inline (SerialOpenMP.cpp), supernodal
@@ -335,6 +338,20 @@ struct ConstrainedSystem::Impl {
   }
 };
 
+void ConstrainedSystem::Impl::setConstrained(std::vector<int> list) {
+  std::sort(list.begin(), list.end());
+  list.erase(std::unique(list.begin(), list.end()), list.end());
+  for (const int v : list)
+    if (v < 0 || v >= n) throw std::invalid_argument("constrained vertex index out of range");
+  constrained = std::move(list);
+  conIndex.assign(size_t(n), -1);
+  for (size_t i = 0; i < constrained.size(); ++i) conIndex[size_t(constrained[i])] = int(i);
+  // Without keepAll the constrained vertices leave the system.
+  freeIndex.assign(size_t(n), 0);
+  nFree = 0;
+  for (int v = 0; v < n; ++v) freeIndex[size_t(v)] = keepAll || conIndex[size_t(v)] < 0 ? nFree++ : -1;
+}
+
 ConstrainedSystem::ConstrainedSystem(int vertexCount, const Faces& faces, std::vector<int> constrained,
                                      SparseBackend backend, bool manyFactorizations)
     : impl_(std::make_unique<Impl>()) {
@@ -342,23 +359,32 @@ ConstrainedSystem::ConstrainedSystem(int vertexCount, const Faces& faces, std::v
   m.n = vertexCount;
   m.faces = faces;
   m.backend = backend;
-  std::sort(constrained.begin(), constrained.end());
-  constrained.erase(std::unique(constrained.begin(), constrained.end()), constrained.end());
-  m.constrained = std::move(constrained);
-  m.freeIndex.assign(size_t(vertexCount), 0);
-  m.conIndex.assign(size_t(vertexCount), -1);
-  for (size_t i = 0; i < m.constrained.size(); ++i) {
-    const int v = m.constrained[i];
-    if (v < 0 || v >= vertexCount) throw std::invalid_argument("constrained vertex index out of range");
-    m.conIndex[v] = int(i);
-    m.freeIndex[v] = -1;
-  }
-  for (int v = 0; v < vertexCount; ++v)
-    if (m.freeIndex[v] >= 0) m.freeIndex[v] = m.nFree++;
+  m.setConstrained(std::move(constrained));
   m.manyFactorizations = manyFactorizations;
   if (backend != SparseBackend::EigenLDLT) useHugePagesForCholmod();
   m.buildPattern();
   if (backend != SparseBackend::EigenLDLT && backend != SparseBackend::CholmodTwoThreads) m.configureCholmod();
+}
+
+ConstrainedSystem::ConstrainedSystem(int vertexCount, const Faces& faces, std::vector<int> constrained,
+                                     KeepAllVertices, SparseBackend backend)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.n = vertexCount;
+  m.faces = faces;
+  m.backend = backend;
+  m.keepAll = true;
+  m.setConstrained(std::move(constrained));
+  if (backend != SparseBackend::EigenLDLT) useHugePagesForCholmod();
+  m.buildPattern();
+  if (backend != SparseBackend::EigenLDLT && backend != SparseBackend::CholmodTwoThreads) m.configureCholmod();
+}
+
+void ConstrainedSystem::setConstrained(std::vector<int> constrained) {
+  Impl& m = *impl_;
+  if (!m.keepAll) throw std::logic_error("ConstrainedSystem::setConstrained needs a KeepAllVertices system");
+  m.setConstrained(std::move(constrained));
+  m.factorised = m.current = m.haveFactor = false;
 }
 
 ConstrainedSystem::~ConstrainedSystem() = default;
@@ -372,11 +398,14 @@ bool ConstrainedSystem::factorize(const ElementMatrices& elements, const Eigen::
   for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
     for (int e = 0; e < 6; ++e) {
       const int s = m.slot[size_t(f) * 6 + e];
-      if (s >= 0) values[s] += elements(f, e);
+      if (s >= 0 && (!m.keepAll || (m.conIndex[m.faces(f, kRow[e])] < 0 && m.conIndex[m.faces(f, kCol[e])] < 0)))
+        values[s] += elements(f, e);
     }
   if (diagonal.size() == m.n)
     for (int v = 0; v < m.n; ++v)
-      if (m.freeIndex[v] >= 0) values[m.diagonalSlot[m.freeIndex[v]]] += diagonal[v];
+      if (m.conIndex[v] < 0) values[m.diagonalSlot[m.freeIndex[v]]] += diagonal[v];
+  if (m.keepAll)
+    for (const int v : m.constrained) values[m.diagonalSlot[m.freeIndex[v]]] = 1.0;
   m.current = false;
   if (m.nFree == 0) return m.factorised = true;
   // Reuse: the factor of earlier values preconditions the solves; whether
@@ -394,21 +423,23 @@ Eigen::MatrixXd ConstrainedSystem::solve(const Eigen::MatrixXd& constrainedValue
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m.nFree, k);
   if (rhs.size() > 0)
     for (int v = 0; v < m.n; ++v)
-      if (m.freeIndex[v] >= 0) b.row(m.freeIndex[v]) = rhs.row(v);
+      if (m.conIndex[v] < 0) b.row(m.freeIndex[v]) = rhs.row(v);
+  if (m.keepAll) // identity rows
+    for (size_t i = 0; i < m.constrained.size(); ++i) b.row(m.freeIndex[m.constrained[i]]) = constrainedValues.row(Eigen::Index(i));
   // Move the known values to the right-hand side: b_f -= A_fc x_c.
   for (Eigen::Index f = 0; f < m.faces.rows(); ++f)
     for (int e = 3; e < 6; ++e) {
       const int vr = m.faces(f, kRow[e]), vc = m.faces(f, kCol[e]);
       const double a = m.elements(f, e);
-      if (m.freeIndex[vr] >= 0 && m.conIndex[vc] >= 0) b.row(m.freeIndex[vr]) -= a * constrainedValues.row(m.conIndex[vc]);
-      else if (m.freeIndex[vc] >= 0 && m.conIndex[vr] >= 0)
+      if (m.conIndex[vr] < 0 && m.conIndex[vc] >= 0) b.row(m.freeIndex[vr]) -= a * constrainedValues.row(m.conIndex[vc]);
+      else if (m.conIndex[vc] < 0 && m.conIndex[vr] >= 0)
         b.row(m.freeIndex[vc]) -= a * constrainedValues.row(m.conIndex[vr]);
     }
   Eigen::MatrixXd xf;
   if (m.nFree > 0) xf = impl_->freeSolution(b);
   Eigen::MatrixXd x(m.n, k);
   for (int v = 0; v < m.n; ++v)
-    x.row(v) = m.freeIndex[v] >= 0 ? Eigen::MatrixXd(xf.row(m.freeIndex[v])) : Eigen::MatrixXd(constrainedValues.row(m.conIndex[v]));
+    x.row(v) = m.conIndex[v] < 0 ? Eigen::MatrixXd(xf.row(m.freeIndex[v])) : Eigen::MatrixXd(constrainedValues.row(m.conIndex[v]));
   return x;
 }
 
@@ -421,7 +452,7 @@ void ConstrainedSystem::setFactorReuse(const FactorReuse& reuse) {
 }
 const SolveStats& ConstrainedSystem::stats() const { return impl_->stats; }
 const std::vector<int>& ConstrainedSystem::constrained() const { return impl_->constrained; }
-int ConstrainedSystem::freeCount() const { return impl_->nFree; }
+int ConstrainedSystem::freeCount() const { return impl_->n - int(impl_->constrained.size()); }
 SparseBackend ConstrainedSystem::backend() const { return impl_->backend; }
 
 } // namespace hepatica

@@ -69,6 +69,15 @@ public:
   /// large systems: a third fewer flops per factorisation, a slower analysis.
   ConstrainedSystem(int vertexCount, const Faces& faces, std::vector<int> constrained,
                     SparseBackend backend = SparseBackend::Auto, bool manyFactorizations = false);
+  /// Every vertex stays in the pattern, the constrained ones as identity rows
+  /// (their couplings moved to the right-hand side), so that setConstrained()
+  /// can change the Dirichlet set without a new pattern, ordering, symbolic
+  /// analysis or factor memory: for several solves on one mesh with
+  /// different constrained sets (the conformal map's harmonic solve and pole
+  /// fix). Costs the flops of the whole mesh's factorisation each time.
+  struct KeepAllVertices {};
+  ConstrainedSystem(int vertexCount, const Faces& faces, std::vector<int> constrained, KeepAllVertices,
+                    SparseBackend backend = SparseBackend::Auto);
   ~ConstrainedSystem();
   ConstrainedSystem(const ConstrainedSystem&) = delete;
   ConstrainedSystem& operator=(const ConstrainedSystem&) = delete;
@@ -86,6 +95,10 @@ public:
   /// reuse it may factorise (one caller at a time); its rows are NaN when
   /// the matrix turns out not to be positive definite.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& constrainedValues, const Eigen::MatrixXd& rhs = Eigen::MatrixXd()) const;
+
+  /// A new constrained set for a KeepAllVertices system (std::logic_error
+  /// otherwise); factorize() again before solve().
+  void setConstrained(std::vector<int> constrained);
 
   /// Off by default: every factorize() factorises.
   void setFactorReuse(const FactorReuse& reuse);

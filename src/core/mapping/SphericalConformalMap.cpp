@@ -57,9 +57,16 @@ Eigen::VectorXcd pinnedPositions(const TriMesh& mesh, int face, double orientati
   return z;
 }
 
-Eigen::VectorXcd harmonicToPlane(const TriMesh& mesh, int face, double orientation, SparseBackend backend) {
+/// Rows (x, y) of a two-column solution as complex numbers.
+Eigen::VectorXcd complexRows(const Eigen::MatrixXd& x) {
+  Eigen::VectorXcd z(x.rows());
+  for (Eigen::Index v = 0; v < x.rows(); ++v) z[v] = Complex(x(v, 0), x(v, 1));
+  return z;
+}
+
+Eigen::VectorXcd harmonicToPlane(const TriMesh& mesh, int face, double orientation, ConstrainedSystem& system) {
   const std::vector<int> pinned{mesh.F(face, 0), mesh.F(face, 1), mesh.F(face, 2)};
-  ConstrainedSystem system(mesh.vertexCount(), mesh.F, pinned, backend);
+  system.setConstrained(pinned);
   if (!system.factorize(cotangentElements(mesh.V, mesh.F)))
     throw std::invalid_argument("the cotangent Laplacian is not positive definite (degenerate triangles?); "
                                 "repair the mesh first (hepatica-cli surface --repair)");
@@ -70,9 +77,7 @@ Eigen::VectorXcd harmonicToPlane(const TriMesh& mesh, int face, double orientati
     const int row = int(std::find(system.constrained().begin(), system.constrained().end(), pinned[k]) - system.constrained().begin());
     values.row(row) << pin[k].real(), pin[k].imag();
   }
-  const Eigen::MatrixXd x = system.solve(values);
-  Eigen::VectorXcd z(x.rows());
-  for (Eigen::Index v = 0; v < x.rows(); ++v) z[v] = Complex(x(v, 0), x(v, 1));
+  const Eigen::VectorXcd z = complexRows(system.solve(values));
   return z.array() - z.mean();
 }
 
@@ -107,28 +112,47 @@ std::vector<int> southernmostVertices(const Matrix3Xr& sphere, int count) {
   return order;
 }
 
+namespace {
+
+/// The linear Beltrami solve of the pole fix on a system whose constrained
+/// set is the fixed vertices: the map conformal to the surface with them
+/// held at their south-pole projection. Empty when the solve degenerates.
+Matrix3Xr poleFixOn(ConstrainedSystem& system, const TriMesh& mesh, const Matrix3Xr& sphere) {
+  const Eigen::VectorXcd P = projectFromSouth(sphere);
+  if (!system.factorize(beltramiElements(P, mesh.F, beltramiCoefficient(P, mesh.F, mesh.V)))) return {};
+  const std::vector<int>& fixed = system.constrained(); // sorted, as solve() takes the values
+  Eigen::MatrixXd values(Eigen::Index(fixed.size()), 2);
+  for (size_t i = 0; i < fixed.size(); ++i) values.row(Eigen::Index(i)) << P[fixed[i]].real(), P[fixed[i]].imag();
+  const Eigen::VectorXcd z = complexRows(system.solve(values));
+  if (!allFinite(z)) return {};
+  return sphereFromSouthPlane(z);
+}
+
+} // namespace
+
 Matrix3Xr fixNorthDistortion(const TriMesh& mesh, const Matrix3Xr& sphere, const std::vector<int>& fixed,
                              SparseBackend backend) {
-  const Eigen::VectorXcd P = projectFromSouth(sphere);
-  const Eigen::VectorXcd mu = beltramiCoefficient(P, mesh.F, mesh.V);
-  LinearBeltramiSolver solver(P, mesh.F, fixed, backend);
-  Eigen::VectorXcd targets(Eigen::Index(fixed.size()));
-  for (size_t i = 0; i < fixed.size(); ++i) targets[Eigen::Index(i)] = P[fixed[i]];
-  const Eigen::VectorXcd z = solver.map(mu, targets);
-  if (z.size() == 0) return {};
-  return sphereFromSouthPlane(z);
+  ConstrainedSystem system(mesh.vertexCount(), mesh.F, fixed, backend);
+  return poleFixOn(system, mesh, sphere);
+}
+
+Matrix3Xr fixNorthDistortion(const TriMesh& mesh, const Matrix3Xr& sphere, const std::vector<int>& fixed,
+                             ConstrainedSystem& system) {
+  system.setConstrained(fixed);
+  return poleFixOn(system, mesh, sphere);
 }
 
 namespace {
 
 // The pole fix with the reference's retry (5x more fixed vertices when the
 // solve degenerates); reverted when it would fold triangles.
-void applyPoleFix(const TriMesh& mesh, const SphericalConformalOptions& options, SphericalConformalResult& r) {
+void applyPoleFix(const TriMesh& mesh, const SphericalConformalOptions& options, ConstrainedSystem& system,
+                  SphericalConformalResult& r) {
   const int before = countFlipped(r.sphere, mesh.F, r.orientation);
   int count = std::max(int(std::lround(mesh.vertexCount() * options.poleFixFraction)), 3);
   for (int attempt = 0; attempt < 2; ++attempt, count *= 5) {
     const std::vector<int> fixed = southernmostVertices(r.sphere, std::min(count, mesh.vertexCount()));
-    Matrix3Xr fixedSphere = fixNorthDistortion(mesh, r.sphere, fixed, options.backend);
+    Matrix3Xr fixedSphere = fixNorthDistortion(mesh, r.sphere, fixed, system);
     if (fixedSphere.rows() == 0 || !fixedSphere.allFinite()) {
       r.notes.push_back("pole fix degenerated with " + std::to_string(fixed.size()) + " fixed vertices");
       continue;
@@ -165,7 +189,11 @@ SphericalConformalResult sphericalConformalMap(const TriMesh& mesh, const Spheri
   r.punctureFace = options.punctureFace >= 0 ? options.punctureFace : mostRegularFace(mesh);
   if (r.punctureFace >= mesh.faceCount()) throw std::invalid_argument("puncture face index out of range");
   progress.report(0.05, "harmonic map to the plane");
-  Eigen::VectorXcd z = harmonicToPlane(mesh, r.punctureFace, r.orientation, options.backend);
+  // One system for the harmonic map and the pole fix: the same mesh with two
+  // Dirichlet sets, so the pole fix needs no second pattern, ordering,
+  // analysis or factor memory (docs/mapping.md, "Session 7").
+  ConstrainedSystem system(mesh.vertexCount(), mesh.F, {}, ConstrainedSystem::KeepAllVertices{}, options.backend);
+  Eigen::VectorXcd z = harmonicToPlane(mesh, r.punctureFace, r.orientation, system);
   stage("harmonic");
   balancePoles(z, mesh.F, r.punctureFace);
   r.sphere = sphereFromNorthPlane(z);
@@ -175,7 +203,7 @@ SphericalConformalResult sphericalConformalMap(const TriMesh& mesh, const Spheri
   stage("projection");
   if (options.poleFix) {
     progress.report(0.5, "fixing the distortion at the pole");
-    applyPoleFix(mesh, options, r);
+    applyPoleFix(mesh, options, system, r);
     stage("pole fix");
   }
   normalizeRows(r.sphere);

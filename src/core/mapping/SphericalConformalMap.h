@@ -52,6 +52,11 @@ int mostRegularFace(const TriMesh& mesh);
 Matrix3Xr fixNorthDistortion(const TriMesh& mesh, const Matrix3Xr& sphere, const std::vector<int>& fixed,
                              SparseBackend backend);
 
+/// The same on a KeepAllVertices system of the mesh (its constrained set
+/// becomes `fixed`): the conformal map's pole fix reuses the harmonic map's.
+Matrix3Xr fixNorthDistortion(const TriMesh& mesh, const Matrix3Xr& sphere, const std::vector<int>& fixed,
+                             ConstrainedSystem& system);
+
 /// The `count` vertices with the smallest z on the sphere.
 std::vector<int> southernmostVertices(const Matrix3Xr& sphere, int count);
 

@@ -165,3 +165,32 @@ TEST(ConstrainedSystemTest, WithoutReuseEveryFactorizeFactorises) {
   EXPECT_EQ(s.stats().iterativeSolves, 0);
   EXPECT_EQ(s.stats().directSolves, 1);
 }
+
+// KeepAllVertices keeps the constrained vertices as identity rows: the same
+// solution as the system that eliminates them, for each of two constrained
+// sets in turn on one object (the conformal map's harmonic solve, then its
+// pole fix), without a second analysis.
+TEST(ConstrainedSystemTest, KeepAllVerticesSolvesAsTheEliminatingSystemForEachConstrainedSet) {
+  const Domain d = planarDomain(8);
+  const ElementMatrices e = beltramiElements(d.z, d.faces, randomMu(d.faces.rows(), 0.5, 7));
+  std::vector<int> south;
+  for (int v = 0; v < int(d.z.size()); ++v)
+    if (std::abs(d.z[v]) < 0.3) south.push_back(v);
+  ASSERT_GT(south.size(), 20u);
+  ConstrainedSystem shared(int(d.z.size()), d.faces, d.fixed, ConstrainedSystem::KeepAllVertices{});
+  for (const std::vector<int>& fixed : {d.fixed, south}) {
+    shared.setConstrained(fixed);
+    ConstrainedSystem alone(int(d.z.size()), d.faces, fixed);
+    ASSERT_EQ(shared.constrained(), alone.constrained());
+    EXPECT_EQ(shared.freeCount(), alone.freeCount());
+    ASSERT_TRUE(shared.factorize(e));
+    ASSERT_TRUE(alone.factorize(e));
+    const Eigen::MatrixXd values = fixedValues(d, alone.constrained());
+    const Eigen::MatrixXd a = shared.solve(values), b = alone.solve(values);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9 * b.cwiseAbs().maxCoeff());
+    EXPECT_LT(relativeResidual(d, e, a, shared), 1e-10);
+  }
+  EXPECT_EQ(shared.stats().factorizations, 2);
+  ConstrainedSystem eliminating(int(d.z.size()), d.faces, d.fixed);
+  EXPECT_THROW(eliminating.setConstrained(south), std::logic_error);
+}

@@ -122,3 +122,23 @@ TEST(SphericalConformalMapTest, BackendsAgree) {
   const Matrix3Xr sa = sphericalConformalMap(m, a).sphere, sb = sphericalConformalMap(m, b).sphere;
   EXPECT_LT((sa - sb).cwiseAbs().maxCoeff(), 1e-6);
 }
+
+// The map's pole fix runs on the harmonic map's system (KeepAllVertices):
+// the same sphere as the linear Beltrami solver's own system gives.
+TEST(SphericalConformalMapTest, PoleFixOnTheHarmonicSystemEqualsTheLinearBeltramiSolve) {
+  const TriMesh mesh = test::liverLike(test::icosphereFrequency(3000));
+  SphericalConformalOptions noFix;
+  noFix.poleFix = false;
+  const SphericalConformalResult harmonic = sphericalConformalMap(mesh, noFix);
+  const std::vector<int> fixed = southernmostVertices(harmonic.sphere, mesh.vertexCount() / 10);
+  ConstrainedSystem system(mesh.vertexCount(), mesh.F, {0, 1, 2}, ConstrainedSystem::KeepAllVertices{});
+  const Matrix3Xr shared = fixNorthDistortion(mesh, harmonic.sphere, fixed, system);
+  const Matrix3Xr own = fixNorthDistortion(mesh, harmonic.sphere, fixed, SparseBackend::Auto);
+  ASSERT_EQ(shared.rows(), mesh.vertexCount());
+  ASSERT_EQ(own.rows(), mesh.vertexCount());
+  EXPECT_LT((shared - own).cwiseAbs().maxCoeff(), 1e-9);
+  // And the whole map with the pole fix: no flips, the fix applied.
+  const SphericalConformalResult r = sphericalConformalMap(mesh);
+  EXPECT_EQ(r.flippedTriangles, 0);
+  EXPECT_EQ(r.poleFixFixedVertices, int(std::lround(mesh.vertexCount() * 0.1)));
+}
