@@ -2,7 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # hepatica_add_gtest(NAME SOURCES a.cpp b.cpp LIBS x y [GUI])
-# GUI tests run under xvfb-run (see scripts/test.sh); they carry the label "gui".
+# GUI tests carry the label "gui"; each runs (and lists itself) on an Xvfb of
+# its own through tests/gui-test-launcher.sh, so plain `ctest` works without a
+# display and parallel tests never share an X server.
 function(hepatica_add_gtest name)
   cmake_parse_arguments(T "GUI" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -17,8 +19,13 @@ function(hepatica_add_gtest name)
   if(T_GUI)
     set(labels gui)
     # GUI tests need a display even to list themselves: list them when ctest
-    # runs (under xvfb-run), not at build time.
+    # runs (through the launcher), not at build time.
     set(discovery PRE_TEST)
+    # gtest_discover_tests prefixes the emulator to the listing and to every
+    # test; CMake >= 3.29 reads TEST_LAUNCHER instead outside cross-builds.
+    set_target_properties(${name} PROPERTIES
+      CROSSCOMPILING_EMULATOR ${CMAKE_SOURCE_DIR}/tests/gui-test-launcher.sh
+      TEST_LAUNCHER ${CMAKE_SOURCE_DIR}/tests/gui-test-launcher.sh)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE ${discovery}
     PROPERTIES LABELS "${labels}" TIMEOUT 300)
