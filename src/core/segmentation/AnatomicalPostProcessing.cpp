@@ -689,6 +689,27 @@ double leftPosition(const Mask& m, const std::vector<size_t>& piece, std::vector
   for (size_t i : piece) sum += leftCoordinate(m, i, left);
   return hi > lo ? (sum / double(piece.size()) - lo) / (hi - lo) : 0;
 }
+
+// The 6-connected parts (at least minVoxels) of the kept voxels brighter than
+// `above` whose left position (as leftPosition) is at least minPosition: an
+// organ the cuts never reached, where no neck was found on any slice.
+std::vector<std::vector<size_t>> brightLeftCores(const Mask& mask, const Volume<float>& level, float above,
+                                                 std::vector<float>& keptLeft, const LeftAxis& left,
+                                                 double minPosition, size_t minVoxels) {
+  if (keptLeft.size() < 2) return {};
+  auto at = [&](double q) {
+    auto it = keptLeft.begin() + std::ptrdiff_t(q * double(keptLeft.size() - 1));
+    std::nth_element(keptLeft.begin(), it, keptLeft.end());
+    return double(*it);
+  };
+  const double lo = at(0.01), hi = at(0.99);
+  if (hi <= lo) return {};
+  const double from = lo + minPosition * (hi - lo);
+  Mask bright(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
+  for (size_t i = 0; i < mask.size(); ++i)
+    bright.data[i] = mask.data[i] && level.data[i] > above && leftCoordinate(mask, i, left) >= from;
+  return components3D(bright, std::max<size_t>(1, minVoxels));
+}
 } // namespace
 
 void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p,
@@ -697,8 +718,9 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
   Mask erased = before;
   for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = before.data[i] && !mask.data[i];
   const double voxelMM3 = mask.spacing[0] * mask.spacing[1] * mask.spacing[2];
-  const auto pieces = components3D(erased, size_t(std::max(1.0, std::ceil(p.pieceMinVolumeMM3 / voxelMM3))));
-  if (pieces.empty()) return;
+  auto pieces = components3D(erased, size_t(std::max(1.0, std::ceil(p.pieceMinVolumeMM3 / voxelMM3))));
+  const bool cores = p.leftCoreMinVolumeMM3 > 0 && p.pieceMinLeftPosition > 0;
+  if (pieces.empty() && !cores) return;
   // Each side smoothed on its own: the level of a kept voxel does not see the
   // cut-off organ next to it, nor the reverse.
   HUWindow window;
@@ -721,6 +743,11 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
   if (p.pieceMinLeftPosition > 0)
     for (size_t i = 0; i < mask.size(); ++i)
       if (mask.data[i]) keptLeft.push_back(float(leftCoordinate(mask, i, left)));
+  if (cores) {
+    auto more = brightLeftCores(mask, level, liver + float(p.pieceContrastHU), keptLeft, left, p.pieceMinLeftPosition,
+                                size_t(std::ceil(p.leftCoreMinVolumeMM3 / voxelMM3)));
+    pieces.insert(pieces.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+  }
   Mask drop(mask.nx, mask.ny, mask.nz, mask.spacing, 0), zone = drop, reached = drop;
   std::vector<float> dist(mask.size(), std::numeric_limits<float>::infinity());
   for (const auto& piece : pieces) {
@@ -739,6 +766,14 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     // An organ is homogeneous; liver tissue brightened by its vessels is not.
     if (p.pieceMaxSpreadHU > 0 && hi - lo > p.pieceMaxSpreadHU) continue;
     if (p.pieceMinLeftPosition > 0 && leftPosition(mask, piece, keptLeft, left) < p.pieceMinLeftPosition) continue;
+    const bool core = mask.data[piece.front()] != 0;
+    if (core && p.leftCoreEdgeHU > 0) {
+      // An organ ends in a step; the liver's own slow brightening does not.
+      std::vector<float> ring;
+      for (size_t i : voxelsWithin(mask, piece, mask, p.leftCoreRingMM, dist))
+        if (!std::isnan(level.data[i])) ring.push_back(level.data[i]);
+      if (ring.empty() || medianOf(v) - medianOf(std::move(ring)) < p.leftCoreEdgeHU) continue;
+    }
     // The kept voxels within reach that continue it nearer its level than the liver's.
     const float mid = float(0.5 * (hi + liver));
     for (size_t i : piece) zone.data[i] = 1;
@@ -749,6 +784,8 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
       if (level.data[i] > mid) start.push_back(i);
     flood(mask, start, reached, [&](size_t j) { return zone.data[j] && level.data[j] > mid; });
     for (size_t i : near)
+      if (reached.data[i]) drop.data[i] = 1;
+    for (size_t i : piece)  // a kept core (leftCoreMinVolumeMM3) goes with what it reached
       if (reached.data[i]) drop.data[i] = 1;
     for (size_t i : piece) zone.data[i] = 0, reached.data[i] = 0;
     for (size_t i : near) zone.data[i] = 0, reached.data[i] = 0;

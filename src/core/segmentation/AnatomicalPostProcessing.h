@@ -99,6 +99,17 @@ struct PostProcessingParameters {
   /// spleen meets the liver at the left lobe's lateral end; an even, bright
   /// piece near the hilum is liver. 0 = off.
   double pieceMinLeftPosition = 0;
+  /// Our addition (docs: eighth round A): where no neck was cut, the organ
+  /// left no erased piece to start from. With pieceMinLeftPosition, the kept
+  /// voxels beyond that position whose level exceeds the liver's by more than
+  /// pieceContrastHU, a 6-connected part of at least this volume (mm^3), are
+  /// such a piece too (same gates, same growth; the part goes with what the
+  /// growth reaches). 0 = off.
+  double leftCoreMinVolumeMM3 = 0;
+  /// Such a kept part counts only when its median level exceeds that of the
+  /// kept voxels within leftCoreRingMM around it by at least this (HU).
+  double leftCoreEdgeHU = 0;
+  double leftCoreRingMM = 10;
   /// Our addition (docs: sixth round A): a 3D piece the per-slice cuts erased
   /// that holds a part brighter than the kept liver's level by more than
   /// splitPieceHU (at least pieceMinVolumeMM3 of it: an organ such as the

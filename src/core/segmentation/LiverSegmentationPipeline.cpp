@@ -123,6 +123,8 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"pieceSmoothingMM", q.pieceSmoothingMM}, {"pieceReachMM", q.pieceReachMM},
         {"pieceMinVolumeMM3", q.pieceMinVolumeMM3}, {"pieceMaxSpreadHU", q.pieceMaxSpreadHU},
         {"pieceWindowHU", q.pieceWindowHU}, {"pieceMinLeftPosition", q.pieceMinLeftPosition},
+        {"leftCoreMinVolumeMM3", q.leftCoreMinVolumeMM3}, {"leftCoreEdgeHU", q.leftCoreEdgeHU},
+        {"leftCoreRingMM", q.leftCoreRingMM},
         {"splitPieceHU", q.splitPieceHU},
         {"splitPieceLowHU", q.splitPieceLowHU}, {"splitPieceErodeMM", q.splitPieceErodeMM},
         {"splitPieceSmoothingMM", q.splitPieceSmoothingMM},
@@ -227,6 +229,9 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("pieceMaxSpreadHU", q.pieceMaxSpreadHU);
     r("pieceWindowHU", q.pieceWindowHU);
     r("pieceMinLeftPosition", q.pieceMinLeftPosition);
+    r("leftCoreMinVolumeMM3", q.leftCoreMinVolumeMM3);
+    r("leftCoreEdgeHU", q.leftCoreEdgeHU);
+    r("leftCoreRingMM", q.leftCoreRingMM);
     r("splitPieceHU", q.splitPieceHU);
     r("splitPieceLowHU", q.splitPieceLowHU);
     r("splitPieceErodeMM", q.splitPieceErodeMM);

@@ -244,6 +244,73 @@ TEST(PostProcessing, LeftPositionGateTakesOnlyAnOrganAtTheLiversLeftEnd) {
   EXPECT_EQ(sideways.data, c.after.data);
 }
 
+TEST(PostProcessing, BrightLeftCoreGoesWhereNoNeckWasCut) {
+  // The graph cut took the 110 HU organ at the liver's left end (image x =
+  // patient left) and no cut erased any of it: without leftCoreMinVolumeMM3
+  // the rule has no piece to start from and changes nothing; with it the
+  // organ goes and the liver stays. An organ at the liver's level, or a
+  // bright part smaller than the minimum volume, stays.
+  PostProcessingParameters p;
+  p.pieceContrastHU = 3;
+  p.pieceReachMM = 30;
+  p.pieceMaxSpreadHU = 6;
+  p.pieceMinLeftPosition = 0.75;
+  CutOrgan c(110.f);
+  Mask off = c.before;
+  reassessCutPieces(off, c.before, c.ct, p);
+  EXPECT_EQ(off.data, c.before.data);
+  p.leftCoreMinVolumeMM3 = 2000;  // the organ's part beyond 0.75: ~12 x 50 x 12 = 7200 mm^3
+  Mask m = c.before;
+  reassessCutPieces(m, c.before, c.ct, p);
+  for (int z = 0; z < 12; ++z) {
+    for (int x = 34; x < 50; ++x) EXPECT_EQ(m.at(x, 30, z), 0) << "organ kept at x " << x << ", slice " << z;
+    for (int x = 4; x < 24; ++x) EXPECT_EQ(m.at(x, 30, z), 1) << "liver lost at x " << x << ", slice " << z;
+  }
+  Mask small = c.before;
+  p.leftCoreMinVolumeMM3 = 20000;
+  reassessCutPieces(small, c.before, c.ct, p);
+  EXPECT_EQ(small.data, c.before.data);
+  p.leftCoreMinVolumeMM3 = 2000;
+  CutOrgan even(101.f);
+  Mask same = even.before;
+  reassessCutPieces(same, even.before, even.ct, p);
+  EXPECT_EQ(same.data, even.before.data);
+}
+
+TEST(PostProcessing, LeftCoreEdgeGateTellsAnOrganFromTheLiversOwnBrightening) {
+  // No cut anywhere. (a) The liver brightens slowly toward its left end
+  // (0.25 HU per mm from x = 20: +7 HU at x = 49): its bright end passes the
+  // level gates, but the kept tissue around it is only ~2.6 HU darker, no
+  // step: with leftCoreEdgeHU 3 it stays, without it goes. (b) A 110 HU organ
+  // at x >= 42 beyond 100 HU liver ends in a ~10 HU step: it goes.
+  PostProcessingParameters p;
+  p.pieceContrastHU = 3;
+  p.pieceReachMM = 30;
+  p.pieceMaxSpreadHU = 6;
+  p.pieceMinLeftPosition = 0.75;
+  p.leftCoreMinVolumeMM3 = 2000;
+  CutOrgan ramp(100.f);
+  for (int z = 0; z < 12; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 20; x < 60; ++x) ramp.ct.at(x, y, z) += 0.25f * float(x - 20);
+  Mask ungated = ramp.before;
+  reassessCutPieces(ungated, ramp.before, ramp.ct, p);
+  EXPECT_EQ(ungated.at(47, 30, 6), 0) << "without the edge gate the bright end should go";
+  p.leftCoreEdgeHU = 3;
+  Mask gated = ramp.before;
+  reassessCutPieces(gated, ramp.before, ramp.ct, p);
+  EXPECT_EQ(gated.data, ramp.before.data);
+  Volume<float> ct = twoRegion(60, 60, 12, 100.f, 110.f, [](int x, int, int) { return x < 42; });
+  addNoise(ct, 5.0);
+  const Mask kept = maskOf(60, 60, 12, [](int x, int y, int) { return x >= 4 && x < 50 && y >= 5 && y < 55; });
+  Mask m = kept;
+  reassessCutPieces(m, kept, ct, p);
+  for (int z = 0; z < 12; ++z) {
+    for (int x = 45; x < 50; ++x) EXPECT_EQ(m.at(x, 30, z), 0) << "organ kept at x " << x << ", slice " << z;
+    for (int x = 4; x < 36; ++x) EXPECT_EQ(m.at(x, 30, z), 1) << "liver lost at x " << x << ", slice " << z;
+  }
+}
+
 TEST(PostProcessing, SpreadLimitKeepsAnEvenOrganAnOrgan) {
   PostProcessingParameters p;
   p.pieceContrastHU = 3;
