@@ -22,7 +22,8 @@
 //        on B by a curve likelihood trained without the folds of A and B, CurveLikelihood.h / CurveFeatureRefinement.h;
 //        --feature-auc: per-channel and model ROC AUC of the labelled curves first, auc.csv)
 //       [--curve-positive 3] [--curve-training-corridor 30] [--refine-corridor 25] [--refine-epsilon 0.1]
-//       [--refine-end-radius 0] [--refine-variants C:E[:EPS],...]   (more refinements, routes "direct+curve@C:E[:EPS]")
+//       [--refine-end-radius 0] [--refine-variants C:E[:EPS[:span]],...]   (more refinements, routes
+//        "direct+curve@C:E[:EPS[:span]]"; span: CurveRefinementOptions::keepSpan)
 //   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
 // The tarballs are unpacked into a temporary folder that is removed at exit.
@@ -1102,10 +1103,11 @@ Options parse(int argc, char** argv) {
         std::vector<std::string> f;
         std::stringstream in(v);
         for (std::string x; std::getline(in, x, ':');) f.push_back(x);
-        if (f.size() < 2 || f.size() > 3) throw std::invalid_argument("--refine-variants: C:E[:EPS], not " + v);
+        if (f.size() < 2 || f.size() > 4) throw std::invalid_argument("--refine-variants: C:E[:EPS[:span]], not " + v);
         CurveRefinementOptions r = o.refinement;
         r.corridorRadius = std::stod(f[0]), r.endRadius = std::stod(f[1]);
-        if (f.size() == 3) r.epsilon = std::stod(f[2]);
+        if (f.size() >= 3) r.epsilon = std::stod(f[2]);
+        r.keepSpan = f.size() == 4 && f[3] == "span";
         o.refineVariants.push_back({v, r});
       }
     else throw std::invalid_argument("unknown option " + a);

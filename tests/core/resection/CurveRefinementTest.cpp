@@ -125,6 +125,25 @@ TEST(CurveLikelihood, ModelsRoundTripThroughJsonAndBadFilesAreRefused) {
   EXPECT_THROW(m.probability(fewer), std::invalid_argument);
 }
 
+TEST(CurveFeatureRefinement, KeepSpanStopsBothEndsFromGatheringAtOneLikelySpot) {
+  const Grooved test = groovedEllipsoid(0.0);
+  const Vec3 middle = test.groove[test.groove.size() / 2];
+  Eigen::VectorXd p(test.mesh.vertexCount());
+  for (int v = 0; v < test.mesh.vertexCount(); ++v) {
+    const Vec3 q{test.mesh.V(v, 0), test.mesh.V(v, 1), test.mesh.V(v, 2)};
+    p[v] = std::exp(-std::pow(std::hypot(q[0] - middle[0], q[1] - middle[1], q[2] - middle[2]) / 10.0, 2));
+  }
+  auto span = [](const std::vector<Vec3>& c) {
+    return std::hypot(c.front()[0] - c.back()[0], c.front()[1] - c.back()[1], c.front()[2] - c.back()[2]);
+  };
+  CurveRefinementOptions o;
+  o.corridorRadius = 30, o.endRadius = 80; // ends free to reach the spot
+  const double projected = span(test.groove);
+  EXPECT_LT(span(refineCurve(test.mesh, p, test.groove, o).curve), 0.5 * projected);
+  o.keepSpan = true;
+  EXPECT_GE(span(refineCurve(test.mesh, p, test.groove, o).curve), projected - 4.0); // one edge of snapping
+}
+
 TEST(CurveFeatureRefinement, RefusesBadInput) {
   const Grooved test = groovedEllipsoid(0.0);
   const Eigen::VectorXd p = Eigen::VectorXd::Constant(test.mesh.vertexCount(), 0.5);

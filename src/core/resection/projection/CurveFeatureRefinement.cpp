@@ -30,12 +30,14 @@ int nearestIn(const TriMesh& m, const std::vector<char>& allowed, const Vec3& p)
 /// The end moved to the corridor vertex within `radius` whose 1-ring mean likelihood is highest (a single
 /// noisy vertex does not pull it).
 int movedEnd(const TriMesh& m, const CompressedRows& a, const Eigen::VectorXd& p, const std::vector<char>& allowed,
-             int from, double radius) {
+             int from, double radius, const Vec3* otherEnd) {
   if (radius <= 0) return from;
   int best = from;
   double bestScore = -1;
+  const double span = otherEnd ? dist(vertex(m, from), *otherEnd) : 0.0;
   for (int v = 0; v < m.vertexCount(); ++v) {
     if (!allowed[size_t(v)] || dist(vertex(m, v), vertex(m, from)) > radius) continue;
+    if (otherEnd && dist(vertex(m, v), *otherEnd) < span) continue;
     double s = p[v];
     for (int k = a.begin(v); k < a.end(v); ++k) s += p[a.at(k)];
     s /= double(1 + a.size(v));
@@ -68,7 +70,8 @@ CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& p, const
     if (pointToPolyline(vertex(mesh, v), projected) <= o.corridorRadius) inside[size_t(v)] = 1, ++r.corridorVertices;
   const CompressedRows adj = vertexNeighbours(mesh.F, n);
   const int s0 = nearestIn(mesh, inside, projected.front()), t0 = nearestIn(mesh, inside, projected.back());
-  const int s = movedEnd(mesh, adj, p, inside, s0, o.endRadius), t = movedEnd(mesh, adj, p, inside, t0, o.endRadius);
+  const int s = movedEnd(mesh, adj, p, inside, s0, o.endRadius, o.keepSpan ? &projected.back() : nullptr);
+  const int t = movedEnd(mesh, adj, p, inside, t0, o.endRadius, o.keepSpan ? &projected.front() : nullptr);
   r.endShift[0] = dist(vertex(mesh, s), projected.front()), r.endShift[1] = dist(vertex(mesh, t), projected.back());
 
   std::vector<double> d(size_t(n), std::numeric_limits<double>::infinity());

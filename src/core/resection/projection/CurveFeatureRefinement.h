@@ -21,6 +21,9 @@ struct CurveRefinementOptions {
   double corridorRadius = 25.0; ///< mm around the projected curve the path may use
   double epsilon = 0.1;         ///< cost floor per mm where p = 1 (keeps the path from wandering for free)
   double endRadius = 0.0;       ///< mm the ends may move towards the most likely vertex (0: kept)
+  /// With endRadius: an end may not move closer to the other end's projected position than it was (both ends
+  /// drawn to one likely spot would shrink the curve: measured, docs/resection.md).
+  bool keepSpan = false;
   double spacing = 1.0;         ///< mm between the output's points (as the projected curves)
 };
 
