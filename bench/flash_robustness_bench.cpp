@@ -10,6 +10,7 @@
 //   [--filter SUBSTRING] [--no-local-repair] [--flow-soft] [--csv FILE]
 //   [--strict] (closestFoldFree off: the maps that fold are counted as folded)
 //   [--no-relax] (relaxFlow off: the flow's maps as they arrive)
+//   [--no-leave-out] (leaveOutCrossed off: the closest flow, as in session 6)
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -35,7 +36,7 @@ double processCpuSeconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
 
 struct Options {
   std::string cases, filter, csv;
-  bool generated = false, localRepair = true, flowSoft = false, strict = false, relax = true;
+  bool generated = false, localRepair = true, flowSoft = false, strict = false, relax = true, leaveOut = true;
   int vertices = 10000;
   double gamma = 10.0;
 };
@@ -43,7 +44,8 @@ struct Options {
 struct Outcome {
   std::string name, status = "ok", message;
   double gamma = 0, mismatchPerEdge = 0, angleMean = 0, cpu = 0;
-  int landmarks = 0, flips = 0, patches = 0, iterations = 0, delaunayFaces = 0, delaunayInverted = 0, unmet = 0, released = 0;
+  int landmarks = 0, flips = 0, patches = 0, iterations = 0, delaunayFaces = 0, delaunayInverted = 0, unmet = 0, released = 0,
+      leftOut = 0;
   double unmetMaxDeg = 0, relaxBefore = 0, relaxAfter = 0;
   bool wholeSphere = false;
 };
@@ -82,6 +84,7 @@ Outcome runCase(const bench::FlashCase& c, double gamma, const Options& opt) {
   o.flowSoftLandmarks = opt.flowSoft;
   o.closestFoldFree = !opt.strict;
   o.relaxFlow = opt.relax;
+  o.leaveOutCrossed = opt.leaveOut;
   o.requireBijective = false;
   const auto [faces, inverted] = delaunayInversions(c);
   out.delaunayFaces = faces, out.delaunayInverted = inverted;
@@ -93,7 +96,7 @@ Outcome runCase(const bench::FlashCase& c, double gamma, const Options& opt) {
     out.mismatchPerEdge = r.after.mean / r.after.meanEdgeLength;
     out.angleMean = evaluateMap(c.mesh, r.sphere).angleDistortionMean;
     out.patches = r.patches, out.iterations = r.iterations;
-    out.unmet = int(r.unmetLandmarks.size()), out.released = r.flowReleased;
+    out.unmet = int(r.unmetLandmarks.size()), out.released = r.flowReleased, out.leftOut = int(r.leftOutLandmarks.size());
     for (const UnmetLandmark& u : r.unmetLandmarks) out.unmetMaxDeg = std::max(out.unmetMaxDeg, 2.0 * std::asin(std::min(1.0, 0.5 * u.distance)) * 180.0 / M_PI);
     out.relaxBefore = r.relaxedAngleBefore, out.relaxAfter = r.relaxedAngleAfter;
     for (const std::string& n : r.notes) {
@@ -167,6 +170,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--flow-soft") o.flowSoft = true;
     else if (a == "--strict") o.strict = true;
     else if (a == "--no-relax") o.relax = false;
+    else if (a == "--no-leave-out") o.leaveOut = false;
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.cases.empty() && !o.generated) throw std::invalid_argument("--cases DIR or --generated is required");
@@ -176,10 +180,10 @@ Options parse(int argc, char** argv) {
 int run(const Options& o) {
   std::vector<Outcome> all;
   auto report = [&](const Outcome& r) {
-    std::printf("%-52s inv=%d/%-2d %-9s g=%-5g lm=%-2d flips=%-4d mism/edge=%-9.2e unmet=%d (max %.1f deg, released %d) angle=%-6.3f "
+    std::printf("%-52s inv=%d/%-2d %-9s g=%-5g lm=%-2d flips=%-4d mism/edge=%-9.2e unmet=%d (max %.1f deg, released %d, left out %d) angle=%-6.3f "
                 "relax=%.2f->%.2f cpu=%-7.3f patches=%-3d it=%-3d %s %s\n",
                 fs::path(r.name).filename().string().c_str(), r.delaunayInverted, r.delaunayFaces, r.status.c_str(), r.gamma, r.landmarks, r.flips,
-                r.mismatchPerEdge, r.unmet, r.unmetMaxDeg, r.released, r.angleMean, r.relaxBefore, r.relaxAfter, r.cpu, r.patches,
+                r.mismatchPerEdge, r.unmet, r.unmetMaxDeg, r.released, r.leftOut, r.angleMean, r.relaxBefore, r.relaxAfter, r.cpu, r.patches,
                 r.iterations, r.wholeSphere ? "[whole sphere]" : "",
                 r.message.substr(0, 700).c_str());
     std::fflush(stdout);
@@ -208,12 +212,12 @@ int run(const Options& o) {
   if (!o.csv.empty()) {
     std::ofstream f(o.csv);
     f << "case,status,gamma,landmarks,flips,mismatch_per_edge,angle_mean_deg,cpu_s,patches,iterations,whole_sphere,unmet,"
-         "unmet_max_deg,released,relax_before_deg,relax_after_deg\n";
+         "unmet_max_deg,released,relax_before_deg,relax_after_deg,left_out\n";
     for (const Outcome& r : all)
       f << fs::path(r.name).filename().string() << ',' << r.status << ',' << r.gamma << ',' << r.landmarks << ',' << r.flips
         << ',' << r.mismatchPerEdge << ',' << r.angleMean << ',' << r.cpu << ',' << r.patches << ',' << r.iterations << ','
         << r.wholeSphere << ',' << r.unmet << ',' << r.unmetMaxDeg << ',' << r.released << ',' << r.relaxBefore << ','
-        << r.relaxAfter << '\n';
+        << r.relaxAfter << ',' << r.leftOut << '\n';
   }
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <optional>
 #include <map>
 #include <stdexcept>
@@ -626,6 +627,56 @@ std::string crossedMessage(const std::vector<std::array<int, 3>>& crossed) {
                                                  "their labels, or leave one of each triangle out)";
 }
 
+// The landmarks to leave out so that no landmark triangle lies in opposite
+// order on the two spheres (positions, 0-based): the smallest such set (up
+// to 4 landmarks, exhaustively; beyond, greedily the landmark in most such
+// triangles), of equal sets the one farthest from its targets after the
+// alignment - the landmarks most at odds with the rest. Empty when fewer
+// than 3 would be left.
+std::vector<int> consistentLeaveOut(const Matrix3Xr& source, const Matrix3Xr& targets) {
+  const int k = int(source.rows());
+  auto kept = [&](const std::vector<int>& out, const Matrix3Xr& m) {
+    std::vector<int> rows;
+    for (int i = 0; i < k; ++i)
+      if (std::find(out.begin(), out.end(), i) == out.end()) rows.push_back(i);
+    return rowsOf(m, rows);
+  };
+  auto consistent = [&](const std::vector<int>& out) { return crossedLandmarks(kept(out, source), kept(out, targets)).empty(); };
+  Eigen::VectorXd miss(k);
+  for (int i = 0; i < k; ++i) miss[i] = (source.row(i) - targets.row(i)).norm();
+  for (int size = 1; size <= std::min(4, k - 3); ++size) {
+    std::vector<int> out(size), best;
+    double bestMiss = -1.0;
+    std::function<void(int, int)> choose = [&](int from, int depth) {
+      if (depth == size) {
+        double m = 0.0;
+        for (int i : out) m += miss[i];
+        if (m > bestMiss && consistent(out)) bestMiss = m, best = out;
+        return;
+      }
+      for (int i = from; i <= k - (size - depth); ++i) out[size_t(depth)] = i, choose(i + 1, depth + 1);
+    };
+    choose(0, 0);
+    if (!best.empty()) return best;
+  }
+  std::vector<int> out;
+  while (k - int(out.size()) > 3) {
+    std::vector<int> rows; // kept position -> landmark position
+    for (int i = 0; i < k; ++i)
+      if (std::find(out.begin(), out.end(), i) == out.end()) rows.push_back(i);
+    const auto crossed = crossedLandmarks(rowsOf(source, rows), rowsOf(targets, rows));
+    if (crossed.empty()) return out;
+    std::vector<int> count(size_t(k), 0);
+    for (const auto& t : crossed)
+      for (int q : t) ++count[size_t(rows[size_t(q - 1)])];
+    int worst = rows.front();
+    for (int i : rows)
+      if (count[size_t(i)] > count[size_t(worst)] || (count[size_t(i)] == count[size_t(worst)] && miss[i] > miss[worst])) worst = i;
+    out.push_back(worst);
+  }
+  return consistent(out) ? out : std::vector<int>{};
+}
+
 // Step 6: conformal to the surface north of the highest landmark (landmarks
 // and everything south of them stay).
 bool northPoleFix(const TriMesh& mesh, Matrix3Xr& S, const std::vector<int>& landmarks, double orientation,
@@ -665,15 +716,14 @@ double landmarkCost(const LandmarkFlowResult& f) {
 // sphere near the pole too, so the plane is re-centred on the north face
 // (a rotation: conformal, no change in distortion). Kept only when fold-free
 // and lower in mean angle distortion.
-void relaxAfterFlow(const TriMesh& mesh, const PlaneProblem& p, int northIndex, Matrix3Xr& S, const FlashOptions& o,
+void relaxAfterFlow(const TriMesh& mesh, const PlaneProblem& p, int north, Matrix3Xr& S, const FlashOptions& o,
                     FlashResult& r) {
-  const Eigen::Matrix3d Q = rotationToNorth(poleDirection(S, mesh.F, northIndex, p.orientation));
+  const Eigen::Matrix3d Q = rotationToNorth(poleDirection(S, mesh.F, north, p.orientation));
   const Eigen::VectorXcd z = projectFromNorth(rotated(S, Q));
   // Folds are judged on the sphere only: the flow leaves slivers thinner
   // than the bend of their edges' images in the plane (great circles project
   // to circles), which the plane shows turned over though they are not.
-  const int north = northIndex; // p.faces skips the north face
-  auto foldedFaces = [&](const Eigen::VectorXcd& c) {
+  auto foldedFaces = [&](const Eigen::VectorXcd& c) { // p.faces skips the north face
     std::vector<int> out;
     Matrix3Xr T = sphereFromNorthPlane(c);
     normalizeRows(T);
@@ -720,15 +770,51 @@ std::string unmetWarning(const FlashResult& r, double gamma) {
                   chord / r.after.meanEdgeLength);
     list += item;
   }
-  const std::string why = r.closestFoldFree ? "they cannot all be met without folding the map; the closest fold-free map is returned"
-                                            : "soft landmarks at gamma = " + std::to_string(gamma).substr(0, 6);
+  std::string why = r.closestFoldFree ? "they cannot all be met without folding the map; the closest fold-free map is returned"
+                                      : "soft landmarks at gamma = " + std::to_string(gamma).substr(0, 6);
+  if (!r.leftOutLandmarks.empty()) {
+    std::string out;
+    for (int i : r.leftOutLandmarks) out += (out.empty() ? "" : ", ") + std::to_string(i + 1);
+    why = "they cannot all be met without folding the map; the closest fold-free map is returned, with " +
+          std::string(r.leftOutLandmarks.size() > 1 ? "landmarks " : "landmark ") + out +
+          " left out (the fewest that make the others lie in the same order on the two surfaces) and the others met";
+  }
   return "landmarks not met (" + why + "): " + list + " (landmark numbers in the order given)" +
          crossedMessage(r.crossedTriangles);
 }
 } // namespace
 
+FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, const std::vector<int>& landmarks,
+                         const Matrix3Xr& targetsIn, const FlashOptions& o, Progress& progress, bool mayLeaveOut);
+
+// FLASH on the landmarks that lie in the same order on both spheres, the
+// others left out; as a map of every landmark (their mismatch, unmet list,
+// warning). Nothing when no such subset exists or its map is not fold-free
+// with the kept landmarks met.
+std::optional<FlashResult> leaveOutFlash(const TriMesh& source, const Matrix3Xr& sourceSphere, const std::vector<int>& landmarks,
+                                         const Matrix3Xr& targets, const std::vector<int>& out, const FlashOptions& o,
+                                         Progress& progress) {
+  std::vector<int> keptLandmarks, keptRows;
+  for (int i = 0; i < int(landmarks.size()); ++i)
+    if (std::find(out.begin(), out.end(), i) == out.end()) keptLandmarks.push_back(landmarks[size_t(i)]), keptRows.push_back(i);
+  FlashResult sub;
+  try {
+    sub = flashMapWith(source, sourceSphere, keptLandmarks, rowsOf(targets, keptRows), o, progress, false);
+  } catch (const std::exception&) { // e.g. a kept landmark next to the pole: no candidate
+    return std::nullopt;
+  }
+  if (sub.flippedTriangles > 0 || !sub.unmetLandmarks.empty()) return std::nullopt;
+  sub.leftOutLandmarks = out;
+  return sub;
+}
+
 FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const std::vector<int>& landmarks,
                      const Matrix3Xr& targetsIn, const FlashOptions& o, Progress& progress) {
+  return flashMapWith(source, sourceSphere, landmarks, targetsIn, o, progress, true);
+}
+
+FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, const std::vector<int>& landmarks,
+                         const Matrix3Xr& targetsIn, const FlashOptions& o, Progress& progress, bool mayLeaveOut) {
   const auto start = Clock::now();
   validate(source, sourceSphere, landmarks, targetsIn);
   Matrix3Xr targets = targetsIn;
@@ -834,6 +920,47 @@ FlashResult flashMap(const TriMesh& source, const Matrix3Xr& sourceSphere, const
       }
       r.notes.push_back("the landmark flow " + what + " stopped " + std::to_string(f.remaining) + " rad short after " +
                         std::to_string(f.steps) + " steps");
+    }
+  }
+  if (!flowed && loop.overlaps > 0 && o.closestFoldFree && mayLeaveOut && o.leaveOutCrossed) {
+    // Landmark triangles in opposite order cannot all be met by a bijective
+    // map; the fewest landmarks that remove them are left out and FLASH runs
+    // on the rest - kept when it meets them all and leaves fewer landmarks
+    // unmet than the closest flow.
+    const Matrix3Xr alignedLm = rowsOf(aligned, landmarks);
+    const std::vector<int> out =
+        crossedLandmarks(alignedLm, targetsR).empty() ? std::vector<int>{} : consistentLeaveOut(alignedLm, targetsR);
+    int closestUnmet = int(landmarks.size());
+    if (closest) {
+      closestUnmet = 0;
+      for (double angle : closest->remainingPerLandmark)
+        closestUnmet += !(2.0 * std::sin(0.5 * angle) <= 0.01 * r.before.meanEdgeLength);
+    }
+    if (!out.empty() && int(out.size()) < closestUnmet) {
+      stage("bijectivity");
+      Progress sub = progress.sub(0.85, 1.0);
+      if (std::optional<FlashResult> left = leaveOutFlash(source, sourceSphere, landmarks, targets, out, o, sub)) {
+        FlashResult& l = *left;
+        l.before = r.before;
+        l.afterSimilarity = r.afterSimilarity;
+        l.after = landmarkMismatch(l.sphere, source.F, landmarks, targets);
+        l.closestFoldFree = true;
+        l.exactLandmarks = false; // not all of them
+        l.crossedTriangles = crossedLandmarks(alignedLm, targetsR);
+        l.unmetLandmarks.clear();
+        for (size_t i = 0; i < landmarks.size(); ++i)
+          if (const double d = (l.sphere.row(landmarks[i]) - targets.row(Eigen::Index(i))).norm(); !(d <= 0.01 * l.after.meanEdgeLength))
+            l.unmetLandmarks.push_back({int(i), d});
+        l.warnings.assign(1, unmetWarning(l, o.gamma));
+        r.notes.push_back("FLASH again without the landmarks left out");
+        l.notes.insert(l.notes.begin(), r.notes.begin(), r.notes.end());
+        add(l.solves, r.solves);
+        l.stageCpuSeconds.insert(l.stageCpuSeconds.begin(), r.stageCpuSeconds.begin(), r.stageCpuSeconds.end());
+        l.flowSteps += r.flowSteps;
+        l.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+        return l;
+      }
+      r.notes.push_back("leaving landmarks out did not give a fold-free map meeting the others");
     }
   }
   if (!flowed && loop.overlaps > 0 && o.closestFoldFree) {

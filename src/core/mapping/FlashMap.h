@@ -69,6 +69,13 @@ struct FlashOptions {
   /// conformal map - with `FlashResult::warnings` naming the landmarks not
   /// met. Off: such maps throw FoldedMapError (requireBijective).
   bool closestFoldFree = true;
+  /// With closestFoldFree, before the closest flow is returned: when landmark
+  /// triangles lie in opposite order on the two spheres, the fewest landmarks
+  /// that remove every such triangle are left out and FLASH runs on the
+  /// rest; its map is returned when it is fold-free, meets every kept
+  /// landmark and leaves fewer landmarks unmet than the closest flow
+  /// (`FlashResult::leftOutLandmarks`, named in the warning).
+  bool leaveOutCrossed = true;
   /// After the landmark flow: Beltrami relaxation with the landmarks held
   /// (BeltramiRelaxation.h), kept when fold-free and lower in angle distortion.
   bool relaxFlow = true;
@@ -95,6 +102,7 @@ struct FlashResult {
   int flowSteps = 0;              // of the landmark flow, the last resort (0: not needed)
   int flowReleased = 0;           // landmarks the flow was blocked at and left short (closestFoldFree)
   bool closestFoldFree = false;   // the landmarks could not all be met without folding: the closest fold-free map
+  std::vector<int> leftOutLandmarks; // positions (0-based) FLASH left out to meet the others (leaveOutCrossed)
   std::vector<UnmetLandmark> unmetLandmarks;
   std::vector<std::array<int, 3>> crossedTriangles; // landmark triangles turned over on the target (1-based positions)
   double relaxedAngleBefore = 0.0, relaxedAngleAfter = 0.0; // mean angle distortion (deg) around the relaxation; 0: not run

@@ -59,8 +59,17 @@ LandmarksPanel::LandmarksPanel(LandmarksLogic* logic, ModuleContext* context, QW
   place_->setCheckable(true);
   auto* proposeButton = button(tr("Propose"), "proposeButton", this);
   auto* acceptButton = button(tr("Accept all"), "acceptAllButton", this);
+  // Automatic: the model's axes unless its shape shows they are not the
+  // patient's; from the shape: the same proposals however the model is turned.
+  frame_ = new QComboBox(this);
+  frame_->setObjectName("proposalFrameCombo");
+  frame_->addItem(tr("Frame: automatic"), int(ProposalFrame::Auto));
+  frame_->addItem(tr("Frame: patient (LPS)"), int(ProposalFrame::Patient));
+  frame_->addItem(tr("Frame: from the shape"), int(ProposalFrame::Shape));
+  frame_->setToolTip(tr("The frame the proposal rules read the surface in (docs/landmarks.md)"));
   actions->addWidget(place_);
   actions->addWidget(proposeButton);
+  actions->addWidget(frame_);
   actions->addWidget(acceptButton);
   layout->addLayout(actions);
 
@@ -251,7 +260,9 @@ void LandmarksPanel::propose() {
   MarkupsNode* node = currentLandmarks();
   if (!node) return;
   try {
-    const int n = logic_->propose(node);
+    ProposalOptions options;
+    options.frame = ProposalFrame(frame_->currentData().toInt());
+    const int n = logic_->propose(node, options);
     context_->showStatus(tr("Proposed %1 landmarks: accept them or move them with Re-place.").arg(n));
   } catch (const std::exception& e) {
     context_->showError(tr("Propose landmarks"), QString::fromStdString(e.what()));

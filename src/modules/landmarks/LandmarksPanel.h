@@ -51,6 +51,7 @@ private:
   NodeComboBox<ModelNode>* model_;
   NodeComboBox<MarkupsNode>* landmarks_;
   QComboBox* template_;
+  QComboBox* frame_; // the frame the proposal rules read the surface in (ProposalFrame)
   QPushButton* place_;
   QTableWidget* table_;
   QLabel* status_;

@@ -238,6 +238,46 @@ TEST(FlashMapTest, SwappedLandmarksGiveTheClosestFoldFreeMapWithAWarning) {
   std::printf("swapped landmarks: %s\n", w.c_str());
 }
 
+// The swap puts landmark triangles in opposite order; leaving out the
+// fewest landmarks that make the others agree (here the swapped pair and a
+// third), FLASH meets the others exactly. Without the leave-out (session 6)
+// the closest flow misses more.
+TEST(FlashMapTest, SwappedLandmarksLeftOutTheOthersMetExactly) {
+  const TriMesh source = test::liverLike(10);
+  const auto s1 = sphericalConformalMap(source);
+  const std::vector<int> lm = extremeVertices(source);
+  std::vector<int> swapped = lm;
+  std::swap(swapped[0], swapped[2]);
+  const Matrix3Xr targets = rowsOf(s1.sphere, swapped);
+  const FlashResult r = flashMap(source, s1.sphere, lm, targets);
+  const std::vector<int>& out = r.leftOutLandmarks;
+  ASSERT_FALSE(out.empty());
+  EXPECT_LE(out.size(), 3u);
+  auto isOut = [&](int i) { return std::find(out.begin(), out.end(), i) != out.end(); };
+  EXPECT_TRUE(isOut(0) || isOut(2)) << "neither of the swapped pair left out";
+  EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
+  EXPECT_TRUE(r.closestFoldFree);
+  EXPECT_FALSE(r.exactLandmarks);
+  const double edge = meanEdgeLength(r.sphere, source.F);
+  for (size_t i = 0; i < lm.size(); ++i)
+    if (!isOut(int(i))) EXPECT_LT((r.sphere.row(lm[i]) - targets.row(Eigen::Index(i))).norm(), 0.01 * edge) << "landmark " << i + 1;
+  ASSERT_FALSE(r.unmetLandmarks.empty());
+  for (const UnmetLandmark& u : r.unmetLandmarks) EXPECT_TRUE(isOut(u.index)) << "landmark " << u.index + 1 << " unmet";
+  ASSERT_EQ(r.warnings.size(), 1u);
+  std::string named = std::to_string(out.front() + 1);
+  for (size_t i = 1; i < out.size(); ++i) named += ", " + std::to_string(out[i] + 1);
+  EXPECT_NE(r.warnings.front().find(named + " left out"), std::string::npos) << r.warnings.front();
+
+  FlashOptions session6;
+  session6.leaveOutCrossed = false;
+  const FlashResult old = flashMap(source, s1.sphere, lm, targets, session6);
+  EXPECT_TRUE(old.leftOutLandmarks.empty());
+  EXPECT_GT(old.unmetLandmarks.size(), r.unmetLandmarks.size());
+  std::printf("swapped, left out: angle %.2f deg, unmet %zu; without leaving out: angle %.2f deg, unmet %zu\n",
+              evaluateMap(source, r.sphere).angleDistortionMean, r.unmetLandmarks.size(),
+              evaluateMap(source, old.sphere).angleDistortionMean, old.unmetLandmarks.size());
+}
+
 // With closestFoldFree off, the same pair is refused with the turned-over
 // landmark triangles named, as before.
 TEST(FlashMapTest, SwappedLandmarksAreNamedInTheErrorWhenStrict) {
@@ -268,7 +308,7 @@ TEST(FlashMapTest, ConsistentPairIsUnchangedByTheFallbacks) {
   const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
   const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), targets);
   FlashOptions off;
-  off.closestFoldFree = false, off.relaxFlow = false;
+  off.closestFoldFree = false, off.relaxFlow = false, off.leaveOutCrossed = false;
   const FlashResult strict = flashMap(source, s1.sphere, extremeVertices(source), targets, off);
   EXPECT_EQ(r.flowSteps, 0);
   EXPECT_FALSE(r.closestFoldFree);
