@@ -228,6 +228,42 @@ void edgeStoppedAtBand(const Volume<float>& ct, Volume<float>& s, const VoxelSto
   });
 }
 
+// The voxels of the 6-connected pieces of `m` whose median `s` exceeds
+// `above`. A piece's median, not its voxels: the spleen is only a few HU
+// brighter than the liver, far below one voxel's noise.
+Mask brightPieces(const Mask& m, const Volume<float>& s, float above) {
+  Mask out(m.nx, m.ny, m.nz, m.spacing, 0);
+  std::vector<uint8_t> seen(m.size(), 0);
+  std::vector<size_t> piece, stack;
+  std::vector<float> level;
+  const std::ptrdiff_t step[3] = {1, m.nx, std::ptrdiff_t(m.sliceSize())};
+  for (size_t start = 0; start < m.size(); ++start) {
+    if (!m.data[start] || seen[start]) continue;
+    piece.clear();
+    seen[start] = 1;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      piece.push_back(i);
+      const int c[3] = {int(i % m.nx), int((i / m.nx) % m.ny), int(i / m.sliceSize())}, n[3] = {m.nx, m.ny, m.nz};
+      for (int k = 0; k < 3; ++k)
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+          if (c[k] + sgn < 0 || c[k] + sgn >= n[k]) continue;
+          const size_t j = size_t(std::ptrdiff_t(i) + sgn * step[k]);
+          if (m.data[j] && !seen[j]) seen[j] = 1, stack.push_back(j);
+        }
+    }
+    level.clear();
+    for (size_t i : piece) level.push_back(s.data[i]);
+    auto mid = level.begin() + std::ptrdiff_t(level.size() / 2);
+    std::nth_element(level.begin(), mid, level.end());
+    if (*mid > above)
+      for (size_t i : piece) out.data[i] = 1;
+  }
+  return out;
+}
+
 // A band voxel's terminal capacities and its links to the next voxel along
 // x, y and z (< 0: that neighbour is no band voxel, or lies outside).
 struct NodeTerms {
@@ -239,11 +275,19 @@ struct NodeTerms {
 void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParameters& p, int threads,
                     RefinementInfo* info, const Mask* graphCut) {
   if (!ct.sameGrid(mask) || mask.size() == 0) return;
-  const bool keepErasedOut = p.keepErasedOut && graphCut && graphCut->sameGrid(mask);
+  const bool withCut = graphCut && graphCut->sameGrid(mask);
   const Volume<float> s = smoothInPlane(ct, p.smoothingMM, threads);
   double mu = 0, sigma = 1;
   const int ri = std::max(1, int(std::lround(p.interiorMM / ct.spacing[0])));
   interiorStatistics(s, mask, ri, threads, mu, sigma);
+  // Fixed background besides the outside of the band: every erased voxel
+  // (keepErasedOut) or the erased pieces brighter than the liver.
+  Mask keepOut;
+  if (withCut && (p.keepErasedOut || p.erasedBrighterHU > 0)) {
+    keepOut = *graphCut;
+    for (size_t i = 0; i < mask.size(); ++i) keepOut.data[i] = graphCut->data[i] && !mask.data[i];
+    if (!p.keepErasedOut) keepOut = brightPieces(keepOut, s, float(mu + p.erasedBrighterHU));
+  }
   // Band: inside voxels near the background and outside voxels near the liver.
   auto px = [&](double mm, int axis) { return std::max(0, int(std::lround(mm / ct.spacing[axis]))); };
   VoxelStorage<int> node(mask.size(), -1);  // volume-sized: on huge pages
@@ -254,7 +298,7 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
     const Mask nearLiver =
         dilateBox(mask, px(p.bandOutsideMM, 0), px(p.bandOutsideMM, 1), px(p.bandOutsideMM, 2), threads);
     for (size_t i = 0; i < mask.size(); ++i)
-      if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i] && !(keepErasedOut && graphCut->data[i])) node[i] = count++;
+      if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i] && !(keepOut.size() && keepOut.data[i])) node[i] = count++;
   }
   if (info) *info = {mu, sigma, size_t(count)};
   if (count == 0) return;
@@ -271,7 +315,9 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
   BandLevels levels;
   if (p.twoSided) {
     const int rl = std::max(1, int(std::lround(p.localRadiusMM / s.spacing[0])));
-    const Classifier classOf{float(mu), float(p.outlierSigma * sigma), float(p.fatHU), p.splitForeign};
+    const double halfWidth = p.liverClassMaxHU > 0 ? std::min(p.outlierSigma * sigma, p.liverClassMaxHU)
+                                                   : p.outlierSigma * sigma;
+    const Classifier classOf{float(mu), float(halfWidth), float(p.fatHU), p.splitForeign};
     levels = bandLevels(s, mask, node, count, classOf, rl, std::max(4, rl), threads);
   }
   const double cap = 0.5 * 9.0 * p.outlierSigma * p.outlierSigma;  // a voxel far off the liver costs at most 9 t^2/2

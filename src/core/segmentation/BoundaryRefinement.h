@@ -51,6 +51,22 @@ struct RefinementParameters {
   /// sigmas (MAD over the interior) of the voxel's own, so a liver voxel next
   /// to fat keeps the liver's level instead of a value between the two.
   double edgeStopSigma = 0.0;
+  /// Session 7 (0 = off; > 0 needs the graph-cut mask): the piece-level form
+  /// of keepErasedOut. A 6-connected piece of the graph-cut result that the
+  /// post-processing erased stays out only when its median S lies more than
+  /// this (HU) above the liver's level mu: the spleen (a few HU brighter) is
+  /// not grown back, a cut-off lobe (at or below the liver's level) may be.
+  /// Off in best(): the DICOM series' erased liver pieces lie +6.8..+7.7 HU
+  /// above mu, the phantom spleen pieces only +2.3..+5.4 (docs: eighth round B).
+  double erasedBrighterHU = 0.0;
+  /// Session 7 (two-sided only, 0 = off): the liver-like class |S - mu| <= t s
+  /// is at most this wide (HU) on either side. s grows with the noise (15.6 HU
+  /// on the 30 HU phantoms), so t s reached 39 HU and the stomach wall (-28)
+  /// and muscle (-50) counted as liver-like instead of forming foreign classes.
+  /// Off in best(): 20 HU helps 18 / 27 phantoms, none worse, but on the DICOM
+  /// series s is the liver's own spread (enhancement) and its darker parts go
+  /// (docs: eighth round B).
+  double liverClassMaxHU = 0.0;
 };
 
 struct RefinementInfo {

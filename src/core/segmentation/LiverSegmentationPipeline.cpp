@@ -139,7 +139,8 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"edgeScale", p.refinement.edgeScale}, {"interiorMM", p.refinement.interiorMM},
         {"twoSided", p.refinement.twoSided}, {"localRadiusMM", p.refinement.localRadiusMM},
         {"splitForeign", p.refinement.splitForeign}, {"fatHU", p.refinement.fatHU},
-        {"keepErasedOut", p.refinement.keepErasedOut}, {"edgeStopSigma", p.refinement.edgeStopSigma}}},
+        {"keepErasedOut", p.refinement.keepErasedOut}, {"edgeStopSigma", p.refinement.edgeStopSigma},
+        {"erasedBrighterHU", p.refinement.erasedBrighterHU}, {"liverClassMaxHU", p.refinement.liverClassMaxHU}}},
       {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}, {"stride", p.voiStride}}},
       {"seedCheck", {{"minHU", p.minSeedHU}, {"maxHU", p.maxSeedHU}}},
       {"adaptiveModel",
@@ -260,6 +261,8 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("fatHU", q.fatHU);
     r("keepErasedOut", q.keepErasedOut);
     r("edgeStopSigma", q.edgeStopSigma);
+    r("erasedBrighterHU", q.erasedBrighterHU);
+    r("liverClassMaxHU", q.liverClassMaxHU);
   });
   readSection(j, "adaptiveModel", [&](Reader& r) {
     r("enabled", p.adaptiveModel.enabled);

@@ -104,6 +104,82 @@ TEST(BoundaryRefinement, KeepErasedOutDoesNotGrowAnErasedOrganBack) {
 }
 
 
+// The piece-level bound (erasedBrighterHU): a liver block with a lobe of the
+// same CT number on one side and an organ 5 HU brighter on the other (as the
+// phantom's spleen: within the voxel-level noise, so without a bound the
+// band grows it), both in the graph cut and both erased by the
+// post-processing. keepErasedOut keeps both out; erasedBrighterHU 2 keeps
+// only the organ out, so the band grows the lobe back as without a bound.
+TEST(BoundaryRefinement, ErasedBrighterHUKeepsOnlyTheBrighterPieceOut) {
+  const int nx = 72, ny = 40, nz = 24;
+  auto rows = [](double y, double z) { return y > 7.5 && y < 31.5 && z > 3.5 && z < 19.5; };
+  auto lobe = [&](double x, double y, double z) { return x > 7.5 && x < 17.5 && rows(y, z); };
+  auto liver = [&](double x, double y, double z) { return x > 17.5 && x < 43.5 && rows(y, z); };
+  auto organ = [&](double x, double y, double z) { return x > 43.5 && x < 61.5 && rows(y, z); };
+  const auto ct = partialVolumeCT(nx, ny, nz, [&](double x, double y, double z) {
+    return organ(x, y, z) ? 105.0 : liver(x, y, z) || lobe(x, y, z) ? 100.0 : -100.0;
+  }, 10.0);
+  const Mask organMask = maskOf(nx, ny, nz, [&](int x, int y, int z) { return organ(x, y, z); });
+  const Mask lobeMask = maskOf(nx, ny, nz, [&](int x, int y, int z) { return lobe(x, y, z); });
+  const Mask start = maskOf(nx, ny, nz, [&](int x, int y, int z) { return liver(x, y, z); });
+  Mask cut = start;
+  for (size_t i = 0; i < cut.size(); ++i) cut.data[i] |= organMask.data[i] | lobeMask.data[i];
+  RefinementParameters p;
+  p.enabled = p.twoSided = p.splitForeign = true;
+  p.localRadiusMM = 2.5;
+  p.edgeStopSigma = 3;
+  Mask free = start, all = start, bright = start;
+  refineBoundary(ct, free, p, 2, nullptr, &cut);
+  p.erasedBrighterHU = 2;
+  refineBoundary(ct, bright, p, 2, nullptr, &cut);
+  p.erasedBrighterHU = 0;
+  p.keepErasedOut = true;
+  refineBoundary(ct, all, p, 2, nullptr, &cut);
+  auto in = [](const Mask& m, const Mask& part) {
+    size_t n = 0;
+    for (size_t i = 0; i < m.size(); ++i) n += m.data[i] && part.data[i];
+    return n;
+  };
+  std::cout << "organ / lobe voxels grown: no bound " << in(free, organMask) << " / " << in(free, lobeMask)
+            << ", keepErasedOut " << in(all, organMask) << " / " << in(all, lobeMask) << ", erasedBrighterHU 2 "
+            << in(bright, organMask) << " / " << in(bright, lobeMask) << "\n";
+  EXPECT_GT(in(free, organMask), size_t(200));  // the contact face is 24 x 16 voxels
+  EXPECT_GT(in(free, lobeMask), size_t(200));
+  EXPECT_EQ(in(all, lobeMask), size_t(0));
+  EXPECT_EQ(in(bright, organMask), size_t(0));
+  EXPECT_EQ(in(bright, lobeMask), in(free, lobeMask));
+}
+
+// A liver ball whose halves lie at 85 and 115 HU (s = 20 HU: a spread like
+// the one noise and inhomogeneity give the 30 HU phantoms, 15.6 HU), a 3-voxel rim
+// of 65 HU (stomach wall) in front of fat, the mask 2 voxels too large.
+// t s = 2.5 s takes the rim (-35 HU) into the liver-like class, so it forms
+// no foreign class and stays; with the class at most 20 HU wide
+// (liverClassMaxHU) the rim is a soft class of its own and goes.
+TEST(BoundaryRefinement, LiverClassMaxHUSeparatesARimWhenTheLiverSpreads) {
+  auto r2 = [](double x, double y, double z) { return sq(x - 30) + sq(y - 30) + sq(z - 12); };
+  const auto ct = partialVolumeCT(60, 60, 24, [&](double x, double y, double z) {
+    return r2(x, y, z) <= 14 * 14 ? (x < 30 ? 85.0 : 115.0) : r2(x, y, z) <= 17 * 17 ? 65.0 : -100.0;
+  }, 8.0);
+  const Mask truth = maskOf(60, 60, 24, [&](int x, int y, int z) { return r2(x, y, z) <= 14 * 14; });
+  const Mask start = maskOf(60, 60, 24, [&](int x, int y, int z) { return r2(x, y, z) <= 16 * 16; });
+  RefinementParameters p;
+  p.enabled = p.twoSided = p.splitForeign = true;
+  p.localRadiusMM = 2.5;
+  p.edgeStopSigma = 3;
+  Mask wide = start, capped = start;
+  RefinementInfo info;
+  refineBoundary(ct, wide, p, 2, &info);
+  p.liverClassMaxHU = 20;
+  refineBoundary(ct, capped, p, 2);
+  std::cout << "s " << info.sigma << " HU; VOE before " << voe(start, truth) << " %, t s wide " << voe(wide, truth)
+            << " %, capped at 20 HU " << voe(capped, truth) << " %\n";
+  EXPECT_GT(2.5 * info.sigma, 35.0);  // the rim lies inside the uncapped class
+  EXPECT_GT(voe(wide, truth), 20.0);
+  EXPECT_LT(voe(capped, truth), 0.5 * voe(wide, truth));
+}
+
+
 // A liver ball (100 HU) in fat (-100 HU) with partial volume, the mask
 // exact. The in-plane smoothing pulls the ball's outer voxel layer 30-40 HU
 // toward the fat, the ramp forms splitForeign's soft class and the layer is
