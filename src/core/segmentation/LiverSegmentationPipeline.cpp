@@ -42,6 +42,12 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   p.postProcessing.seedProtectionMM = 20;  // docs: seed protection
   p.postProcessing.interSliceFromSeeds = true;  // docs: third round (full grid 13.00 -> see table)
   p.postProcessing.splitPieceHU = 3;  // docs: sixth round A (full grid VOE 10.49 -> 9.74 %)
+  // docs: eighth round A: the growth from an even, brighter cut-off piece at the liver's left end
+  // (the spleen; full grid VOE 8.74 -> 7.45 %, ASD 2.20 -> 1.76 mm; real CT unchanged)
+  p.postProcessing.pieceContrastHU = 3;
+  p.postProcessing.pieceReachMM = 30;
+  p.postProcessing.pieceMaxSpreadHU = 6;
+  p.postProcessing.pieceMinLeftPosition = 0.75;
   p.adaptiveModel.enabled = true;  // docs: fourth round (real CT; the phantoms' seeds need no global model)
   // docs: seventh round B (full grid VOE 9.74 -> 8.74 %, ASD 2.64 -> 2.20 mm; real CT DICOM 12.88 -> 8.44 %)
   p.refinement.enabled = p.refinement.twoSided = p.refinement.splitForeign = true;
