@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -393,4 +394,36 @@ TEST(MappingCliTest, LandmarksProposesATemplateOnTheSurfaceForMapAndRegister) {
   r = cli("landmarks --quiet --mesh " + (dir / "missing.vtp").string() + " --output " + (dir / "x.mrk.json").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("missing.vtp"), std::string::npos) << r.err;
+}
+
+// --frame shape: a turned and moved copy of the surface gets the same
+// vertices; the report says which frame was used; an unknown frame is refused.
+TEST(MappingCliTest, LandmarksInTheShapeFrameAreTheSameVerticesOnATurnedCopy) {
+  const fs::path dir = test::tempDir("landmarks-frame-cli");
+  const TriMesh liver = test::liverLike(16);
+  TriMesh turned = liver;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(2.2, Eigen::Vector3d(1, -2, 3).normalized()).toRotationMatrix();
+  for (Eigen::Index i = 0; i < turned.V.rows(); ++i)
+    turned.V.row(i) = (R * liver.V.row(i).transpose() + Eigen::Vector3d(30, -20, 90)).transpose();
+  auto vertices = [&](const TriMesh& m, const std::string& name, const std::string& frame) {
+    const std::string mesh = test::writeMeshFile(m, dir / (name + ".vtp"));
+    const CliRun r = cli("landmarks --quiet --mesh " + mesh + " --frame " + frame + " --output " +
+                         (dir / (name + ".mrk.json")).string() + " --json -");
+    EXPECT_EQ(r.code, 0) << r.err;
+    const auto report = nlohmann::json::parse(r.out);
+    EXPECT_EQ(report["frame"], frame);
+    std::vector<int> v;
+    for (const auto& l : report["landmarks"]) v.push_back(l.value("vertex", -1));
+    return v;
+  };
+  const std::vector<int> a = vertices(liver, "liver", "shape"), b = vertices(turned, "turned", "shape");
+  ASSERT_EQ(a.size(), 11u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, vertices(turned, "turned-patient", "patient")) << "the patient frame reads the turned file's axes";
+
+  const CliRun bad = cli("landmarks --quiet --mesh " + (dir / "liver.vtp").string() + " --frame ras --output " +
+                         (dir / "x.mrk.json").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--frame"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "x.mrk.json"));
 }
