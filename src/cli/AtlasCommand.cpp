@@ -226,10 +226,9 @@ int runAtlas(const AtlasArgs& a) {
   }
   report["used"] = used;
   report["refused"] = int(in.size()) - used;
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!a.json.empty()) writeJson(report, a.json);
+  const bool summary = finishReport(report, a.json, start);
   for (const std::string& w : warnings) std::cerr << "atlas: warning: " << w << "\n";
-  if (a.json != "-") {
+  if (summary) {
     std::cout << "atlas of " << used << " of " << in.size() << " livers (template " << tmpl.path << ", "
               << atlas.iterations << " iterations) to " << a.output << "\n";
     for (const nlohmann::json& l : report["livers"]) {

@@ -49,4 +49,12 @@ void writeJson(const nlohmann::json& j, const std::string& path) {
   io::writeTextFile(path, text);
 }
 
+bool finishReport(nlohmann::json& report, const std::string& path, std::chrono::steady_clock::time_point start,
+                  const std::string& secondsAt) {
+  report[nlohmann::json::json_pointer(secondsAt)] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!path.empty()) writeJson(report, path);
+  return path != "-";
+}
+
 } // namespace hepatica::cli

@@ -1,6 +1,7 @@
 #pragma once
 // Conventions shared by every hepatica-cli subcommand: exit codes, error
 // reporting, progress on stderr.
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -41,6 +42,13 @@ private:
 
 /// Writes JSON to a file (atomically) or to stdout when path is "-".
 void writeJson(const nlohmann::json& j, const std::string& path);
+
+/// Ends a command's --json report: the seconds since `start` at
+/// `secondsAt` (a JSON pointer), then writeJson to `path` unless it is
+/// empty (the IOError names the path). Returns whether stdout is still free
+/// for the human summary, i.e. the report did not go there.
+bool finishReport(nlohmann::json& report, const std::string& path, std::chrono::steady_clock::time_point start,
+                  const std::string& secondsAt = "/seconds");
 
 // Subcommand registration; each lives in its own file.
 void addInfoCommand(CLI::App& app, int& exitCode);

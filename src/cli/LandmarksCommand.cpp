@@ -109,9 +109,7 @@ int runLandmarks(const LandmarksArgs& a) {
     report["distance_to_placed_mm"] = d;
     report["distance_to_placed_mean_mm"] = sum / double(distances.size());
   }
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!a.json.empty()) writeJson(report, a.json);
-  if (a.json != "-") {
+  if (finishReport(report, a.json, start)) {
     std::cout << proposed << " of " << t.landmarks.size() << " landmarks of " << t.id << " proposed on " << a.mesh
               << " (" << toString(options.frame) << " frame" << (frame.reason.empty() ? "" : ": " + frame.reason)
               << "); wrote " << a.output << "\n";

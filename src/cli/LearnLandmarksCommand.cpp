@@ -113,11 +113,10 @@ int runLearn(const LearnArgs& a) {
   Matrix3Xr m(Eigen::Index(outPoints.size()), 3);
   for (size_t i = 0; i < outPoints.size(); ++i) m.row(Eigen::Index(i)) << outPoints[i][0], outPoints[i][1], outPoints[i][2];
   writeLandmarkFile(a.output, "learned landmarks", outLabels, m);
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!a.json.empty()) writeJson(report, a.json);
+  const bool summary = finishReport(report, a.json, start);
   for (const std::string& w : all.failures) std::cerr << "learn-landmarks: warning: alignment failed: " << w << "\n";
   for (const std::string& w : warnings) std::cerr << "learn-landmarks: warning: " << w << "\n";
-  if (a.json != "-") {
+  if (summary) {
     std::cout << "learned " << fused.size() << " landmarks from " << files.size() - all.failures.size() << " of "
               << files.size() << " annotated livers to " << a.output << "\n";
     for (size_t k = 0; k < fused.size(); ++k)

@@ -215,10 +215,9 @@ int runProject(const ProjectArgs& a) {
     report["subsets"] = all;
   }
   if (!a.chart.empty()) plot::writeFigure(subsetChart(study), a.chart);
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!a.json.empty()) writeJson(report, a.json);
+  const bool summary = finishReport(report, a.json, start);
   for (const auto& w : study.warnings) std::cerr << "project: warning: " << w << "\n";
-  if (a.json != "-") printSummary(a, study, report);
+  if (summary) printSummary(a, study, report);
   return Success;
 }
 

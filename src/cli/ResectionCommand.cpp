@@ -75,10 +75,9 @@ int runResection(const ResectionArgs& a) {
                      (std::filesystem::path(a.outputDir) / (c.name + ".mrk.json")).string(), write);
   io::writeSegmentation(*segmentsToNode(plan.segments), (std::filesystem::path(a.outputDir) / "segments.seg.nrrd").string(),
                         write);
-  report["seconds"]["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!a.json.empty()) writeJson(report, a.json);
+  const bool summary = finishReport(report, a.json, start, "/seconds/total");
   for (const std::string& w : plan.warnings) std::cerr << "resection: warning: " << w << "\n";
-  if (a.json != "-") {
+  if (summary) {
     std::cout << "liver " << plan.segments.liverVolumeML << " ml (" << toString(plan.segments.method) << " segments)\n";
     for (int s = 1; s <= 8; ++s) std::cout << "  " << segmentName(s) << ": " << plan.segments.volumeML[s] << " ml\n";
     std::cout << "paths:";

@@ -123,9 +123,7 @@ int runSurface(const SurfaceArgs& a) {
   write.protectedInputs = {a.input};
   io::writeModel(*model, a.output, write);
   report.update(toJson(result));
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!a.json.empty()) writeJson(report, a.json);
-  if (a.json != "-") printSummary(result, a.output);
+  if (finishReport(report, a.json, start)) printSummary(result, a.output);
   return Success;
 }
 
