@@ -262,7 +262,8 @@ void addProjectCommand(CLI::App& app, int& exitCode) {
                   "With --refine-curves: mm around the projected curve the refined one may use")
       ->capture_default_str();
   cmd->add_option("--refine-end-radius", a->curveRefinement.endRadius,
-                  "With --refine-curves: mm each end may move to the likeliest vertex (0: kept)")
+                  "With --refine-curves: mm each end may move to the likeliest vertex, never towards the other end "
+                  "(0: kept)")
       ->capture_default_str();
   cmd->add_option("--json", a->json, "Write a report as JSON ('-' = stdout)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");

@@ -137,7 +137,7 @@ TEST(CurveFeatureRefinement, KeepSpanStopsBothEndsFromGatheringAtOneLikelySpot) 
     return std::hypot(c.front()[0] - c.back()[0], c.front()[1] - c.back()[1], c.front()[2] - c.back()[2]);
   };
   CurveRefinementOptions o;
-  o.corridorRadius = 30, o.endRadius = 80; // ends free to reach the spot
+  o.corridorRadius = 30, o.endRadius = 80, o.keepSpan = false; // ends free to reach the spot
   const double projected = span(test.groove);
   EXPECT_LT(span(refineCurve(test.mesh, p, test.groove, o).curve), 0.5 * projected);
   o.keepSpan = true;

@@ -5,7 +5,8 @@
 // (epsilon + 1 - p), p the mean likelihood of its two vertices, inside a
 // corridor around the projected curve. The projection lands displaced as a
 // whole by about 2 cm on real livers (docs/resection.md), so the corridor is
-// that wide; the ends may move, within `endRadius`, to the most likely vertex.
+// that wide; the ends may move, within `endRadius`, to the most likely vertex
+// (not towards each other: `keepSpan`).
 // Nothing of the liver's own annotation is used: only its surface and a
 // model learned on other livers.
 #include <vector>
@@ -20,10 +21,12 @@ namespace hepatica {
 struct CurveRefinementOptions {
   double corridorRadius = 25.0; ///< mm around the projected curve the path may use
   double epsilon = 0.1;         ///< cost floor per mm where p = 1 (keeps the path from wandering for free)
-  double endRadius = 0.0;       ///< mm the ends may move towards the most likely vertex (0: kept)
+  /// mm the ends may move towards the most likely vertex (0: kept). 20 with keepSpan: on 60 real pairs (seed 2)
+  /// the ligament median 19.6 -> 15.1 mm against ends kept, its length kept (docs/resection.md).
+  double endRadius = 20.0;
   /// With endRadius: an end may not move closer to the other end's projected position than it was (both ends
-  /// drawn to one likely spot would shrink the curve: measured, docs/resection.md).
-  bool keepSpan = false;
+  /// drawn to one likely spot shrink the curve: to 0.59 of the ligament's length at 20 mm without it).
+  bool keepSpan = true;
   double spacing = 1.0;         ///< mm between the output's points (as the projected curves)
 };
 
