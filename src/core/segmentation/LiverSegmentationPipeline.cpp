@@ -647,11 +647,20 @@ LiverSegmentationResult segmentLiver(const VolumeNode& ct, const MarkupsNode& se
 
 vtkSmartPointer<SegmentationNode> liverSegmentationNode(const VolumeNode& ct, const Mask& mask,
                                                         const std::string& segmentName) {
+  // The label layer straight from the mask in one pass (setGrid's zero-fill,
+  // then setSegmentMask's overlap scan, clear and write, were four more).
+  auto layer = vtkSmartPointer<vtkImageData>::New();
+  layer->SetDimensions(mask.nx, mask.ny, mask.nz);
+  layer->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* label = static_cast<uint8_t*>(layer->GetScalarPointer());
+  adviseHugePages(label, mask.size());
+  std::transform(mask.data.begin(), mask.data.end(), label, [](uint8_t v) { return uint8_t(v != 0); });
+  Segment liver;  // what addSegment gives the first segment of a new node
+  liver.id = "Segment_1";
+  liver.name = segmentName;
+  liver.color = Color{0.86, 0.46, 0.2};
   auto seg = vtkSmartPointer<SegmentationNode>::New();
-  int dims[3] = {mask.nx, mask.ny, mask.nz};
-  seg->setGrid(dims, ct.geometry());
-  const std::string id = seg->addSegment(segmentName, Color{0.86, 0.46, 0.2});
-  seg->setSegmentMask(id, imageFromMask(mask));
+  seg->setContent({layer}, {liver}, ct.geometry());
   return seg;
 }
 
