@@ -76,9 +76,7 @@ int runCurveModel(const CurveModelArgs& a) {
   for (const std::string& t : a.annotated)
     for (const std::string& f : splitCommaList(t)) write.protectedInputs.push_back(f);
   io::writeTextFile(a.output, curveModelsToJson(models), write);
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!a.json.empty()) writeJson(report, a.json);
-  if (a.json != "-")
+  if (finishReport(report, a.json, start))
     std::cout << "learned " << models.size() << " curve model(s) from " << meshes.size() << " annotated livers to "
               << a.output << "\n";
   return Success;
