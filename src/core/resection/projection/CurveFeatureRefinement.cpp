@@ -7,30 +7,58 @@
 #include <stdexcept>
 #include <string>
 
+#include <vtkIdList.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkStaticPointLocator.h>
+
 #include "mapping/MeshAdjacency.h"
 #include "resection/ResectionPaths.h"
 #include "resection/projection/CurveProjection.h"
+#include "scene/VectorMath.h"
 
 namespace hepatica {
 
 namespace {
 
-Vec3 vertex(const TriMesh& m, int v) { return {m.V(v, 0), m.V(v, 1), m.V(v, 2)}; }
+/// The mesh's vertices in a spatial index (the end moves and the nearest-vertex look-ups would otherwise scan every
+/// vertex per query: fine at 6k, not at 50k).
+class VertexIndex {
+public:
+  explicit VertexIndex(const TriMesh& m) : mesh_(m), points_(toPolyData(m)) {
+    locator_->SetDataSet(points_);
+    locator_->BuildLocator();
+  }
+  /// The nearest vertex with allowed[v] (-1 when none is).
+  int nearest(const Vec3& p, const std::vector<char>& allowed) const {
+    const int v = int(locator_->FindClosestPoint(p.data()));
+    if (v >= 0 && allowed[size_t(v)]) return v;
+    int best = -1; // the nearest vertex lies outside the allowed set only for a point off the corridor: rare
+    double bd = std::numeric_limits<double>::infinity();
+    for (int u = 0; u < mesh_.vertexCount(); ++u)
+      if (allowed[size_t(u)] && distance(vertexPosition(mesh_, u), p) < bd) bd = distance(vertexPosition(mesh_, u), p), best = u;
+    return best;
+  }
+  int nearest(const Vec3& p) const { return int(locator_->FindClosestPoint(p.data())); }
+  std::vector<int> within(const Vec3& p, double radius) const {
+    vtkNew<vtkIdList> ids;
+    locator_->FindPointsWithinRadius(radius, p.data(), ids);
+    std::vector<int> out(size_t(ids->GetNumberOfIds()));
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k) out[size_t(k)] = int(ids->GetId(k));
+    std::sort(out.begin(), out.end()); // the scan order of the full scan this replaces: ties resolve alike
+    return out;
+  }
 
-double dist(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]); }
-
-int nearestIn(const TriMesh& m, const std::vector<char>& allowed, const Vec3& p) {
-  int best = -1;
-  double bd = std::numeric_limits<double>::infinity();
-  for (int v = 0; v < m.vertexCount(); ++v)
-    if (allowed[size_t(v)] && dist(vertex(m, v), p) < bd) bd = dist(vertex(m, v), p), best = v;
-  return best;
-}
+private:
+  const TriMesh& mesh_;
+  vtkSmartPointer<vtkPolyData> points_;
+  vtkNew<vtkStaticPointLocator> locator_;
+};
 
 /// The end moved to the corridor vertex within `radius` whose 1-ring mean likelihood is highest (a single
 /// noisy vertex does not pull it).
-int movedEnd(const TriMesh& m, const CompressedRows& a, const Eigen::VectorXd& p, const std::vector<char>& allowed,
-             int from, double radius, const Vec3* otherEnd) {
+int movedEnd(const TriMesh& m, const VertexIndex& index, const CompressedRows& a, const Eigen::VectorXd& p,
+             const std::vector<char>& allowed, int from, double radius, const Vec3* otherEnd) {
   if (radius <= 0) return from;
   auto ringMean = [&](int v) {
     double s = p[v];
@@ -39,10 +67,11 @@ int movedEnd(const TriMesh& m, const CompressedRows& a, const Eigen::VectorXd& p
   };
   int best = from;
   double bestScore = ringMean(from); // only a strictly likelier vertex moves the end (a flat likelihood keeps it)
-  const double span = otherEnd ? dist(vertex(m, from), *otherEnd) : 0.0;
-  for (int v = 0; v < m.vertexCount(); ++v) {
-    if (!allowed[size_t(v)] || dist(vertex(m, v), vertex(m, from)) > radius) continue;
-    if (otherEnd && dist(vertex(m, v), *otherEnd) < span) continue;
+  const Vec3 start = vertexPosition(m, from);
+  const double span = otherEnd ? distance(start, *otherEnd) : 0.0;
+  for (int v : index.within(start, radius)) {
+    if (!allowed[size_t(v)] || distance(vertexPosition(m, v), start) > radius) continue;
+    if (otherEnd && distance(vertexPosition(m, v), *otherEnd) < span) continue;
     const double s = ringMean(v);
     if (s > bestScore) bestScore = s, best = v;
   }
@@ -65,7 +94,7 @@ std::vector<int> cheapestPath(const TriMesh& mesh, const CompressedRows& adj, co
     for (int k = adj.begin(v); k < adj.end(v); ++k) {
       const int u = adj.at(k);
       if (!inside[size_t(u)]) continue;
-      const double w = dist(vertex(mesh, v), vertex(mesh, u)) * (epsilon + 1.0 - 0.5 * (p[v] + p[u]));
+      const double w = distance(vertexPosition(mesh, v), vertexPosition(mesh, u)) * (epsilon + 1.0 - 0.5 * (p[v] + p[u]));
       if (dv + w < d[size_t(u)]) d[size_t(u)] = dv + w, prev[size_t(u)] = v, queue.push({dv + w, u});
     }
   }
@@ -76,10 +105,9 @@ std::vector<int> cheapestPath(const TriMesh& mesh, const CompressedRows& adj, co
   return ids;
 }
 
-double meanNearest(const TriMesh& m, const Eigen::VectorXd& p, const std::vector<Vec3>& curve) {
-  std::vector<char> all(size_t(m.vertexCount()), 1);
+double meanNearest(const VertexIndex& index, const Eigen::VectorXd& p, const std::vector<Vec3>& curve) {
   double s = 0;
-  for (const Vec3& q : curve) s += p[nearestIn(m, all, q)];
+  for (const Vec3& q : curve) s += p[index.nearest(q)];
   return s / double(curve.size());
 }
 
@@ -97,11 +125,12 @@ CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& p, const
   std::vector<char> inside(size_t(n), 0);
   CurveRefinement r;
   for (int v = 0; v < n; ++v)
-    if (pointToPolyline(vertex(mesh, v), projected) <= o.corridorRadius) inside[size_t(v)] = 1, ++r.corridorVertices;
+    if (pointToPolyline(vertexPosition(mesh, v), projected) <= o.corridorRadius) inside[size_t(v)] = 1, ++r.corridorVertices;
   const CompressedRows adj = vertexNeighbours(mesh.F, n);
-  const int s0 = nearestIn(mesh, inside, projected.front()), t0 = nearestIn(mesh, inside, projected.back());
-  const int s = movedEnd(mesh, adj, p, inside, s0, o.endRadius, o.keepSpan ? &projected.back() : nullptr);
-  const int t = movedEnd(mesh, adj, p, inside, t0, o.endRadius, o.keepSpan ? &projected.front() : nullptr);
+  const VertexIndex index(mesh);
+  const int s0 = index.nearest(projected.front(), inside), t0 = index.nearest(projected.back(), inside);
+  const int s = movedEnd(mesh, index, adj, p, inside, s0, o.endRadius, o.keepSpan ? &projected.back() : nullptr);
+  const int t = movedEnd(mesh, index, adj, p, inside, t0, o.endRadius, o.keepSpan ? &projected.front() : nullptr);
   std::vector<int> ids = cheapestPath(mesh, adj, p, inside, o.epsilon, s, t);
   if (ids.empty() && (s != s0 || t != t0)) ids = cheapestPath(mesh, adj, p, inside, o.epsilon, s0, t0); // an end moved
   // into a piece of the corridor the other end does not reach (seen on 1 of 60 real pairs): keep the ends
@@ -109,11 +138,11 @@ CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& p, const
     throw std::invalid_argument("curve refinement: the curve's ends are not connected within the " +
                                 std::to_string(o.corridorRadius) + " mm corridor");
   std::vector<Vec3> path;
-  for (int v : ids) path.push_back(vertex(mesh, v));
-  r.endShift[0] = dist(path.front(), projected.front()), r.endShift[1] = dist(path.back(), projected.back());
+  for (int v : ids) path.push_back(vertexPosition(mesh, v));
+  r.endShift[0] = distance(path.front(), projected.front()), r.endShift[1] = distance(path.back(), projected.back());
   r.curve = path.size() > 1 ? resamplePolyline(path, false, o.spacing) : path;
-  r.meanLikelihoodBefore = meanNearest(mesh, p, projected);
-  r.meanLikelihoodAfter = meanNearest(mesh, p, r.curve);
+  r.meanLikelihoodBefore = meanNearest(index, p, projected);
+  r.meanLikelihoodAfter = meanNearest(index, p, r.curve);
   return r;
 }
 

@@ -52,7 +52,7 @@ std::vector<int> curveLabels(const TriMesh& mesh, const std::vector<Vec3>& curve
   if (curve.empty()) throw std::invalid_argument("curve labels: the curve has no points");
   std::vector<int> label(size_t(mesh.vertexCount()), -1);
   for (int v = 0; v < mesh.vertexCount(); ++v) {
-    const double d = pointToPolyline({mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)}, curve);
+    const double d = pointToPolyline(vertexPosition(mesh, v), curve);
     if (d <= o.positiveRadius) label[size_t(v)] = 1;
     else if (d <= o.corridorRadius) label[size_t(v)] = 0;
   }
