@@ -110,9 +110,8 @@ int runMap(const MapArgs& a, Progress& progress) {
   report.update(qualityJson(m.mesh, q));
   report["puncture_face"] = conformal.punctureFace;
   report["output"] = a.output;
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  finishReport(report, a.json, start);
   progress.report(1.0, "done");
-  if (!a.json.empty()) writeJson(report, a.json);
   if (!a.quiet)
     std::cerr << "map: " << m.mesh.vertexCount() << " vertices, mean angle distortion " << q.angleDistortionMean
               << " deg, " << q.flippedTriangles << " flipped triangles; wrote " << a.output << "\n";

@@ -117,8 +117,7 @@ int runRegister(const RegisterArgs& a, Progress& progress) {
       report["outputs"].push_back(name);
     }
   }
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  writeJson(report, (fs::path(a.outputDir) / "report.json").string());
+  finishReport(report, (fs::path(a.outputDir) / "report.json").string(), start);
   if (!a.json.empty()) writeJson(report, a.json);
   progress.report(1.0, "done");
   if (!a.quiet)
