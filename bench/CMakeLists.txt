@@ -58,6 +58,9 @@ target_link_libraries(tsmcn_projection_bench PRIVATE hepatica_core)
 add_executable(flash_robustness_bench flash_robustness_bench.cpp)
 target_link_libraries(flash_robustness_bench PRIVATE hepatica_core)
 target_include_directories(flash_robustness_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+# FLASH on real tsmcn liver pairs (curve points as landmarks) at 12k/50k/200k (map-flash; docs/mapping.md "Session 8").
+add_executable(real_flash_bench real_flash_bench.cpp)
+target_link_libraries(real_flash_bench PRIVATE hepatica_core)
 
 # Cancel latency of the segmentation stages (editing engineer; docs/segmentation.md "Cancel latency").
 add_executable(cancel_latency_bench cancel_latency_bench.cpp)

@@ -11,6 +11,7 @@
 //   [--strict] (closestFoldFree off: the maps that fold are counted as folded)
 //   [--no-relax] (relaxFlow off: the flow's maps as they arrive)
 //   [--no-leave-out] (leaveOutCrossed off: the closest flow, as in session 6)
+//   [--no-coarse] (coarseToFine off: the whole-sphere loop where the local repair fails, as in session 7)
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -36,7 +37,7 @@ double processCpuSeconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
 
 struct Options {
   std::string cases, filter, csv;
-  bool generated = false, localRepair = true, flowSoft = false, strict = false, relax = true, leaveOut = true;
+  bool generated = false, localRepair = true, flowSoft = false, strict = false, relax = true, leaveOut = true, coarse = true;
   int vertices = 10000;
   double gamma = 10.0;
 };
@@ -85,6 +86,7 @@ Outcome runCase(const bench::FlashCase& c, double gamma, const Options& opt) {
   o.closestFoldFree = !opt.strict;
   o.relaxFlow = opt.relax;
   o.leaveOutCrossed = opt.leaveOut;
+  o.coarseToFine = opt.coarse;
   o.requireBijective = false;
   const auto [faces, inverted] = delaunayInversions(c);
   out.delaunayFaces = faces, out.delaunayInverted = inverted;
@@ -100,7 +102,7 @@ Outcome runCase(const bench::FlashCase& c, double gamma, const Options& opt) {
     for (const UnmetLandmark& u : r.unmetLandmarks) out.unmetMaxDeg = std::max(out.unmetMaxDeg, 2.0 * std::asin(std::min(1.0, 0.5 * u.distance)) * 180.0 / M_PI);
     out.relaxBefore = r.relaxedAngleBefore, out.relaxAfter = r.relaxedAngleAfter;
     for (const std::string& n : r.notes) {
-      if (n.find("whole sphere") != std::string::npos) out.wholeSphere = true;
+      if (n.find("bijectivity loop on the whole sphere") != std::string::npos) out.wholeSphere = true;
       if (n.find("refused") == std::string::npos) out.message += n + "; ";
     }
     if (r.flippedTriangles > 0) out.status = "folded";
@@ -171,6 +173,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--strict") o.strict = true;
     else if (a == "--no-relax") o.relax = false;
     else if (a == "--no-leave-out") o.leaveOut = false;
+    else if (a == "--no-coarse") o.coarse = false;
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.cases.empty() && !o.generated) throw std::invalid_argument("--cases DIR or --generated is required");

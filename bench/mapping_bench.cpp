@@ -83,6 +83,7 @@ void flash(benchmark::State& state) {
   state.counters["cpu_solve"] = r.solves.solveSeconds;
   state.counters["patches"] = r.patches;
   state.counters["largest_patch"] = r.largestPatch;
+  state.counters["coarse_vertices"] = r.coarseVertices;
   for (const auto& [name, s] : r.stageCpuSeconds) state.counters["cpu_" + name] = s;
   state.SetLabel(o.localRepair ? "local repair" : o.factorReuse.enabled ? "whole sphere, factor reuse + CG" : "whole sphere, factorise every solve");
 }
@@ -100,5 +101,8 @@ BENCHMARK(conformal)
 // solve (0) or with factor reuse, CG preconditioned by an earlier factor (1);
 // 2: local repair on patches (the default).
 BENCHMARK(flash)->ArgsProduct({{10000, 50000}, {0, 1, 2}})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(3);
+// 200k, the default only: its local repair does not succeed, the
+// coarse-to-fine repair does (the whole-sphere loop took 60-85 s here).
+BENCHMARK(flash)->Args({200000, 2})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(1);
 
 BENCHMARK_MAIN();

@@ -13,11 +13,13 @@
 #include <Eigen/Geometry>
 
 #include "mapping/BeltramiRelaxation.h"
+#include "mapping/CoarseSphereMesh.h"
 #include "mapping/LandmarkFlow.h"
 #include "mapping/MeshAdjacency.h"
 #include "mapping/LinearBeltramiSolver.h"
 #include "mapping/MappingGeometry.h"
 #include "mapping/MobiusFit.h"
+#include "mapping/SphereLocator.h"
 #include "mapping/SphericalConformalMap.h"
 
 namespace hepatica {
@@ -587,6 +589,145 @@ LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const 
   return out;
 }
 
+// Where the projection turns a face of the plane over (its straight-edged
+// image has the minority orientation): near the pole, where a face's edges
+// are long arcs. Their corners are held, as pinnedVertices does.
+std::vector<int> turnedOverCorners(const Eigen::VectorXcd& z, const Faces& F) {
+  auto side = [&](Eigen::Index f) {
+    const Complex a = z[F(f, 0)], b = z[F(f, 1)], c = z[F(f, 2)];
+    return (b - a).real() * (c - a).imag() - (b - a).imag() * (c - a).real();
+  };
+  int positive = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) positive += side(f) > 0;
+  const double expected = 2 * positive > int(F.rows()) ? 1.0 : -1.0;
+  std::vector<int> out;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (!(expected * side(f) > 0))
+      for (int k = 0; k < 3; ++k) out.push_back(F(f, k));
+  return out;
+}
+
+// The coarse problem of coarseToFine: the plane problem on `ids` (landmarks
+// and pinned vertices among them) triangulated by their spherical Delaunay
+// triangulation, the face holding the pole left out and held like the fine
+// north triangle. `north` gets that face (a row of q.sphereFaces).
+std::optional<PlaneProblem> coarseProblem(const PlaneProblem& p, const std::vector<int>& ids, const Matrix3Xr& coarseSphere,
+                                          int& north, std::string& why) {
+  PlaneProblem q;
+  try {
+    q.sphereFaces = sphericalDelaunay(coarseSphere, p.orientation);
+  } catch (const std::runtime_error& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+  std::vector<int> local(size_t(p.domain.size()), -1);
+  for (size_t i = 0; i < ids.size(); ++i) local[size_t(ids[i])] = int(i);
+  q.domain = gather(p.domain, ids);
+  q.orientation = p.orientation;
+  north = northFace(coarseSphere, q.sphereFaces, p.orientation);
+  q.faces = withoutFace(q.sphereFaces, north);
+  std::vector<char> held(ids.size(), 0);
+  for (int v : p.boundary) held[size_t(local[size_t(v)])] = 1;
+  for (int k = 0; k < 3; ++k) held[size_t(q.sphereFaces(north, k))] = 1;
+  for (int v : turnedOverCorners(q.domain, q.faces)) held[size_t(v)] = 1;
+  for (size_t i = 0; i < p.landmarks.size(); ++i) {
+    const int l = local[size_t(p.landmarks[i])];
+    if (held[size_t(l)]) {
+      why = "landmark " + std::to_string(i + 1) + " next to the coarse mesh's pole";
+      return std::nullopt;
+    }
+    q.landmarks.push_back(l);
+  }
+  q.lmTargets = p.lmTargets;
+  for (size_t v = 0; v < ids.size(); ++v)
+    if (held[v]) q.boundary.push_back(int(v));
+  q.boundaryValues = gather(q.domain, q.boundary);
+  return q;
+}
+
+// The coarse map at every fine vertex: a coarse vertex's own image, else the
+// affine map of the coarse face whose spherical triangle holds the vertex
+// (planar barycentric coordinates of its domain position); identity in the
+// coarse north face, whose corners are held.
+Eigen::VectorXcd interpolateCoarse(const PlaneProblem& p, const PlaneProblem& q, const std::vector<int>& ids, int north,
+                                   const Matrix3Xr& coarseSphere, const Eigen::VectorXcd& coarseMap) {
+  const Eigen::Index n = p.domain.size();
+  Matrix3Xr fineSphere = sphereFromNorthPlane(p.domain);
+  normalizeRows(fineSphere);
+  const std::vector<SphereSample> at = SphereLocator(coarseSphere, q.sphereFaces, p.orientation).locateAll(fineSphere);
+  Eigen::VectorXcd out(n);
+  for (Eigen::Index v = 0; v < n; ++v) {
+    const int f = at[size_t(v)].face;
+    if (f == north) {
+      out[v] = p.domain[v];
+      continue;
+    }
+    const Complex a = q.domain[q.sphereFaces(f, 0)], b = q.domain[q.sphereFaces(f, 1)], c = q.domain[q.sphereFaces(f, 2)];
+    const Complex z = p.domain[v];
+    const double area = ((b - a) * std::conj(c - a)).imag();
+    const double beta = ((z - a) * std::conj(c - a)).imag() / area, gamma = ((b - a) * std::conj(z - a)).imag() / area;
+    out[v] = (1.0 - beta - gamma) * coarseMap[q.sphereFaces(f, 0)] + beta * coarseMap[q.sphereFaces(f, 1)] +
+             gamma * coarseMap[q.sphereFaces(f, 2)];
+  }
+  for (size_t i = 0; i < ids.size(); ++i) out[ids[i]] = coarseMap[Eigen::Index(i)];
+  return out;
+}
+
+struct CoarseOutcome {
+  LocalOutcome fine;     // done: fold-free with exact landmarks
+  int coarseVertices = 0, rings = 0;
+  bool coarseLoop = false; // the coarse problem needed the whole-sphere loop
+  std::string why;       // when not done
+};
+
+// Steps 4-5 when the local repair does not succeed on a fine mesh: the
+// soft landmarks of the fine harmonic map are sharp spikes (a point load's
+// reach in rings hardly grows with the resolution, its displacement in
+// edges does), which a patch with its ring held cannot unfold. On a coarser
+// triangulation of the same sphere (an even spread of the vertices, the
+// landmarks and pinned vertices among them) the same problem is a 10k-50k
+// one that the local repair or the loop solves; its map, interpolated at
+// every vertex, is bijective up to a few folds where fine faces straddle a
+// strongly bent coarse face, which the local repair then removes with the
+// rest held. The landmarks are coarse vertices, so they arrive exactly.
+CoarseOutcome coarseToFine(const PlaneProblem& p, const FlashOptions& o, Progress& progress, SolveStats& solves) {
+  CoarseOutcome out;
+  const int n = int(p.domain.size());
+  std::vector<int> required = p.landmarks;
+  required.insert(required.end(), p.boundary.begin(), p.boundary.end());
+  const std::vector<int> ids = spreadVertices(p.sphereFaces, n, required, o.coarseVertices, &out.rings);
+  out.coarseVertices = int(ids.size());
+  Matrix3Xr sphere = sphereFromNorthPlane(p.domain);
+  normalizeRows(sphere);
+  const Matrix3Xr coarseSphere = rowsOf(sphere, ids);
+  int north = -1;
+  const std::optional<PlaneProblem> q = coarseProblem(p, ids, coarseSphere, north, out.why);
+  if (!q) return out;
+  progress.report(0.45, "coarse-to-fine repair");
+  const Eigen::VectorXcd harmonic = harmonicWithLandmarks(*q, o.gamma, o.backend, solves);
+  Eigen::VectorXcd coarseMap;
+  if (LocalOutcome local = localRepair(*q, harmonic, o, progress, solves); local.done) {
+    coarseMap = std::move(local.map);
+  } else {
+    LoopOutcome loop = bijectivityLoop(*q, harmonic, o, progress, solves);
+    out.coarseLoop = true;
+    if (loop.overlaps > 0 || !loop.exact) {
+      out.why = "the coarse map (" + std::to_string(ids.size()) + " vertices) stays folded or misses landmarks";
+      return out;
+    }
+    coarseMap = std::move(loop.map);
+  }
+  const Eigen::VectorXcd fine = interpolateCoarse(p, *q, ids, north, coarseSphere, coarseMap);
+  if (folds(p, fine) == 0) {
+    out.fine.map = fine;
+    out.fine.done = true;
+    return out;
+  }
+  out.fine = localRepair(p, fine, o, progress, solves);
+  if (!out.fine.done) out.why = "the interpolated map's folds could not be repaired locally";
+  return out;
+}
+
 // Triples of landmarks in opposite order on the two spheres: faces of the
 // convex hull of the (aligned) source landmarks - their spherical Delaunay
 // triangles, which a Möbius transform keeps with their orientation - that
@@ -870,7 +1011,9 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
   stage("harmonic");
   // 4-5. restore bijectivity, match landmarks exactly
   LoopOutcome loop;
-  const LocalOutcome local = o.localRepair ? localRepair(p, harmonic, o, progress, r.solves) : LocalOutcome{};
+  const bool coarseToo = o.localRepair && o.coarseToFine && o.exactLandmarks && source.vertexCount() > 2 * o.coarseVertices;
+  const LocalOutcome local =
+      o.localRepair && !(coarseToo && o.coarseFirst) ? localRepair(p, harmonic, o, progress, r.solves) : LocalOutcome{};
   if (local.done) {
     loop.map = local.map;
     loop.initialOverlaps = local.initialOverlaps;
@@ -879,8 +1022,28 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
     r.patches = local.patches;
     r.largestPatch = local.largestPatch;
   } else {
-    if (o.localRepair) r.notes.push_back("local repair did not succeed; bijectivity loop on the whole sphere");
-    loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
+    std::optional<CoarseOutcome> coarse;
+    if (coarseToo) {
+      stage("local repair");
+      coarse = coarseToFine(p, o, progress, r.solves);
+      r.coarseVertices = coarse->coarseVertices;
+    }
+    if (coarse && coarse->fine.done) {
+      loop.map = std::move(coarse->fine.map);
+      loop.initialOverlaps = o.coarseFirst ? folds(p, harmonic) : local.initialOverlaps;
+      loop.iterations = local.iterations + coarse->fine.iterations;
+      loop.exact = true;
+      r.patches = local.patches + coarse->fine.patches;
+      r.largestPatch = std::max(local.largestPatch, coarse->fine.largestPatch);
+      r.notes.push_back(std::string(o.coarseFirst ? "" : "local repair did not succeed; ") + "coarse-to-fine repair on " +
+                        std::to_string(coarse->coarseVertices) + " vertices (" + std::to_string(coarse->rings) + " rings apart" +
+                        (coarse->coarseLoop ? ", its whole-sphere loop" : "") + "), " +
+                        std::to_string(coarse->fine.patches) + " fine patches after it");
+    } else {
+      if (coarse) r.notes.push_back("coarse-to-fine repair did not succeed: " + coarse->why);
+      if (o.localRepair) r.notes.push_back("local repair did not succeed; bijectivity loop on the whole sphere");
+      loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
+    }
   }
   // Last resort when the loop left folds (or soft landmarks, when asked): from the last
   // bijective map (the loop's, else the aligned conformal map) the

@@ -57,6 +57,19 @@ struct FlashOptions {
   bool localRepair = true;
   int patchRings = 4;              // first patch: the folds and this many rings of vertices around them
   double landmarkPatchRadius = 3.0; // disk around a landmark, in units of the distance it still has to move
+  /// When the local repair does not succeed on a mesh of more than
+  /// 2 x coarseVertices vertices: steps 4-5 on a coarser triangulation of the
+  /// same sphere (CoarseSphereMesh.h: an even spread of at most coarseVertices
+  /// of its vertices, landmarks and pinned vertices among them), that map
+  /// interpolated at every vertex and its remaining folds repaired locally;
+  /// the whole-sphere loop only when this does not succeed (docs/mapping.md
+  /// "Session 8"). Maps the local repair makes are not affected.
+  bool coarseToFine = true;
+  int coarseVertices = 12000;
+  /// Coarse-to-fine before the local repair instead of after it (for
+  /// comparing the two; off: the local repair's maps, closer to eq. 13's
+  /// minimiser outside the patches, are kept wherever it succeeds).
+  bool coarseFirst = false;
   /// The landmark flow on the sphere (LandmarkFlow.h) runs when the loop
   /// leaves folds; with this also when it leaves a bijective map whose
   /// landmarks it could not make exact (off: such maps are returned with
@@ -99,6 +112,7 @@ struct FlashResult {
   bool poleFixApplied = false;
   int patches = 0;                // local systems solved by the local repair (0: the whole-sphere loop)
   int largestPatch = 0;           // free vertices of the largest
+  int coarseVertices = 0;         // of the coarse-to-fine repair (0: not run)
   int flowSteps = 0;              // of the landmark flow, the last resort (0: not needed)
   int flowReleased = 0;           // landmarks the flow was blocked at and left short (closestFoldFree)
   bool closestFoldFree = false;   // the landmarks could not all be met without folding: the closest fold-free map

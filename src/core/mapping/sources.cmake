@@ -13,6 +13,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/MapQuality.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MapQualityPlot.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MobiusFit.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/CoarseSphereMesh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/FlashMap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LandmarkFlow.cpp
   ${CMAKE_CURRENT_LIST_DIR}/BeltramiRelaxation.cpp

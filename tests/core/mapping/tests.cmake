@@ -8,6 +8,7 @@ hepatica_add_gtest(test_mapping SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/FlashRegistrationTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LandmarkFlowTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/BeltramiRelaxationTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/CoarseToFineTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SharedLiverMeshTest.cpp
   LIBS hepatica_core)
 # SerialOpenMPTest opens OpenMP regions of its own.
