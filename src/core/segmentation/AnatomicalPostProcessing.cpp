@@ -667,31 +667,40 @@ void otsu(const std::vector<float>& v, double& lo, double& hi) {
 } // namespace
 
 namespace {
-// A voxel's coordinate along the patient's right-to-left axis (mm, up to a constant).
-double leftCoordinate(const Mask& m, size_t i, const LeftAxis& left) {
+// A voxel's coordinate along a patient axis (mm, up to a constant); `axis`
+// holds that axis' component of each voxel axis (a row of the direction matrix).
+double patientCoordinate(const Mask& m, size_t i, const PatientAxis& axis) {
   const double index[3] = {double(i % m.nx), double((i / m.nx) % m.ny), double(i / m.sliceSize())};
-  return left[0] * m.spacing[0] * index[0] + left[1] * m.spacing[1] * index[1] + left[2] * m.spacing[2] * index[2];
+  return axis[0] * m.spacing[0] * index[0] + axis[1] * m.spacing[1] * index[1] + axis[2] * m.spacing[2] * index[2];
 }
 
-// Where a piece's centroid lies along the kept liver's right-to-left extent
-// (its 1st to 99th percentile, so a stray rim does not stretch it): 0 = the
-// right end, 1 = the left end. `keptLeft` holds the kept voxels' coordinates.
-double leftPosition(const Mask& m, const std::vector<size_t>& piece, std::vector<float>& keptLeft,
-                    const LeftAxis& left) {
-  if (keptLeft.size() < 2) return 0;
+// Where a piece's centroid lies along the kept liver's extent on a patient
+// axis (its 1st to 99th percentile, so a stray rim does not stretch it):
+// 0 = the low end (right, anterior), 1 = the high end (left, posterior).
+// `kept` holds the kept voxels' coordinates on that axis.
+double positionAlong(const Mask& m, const std::vector<size_t>& piece, std::vector<float>& kept,
+                     const PatientAxis& axis) {
+  if (kept.size() < 2) return 0;
   auto at = [&](double q) {
-    auto it = keptLeft.begin() + std::ptrdiff_t(q * double(keptLeft.size() - 1));
-    std::nth_element(keptLeft.begin(), it, keptLeft.end());
+    auto it = kept.begin() + std::ptrdiff_t(q * double(kept.size() - 1));
+    std::nth_element(kept.begin(), it, kept.end());
     return double(*it);
   };
   const double lo = at(0.01), hi = at(0.99);
   double sum = 0;
-  for (size_t i : piece) sum += leftCoordinate(m, i, left);
+  for (size_t i : piece) sum += patientCoordinate(m, i, axis);
   return hi > lo ? (sum / double(piece.size()) - lo) / (hi - lo) : 0;
 }
 
+std::vector<float> keptCoordinates(const Mask& mask, const PatientAxis& axis) {
+  std::vector<float> out;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (mask.data[i]) out.push_back(float(patientCoordinate(mask, i, axis)));
+  return out;
+}
+
 // The 6-connected parts (at least minVoxels) of the kept voxels brighter than
-// `above` whose left position (as leftPosition) is at least minPosition: an
+// `above` whose left position (as positionAlong) is at least minPosition: an
 // organ the cuts never reached, where no neck was found on any slice.
 std::vector<std::vector<size_t>> brightLeftCores(const Mask& mask, const Volume<float>& level, float above,
                                                  std::vector<float>& keptLeft, const LeftAxis& left,
@@ -707,13 +716,13 @@ std::vector<std::vector<size_t>> brightLeftCores(const Mask& mask, const Volume<
   const double from = lo + minPosition * (hi - lo);
   Mask bright(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
   for (size_t i = 0; i < mask.size(); ++i)
-    bright.data[i] = mask.data[i] && level.data[i] > above && leftCoordinate(mask, i, left) >= from;
+    bright.data[i] = mask.data[i] && level.data[i] > above && patientCoordinate(mask, i, left) >= from;
   return components3D(bright, std::max<size_t>(1, minVoxels));
 }
 } // namespace
 
 void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p,
-                       const LeftAxis& left) {
+                       const LeftAxis& left, const PosteriorAxis& posterior) {
   if (p.pieceContrastHU <= 0 || p.pieceReachMM <= 0 || !ct.sameGrid(mask) || !before.sameGrid(mask)) return;
   Mask erased = before;
   for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = before.data[i] && !mask.data[i];
@@ -739,10 +748,9 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     for (size_t i = 0; i < level.size(); ++i)
       if (erased.data[i]) level.data[i] = cut.data[i];
   }
-  std::vector<float> keptLeft;
-  if (p.pieceMinLeftPosition > 0)
-    for (size_t i = 0; i < mask.size(); ++i)
-      if (mask.data[i]) keptLeft.push_back(float(leftCoordinate(mask, i, left)));
+  std::vector<float> keptLeft, keptPosterior;
+  if (p.pieceMinLeftPosition > 0) keptLeft = keptCoordinates(mask, left);
+  if (cores && p.leftCoreMinPosteriorPosition > 0) keptPosterior = keptCoordinates(mask, posterior);
   if (cores) {
     auto more = brightLeftCores(mask, level, liver + float(p.pieceContrastHU), keptLeft, left, p.pieceMinLeftPosition,
                                 size_t(std::ceil(p.leftCoreMinVolumeMM3 / voxelMM3)));
@@ -765,8 +773,13 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     if (lo - liver <= p.pieceContrastHU) continue;
     // An organ is homogeneous; liver tissue brightened by its vessels is not.
     if (p.pieceMaxSpreadHU > 0 && hi - lo > p.pieceMaxSpreadHU) continue;
-    if (p.pieceMinLeftPosition > 0 && leftPosition(mask, piece, keptLeft, left) < p.pieceMinLeftPosition) continue;
+    if (p.pieceMinLeftPosition > 0 && positionAlong(mask, piece, keptLeft, left) < p.pieceMinLeftPosition) continue;
     const bool core = mask.data[piece.front()] != 0;
+    // The spleen lies posterior-lateral of the left lobe's tip; a bright part
+    // of the anterior left lobe (real CT: its tip) is liver.
+    if (core && p.leftCoreMinPosteriorPosition > 0 &&
+        positionAlong(mask, piece, keptPosterior, posterior) < p.leftCoreMinPosteriorPosition)
+      continue;
     if (core && p.leftCoreEdgeHU > 0) {
       // An organ ends in a step; the liver's own slow brightening does not.
       std::vector<float> ring;
@@ -930,7 +943,7 @@ void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads,
 
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
                               const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion,
-                              Progress& progress, const LeftAxis& left) {
+                              Progress& progress, const LeftAxis& left, const PosteriorAxis& posterior) {
   if (p.bottleneck) {
     const bool split = p.splitPieceHU > 0 && ct && ct->sameGrid(mask);
     const bool pieces = (p.pieceContrastHU > 0 || split) && ct && ct->sameGrid(mask);
@@ -941,7 +954,7 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
     if (pieces) {
       progress.report(0.6, "cut-off pieces");
       if (split) splitCutPieces(mask, before, *ct, p);
-      reassessCutPieces(mask, before, *ct, p, left);
+      reassessCutPieces(mask, before, *ct, p, left, posterior);
     }
   }
   if (p.fillHoles) {

@@ -110,6 +110,12 @@ struct PostProcessingParameters {
   /// kept voxels within leftCoreRingMM around it by at least this (HU).
   double leftCoreEdgeHU = 0;
   double leftCoreRingMM = 10;
+  /// Our addition (docs: ninth round A): such a kept part counts only when its
+  /// centroid lies at least this far along the kept liver's anterior (0) to
+  /// posterior (1) extent (1st to 99th percentile of the LPS P coordinate):
+  /// the spleen lies posterior-lateral, the left lobe's bright tip anterior.
+  /// 0 = off.
+  double leftCoreMinPosteriorPosition = 0;
   /// Our addition (docs: sixth round A): a 3D piece the per-slice cuts erased
   /// that holds a part brighter than the kept liver's level by more than
   /// splitPieceHU (at least pieceMinVolumeMM3 of it: an organ such as the
@@ -131,8 +137,13 @@ struct PostProcessingParameters {
 
 /// The patient-left (LPS +L) component of each voxel axis: row 0 of the
 /// image's direction matrix. The default is an image whose axes are LPS.
-using LeftAxis = std::array<double, 3>;
+using PatientAxis = std::array<double, 3>;
+using LeftAxis = PatientAxis;
 constexpr LeftAxis kIndexAxesLPS{1, 0, 0};
+/// The patient-posterior (LPS +P) component of each voxel axis: row 1 of the
+/// direction matrix.
+using PosteriorAxis = PatientAxis;
+constexpr PosteriorAxis kIndexAxesLPSPosterior{0, 1, 0};
 
 /// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
 double interSliceThreshold(const PostProcessingParameters& p, double sliceDistanceMM);
@@ -182,12 +193,13 @@ Mask largestComponentOf(const Mask& mask);
 /// separation; cuts that would erase mostly that region are vetoed.
 /// Bottlenecks and holes report per slice (Cancelled stops them within one
 /// slice per thread); the other steps check for cancellation in between.
-/// `left`: the image's patient-left axis (see LeftAxis).
+/// `left`, `posterior`: the image's patient-left and -posterior axes (see LeftAxis).
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads = 2,
                               const Volume<float>* ct = nullptr,
                               const std::vector<std::array<int, 3>>* seeds = nullptr,
                               const Mask* liverRegion = nullptr, Progress& progress = noProgress(),
-                              const LeftAxis& left = kIndexAxesLPS);
+                              const LeftAxis& left = kIndexAxesLPS,
+                              const PosteriorAxis& posterior = kIndexAxesLPSPosterior);
 
 /// Bottleneck removal over all slices (in parallel, or outward from the
 /// seed slice of largest area with sliceConsistency); seeds are never cut off.
@@ -203,7 +215,8 @@ void restoreConsistentPieces(Mask& mask, const Mask& before, double overlap);
 /// `before` the mask they started from, `ct` on the same grid; `left` orients
 /// pieceMinLeftPosition.
 void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p,
-                       const LeftAxis& left = kIndexAxesLPS);
+                       const LeftAxis& left = kIndexAxesLPS,
+                       const PosteriorAxis& posterior = kIndexAxesLPSPosterior);
 
 /// The splitPieceHU rule: `mask` is the result of the per-slice cuts,
 /// `before` the mask they started from, `ct` on the same grid.

@@ -48,6 +48,11 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   p.postProcessing.pieceReachMM = 30;
   p.postProcessing.pieceMaxSpreadHU = 6;
   p.postProcessing.pieceMinLeftPosition = 0.75;
+  // docs: ninth round A: the same growth from a bright, posterior part at the left end where no
+  // neck was cut (harness full grid VOE 7.45 -> 6.81 %, ASD 1.76 -> 1.63 mm; real CT unchanged)
+  p.postProcessing.leftCoreMinVolumeMM3 = 10000;
+  p.postProcessing.leftCoreEdgeHU = 3;
+  p.postProcessing.leftCoreMinPosteriorPosition = 0.25;
   p.adaptiveModel.enabled = true;  // docs: fourth round (real CT; the phantoms' seeds need no global model)
   // docs: seventh round B (full grid VOE 9.74 -> 8.74 %, ASD 2.64 -> 2.20 mm; real CT DICOM 12.88 -> 8.44 %)
   p.refinement.enabled = p.refinement.twoSided = p.refinement.splitForeign = true;
@@ -130,7 +135,7 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"pieceMinVolumeMM3", q.pieceMinVolumeMM3}, {"pieceMaxSpreadHU", q.pieceMaxSpreadHU},
         {"pieceWindowHU", q.pieceWindowHU}, {"pieceMinLeftPosition", q.pieceMinLeftPosition},
         {"leftCoreMinVolumeMM3", q.leftCoreMinVolumeMM3}, {"leftCoreEdgeHU", q.leftCoreEdgeHU},
-        {"leftCoreRingMM", q.leftCoreRingMM},
+        {"leftCoreRingMM", q.leftCoreRingMM}, {"leftCoreMinPosteriorPosition", q.leftCoreMinPosteriorPosition},
         {"splitPieceHU", q.splitPieceHU},
         {"splitPieceLowHU", q.splitPieceLowHU}, {"splitPieceErodeMM", q.splitPieceErodeMM},
         {"splitPieceSmoothingMM", q.splitPieceSmoothingMM},
@@ -239,6 +244,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("leftCoreMinVolumeMM3", q.leftCoreMinVolumeMM3);
     r("leftCoreEdgeHU", q.leftCoreEdgeHU);
     r("leftCoreRingMM", q.leftCoreRingMM);
+    r("leftCoreMinPosteriorPosition", q.leftCoreMinPosteriorPosition);
     r("splitPieceHU", q.splitPieceHU);
     r("splitPieceLowHU", q.splitPieceLowHU);
     r("splitPieceErodeMM", q.splitPieceErodeMM);
@@ -598,7 +604,8 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
   }
   Progress postProgress = progress.sub(0.75, 0.8);
   anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi, &seedsVoi,
-                           liverRegion.size() ? &liverRegion : nullptr, postProgress, geometry.direction[0]);
+                           liverRegion.size() ? &liverRegion : nullptr, postProgress, geometry.direction[0],
+                           geometry.direction[1]);
   if (p.refinement.enabled) {
     timer.begin("boundary refinement", 0.8);
     refineBoundary(ctVoi, liver, p.refinement, threads, nullptr, &cut);

@@ -311,6 +311,63 @@ TEST(PostProcessing, LeftCoreEdgeGateTellsAnOrganFromTheLiversOwnBrightening) {
   }
 }
 
+TEST(PostProcessing, LeftCorePosteriorGateKeepsTheAnteriorLeftLobe) {
+  // No cut anywhere; a 110 HU part at the kept liver's left end (x >= 36 of
+  // 4..49) lies either posterior (image y >= 35 of 5..54: the spleen's side)
+  // or anterior (y < 25: where the left lobe's tip lies). Without the gate
+  // both go; with leftCoreMinPosteriorPosition 0.25 only the posterior one
+  // does. With image y = patient anterior (posterior axis {0, -1, 0}) the
+  // roles swap.
+  PostProcessingParameters p;
+  p.pieceContrastHU = 3;
+  p.pieceReachMM = 30;
+  p.pieceMaxSpreadHU = 6;
+  p.pieceMinLeftPosition = 0.75;
+  p.leftCoreMinVolumeMM3 = 1000;
+  p.leftCoreEdgeHU = 3;
+  const Mask kept = maskOf(60, 60, 12, [](int x, int y, int) { return x >= 4 && x < 50 && y >= 5 && y < 55; });
+  auto organAt = [](bool posterior) {
+    Volume<float> ct = twoRegion(60, 60, 12, 100.f, 110.f, [posterior](int x, int y, int) {
+      return x < 36 || (posterior ? y < 35 : y >= 25);
+    });
+    addNoise(ct, 5.0);
+    return ct;
+  };
+  const Volume<float> back = organAt(true), front = organAt(false);
+  auto organGone = [](const Mask& m, int y) {
+    for (int z = 0; z < 12; ++z)
+      for (int x = 42; x < 50; ++x)
+        if (m.at(x, y, z)) return false;
+    return true;
+  };
+  auto liverKept = [](const Mask& m) {
+    for (int z = 0; z < 12; ++z)
+      for (int x = 4; x < 28; ++x)
+        if (!m.at(x, 30, z)) return false;
+    return true;
+  };
+  for (const Volume<float>* ct : {&back, &front}) {
+    Mask ungated = kept;
+    reassessCutPieces(ungated, kept, *ct, p);
+    EXPECT_TRUE(organGone(ungated, ct == &back ? 45 : 14)) << "without the gate the part should go";
+    EXPECT_TRUE(liverKept(ungated));
+  }
+  p.leftCoreMinPosteriorPosition = 0.25;
+  Mask m = kept;
+  reassessCutPieces(m, kept, back, p);
+  EXPECT_TRUE(organGone(m, 45)) << "the posterior part is the spleen's side";
+  EXPECT_TRUE(liverKept(m));
+  Mask anterior = kept;
+  reassessCutPieces(anterior, kept, front, p);
+  EXPECT_EQ(anterior.data, kept.data) << "the anterior part is left lobe";
+  const PosteriorAxis yAnterior{0, -1, 0};
+  Mask flippedBack = kept, flippedFront = kept;
+  reassessCutPieces(flippedBack, kept, back, p, kIndexAxesLPS, yAnterior);
+  EXPECT_EQ(flippedBack.data, kept.data);
+  reassessCutPieces(flippedFront, kept, front, p, kIndexAxesLPS, yAnterior);
+  EXPECT_TRUE(organGone(flippedFront, 14));
+}
+
 TEST(PostProcessing, SpreadLimitKeepsAnEvenOrganAnOrgan) {
   PostProcessingParameters p;
   p.pieceContrastHU = 3;
