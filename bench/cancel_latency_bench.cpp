@@ -4,7 +4,7 @@
 // a first, uncancelled run) and the time until segmentLiver throws Cancelled
 // is measured; median of 5 per stage (docs/segmentation.md, "Cancel latency").
 // Run: ./bin/cancel_latency_bench [runs] [stage] [3d|2d] [fraction]   (stage: only that one, e.g. "graph cut",
-// or "all"; 3d: the 3D 6-neighbour graph cut instead of the best preset's 2D one; fraction: when to press,
+// or "all"; "graph cut: max-flow" = the 3D cut's max-flow alone; 3d: the 3D 6-neighbour graph cut instead of the best preset's 2D one; fraction: when to press,
 // default 0.3 of the stage)
 #include <algorithm>
 #include <atomic>
@@ -27,6 +27,9 @@ using Clock = std::chrono::steady_clock;
 using hepatica::bench::median;
 
 namespace {
+
+// The 3D cut's message for its single max-flow (LiverGraphCut), timed as a stage of its own.
+const char* const kMaxFlow = "graph cut: max-flow";
 
 double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
@@ -87,15 +90,26 @@ int main(int argc, char** argv) {
   }
   const bool oneStage = argc > 2 && std::string(argv[2]) != "all";
   const double pressAt = argc > 4 ? std::atof(argv[4]) : 0.3;
-  const LiverSegmentationResult full = segmentLiver(ct, g, ph.seeds, params);
+  // The uncancelled run also times the 3D cut's max-flow: from its message to the next one.
+  std::string lastMessage;
+  Clock::time_point flowStart{}, flowEnd{};
+  Progress timing([&](double, const std::string& message) {
+    if (message == lastMessage) return;
+    if (lastMessage == kMaxFlow) flowEnd = Clock::now();
+    if (message == kMaxFlow) flowStart = Clock::now();
+    lastMessage = message;
+  });
+  const LiverSegmentationResult full = segmentLiver(ct, g, ph.seeds, params, timing);
   std::map<std::string, double> seconds;
   for (const auto& t : full.timings) seconds[t.stage] += t.seconds;
+  if (flowEnd > flowStart && flowStart != Clock::time_point{})
+    seconds[kMaxFlow] = std::chrono::duration<double>(flowEnd - flowStart).count();
   std::printf("uncancelled run: %.2f s\n", full.totalSeconds());
   std::printf("| stage | stage time (ms) | cancel %.0f %% in: latency, median of %d (ms) | all runs (ms) |\n",
               100 * pressAt, runs);
   std::printf("|---|---|---|---|\n");
   for (const std::string stage : {"volume of interest", "seed probability", "relaxation labeling", "anisotropy",
-                                  "graph cut", "post-processing", "surface"}) {
+                                  "graph cut", kMaxFlow, "post-processing", "surface"}) {
     if (!seconds.count(stage) || (oneStage && stage != argv[2])) continue;
     const auto delay =
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(pressAt * seconds[stage]));

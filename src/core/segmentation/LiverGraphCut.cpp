@@ -9,6 +9,8 @@
 
 #include <maxflow/graph.h>
 
+#include "util/AbandonableWork.h"
+
 namespace hepatica {
 
 namespace {
@@ -96,13 +98,36 @@ struct CutContext {
   float alpha, inv2d2;
 };
 
+// The flow of one graph and which nodes end on the source (liver) side.
+struct FlowResult {
+  double flow = 0.0;
+  std::vector<uint8_t> source;
+};
+
+FlowResult solveFlow(FlowGraph& graph, int count) {
+  FlowResult r;
+  r.flow = graph.maxflow();
+  r.source.resize(size_t(count));
+  for (int n = 0; n < count; ++n) r.source[size_t(n)] = graph.what_segment(n) == FlowGraph::SOURCE;
+  return r;
+}
+
+// libmaxflow's max-flow has no callback; on the 3D cut it runs for seconds
+// (7 s on 12 M nodes), so there it runs abandonable: Cancel returns at once and
+// the flow ends on its own thread, which owns the graph and frees it.
+FlowResult solveFlowAbandonable(std::shared_ptr<FlowGraph> graph, int count, const Progress& progress) {
+  auto result = std::make_shared<FlowResult>();
+  runAbandonable([graph = std::move(graph), result, count] { *result = solveFlow(*graph, count); }, progress);
+  return std::move(*result);
+}
+
 // Builds and solves the graph over voxels of z in [z0, z1); writes the labels.
-// libmaxflow's max-flow has no callback, so Cancel is honoured per slice of
-// the graph build and once more just before the flow. `graph` is reused when
+// Cancel is honoured per slice of the graph build, just before the flow and,
+// with `abandonable` (the one big 3D graph), during it. `reuse` is reused when
 // given (reset keeps its arrays: a fresh graph per slice paid ~20 MB of
-// first-touch page faults on every slice).
-size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, const Progress& progress,
-                std::unique_ptr<FlowGraph>& reuse) {
+// first-touch page faults on every slice); an abandonable flow takes it.
+size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, Progress& progress,
+                std::shared_ptr<FlowGraph>& reuse, bool abandonable) {
   const auto& pr = c.pr;
   const size_t first = pr.index(0, 0, z0), last = pr.index(0, 0, z1);
   std::vector<int> node(last - first, -1);
@@ -116,7 +141,7 @@ size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, co
     reuse->reset();
   } else {
     const int edges = int(std::min<size_t>(size_t(count) * c.offsets.size(), 1u << 30));
-    reuse = std::make_unique<FlowGraph>(count, edges);
+    reuse = std::make_shared<FlowGraph>(count, edges);
     FlowGraph::arc_id first = reuse->get_first_arc();  // untouched yet: first touch on huge pages
     adviseHugePages(first, 2 * size_t(edges) *
                                size_t(reinterpret_cast<char*>(reuse->get_next_arc(first)) - reinterpret_cast<char*>(first)));
@@ -155,10 +180,12 @@ size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, co
         graph.add_tweights(id, src, snk);
       }
   }
+  if (abandonable) progress.report(0.6, "graph cut: max-flow");  // the one step that reports nothing for seconds
   progress.check();
-  flow += graph.maxflow();
+  const FlowResult r = abandonable ? solveFlowAbandonable(std::move(reuse), count, progress) : solveFlow(graph, count);
+  flow += r.flow;
   for (size_t i = first; i < last; ++i)
-    if (node[i - first] >= 0) out.data[i] = graph.what_segment(node[i - first]) == FlowGraph::SOURCE ? 1 : 0;
+    if (node[i - first] >= 0) out.data[i] = r.source[size_t(node[i - first])];
   return size_t(count);
 }
 
@@ -231,16 +258,16 @@ Mask liverGraphCut(const Volume<float>& ct, const Volume<float>& pr, const Volum
     // One graph per worker and contiguous slice block, reused slice after slice.
     const int workers = std::clamp(resolveThreads(threads), 1, ct.nz);
     parallelFor(0, workers, workers, [&](int t) {
-      std::unique_ptr<FlowGraph> graph;
+      std::shared_ptr<FlowGraph> graph;
       for (int z = int(int64_t(ct.nz) * t / workers); z < int(int64_t(ct.nz) * (t + 1) / workers); ++z) {
-        nodes[size_t(z)] = cutBlock(c, z, z + 1, out, flows[size_t(z)], progress, graph);
+        nodes[size_t(z)] = cutBlock(c, z, z + 1, out, flows[size_t(z)], progress, graph, /*abandonable=*/false);
         slices.done();
       }
     });
   } else {
     progress.report(0.0, "graph cut");
-    std::unique_ptr<FlowGraph> graph;
-    nodes[0] = cutBlock(c, 0, ct.nz, out, flows[0], progress, graph);
+    std::shared_ptr<FlowGraph> graph;
+    nodes[0] = cutBlock(c, 0, ct.nz, out, flows[0], progress, graph, /*abandonable=*/true);
     progress.report(1.0, "graph cut");
   }
   if (info) {

@@ -52,7 +52,9 @@ struct GraphCutInfo {
 /// `ct`, `pr`, `g` (may be null: F = 1) share one grid (the volume of
 /// interest); seeds are voxel indices on that grid. Returns the liver mask.
 /// The 2D cut reports per slice (Cancelled stops it within one slice per
-/// thread); the 3D cut can only be cancelled before and after its max-flow.
+/// thread); the 3D cut per slice of its graph build and during its max-flow,
+/// which it reports as "graph cut: max-flow" and runs abandonable
+/// (util/AbandonableWork.h): Cancel returns at once, the flow ends on its own.
 Mask liverGraphCut(const Volume<float>& ct, const Volume<float>& pr, const Volume<float>* g,
                    const std::vector<std::array<int, 3>>& seeds, const GraphCutParameters& params,
                    int threads = 2, GraphCutInfo* info = nullptr, Progress& progress = noProgress());

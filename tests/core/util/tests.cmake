@@ -1,6 +1,6 @@
 # Progress reporting and cancellation inside the long stages (util/Progress).
 hepatica_add_gtest(test_cancellation
-  SOURCES ${CMAKE_CURRENT_LIST_DIR}/CancellationTest.cpp
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/CancellationTest.cpp ${CMAKE_CURRENT_LIST_DIR}/AbandonableWorkTest.cpp
   LIBS hepatica_core)
 
 # Lists typed as text (util/TextList).
