@@ -40,6 +40,14 @@ bool eventually(const std::atomic<bool>& flag) {
   return flag;
 }
 
+// Presses Cancel once `work` has started (join the thread after the call returns).
+std::thread cancelOnceStarted(const GatedWork& work, Progress& progress) {
+  return std::thread([&work, &progress] {
+    EXPECT_TRUE(eventually(*work.started));
+    progress.cancel();
+  });
+}
+
 } // namespace
 
 TEST(AbandonableWork, ReturnsWhenTheWorkHasEndedWithItsResult) {
@@ -65,10 +73,7 @@ TEST(AbandonableWork, AlreadyCancelledDoesNotStartTheWork) {
 TEST(AbandonableWork, CancelReturnsAtOnceAndTheWorkRunsOnToItsEnd) {
   GatedWork blocked;
   Progress progress;
-  std::thread presser([&] {
-    ASSERT_TRUE(eventually(*blocked.started));
-    progress.cancel();
-  });
+  std::thread presser = cancelOnceStarted(blocked, progress);
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_THROW(runAbandonable(blocked.work(), progress), Cancelled);
   presser.join();
@@ -81,10 +86,7 @@ TEST(AbandonableWork, CancelReturnsAtOnceAndTheWorkRunsOnToItsEnd) {
 TEST(AbandonableWork, ANewCallWaitsForTheAbandonedWorkAndCanBeCancelledWhileWaiting) {
   GatedWork first;
   Progress cancelFirst;
-  std::thread presser([&] {
-    ASSERT_TRUE(eventually(*first.started));
-    cancelFirst.cancel();
-  });
+  std::thread presser = cancelOnceStarted(first, cancelFirst);
   EXPECT_THROW(runAbandonable(first.work(), cancelFirst), Cancelled);
   presser.join();
 
