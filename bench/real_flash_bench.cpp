@@ -9,7 +9,7 @@
 //   real_flash_bench --data ../shared/data/tsmcn-liver-meshes --out DIR
 //       [--pairs 5] [--vertices 12000,50000] [--big 200000] [--big-pairs 1]
 //       [--sets curves-10,curves+extremal-16] [--repeat 3] [--filter SUBSTRING]
-//       [--csv FILE] [--no-coarse] (FlashOptions::coarseToFine off)
+//       [--csv FILE] [--no-coarse] (FlashOptions::coarseToFine off) [--coarse-first] (FlashOptions::coarseFirst)
 //
 // Prepared pairs are written to DIR/cases as FLASH case files
 // (FlashCaseFile.h) and read from there on the next run, so only the first
@@ -48,7 +48,7 @@ struct Options {
   int pairs = 5, bigPairs = 1, repeat = 3, big = 200000;
   std::vector<int> vertices{12000, 50000};
   std::vector<std::string> sets{"curves-10", "curves+extremal-16"};
-  bool coarse = true;
+  bool coarse = true, coarseFirst = false;
 };
 
 double processCpuSeconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
@@ -246,6 +246,7 @@ Outcome runCase(const bench::FlashCase& c, const Options& opt) {
   FlashOptions o;
   o.requireBijective = false;
   o.coarseToFine = opt.coarse;
+  o.coarseFirst = opt.coarseFirst;
   std::vector<double> cpu, wall;
   FlashResult r;
   try {
@@ -300,6 +301,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--filter") o.filter = next();
     else if (a == "--csv") o.csv = next();
     else if (a == "--no-coarse") o.coarse = false;
+    else if (a == "--coarse-first") o.coarseFirst = true;
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.out.empty()) throw std::invalid_argument("--out DIR is required");
