@@ -23,13 +23,18 @@
 //        --feature-auc: per-channel and model ROC AUC of the labelled curves first, auc.csv)
 //       [--curve-positive 3] [--curve-training-corridor 30] [--refine-corridor 25] [--refine-epsilon 0.1]
 //       [--refine-end-radius 0] [--refine-variants C:E[:EPS[:span]],...]   (more refinements, routes
-//        "direct+curve@C:E[:EPS[:span]]"; span: CurveRefinementOptions::keepSpan)
+//        "direct+curve@C:E[:EPS][:flags]"; flags: span (CurveRefinementOptions::keepSpan), boost[D][xR] (boosted
+//        trees of depth D, default 1, R rounds, default 200, instead of the logistic model), train=MM (the model's
+//        training corridor), shift=MM / pen=X (CurveRefinementOptions::shiftRadius / shiftPenalty), oracle (B's own curve as the likelihood: the bound the corridor and end rule allow,
+//        a diagnostic, never a result); pairs.csv also has shift_mm / after_shift_mm (the whole-curve offset to B's
+//        curve and the mean distance left without it) and b_in_corridor (B's curve within 25 mm of the projection))
 //   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
 // The tarballs are unpacked into a temporary folder that is removed at exit.
 // Outputs in DIR: pairs.csv (one row per pair, route, set, curve), summary.json,
 // livers.csv (preparation of every liver), boxplot.png/.svg.
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -103,9 +108,15 @@ struct Options {
   bool featureAuc = false;
   CurveTrainingOptions curveTraining;
   CurveRefinementOptions refinement;
-  /// --refine-variants C:E[:EPS],...: more refinements of the same projection, route "direct+curve@C:E[:EPS]"
+  /// --refine-variants C:E[:EPS][:flags],...: more refinements of the same projection, route "direct+curve@..."
   /// (corridor mm, end radius mm, epsilon), for tuning in one run.
-  std::vector<std::pair<std::string, CurveRefinementOptions>> refineVariants;
+  struct RefineVariant {
+    std::string name;
+    CurveRefinementOptions refinement;
+    CurveTrainingOptions training; // the model's (boost: boosted trees; train=MM: training corridor)
+    bool oracle = false; // B's own curve as the likelihood: what the corridor and end rule allow at best
+  };
+  std::vector<RefineVariant> refineVariants;
 };
 
 /// "depth,0.1,0.05": the hull-depth channel and concavity radii, in that order.
@@ -406,6 +417,10 @@ struct Row {
   CurveDistance d;
   int landmarks = 0;
   double mismatch = 0, lengthA = 0, lengthB = 0, lengthProjected = 0, endGap = 0, seconds = 0;
+  /// Where the error is: the mean offset from this curve to B's at equal arc-length fractions (a whole-curve shift),
+  /// the mean distance left after moving the curve by it, and the share of B's curve within 25 mm of the curve
+  /// before refinement (the corridor the refinement may use).
+  double shift = 0, afterShift = 0, bInCorridor = 0;
   std::string error;
   double shapeDisplacementDeg = 0; // mean sphere displacement of the shape refinement, summed over legs
   double shapeResidualBefore = 0, shapeResidualAfter = 0; // RMS feature difference of the last stage, first leg
@@ -425,14 +440,60 @@ double endGap(const std::vector<Vec3>& p, const std::vector<Vec3>& q) {
   return 0.5 * std::min(same, swapped);
 }
 
+/// Point at arc-length fraction f of a polyline.
+Vec3 atFraction(const std::vector<Vec3>& p, const std::vector<double>& s, double f) {
+  const double t = f * s.back();
+  const size_t i = size_t(std::upper_bound(s.begin(), s.end(), t) - s.begin());
+  if (i == 0) return p.front();
+  if (i >= p.size()) return p.back();
+  const double u = s[i] > s[i - 1] ? (t - s[i - 1]) / (s[i] - s[i - 1]) : 0.0;
+  return {p[i - 1][0] + u * (p[i][0] - p[i - 1][0]), p[i - 1][1] + u * (p[i][1] - p[i - 1][1]),
+          p[i - 1][2] + u * (p[i][2] - p[i - 1][2])};
+}
+
+std::vector<double> arcLengths(const std::vector<Vec3>& p) {
+  std::vector<double> s{0};
+  for (size_t i = 1; i < p.size(); ++i) s.push_back(s.back() + dist(p[i - 1], p[i]));
+  return s;
+}
+
+/// The whole-curve part of the error: the mean of (B's point - the curve's point) at 101 equal arc-length fractions,
+/// the curve run the way whose ends lie nearer B's; and the mean distance once the curve is moved by it.
+void shiftOf(const std::vector<Vec3>& curve, const std::vector<Vec3>& own, Row& r) {
+  if (curve.size() < 2 || own.size() < 2) return;
+  std::vector<Vec3> c = curve;
+  if (dist(c.front(), own.back()) + dist(c.back(), own.front()) < dist(c.front(), own.front()) + dist(c.back(), own.back()))
+    std::reverse(c.begin(), c.end());
+  const std::vector<double> sc = arcLengths(c), so = arcLengths(own);
+  if (!(sc.back() > 0) || !(so.back() > 0)) return;
+  Vec3 mean{0, 0, 0};
+  for (int k = 0; k <= 100; ++k) {
+    const Vec3 p = atFraction(c, sc, k / 100.0), q = atFraction(own, so, k / 100.0);
+    for (int a = 0; a < 3; ++a) mean[size_t(a)] += (q[size_t(a)] - p[size_t(a)]) / 101.0;
+  }
+  r.shift = std::hypot(mean[0], mean[1], mean[2]);
+  for (Vec3& p : c)
+    for (int a = 0; a < 3; ++a) p[size_t(a)] += mean[size_t(a)];
+  r.afterShift = curveDistance(c, own).mean;
+}
+
+double shareWithin(const std::vector<Vec3>& points, const std::vector<Vec3>& curve, double radius) {
+  int in = 0;
+  for (const Vec3& p : points) in += pointToPolyline(p, curve) <= radius;
+  return points.empty() ? 0.0 : double(in) / double(points.size());
+}
+
 Row compare(const Liver& a, const Liver& b, const std::string& route, const std::string& set, int curve,
-            const std::vector<Vec3>& projected, int landmarks, double mismatch, double secs) {
+            const std::vector<Vec3>& projected, int landmarks, double mismatch, double secs,
+            const std::vector<Vec3>* before = nullptr) {
   Row r{a.name, b.name, route, set, kCurveNames[curve]};
   r.d = curveDistance(projected, b.curves[curve].points);
   r.landmarks = landmarks, r.mismatch = mismatch, r.seconds = secs;
   r.lengthA = a.curves[curve].length(), r.lengthB = b.curves[curve].length();
   r.lengthProjected = polylineLength(projected);
   r.endGap = endGap(projected, b.curves[curve].points);
+  shiftOf(projected, b.curves[curve].points, r);
+  r.bInCorridor = shareWithin(b.curves[curve].points, before ? *before : projected, 25.0);
   return r;
 }
 
@@ -736,14 +797,40 @@ std::vector<std::string> inFolds(const CurveModels& ctx, const std::vector<Liver
 }
 
 const CurveLikelihoodModel& curveModel(CurveModels& ctx, const std::vector<Liver>& livers, const std::set<int>& held,
-                                       int curve, const Options& o) {
+                                       int curve, const CurveTrainingOptions& training) {
   std::string k = std::string(kCurveNames[curve]) + '|';
   for (int h : held) k += std::to_string(h) + ' ';
+  k += '|' + std::to_string(training.boostedRounds) + ' ' + std::to_string(training.treeDepth) + ' ' +
+       std::to_string(training.corridorRadius) + ' ' + std::to_string(training.positiveRadius) + ' ' +
+       std::to_string(training.learningRate);
   auto it = ctx.models.find(k);
-  if (it == ctx.models.end())
+  if (it == ctx.models.end()) {
+    const auto start = std::chrono::steady_clock::now();
     it = ctx.models.emplace(k, trainCurveLikelihood(kCurveNames[curve], ctx.annotated[curve], inFolds(ctx, livers, held),
-                                                    o.curveTraining)).first;
+                                                    training)).first;
+    std::printf("model %s (%s) trained in %.1f s\n", k.c_str(), training.boostedRounds ? "boosted" : "logistic",
+                seconds(start));
+  }
   return it->second;
+}
+
+/// The distinct model trainings of a run: the default and every variant's (for the separability table).
+std::vector<CurveTrainingOptions> modelTrainings(const Options& o) {
+  std::vector<CurveTrainingOptions> out{o.curveTraining};
+  auto same = [](const CurveTrainingOptions& x, const CurveTrainingOptions& y) {
+    return x.boostedRounds == y.boostedRounds && x.treeDepth == y.treeDepth && x.corridorRadius == y.corridorRadius &&
+           x.positiveRadius == y.positiveRadius && x.learningRate == y.learningRate;
+  };
+  for (const auto& v : o.refineVariants)
+    if (!v.oracle && std::none_of(out.begin(), out.end(), [&](const auto& t) { return same(t, v.training); }))
+      out.push_back(v.training);
+  return out;
+}
+
+std::string modelName(const CurveTrainingOptions& t) {
+  std::string n = t.boostedRounds ? "boosted d" + std::to_string(t.treeDepth) + " x" + std::to_string(t.boostedRounds)
+                                  : std::string("logistic");
+  return n + " train " + std::to_string(int(t.corridorRadius)) + "mm";
 }
 
 /// Separability of the labelled curves: per channel and for the model (trained without the liver's fold), the ROC
@@ -753,57 +840,76 @@ void featureAucTable(CurveModels& ctx, const std::vector<Liver>& livers, const O
   csv << "liver,fold,curve,channel,auc_corridor,auc_surface\n";
   CurveTrainingOptions whole = o.curveTraining;
   whole.corridorRadius = 1e9;
+  const std::vector<CurveTrainingOptions> trainings = modelTrainings(o);
+  std::vector<std::string> names = livers.front().curveFeatures->names;
+  const size_t channels = names.size();
+  for (const CurveTrainingOptions& t : trainings) names.push_back("model " + modelName(t) + " (fold left out)");
   for (int c = 0; c < 2; ++c) {
-    const std::vector<std::string>& names = livers.front().curveFeatures->names;
-    std::vector<std::vector<double>> corridor(names.size() + 1), surface(names.size() + 1);
+    std::vector<std::vector<double>> corridor(names.size()), surface(names.size());
     for (size_t i = 0; i < livers.size(); ++i) {
       const Liver& l = livers[i];
       const std::vector<int> lc = curveLabels(l.mesh, l.curves[c].points, o.curveTraining);
       const std::vector<int> ls = curveLabels(l.mesh, l.curves[c].points, whole);
-      for (size_t k = 0; k <= names.size(); ++k) {
+      for (size_t k = 0; k < names.size(); ++k) {
         Eigen::VectorXd score;
-        if (k < names.size()) score = l.curveFeatures->values.col(Eigen::Index(k));
-        else if (ctx.foldOf[i] >= 0) score = curveModel(ctx, livers, {ctx.foldOf[i]}, c, o).probability(*l.curveFeatures);
+        if (k < channels) score = l.curveFeatures->values.col(Eigen::Index(k));
+        else if (ctx.foldOf[i] >= 0)
+          score = curveModel(ctx, livers, {ctx.foldOf[i]}, c, trainings[k - channels]).probability(*l.curveFeatures);
         else continue; // the reference is in no fold: no model leaves it out
         const double a = rocAuc(score, lc), b = rocAuc(score, ls);
         corridor[k].push_back(a), surface[k].push_back(b);
-        csv << l.name << ',' << ctx.foldOf[i] << ',' << kCurveNames[c] << ','
-            << (k < names.size() ? names[k] : "model (fold left out)") << ',' << a << ',' << b << '\n';
+        csv << l.name << ',' << ctx.foldOf[i] << ',' << kCurveNames[c] << ',' << names[k] << ',' << a << ',' << b << '\n';
       }
     }
     std::printf("\n%s: ROC AUC of the labelled vertices (within %.1f mm) per liver, median [IQR] over %zu livers\n"
                 "  %-22s %-22s %-22s\n", kCurveNames[c], o.curveTraining.positiveRadius, livers.size(), "channel",
                 "vs corridor", "vs whole surface");
-    for (size_t k = 0; k <= names.size(); ++k) {
+    for (size_t k = 0; k < names.size(); ++k) {
       const auto a = plot::boxStatistics(corridor[k]), b = plot::boxStatistics(surface[k]);
-      std::printf("  %-22s %.3f [%.3f-%.3f]    %.3f [%.3f-%.3f]\n",
-                  k < names.size() ? names[k].c_str() : "model (fold left out)", a.median, a.q1, a.q3, b.median, b.q1,
-                  b.q3);
+      std::printf("  %-22s %.3f [%.3f-%.3f]    %.3f [%.3f-%.3f]\n", names[k].c_str(), a.median, a.q1, a.q3, b.median,
+                  b.q1, b.q3);
     }
   }
-  for (int f = 0; f < o.curveFolds; ++f)
-    for (int c = 0; c < 2; ++c) {
-      const CurveLikelihoodModel& m = curveModel(ctx, livers, {f}, c, o);
-      std::printf("model %s without fold %d (%zu livers): bias %.3f;", kCurveNames[c], f, m.trainedOn.size(), m.bias);
-      for (size_t k = 0; k < m.channels.size(); ++k) std::printf(" %s %.2f", m.channels[k].c_str(), m.weights[Eigen::Index(k)]);
-      std::printf("\n");
-    }
+  for (const CurveTrainingOptions& t : trainings)
+    for (int f = 0; f < o.curveFolds; ++f)
+      for (int c = 0; c < 2; ++c) {
+        const CurveLikelihoodModel& m = curveModel(ctx, livers, {f}, c, t);
+        std::printf("model %s %s without fold %d (%zu livers):", modelName(t).c_str(), kCurveNames[c], f,
+                    m.trainedOn.size());
+        if (!m.boosted()) std::printf(" bias %.3f;", m.bias);
+        else std::printf(" gain by channel (share):");
+        double total = 0;
+        for (double g : m.gainByChannel) total += g;
+        for (size_t k = 0; k < m.channels.size(); ++k)
+          std::printf(" %s %.2f", m.channels[k].c_str(),
+                      m.boosted() ? m.gainByChannel[k] / std::max(total, 1e-300) : m.weights[Eigen::Index(k)]);
+        std::printf("\n");
+      }
   io::writeTextFile(o.out + "/auc.csv", csv.str());
   std::fflush(stdout);
 }
 
 /// A's projected curve refined on B with the pair's model (trained without A's and B's folds).
 void refineRow(const Liver& a, const Liver& b, const std::vector<Liver>& livers, CurveModels& ctx, const std::string& set,
-               int c, const std::vector<Vec3>& moved, const Row& base, const Options& o, std::vector<Row>& rows,
-               const std::string& route, const CurveRefinementOptions& options) {
+               int c, const std::vector<Vec3>& moved, const Row& base, std::vector<Row>& rows,
+               const std::string& route, const Options::RefineVariant& variant) {
   try {
     const auto start = std::chrono::steady_clock::now();
-    const std::set<int> held{ctx.foldOf[size_t(&a - livers.data())], ctx.foldOf[size_t(&b - livers.data())]};
-    const CurveLikelihoodModel& model = curveModel(ctx, livers, held, c, o);
-    for (const std::string& n : model.trainedOn)
-      if (n == a.name || n == b.name) throw std::logic_error("leave-out broken: " + n + " in the model of its own pair");
-    const CurveRefinement r = refineCurve(b.mesh, model.probability(*b.curveFeatures), moved, options);
-    rows.push_back(compare(a, b, route, set, c, r.curve, base.landmarks, base.mismatch, base.seconds + seconds(start)));
+    Eigen::VectorXd p;
+    if (variant.oracle) { // B's own labels: a diagnostic bound, never a result
+      const std::vector<int> label = curveLabels(b.mesh, b.curves[c].points, variant.training);
+      p = Eigen::VectorXd::Zero(b.mesh.vertexCount());
+      for (size_t v = 0; v < label.size(); ++v) p[Eigen::Index(v)] = label[v] == 1;
+    } else {
+      const std::set<int> held{ctx.foldOf[size_t(&a - livers.data())], ctx.foldOf[size_t(&b - livers.data())]};
+      const CurveLikelihoodModel& model = curveModel(ctx, livers, held, c, variant.training);
+      for (const std::string& n : model.trainedOn)
+        if (n == a.name || n == b.name) throw std::logic_error("leave-out broken: " + n + " in the model of its own pair");
+      p = model.probability(*b.curveFeatures);
+    }
+    const CurveRefinement r = refineCurve(b.mesh, p, moved, variant.refinement);
+    rows.push_back(
+        compare(a, b, route, set, c, r.curve, base.landmarks, base.mismatch, base.seconds + seconds(start), &moved));
   } catch (const std::exception& e) {
     Row r{a.name, b.name, route, set, kCurveNames[c]};
     r.error = e.what();
@@ -877,9 +983,10 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
       }
       if (curveModels) {
         const Row base = rows.back();
-        refineRow(a, b, *livers, *curveModels, set.name, c, moved, base, o, rows, "direct+curve", o.refinement);
-        for (const auto& [name, options] : o.refineVariants)
-          refineRow(a, b, *livers, *curveModels, set.name, c, moved, base, o, rows, "direct+curve@" + name, options);
+        refineRow(a, b, *livers, *curveModels, set.name, c, moved, base, rows, "direct+curve",
+                  {"", o.refinement, o.curveTraining, false});
+        for (const auto& v : o.refineVariants)
+          refineRow(a, b, *livers, *curveModels, set.name, c, moved, base, rows, "direct+curve@" + v.name, v);
       }
     } catch (const std::exception& e) {
       Row r{a.name, b.name, routeName, set.name, kCurveNames[c]};
@@ -969,7 +1076,8 @@ std::vector<double> column(const std::vector<Row>& rows, const std::string& rout
 void writeCsv(const std::vector<Row>& rows, const std::string& path) {
   std::ostringstream s;
   s << "a,b,route,set,curve,max_mm,min_mm,mean_mm,rms_mm,landmarks,landmark_mismatch,length_a_mm,length_b_mm,"
-       "length_projected_mm,end_gap_mm,seconds,error,shape_displacement_deg,shape_residual_before,shape_residual_after\n";
+       "length_projected_mm,end_gap_mm,seconds,error,shape_displacement_deg,shape_residual_before,shape_residual_after,"
+       "shift_mm,after_shift_mm,b_in_corridor\n";
   for (const Row& r : rows) {
     std::string err = r.error;
     std::replace(err.begin(), err.end(), ',', ';');
@@ -977,7 +1085,8 @@ void writeCsv(const std::vector<Row>& rows, const std::string& path) {
     s << r.a << ',' << r.b << ',' << r.route << ',' << r.set << ',' << r.curve << ',' << r.d.max << ',' << r.d.min << ','
       << r.d.mean << ',' << r.d.rms << ',' << r.landmarks << ',' << r.mismatch << ',' << r.lengthA << ',' << r.lengthB
       << ',' << r.lengthProjected << ',' << r.endGap << ',' << r.seconds << ',' << err << ',' << r.shapeDisplacementDeg
-      << ',' << r.shapeResidualBefore << ',' << r.shapeResidualAfter << '\n';
+      << ',' << r.shapeResidualBefore << ',' << r.shapeResidualAfter << ',' << r.shift << ',' << r.afterShift << ','
+      << r.bInCorridor << '\n';
   }
   io::writeTextFile(path, s.str());
 }
@@ -1103,12 +1212,24 @@ Options parse(int argc, char** argv) {
         std::vector<std::string> f;
         std::stringstream in(v);
         for (std::string x; std::getline(in, x, ':');) f.push_back(x);
-        if (f.size() < 2 || f.size() > 4) throw std::invalid_argument("--refine-variants: C:E[:EPS[:span]], not " + v);
-        CurveRefinementOptions r = o.refinement;
-        r.corridorRadius = std::stod(f[0]), r.endRadius = std::stod(f[1]);
-        if (f.size() >= 3) r.epsilon = std::stod(f[2]);
-        r.keepSpan = f.size() == 4 && f[3] == "span";
-        o.refineVariants.push_back({v, r});
+        if (f.size() < 2) throw std::invalid_argument("--refine-variants: C:E[:EPS][:flags], not " + v);
+        Options::RefineVariant r{v, o.refinement, o.curveTraining, false};
+        r.refinement.corridorRadius = std::stod(f[0]), r.refinement.endRadius = std::stod(f[1]);
+        r.refinement.keepSpan = false;
+        for (size_t k = 2; k < f.size(); ++k) {
+          if (k == 2 && std::isdigit(static_cast<unsigned char>(f[k][0]))) r.refinement.epsilon = std::stod(f[k]);
+          else if (f[k] == "span") r.refinement.keepSpan = true;
+          else if (f[k] == "oracle") r.oracle = true;
+          else if (f[k].rfind("boost", 0) == 0) { // boost[D][xR]: depth D (1), R rounds (200)
+            const size_t x = f[k].find('x');
+            r.training.treeDepth = f[k].size() > 5 && f[k][5] != 'x' ? std::stoi(f[k].substr(5, x - 5)) : 1;
+            r.training.boostedRounds = x == std::string::npos ? 200 : std::stoi(f[k].substr(x + 1));
+          } else if (f[k].rfind("train=", 0) == 0) r.training.corridorRadius = std::stod(f[k].substr(6));
+          else if (f[k].rfind("shift=", 0) == 0) r.refinement.shiftRadius = std::stod(f[k].substr(6));
+          else if (f[k].rfind("pen=", 0) == 0) r.refinement.shiftPenalty = std::stod(f[k].substr(4));
+          else throw std::invalid_argument("--refine-variants: unknown flag '" + f[k] + "' in " + v);
+        }
+        o.refineVariants.push_back(r);
       }
     else throw std::invalid_argument("unknown option " + a);
   }
@@ -1218,7 +1339,7 @@ int run(const Options& o) {
   if (!o.atlasSets.empty()) routes.push_back("atlas");
   if (!o.refineSets.empty()) routes.push_back("direct+curve");
   if (!o.refineSets.empty())
-    for (const auto& v : o.refineVariants) routes.push_back("direct+curve@" + v.first);
+    for (const auto& v : o.refineVariants) routes.push_back("direct+curve@" + v.name);
   for (const auto& s : sets) setNames.push_back(s.name);
 
   // 2b. Learned landmarks, for the livers the learned sets need.

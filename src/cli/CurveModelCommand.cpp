@@ -98,6 +98,13 @@ void addCurveModelCommand(CLI::App& app, int& exitCode) {
       ->capture_default_str();
   cmd->add_option("--corridor", a->training.corridorRadius, "mm: the others within this distance are the negatives")
       ->capture_default_str();
+  cmd->add_option("--boosted-rounds", a->training.boostedRounds,
+                  "Boosted trees instead of the logistic model: this many (0: logistic)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--tree-depth", a->training.treeDepth, "Depth of each boosted tree (1: stumps)")
+      ->check(CLI::Range(1, 6))
+      ->capture_default_str();
   cmd->add_option("--json", a->json, "Write a report as JSON ('-' = stdout)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &exitCode] { exitCode = runGuarded("curve-model", [&] { return runCurveModel(*a); }); });

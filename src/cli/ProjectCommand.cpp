@@ -206,7 +206,8 @@ int runProject(const ProjectArgs& a) {
   if (!a.curveModels.empty())
     report["curve_refinement"] = {{"model", a.curveModels}, {"refined", first.refined},
                                   {"corridor_mm", a.curveRefinement.corridorRadius},
-                                  {"end_radius_mm", a.curveRefinement.endRadius}};
+                                  {"end_radius_mm", a.curveRefinement.endRadius},
+                                  {"shift_radius_mm", a.curveRefinement.shiftRadius}};
   if (!first.distances.empty()) report["average"] = toJson(first.average);
   if (study.subsets.size() > 1 && !in.sourceCurves.empty()) {
     nlohmann::json all = nlohmann::json::object();
@@ -264,6 +265,11 @@ void addProjectCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--refine-end-radius", a->curveRefinement.endRadius,
                   "With --refine-curves: mm each end may move to the likeliest vertex, never towards the other end "
                   "(0: kept)")
+      ->capture_default_str();
+  cmd->add_option("--refine-shift", a->curveRefinement.shiftRadius,
+                  "With --refine-curves: mm within which the projected curve is first moved as a whole to where it "
+                  "is likeliest (0: not moved)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--json", a->json, "Write a report as JSON ('-' = stdout)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");

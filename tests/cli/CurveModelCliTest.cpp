@@ -85,6 +85,40 @@ TEST(CurveModelCli, ALearnedGrooveRefinesAProjectionIntoTheSourcesGroove) {
   EXPECT_EQ(io::readMarkups((dir / "refined.mrk.json").string()).front()->name(), "ligament");
 }
 
+TEST(CurveModelCli, BoostedTreesAndAWholeCurveShiftRefineANarrowCorridorIntoTheGroove) {
+  const fs::path dir = test::tempDir("cli-curve-model-boosted");
+  std::string train = "curve-model --curve ligament --quiet --boosted-rounds 40 --tree-depth 2 --output " +
+                      (dir / "model.json").string();
+  int k = 0;
+  for (double g : {-30.0, -10.0, 15.0, 35.0}) {
+    const std::string p = liver(dir, "annotated" + std::to_string(k++), g, false);
+    train += " --annotated " + p + ".vtk," + p + ".mrk.json";
+  }
+  const auto t = cli(train);
+  ASSERT_EQ(t.code, 0) << t.err;
+  const auto model = nlohmann::json::parse(test::slurp((dir / "model.json").string()));
+  EXPECT_EQ(model["models"][0]["kind"], "boosted-trees");
+  EXPECT_EQ(model["models"][0]["trees"].size(), 40u);
+  const std::string s = liver(dir, "source", 12.0, true), g = liver(dir, "target", 0.0, true);
+  const std::string project = "project --source " + s + ".vtk --source-landmarks " + s + "-lm.mrk.json --target " + g +
+                              ".vtk --target-landmarks " + g + "-lm.mrk.json --target-curves " + g +
+                              ".mrk.json --source-curves " + s + ".mrk.json --quiet --refine-curves " +
+                              (dir / "model.json").string() + " --refine-corridor 6 --refine-end-radius 0";
+  const auto narrow = cli(project + " --output " + (dir / "narrow.mrk.json").string() + " --json " + (dir / "narrow.json").string());
+  ASSERT_EQ(narrow.code, 0) << narrow.err;
+  const auto moved = cli(project + " --refine-shift 20 --output " + (dir / "moved.mrk.json").string() + " --json " +
+                         (dir / "moved.json").string());
+  ASSERT_EQ(moved.code, 0) << moved.err;
+  const double without = meanDistance(dir / "narrow.json"), with = meanDistance(dir / "moved.json");
+  EXPECT_GT(without, 6.0);
+  EXPECT_LT(with, 3.0) << "without the shift " << without;
+  const auto report = nlohmann::json::parse(test::slurp((dir / "moved.json").string()));
+  EXPECT_EQ(report["curve_refinement"]["shift_radius_mm"], 20.0);
+  const auto negative = cli(project + " --refine-shift -1 --output " + (dir / "x.mrk.json").string());
+  EXPECT_EQ(negative.code, 2);
+  EXPECT_FALSE(fs::exists(dir / "x.mrk.json"));
+}
+
 TEST(CurveModelCli, MissingModelsAndCurvesAreRefused) {
   const fs::path dir = test::tempDir("cli-curve-model-bad");
   const std::string p = liver(dir, "annotated", 0.0, true);

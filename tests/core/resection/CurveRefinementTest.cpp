@@ -12,6 +12,7 @@
 #include "resection/projection/CurveFeatureRefinement.h"
 #include "resection/projection/CurveLikelihood.h"
 #include "resection/projection/CurveProjection.h"
+#include "scene/VectorMath.h"
 
 namespace hepatica {
 namespace {
@@ -72,6 +73,26 @@ TEST(CurveFeatureRefinement, ADisplacedCurveLandsInTheGroove) {
   EXPECT_LT(kept.endShift[0], 7.0); // the nearest corridor vertex to a point ~1 mm off a ~4 mm mesh
 }
 
+TEST(CurveFeatureRefinement, AShiftedCurveIsMovedBackAsAWholeBeforeThePath) {
+  const CurveLikelihoodModel m = trainCurveLikelihood("groove", training().annotated);
+  const Grooved test = groovedEllipsoid(0.0);
+  const Eigen::VectorXd p = m.probability(curveFeatures(test.mesh));
+  const std::vector<Vec3> projected = shifted(test.groove, 18.0);
+  CurveRefinementOptions o;
+  o.corridorRadius = 6, o.endRadius = 0, o.keepSpan = false; // too narrow to reach the groove without the shift
+  const double without = curveDistance(refineCurve(test.mesh, p, projected, o).curve, test.groove).mean;
+  EXPECT_GT(without, 10.0);
+  o.shiftRadius = 25;
+  const CurveRefinement r = refineCurve(test.mesh, p, projected, o);
+  EXPECT_LT(curveDistance(r.curve, test.groove).mean, 2.5) << "without the shift " << without;
+  EXPECT_GT(norm(r.shift), 12.0);
+  // A flat likelihood gives a curve on the surface no reason to move: it stays.
+  const CurveRefinement flat = refineCurve(test.mesh, Eigen::VectorXd::Constant(test.mesh.vertexCount(), 0.5), test.groove, o);
+  EXPECT_EQ(norm(flat.shift), 0.0);
+  o.shiftStep = 0;
+  EXPECT_THROW(refineCurve(test.mesh, p, projected, o), std::invalid_argument);
+}
+
 TEST(CurveFeatureRefinement, WithoutAFeatureTheCurveStaysInItsCorridor) {
   // A flat likelihood: the path is the shortest one between the ends, inside the corridor.
   const Grooved test = groovedEllipsoid(0.0);
@@ -123,6 +144,64 @@ TEST(CurveLikelihood, ModelsRoundTripThroughJsonAndBadFilesAreRefused) {
   fewer.names.pop_back();
   fewer.values.conservativeResize(Eigen::NoChange, fewer.values.cols() - 1);
   EXPECT_THROW(m.probability(fewer), std::invalid_argument);
+}
+
+TEST(CurveLikelihood, BoostedTreesFindAGrooveOnAnEllipsoidTheyNeverSaw) {
+  CurveTrainingOptions o;
+  o.boostedRounds = 60, o.treeDepth = 2;
+  const CurveLikelihoodModel m = trainCurveLikelihood("groove", training().annotated, {}, o);
+  ASSERT_TRUE(m.boosted());
+  EXPECT_EQ(m.trees.size(), 60u);
+  const Grooved test = groovedEllipsoid(0.0);
+  const ShapeFeatures f = curveFeatures(test.mesh);
+  EXPECT_GT(rocAuc(m.probability(f), curveLabels(test.mesh, test.groove, m.training)), 0.95);
+  // The grooves lie at different left-right places, so what the trees use most is the groove's shape, not a position.
+  const auto most = std::max_element(m.gainByChannel.begin(), m.gainByChannel.end()) - m.gainByChannel.begin();
+  EXPECT_EQ(m.channels[size_t(most)].rfind("position", 0), std::string::npos) << m.channels[size_t(most)];
+}
+
+TEST(CurveLikelihood, BoostedTreesExpressABandOneLinearChannelCannot) {
+  // Positives where one channel lies in a middle band: no single weight on that channel separates them, two
+  // thresholds do.
+  ShapeFeatures f;
+  f.names = {"x"};
+  f.values.resize(1000, 1);
+  for (Eigen::Index v = 0; v < f.values.rows(); ++v) f.values(v, 0) = double(v % 100) / 100.0;
+  std::vector<int> labels(size_t(f.values.rows()));
+  for (size_t v = 0; v < labels.size(); ++v) labels[v] = f.values(Eigen::Index(v), 0) > 0.4 && f.values(Eigen::Index(v), 0) <= 0.6;
+  CurveLikelihoodModel stumps;
+  stumps.curve = "band", stumps.channels = f.names;
+  stumps.trees = {{{0, 0.4, 1, 2, 0}, {-1, 0, -1, -1, -2}, {0, 0.6, 3, 4, 0}, {-1, 0, -1, -1, 2}, {-1, 0, -1, -1, -2}}};
+  EXPECT_GT(rocAuc(stumps.probability(f), labels), 0.99);
+  CurveLikelihoodModel linear = stumps;
+  linear.trees.clear(), linear.weights = Eigen::VectorXd::Ones(1);
+  EXPECT_LT(std::abs(rocAuc(linear.probability(f), labels) - 0.5), 0.05);
+}
+
+TEST(CurveLikelihood, BoostedModelsRoundTripThroughJsonAndBadTreesAreRefused) {
+  CurveTrainingOptions o;
+  o.boostedRounds = 20, o.treeDepth = 2;
+  const CurveLikelihoodModel m = trainCurveLikelihood("groove", training().annotated, {}, o);
+  const std::string text = curveModelsToJson({m});
+  const std::vector<CurveLikelihoodModel> back = curveModelsFromJson(text, "boosted.json");
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_TRUE(back[0].boosted());
+  EXPECT_EQ(back[0].trees.size(), m.trees.size());
+  const ShapeFeatures f = curveFeatures(training().livers[1].mesh);
+  EXPECT_LT((back[0].probability(f) - m.probability(f)).cwiseAbs().maxCoeff(), 1e-12);
+  std::string bad = text;
+  const size_t at = bad.find("\"left\": ");
+  ASSERT_NE(at, std::string::npos);
+  bad.replace(at, bad.find(',', at) - at, "\"left\": 9999");
+  try {
+    curveModelsFromJson(bad, "bad-tree.json");
+    FAIL() << "a tree pointing outside itself was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad-tree.json"), std::string::npos);
+  }
+  CurveTrainingOptions wrong;
+  wrong.boostedRounds = 10, wrong.treeDepth = 0;
+  EXPECT_THROW(trainCurveLikelihood("groove", training().annotated, {}, wrong), std::invalid_argument);
 }
 
 TEST(CurveFeatureRefinement, KeepSpanStopsBothEndsFromGatheringAtOneLikelySpot) {

@@ -13,6 +13,7 @@
 #include <vtkStaticPointLocator.h>
 
 #include "mapping/MeshAdjacency.h"
+#include "mesh/SurfaceLocator.h"
 #include "resection/ResectionPaths.h"
 #include "resection/projection/CurveProjection.h"
 #include "scene/VectorMath.h"
@@ -78,6 +79,47 @@ int movedEnd(const TriMesh& m, const VertexIndex& index, const CompressedRows& a
   return best;
 }
 
+/// The curve moved by the translation (a grid within the radius) under which its points, each taken at its nearest
+/// vertex, are likeliest; a point the translation lifts more than 1.5 steps off the surface counts 0.
+std::vector<Vec3> shiftedToLikeliest(const TriMesh& mesh, const VertexIndex& index, const Eigen::VectorXd& p,
+                                     const std::vector<Vec3>& curve, const CurveRefinementOptions& o, Vec3& best) {
+  const std::vector<Vec3> samples = resamplePolyline(curve, false, 2.0 * o.shiftStep);
+  const double offSurface = 1.5 * o.shiftStep, radius = o.shiftRadius; // the coarse grid is 2 steps apart
+  const SurfaceLocator surface(toPolyData(mesh));
+  auto scoreOf = [&](const Vec3& t) {
+    double score = 0;
+    for (const Vec3& q : samples) {
+      const Vec3 moved = add(q, t);
+      if (surface.closest(moved).distance <= offSurface) score += p[index.nearest(moved)];
+    }
+    return score / double(samples.size()) - o.shiftPenalty * norm(t) / radius;
+  };
+  best = {0, 0, 0};
+  double bestScore = scoreOf(best); // only a strictly likelier translation moves the curve (a flat likelihood keeps it)
+  auto search = [&](const Vec3 centre, int steps, double step) { // centre: already scored
+    for (int i = -steps; i <= steps; ++i)
+      for (int j = -steps; j <= steps; ++j)
+        for (int k = -steps; k <= steps; ++k) {
+          const Vec3 t = add(centre, {i * step, j * step, k * step});
+          if (norm(t) > radius + 1e-9 || (i == 0 && j == 0 && k == 0)) continue;
+          const double score = scoreOf(t);
+          if (score > bestScore + 1e-9) bestScore = score, best = t;
+        }
+  };
+  // Coarse to fine: the ball at twice the step, then the step and half of it around the best so far (8x fewer
+  // evaluations than the whole ball at the step; the likelihood varies over a few edges, not within one).
+  search({0, 0, 0}, int(std::floor(radius / (2 * o.shiftStep))), 2 * o.shiftStep);
+  search(best, 1, o.shiftStep);
+  search(best, 1, 0.5 * o.shiftStep);
+  std::vector<Vec3> out;
+  for (const Vec3& q : curve) {
+    const Vec3 on = vertexPosition(mesh, index.nearest(add(q, best)));
+    if (out.empty() || distance(out.back(), on) > 0) out.push_back(on);
+  }
+  if (out.size() < 2) out = curve; // the whole curve fell onto one vertex: keep it where it was
+  return out;
+}
+
 /// Vertex ids of the cheapest corridor path from s to t (empty when t is not reached).
 std::vector<int> cheapestPath(const TriMesh& mesh, const CompressedRows& adj, const Eigen::VectorXd& p,
                               const std::vector<char>& inside, double epsilon, int s, int t) {
@@ -113,21 +155,25 @@ double meanNearest(const VertexIndex& index, const Eigen::VectorXd& p, const std
 
 } // namespace
 
-CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& p, const std::vector<Vec3>& projected,
+CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& p, const std::vector<Vec3>& input,
                             const CurveRefinementOptions& o) {
   if (p.size() != mesh.V.rows())
     throw std::invalid_argument("curve refinement: " + std::to_string(p.size()) + " likelihood values for " +
                                 std::to_string(mesh.V.rows()) + " vertices");
-  if (projected.size() < 2) throw std::invalid_argument("curve refinement: the curve needs at least two points");
-  if (!(o.corridorRadius > 0) || !(o.epsilon > 0) || o.endRadius < 0 || !(o.spacing > 0))
-    throw std::invalid_argument("curve refinement: corridor, epsilon and spacing must be > 0 and the end radius >= 0");
+  if (input.size() < 2) throw std::invalid_argument("curve refinement: the curve needs at least two points");
+  if (!(o.corridorRadius > 0) || !(o.epsilon > 0) || o.endRadius < 0 || !(o.spacing > 0) || o.shiftRadius < 0 ||
+      !(o.shiftStep > 0) || o.shiftPenalty < 0)
+    throw std::invalid_argument("curve refinement: corridor, epsilon, spacing and shift step must be > 0, the end and "
+                                "shift radii and the shift penalty >= 0");
   const int n = mesh.vertexCount();
   std::vector<char> inside(size_t(n), 0);
   CurveRefinement r;
+  const VertexIndex index(mesh);
+  const std::vector<Vec3> projected =
+      o.shiftRadius > 0 ? shiftedToLikeliest(mesh, index, p, input, o, r.shift) : input;
   for (int v = 0; v < n; ++v)
     if (pointToPolyline(vertexPosition(mesh, v), projected) <= o.corridorRadius) inside[size_t(v)] = 1, ++r.corridorVertices;
   const CompressedRows adj = vertexNeighbours(mesh.F, n);
-  const VertexIndex index(mesh);
   const int s0 = index.nearest(projected.front(), inside), t0 = index.nearest(projected.back(), inside);
   const int s = movedEnd(mesh, index, adj, p, inside, s0, o.endRadius, o.keepSpan ? &projected.back() : nullptr);
   const int t = movedEnd(mesh, index, adj, p, inside, t0, o.endRadius, o.keepSpan ? &projected.front() : nullptr);
@@ -139,9 +185,9 @@ CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& p, const
                                 std::to_string(o.corridorRadius) + " mm corridor");
   std::vector<Vec3> path;
   for (int v : ids) path.push_back(vertexPosition(mesh, v));
-  r.endShift[0] = distance(path.front(), projected.front()), r.endShift[1] = distance(path.back(), projected.back());
+  r.endShift[0] = distance(path.front(), input.front()), r.endShift[1] = distance(path.back(), input.back());
   r.curve = path.size() > 1 ? resamplePolyline(path, false, o.spacing) : path;
-  r.meanLikelihoodBefore = meanNearest(index, p, projected);
+  r.meanLikelihoodBefore = meanNearest(index, p, input);
   r.meanLikelihoodAfter = meanNearest(index, p, r.curve);
   return r;
 }

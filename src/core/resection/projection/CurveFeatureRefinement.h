@@ -28,6 +28,14 @@ struct CurveRefinementOptions {
   /// drawn to one likely spot shrink the curve: to 0.59 of the ligament's length at 20 mm without it).
   bool keepSpan = true;
   double spacing = 1.0;         ///< mm between the output's points (as the projected curves)
+  /// mm: > 0 first moves the projected curve as a whole, by the translation within this radius under which its
+  /// points (snapped to the surface) are likeliest; the path then runs around the moved curve. On real pairs the
+  /// projected ligament is off by a whole-curve shift (median 24 mm) with its shape nearly right (about 6 mm left
+  /// after the shift): docs/resection.md "Session 8".
+  double shiftRadius = 0.0;
+  double shiftStep = 2.5;       ///< mm between the translations tried (a grid in the ball of shiftRadius)
+  /// Likelihood units subtracted per shiftRadius of translation (0: every translation in the ball is as plausible).
+  double shiftPenalty = 0.0;
 };
 
 struct CurveRefinement {
@@ -35,6 +43,7 @@ struct CurveRefinement {
   double meanLikelihoodBefore = 0, meanLikelihoodAfter = 0; ///< at the vertices nearest the curve's points
   int corridorVertices = 0;
   double endShift[2] = {0, 0}; ///< mm each end moved
+  Vec3 shift{0, 0, 0};         ///< the whole-curve translation chosen (shiftRadius > 0)
 };
 
 /// `likelihood`: one value in [0, 1] per mesh vertex. Throws

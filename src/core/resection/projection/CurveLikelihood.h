@@ -11,6 +11,10 @@
 // curve; negatives: the others within `corridorRadius`, the region where a
 // projected curve can land), each liver weighted equally and the two classes
 // balanced per liver. It is small enough to read: one weight per channel.
+// Or (`boostedRounds` > 0) gradient-boosted small trees over the same channels
+// (logistic loss, Newton leaf values, thresholds at per-channel quantiles):
+// a band or a step in one channel and, at depth 2, one channel's effect
+// depending on another's; still readable as thresholds and a gain per channel.
 // Saved and read as JSON (`hepatica-cli learn-landmarks --curve-model`,
 // `hepatica-cli project --refine-curves`; docs/resection.md).
 #include <memory>
@@ -42,13 +46,28 @@ struct CurveTrainingOptions {
   double corridorRadius = 30.0; ///< mm: negatives from this band (where projections land)
   double ridge = 1e-3;          ///< L2 weight per sample weight (keeps collinear channels finite)
   int iterations = 30;          ///< Newton steps at most
+  int boostedRounds = 0;        ///< 0: logistic regression; > 0: that many boosted trees instead
+  int treeDepth = 1;            ///< of each boosted tree (1: stumps)
+  double learningRate = 0.1;    ///< shrinkage of each tree's leaf values
+  int bins = 32;                ///< candidate thresholds per channel (quantiles of the training samples)
+};
+
+/// One node of a boosted tree: a split (channel >= 0: value <= threshold goes to `left`) or a leaf (`value`).
+struct CurveTreeNode {
+  int channel = -1;
+  double threshold = 0;
+  int left = -1, right = -1;
+  double value = 0;
 };
 
 struct CurveLikelihoodModel {
   std::string curve;                 ///< e.g. "ligament"; a model file may hold one per curve
   std::vector<std::string> channels; ///< curveFeatures names, in order
-  Eigen::VectorXd weights;           ///< one per channel
+  Eigen::VectorXd weights;           ///< one per channel (logistic model)
   double bias = 0;
+  std::vector<std::vector<CurveTreeNode>> trees; ///< boosted model (root first); empty for the logistic one
+  std::vector<double> gainByChannel;             ///< boosted model: summed split gain per channel (what it uses)
+  bool boosted() const { return !trees.empty(); }
   CurveTrainingOptions training;
   std::vector<std::string> trainedOn; ///< the livers' names (the leave-out can be checked)
 
