@@ -23,33 +23,6 @@ Matrix3Xr unitVertices(const TriMesh& m) {
   return S;
 }
 
-// The liver-like blob twisted about its long axis (as in FlashRegistrationTest).
-TriMesh twisted(const TriMesh& m, double radiansPerMm) {
-  TriMesh t = m;
-  for (Eigen::Index i = 0; i < t.V.rows(); ++i) {
-    const double x = t.V(i, 0), y = t.V(i, 1), z = t.V(i, 2), a = radiansPerMm * x;
-    t.V.row(i) << 1.1 * x, std::cos(a) * y - std::sin(a) * z, std::sin(a) * y + std::cos(a) * z;
-  }
-  return t;
-}
-
-std::vector<int> extremeVertices(const TriMesh& m) {
-  const double dirs[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0.5, 0.5, 0.7}, {-0.3, 0.4, -0.8}};
-  std::vector<int> out;
-  for (const auto& d : dirs) {
-    Eigen::Index best;
-    (m.V * Eigen::Vector3d(d[0], d[1], d[2]).normalized()).maxCoeff(&best);
-    out.push_back(int(best));
-  }
-  return out;
-}
-
-Matrix3Xr rowsOf(const Matrix3Xr& S, const std::vector<int>& ids) {
-  Matrix3Xr out(Eigen::Index(ids.size()), 3);
-  for (size_t i = 0; i < ids.size(); ++i) out.row(Eigen::Index(i)) = S.row(ids[i]);
-  return out;
-}
-
 bool hasNoteStartingWith(const FlashResult& r, const std::string& prefix) {
   return std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) { return n.rfind(prefix, 0) == 0; });
 }
@@ -61,10 +34,10 @@ struct TwistCase {
   Matrix3Xr sphere, targets;
   std::vector<int> landmarks;
   TwistCase() {
-    const TriMesh target = twisted(source, 0.009);
+    const TriMesh target = test::twistedBlob(source, 0.009);
     sphere = sphericalConformalMap(source).sphere;
-    landmarks = extremeVertices(source);
-    targets = rowsOf(sphericalConformalMap(target).sphere, extremeVertices(target));
+    landmarks = test::sixExtremes(source);
+    targets = test::landmarkRows(sphericalConformalMap(target).sphere, test::sixExtremes(target));
   }
 };
 

@@ -18,46 +18,13 @@
 
 using namespace hepatica;
 
-namespace {
-
-// The liver-like blob twisted about its long axis, so that its extreme points
-// are other vertices than the source's.
-TriMesh twisted(const TriMesh& m, double radiansPerMm) {
-  TriMesh t = m;
-  for (Eigen::Index i = 0; i < t.V.rows(); ++i) {
-    const double x = t.V(i, 0), y = t.V(i, 1), z = t.V(i, 2), a = radiansPerMm * x;
-    t.V.row(i) << 1.1 * x, std::cos(a) * y - std::sin(a) * z, std::sin(a) * y + std::cos(a) * z;
-  }
-  return t;
-}
-
-// Vertices extreme along a few directions (the "anatomical" landmarks of the tests).
-std::vector<int> extremeVertices(const TriMesh& m) {
-  const double dirs[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0.5, 0.5, 0.7}, {-0.3, 0.4, -0.8}};
-  std::vector<int> out;
-  for (const auto& d : dirs) {
-    Eigen::Index best;
-    (m.V * Eigen::Vector3d(d[0], d[1], d[2]).normalized()).maxCoeff(&best);
-    out.push_back(int(best));
-  }
-  return out;
-}
-
-Matrix3Xr rowsOf(const Matrix3Xr& S, const std::vector<int>& ids) {
-  Matrix3Xr out(Eigen::Index(ids.size()), 3);
-  for (size_t i = 0; i < ids.size(); ++i) out.row(Eigen::Index(i)) = S.row(ids[i]);
-  return out;
-}
-
-} // namespace
-
 TEST(FlashMapTest, BringsLandmarksTogetherWithoutFolds) {
   const TriMesh source = test::liverLike(24);
-  const TriMesh target = twisted(source, 0.009);
+  const TriMesh target = test::twistedBlob(source, 0.009);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  const std::vector<int> lmSource = extremeVertices(source), lmTarget = extremeVertices(target);
+  const std::vector<int> lmSource = test::sixExtremes(source), lmTarget = test::sixExtremes(target);
   ASSERT_NE(lmSource, lmTarget) << "the test needs landmarks that are not trivially aligned";
-  const FlashResult r = flashMap(source, s1.sphere, lmSource, rowsOf(s2.sphere, lmTarget));
+  const FlashResult r = flashMap(source, s1.sphere, lmSource, test::landmarkRows(s2.sphere, lmTarget));
   const double edge = meanEdgeLength(r.sphere, source.F);
   EXPECT_EQ(r.flippedTriangles, 0);
   EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
@@ -77,10 +44,10 @@ TEST(FlashMapTest, BringsLandmarksTogetherWithoutFolds) {
 // angle distortion no larger).
 TEST(FlashMapTest, LocalRepairSolvesSmallSystemsAndKeepsTheQuality) {
   const TriMesh source = test::liverLike(24);
-  const TriMesh target = twisted(source, 0.009);
+  const TriMesh target = test::twistedBlob(source, 0.009);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  const std::vector<int> lm = extremeVertices(source);
-  const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
+  const std::vector<int> lm = test::sixExtremes(source);
+  const Matrix3Xr targets = test::landmarkRows(s2.sphere, test::sixExtremes(target));
   FlashOptions whole;
   whole.localRepair = false;
   const FlashResult a = flashMap(source, s1.sphere, lm, targets, whole);
@@ -108,11 +75,11 @@ TEST(FlashMapTest, LocalRepairSolvesSmallSystemsAndKeepsTheQuality) {
 // loop runs on the whole sphere instead, and says so.
 TEST(FlashMapTest, LocalRepairFallsBackToTheWholeSphere) {
   const TriMesh source = test::liverLike(10);
-  const TriMesh target = twisted(source, 0.008);
+  const TriMesh target = test::twistedBlob(source, 0.008);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
   FlashOptions o;
   o.patchRings = 1000;
-  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
+  const FlashResult r = flashMap(source, s1.sphere, test::sixExtremes(source), test::landmarkRows(s2.sphere, test::sixExtremes(target)), o);
   EXPECT_EQ(r.patches, 0);
   EXPECT_NE(std::find(r.notes.begin(), r.notes.end(), "local repair did not succeed; bijectivity loop on the whole sphere"),
             r.notes.end());
@@ -125,10 +92,10 @@ TEST(FlashMapTest, LocalRepairFallsBackToTheWholeSphere) {
 // sphere too, and the loop goes on until both hold.
 TEST(FlashMapTest, CoarseMeshIsFoldFreeOnTheSphere) {
   const TriMesh source = test::liverLike(10);
-  const TriMesh target = twisted(source, 0.008);
+  const TriMesh target = test::twistedBlob(source, 0.008);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  const std::vector<int> lmSource = extremeVertices(source), lmTarget = extremeVertices(target);
-  const FlashResult r = flashMap(source, s1.sphere, lmSource, rowsOf(s2.sphere, lmTarget));
+  const std::vector<int> lmSource = test::sixExtremes(source), lmTarget = test::sixExtremes(target);
+  const FlashResult r = flashMap(source, s1.sphere, lmSource, test::landmarkRows(s2.sphere, lmTarget));
   EXPECT_EQ(r.flippedTriangles, 0);
   EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
   EXPECT_LT(r.after.mean, 0.01 * meanEdgeLength(r.sphere, source.F));
@@ -151,12 +118,12 @@ FlashOptions switchedOffFlash() {
 // never returned.
 TEST(FlashMapTest, FoldedMapIsRefusedWithTheCount) {
   const TriMesh source = test::liverLike(10);
-  const TriMesh target = twisted(source, 0.008);
+  const TriMesh target = test::twistedBlob(source, 0.008);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
   FlashOptions o = switchedOffFlash();
   o.closestFoldFree = false; // the strict behaviour: no fold-free fallback
   try {
-    flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
+    flashMap(source, s1.sphere, test::sixExtremes(source), test::landmarkRows(s2.sphere, test::sixExtremes(target)), o);
     FAIL() << "a folded map was returned";
   } catch (const FoldedMapError& e) {
     EXPECT_GT(e.foldedTriangles, 0);
@@ -164,7 +131,7 @@ TEST(FlashMapTest, FoldedMapIsRefusedWithTheCount) {
         << e.what();
   }
   o.requireBijective = false;
-  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
+  const FlashResult r = flashMap(source, s1.sphere, test::sixExtremes(source), test::landmarkRows(s2.sphere, test::sixExtremes(target)), o);
   EXPECT_GT(r.flippedTriangles, 0);
 }
 
@@ -173,10 +140,10 @@ TEST(FlashMapTest, FoldedMapIsRefusedWithTheCount) {
 // the landmarks it leaves short named.
 TEST(FlashMapTest, FoldedMapFallsBackToTheAlignedConformalMap) {
   const TriMesh source = test::liverLike(10);
-  const TriMesh target = twisted(source, 0.008);
+  const TriMesh target = test::twistedBlob(source, 0.008);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
   const FlashOptions o = switchedOffFlash();
-  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)), o);
+  const FlashResult r = flashMap(source, s1.sphere, test::sixExtremes(source), test::landmarkRows(s2.sphere, test::sixExtremes(target)), o);
   EXPECT_EQ(r.flippedTriangles, 0);
   EXPECT_TRUE(r.closestFoldFree);
   EXPECT_EQ(r.flowSteps, 0);
@@ -191,9 +158,9 @@ TEST(FlashMapTest, FoldedMapFallsBackToTheAlignedConformalMap) {
 // aligned conformal map to their targets instead.
 TEST(FlashMapTest, LargeTwistThatFoldedIsCarriedToExactLandmarks) {
   const TriMesh source = test::liverLike(24);
-  const TriMesh target = twisted(source, 0.024);
+  const TriMesh target = test::twistedBlob(source, 0.024);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), rowsOf(s2.sphere, extremeVertices(target)));
+  const FlashResult r = flashMap(source, s1.sphere, test::sixExtremes(source), test::landmarkRows(s2.sphere, test::sixExtremes(target)));
   EXPECT_GT(r.flowSteps, 0);
   EXPECT_EQ(r.flippedTriangles, 0);
   EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
@@ -210,10 +177,10 @@ TEST(FlashMapTest, LargeTwistThatFoldedIsCarriedToExactLandmarks) {
 TEST(FlashMapTest, SwappedLandmarksGiveTheClosestFoldFreeMapWithAWarning) {
   const TriMesh source = test::liverLike(10);
   const auto s1 = sphericalConformalMap(source);
-  const std::vector<int> lm = extremeVertices(source);
+  const std::vector<int> lm = test::sixExtremes(source);
   std::vector<int> swapped = lm;
   std::swap(swapped[0], swapped[2]); // +x and +y
-  const Matrix3Xr targets = rowsOf(s1.sphere, swapped);
+  const Matrix3Xr targets = test::landmarkRows(s1.sphere, swapped);
   const FlashResult r = flashMap(source, s1.sphere, lm, targets);
   EXPECT_EQ(r.flippedTriangles, 0);
   EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
@@ -245,10 +212,10 @@ TEST(FlashMapTest, SwappedLandmarksGiveTheClosestFoldFreeMapWithAWarning) {
 TEST(FlashMapTest, SwappedLandmarksLeftOutTheOthersMetExactly) {
   const TriMesh source = test::liverLike(10);
   const auto s1 = sphericalConformalMap(source);
-  const std::vector<int> lm = extremeVertices(source);
+  const std::vector<int> lm = test::sixExtremes(source);
   std::vector<int> swapped = lm;
   std::swap(swapped[0], swapped[2]);
-  const Matrix3Xr targets = rowsOf(s1.sphere, swapped);
+  const Matrix3Xr targets = test::landmarkRows(s1.sphere, swapped);
   const FlashResult r = flashMap(source, s1.sphere, lm, targets);
   const std::vector<int>& out = r.leftOutLandmarks;
   ASSERT_FALSE(out.empty());
@@ -283,13 +250,13 @@ TEST(FlashMapTest, SwappedLandmarksLeftOutTheOthersMetExactly) {
 TEST(FlashMapTest, SwappedLandmarksAreNamedInTheErrorWhenStrict) {
   const TriMesh source = test::liverLike(10);
   const auto s1 = sphericalConformalMap(source);
-  const std::vector<int> lm = extremeVertices(source);
+  const std::vector<int> lm = test::sixExtremes(source);
   std::vector<int> swapped = lm;
   std::swap(swapped[0], swapped[2]);
   FlashOptions o;
   o.closestFoldFree = false;
   try {
-    const FlashResult r = flashMap(source, s1.sphere, lm, rowsOf(s1.sphere, swapped), o);
+    const FlashResult r = flashMap(source, s1.sphere, lm, test::landmarkRows(s1.sphere, swapped), o);
     FAIL() << "a map was returned for swapped landmarks (flips " << r.flippedTriangles << ")";
   } catch (const FoldedMapError& e) {
     const std::string m = e.what();
@@ -303,13 +270,13 @@ TEST(FlashMapTest, SwappedLandmarksAreNamedInTheErrorWhenStrict) {
 // off, and no warning.
 TEST(FlashMapTest, ConsistentPairIsUnchangedByTheFallbacks) {
   const TriMesh source = test::liverLike(24);
-  const TriMesh target = twisted(source, 0.009);
+  const TriMesh target = test::twistedBlob(source, 0.009);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
-  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), targets);
+  const Matrix3Xr targets = test::landmarkRows(s2.sphere, test::sixExtremes(target));
+  const FlashResult r = flashMap(source, s1.sphere, test::sixExtremes(source), targets);
   FlashOptions off;
   off.closestFoldFree = false, off.relaxFlow = false, off.leaveOutCrossed = false;
-  const FlashResult strict = flashMap(source, s1.sphere, extremeVertices(source), targets, off);
+  const FlashResult strict = flashMap(source, s1.sphere, test::sixExtremes(source), targets, off);
   EXPECT_EQ(r.flowSteps, 0);
   EXPECT_FALSE(r.closestFoldFree);
   EXPECT_TRUE(r.warnings.empty());
@@ -321,13 +288,13 @@ TEST(FlashMapTest, ConsistentPairIsUnchangedByTheFallbacks) {
 // landmarks held: lower angle distortion, still no flip, landmarks exact.
 TEST(FlashMapTest, RelaxationAfterTheFlowLowersTheDistortion) {
   const TriMesh source = test::liverLike(24);
-  const TriMesh target = twisted(source, 0.024);
+  const TriMesh target = test::twistedBlob(source, 0.024);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
+  const Matrix3Xr targets = test::landmarkRows(s2.sphere, test::sixExtremes(target));
   FlashOptions noRelax;
   noRelax.relaxFlow = false;
-  const FlashResult flowOnly = flashMap(source, s1.sphere, extremeVertices(source), targets, noRelax);
-  const FlashResult r = flashMap(source, s1.sphere, extremeVertices(source), targets);
+  const FlashResult flowOnly = flashMap(source, s1.sphere, test::sixExtremes(source), targets, noRelax);
+  const FlashResult r = flashMap(source, s1.sphere, test::sixExtremes(source), targets);
   ASSERT_GT(r.flowSteps, 0);
   std::string notes;
   for (const std::string& n : r.notes) notes += n + "; ";
@@ -344,12 +311,12 @@ TEST(FlashMapTest, RelaxationAfterTheFlowLowersTheDistortion) {
 TEST(FlashMapTest, RefusesBadLandmarks) {
   const TriMesh m = test::liverLike(8);
   const auto s = sphericalConformalMap(m);
-  EXPECT_THROW(flashMap(m, s.sphere, {1, 2}, rowsOf(s.sphere, {1, 2})), std::invalid_argument);
-  EXPECT_THROW(flashMap(m, s.sphere, {1, 2, 3}, rowsOf(s.sphere, {1, 2})), std::invalid_argument);
-  EXPECT_THROW(flashMap(m, s.sphere, {1, 1, 3}, rowsOf(s.sphere, {1, 2, 3})), std::invalid_argument);
-  EXPECT_THROW(flashMap(m, s.sphere, {1, 2, 1 << 30}, rowsOf(s.sphere, {1, 2, 3})), std::invalid_argument);
+  EXPECT_THROW(flashMap(m, s.sphere, {1, 2}, test::landmarkRows(s.sphere, {1, 2})), std::invalid_argument);
+  EXPECT_THROW(flashMap(m, s.sphere, {1, 2, 3}, test::landmarkRows(s.sphere, {1, 2})), std::invalid_argument);
+  EXPECT_THROW(flashMap(m, s.sphere, {1, 1, 3}, test::landmarkRows(s.sphere, {1, 2, 3})), std::invalid_argument);
+  EXPECT_THROW(flashMap(m, s.sphere, {1, 2, 1 << 30}, test::landmarkRows(s.sphere, {1, 2, 3})), std::invalid_argument);
   try {
-    flashMap(m, s.sphere, {4, 1, 2, 1}, rowsOf(s.sphere, {4, 1, 2, 3}));
+    flashMap(m, s.sphere, {4, 1, 2, 1}, test::landmarkRows(s.sphere, {4, 1, 2, 3}));
     ADD_FAILURE() << "two landmarks on one vertex were accepted";
   } catch (const std::invalid_argument& e) {
     // The user has to know which two of their landmarks collide.
@@ -407,8 +374,8 @@ TEST(SphericalRegistrationTest, RotatedScaledCopyGivesIdentity) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   target.V = (1.35 * source.V * R.transpose()).rowwise() + Eigen::RowVector3d(10, -20, 5);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  const std::vector<int> lm = extremeVertices(source);
-  const FlashResult f = flashMap(source, s1.sphere, lm, rowsOf(s2.sphere, lm));
+  const std::vector<int> lm = test::sixExtremes(source);
+  const FlashResult f = flashMap(source, s1.sphere, lm, test::landmarkRows(s2.sphere, lm));
   ASSERT_EQ(f.flippedTriangles, 0);
   const SphericalCorrespondence corr(target, s2.sphere);
   const RegistrationResult r = registerThroughSphere(source, f.sphere, corr);
@@ -429,8 +396,8 @@ TEST(SphericalRegistrationTest, RotatedScaledCopyGivesIdentity) {
     EXPECT_NEAR(tv->GetComponent(v, 0), target.V(v, 0), 0.01 * edge);
     EXPECT_EQ(tl->GetComponent(v, 0), v % 7);
   }
-  const Matrix3Xr moved = transferPoints(rowsOf(source.V, {3, 50, 400}), source, f.sphere, corr);
-  EXPECT_LT((moved - rowsOf(target.V, {3, 50, 400})).rowwise().norm().maxCoeff(), 0.01 * edge);
+  const Matrix3Xr moved = transferPoints(test::landmarkRows(source.V, {3, 50, 400}), source, f.sphere, corr);
+  EXPECT_LT((moved - test::landmarkRows(target.V, {3, 50, 400})).rowwise().norm().maxCoeff(), 0.01 * edge);
 }
 
 // The whole-sphere loop's solves by conjugate gradients preconditioned with
@@ -439,15 +406,15 @@ TEST(SphericalRegistrationTest, RotatedScaledCopyGivesIdentity) {
 // rounding of the 1e-12 residual.
 TEST(FlashMapTest, FactorReuseGivesTheSameMapAsFactorisingEverySolve) {
   const TriMesh source = test::liverLike(24);
-  const TriMesh target = twisted(source, 0.009);
+  const TriMesh target = test::twistedBlob(source, 0.009);
   const auto s1 = sphericalConformalMap(source), s2 = sphericalConformalMap(target);
-  const Matrix3Xr targets = rowsOf(s2.sphere, extremeVertices(target));
+  const Matrix3Xr targets = test::landmarkRows(s2.sphere, test::sixExtremes(target));
   FlashOptions reuse;
   reuse.localRepair = false;
   FlashOptions direct = reuse;
   direct.factorReuse.enabled = false;
-  const FlashResult a = flashMap(source, s1.sphere, extremeVertices(source), targets, direct);
-  const FlashResult b = flashMap(source, s1.sphere, extremeVertices(source), targets, reuse);
+  const FlashResult a = flashMap(source, s1.sphere, test::sixExtremes(source), targets, direct);
+  const FlashResult b = flashMap(source, s1.sphere, test::sixExtremes(source), targets, reuse);
   ASSERT_GT(b.solves.iterativeSolves, 0) << "the default must use factor reuse";
   EXPECT_LT(b.solves.factorizations, a.solves.factorizations);
   EXPECT_EQ(a.solves.iterativeSolves, 0);

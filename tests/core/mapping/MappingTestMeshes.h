@@ -121,4 +121,35 @@ inline std::vector<int> axisExtremes(const TriMesh& m) {
   return lm;
 }
 
+/// The liver-like blob twisted about its long axis (and stretched 1.1x along
+/// it), so that its extreme points are other vertices than the original's:
+/// the FLASH tests' target.
+inline TriMesh twistedBlob(const TriMesh& m, double radiansPerMm) {
+  TriMesh t = m;
+  for (Eigen::Index i = 0; i < t.V.rows(); ++i) {
+    const double x = t.V(i, 0), y = t.V(i, 1), z = t.V(i, 2), a = radiansPerMm * x;
+    t.V.row(i) << 1.1 * x, std::cos(a) * y - std::sin(a) * z, std::sin(a) * y + std::cos(a) * z;
+  }
+  return t;
+}
+
+/// Vertices extreme along six fixed directions (the FLASH tests' "anatomical" landmarks).
+inline std::vector<int> sixExtremes(const TriMesh& m) {
+  const double dirs[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0.5, 0.5, 0.7}, {-0.3, 0.4, -0.8}};
+  std::vector<int> out;
+  for (const auto& d : dirs) {
+    Eigen::Index best;
+    (m.V * Eigen::Vector3d(d[0], d[1], d[2]).normalized()).maxCoeff(&best);
+    out.push_back(int(best));
+  }
+  return out;
+}
+
+/// The rows `ids` of S, in that order (e.g. landmark targets on a sphere).
+inline Matrix3Xr landmarkRows(const Matrix3Xr& S, const std::vector<int>& ids) {
+  Matrix3Xr out(Eigen::Index(ids.size()), 3);
+  for (size_t i = 0; i < ids.size(); ++i) out.row(Eigen::Index(i)) = S.row(ids[i]);
+  return out;
+}
+
 } // namespace hepatica::test
