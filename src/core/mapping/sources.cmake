@@ -22,5 +22,6 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/SphereLocator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SphericalRegistration.cpp
   ${CMAKE_CURRENT_LIST_DIR}/FeatureSphericalRegistration.cpp)
-# Eigen is PUBLIC: the mapping headers expose Eigen matrices.
-target_link_libraries(hepatica_core PUBLIC Eigen3::Eigen PRIVATE Hepatica::CHOLMOD)
+# Eigen is PUBLIC: the mapping headers expose Eigen matrices. CGAL: the convex
+# hull in CoarseSphereMesh.cpp (header-only use; also linked by mesh/).
+target_link_libraries(hepatica_core PUBLIC Eigen3::Eigen PRIVATE Hepatica::CHOLMOD CGAL::CGAL)
