@@ -12,6 +12,12 @@
 //   landmark_proposal_bench --tsmcn DIR [patient|shape|principal-axes]   (tsmcn-liver-meshes: reference for "Falciform
 //     ligament" = the labelled ligament vertex closest to a labelled ridge vertex;
 //     the meshes have y growing anteriorly, so x and y are negated (RAS -> LPS))
+//   landmark_proposal_bench --real LITS TSMCN [--cache DIR] [--frame patient|shape] [--set lits|ircad|all]
+//       [--old DIR] [--new DIR] [--ridge-fraction 0.025] [--epsilon 0.05] [--quantile 0.9] [--max-posterior 0.3]
+//       [--max-superior 0.5] [--notch-window 20] [--left-end l,p,s] [--right-end l,p,s] [--verbose] [--no-prepare]
+//     (session 8: the ridge and notch rules against the tsmcn expert labels, per landmark, on the
+//      12k-vertex prepared surfaces (cached in DIR); LITS = the unpacked LiTS, edges and eseg tarballs;
+//      --old DIR: the templates of DIR (*.landmarks.json) proposed in the same run, for before/after)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -22,13 +28,23 @@
 #include <cmath>
 #include <string>
 #include <map>
+#include <tuple>
 #include <vector>
 
 #include "core/landmarks/PhantomLiver.h"
+#include <vtkCleanPolyData.h>
+#include <vtkLinearSubdivisionFilter.h>
+#include <vtkNew.h>
 #include <vtkPoints.h>
+#include <vtkTriangleFilter.h>
 
 #include "io/ModelIO.h"
+#include "landmarks/AnteriorRidge.h"
 #include "landmarks/LandmarkProposal.h"
+#include "mesh/SurfacePreparation.h"
+#include "resection/EdgeLabelCurves.h"
+#include "resection/LabelledLiverPreparation.h"
+#include "resection/projection/CurveProjection.h"
 #include "scene/ModelNode.h"
 
 using namespace hepatica;
@@ -264,9 +280,246 @@ int framesCase(const std::vector<FrameLiver>& livers) {
   return trusted > 0 ? 0 : 1;
 }
 
+
+// ---------------------------------------------------------------- --real (session 8)
+
+struct RealLiver {
+  std::string name;
+  bool heldOut = false; // 3D-IRCADb: never tuned on
+  bool prepared = false;
+  vtkSmartPointer<vtkPolyData> surface;
+  std::vector<Vec3> ligament, ridge;
+  std::map<std::string, Vec3> reference; // snapped to the surface
+};
+
+Vec3 toVec(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
+
+std::vector<Vec3> lpsCurve(const Matrix3Xr& raw, const LabelledEdges& edges, int label) {
+  return labelledCurve(raw, edges, label, label == 2 ? "ligament" : "ridge").points;
+}
+
+// The references from the expert labels (docs/landmarks.md): the notch = the
+// ligament point nearest the ridge; the ligament's superior end = its other
+// end; the ridge's right / left end (by L) and its lowest point (by S).
+std::map<std::string, Vec3> labelReferences(const RealLiver& l) {
+  std::map<std::string, Vec3> r;
+  double gap = 1e300;
+  for (const Vec3& a : l.ligament)
+    for (const Vec3& b : l.ridge)
+      if (distance(a, b) < gap) gap = distance(a, b), r["notch"] = a;
+  const Vec3& f = l.ligament.front(), &b = l.ligament.back();
+  r["ligament-superior"] = distance(f, r["notch"]) > distance(b, r["notch"]) ? f : b;
+  const Vec3& rf = l.ridge.front(), &rb = l.ridge.back();
+  r["ridge-right"] = rf[0] < rb[0] ? rf : rb;
+  r["ridge-left"] = rf[0] < rb[0] ? rb : rf;
+  r["ridge-bottom"] = *std::min_element(l.ridge.begin(), l.ridge.end(), [](const Vec3& x, const Vec3& y) { return x[2] < y[2]; });
+  const SurfaceLocator locator(l.surface);
+  for (auto& [k, v] : r) v = locator.closest(v).position;
+  return r;
+}
+
+bool gNoPrepare = false; // --no-prepare: livers not in the cache are welded and subdivided, not repaired
+
+vtkSmartPointer<vtkPolyData> preparedSurface(const std::string& obj, const std::string& cache, bool& prepared) {
+  const std::string cached = cache.empty() ? "" : cache + "/" + std::filesystem::path(obj).stem().string() + ".vtk";
+  if (!cached.empty() && std::filesystem::exists(cached)) return prepared = true, readMesh(cached);
+  // Prepared elsewhere (hepatica-cli surface on the RAS file): turned to LPS here.
+  const std::string ras = cache.empty() ? "" : cache + "/" + std::filesystem::path(obj).stem().string() + ".ras.vtk";
+  if (!ras.empty() && std::filesystem::exists(ras)) {
+    auto s = readMesh(ras);
+    rasToLps(s);
+    return prepared = true, s;
+  }
+  const std::string raw = cache.empty() ? "" : cache + "/" + std::filesystem::path(obj).stem().string() + ".raw.vtk";
+  if (!raw.empty() && std::filesystem::exists(raw)) return prepared = false, readMesh(raw);
+  auto input = readMesh(obj);
+  rasToLps(input);
+  try {
+    if (gNoPrepare) throw std::runtime_error("--no-prepare");
+    auto out = prepareSurface(input).mesh;
+    if (!cached.empty()) {
+      auto node = vtkSmartPointer<ModelNode>::New();
+      node->setPolyData(out);
+      io::writeModel(*node, cached);
+    }
+    return prepared = true, out;
+  } catch (const std::exception& e) {
+    // Genus 1 or folded through itself: the raw triangles, welded (the OBJ
+    // reader splits vertices by normal) and subdivided twice, so that the
+    // few-mm rules have vertices to work with.
+    std::fprintf(stderr, "%s: not prepared (%s); the raw mesh used, welded and subdivided\n", obj.c_str(), e.what());
+    vtkNew<vtkCleanPolyData> weld;
+    weld->SetInputData(input);
+    weld->Update();
+    vtkNew<vtkPolyData> faces; // welding turns slivers into lines, which the subdivision refuses
+    faces->SetPoints(weld->GetOutput()->GetPoints());
+    faces->SetPolys(weld->GetOutput()->GetPolys());
+    vtkNew<vtkTriangleFilter> triangles;
+    triangles->SetInputData(faces);
+    vtkNew<vtkLinearSubdivisionFilter> subdivide;
+    subdivide->SetInputConnection(triangles->GetOutputPort());
+    subdivide->SetNumberOfSubdivisions(2);
+    subdivide->Update();
+    vtkSmartPointer<vtkPolyData> out = subdivide->GetOutput();
+    if (!cached.empty()) {
+      auto node = vtkSmartPointer<ModelNode>::New();
+      node->setPolyData(out);
+      io::writeModel(*node, cache + "/" + std::filesystem::path(obj).stem().string() + ".raw.vtk");
+    }
+    return prepared = false, out;
+  }
+}
+
+std::vector<RealLiver> realLivers(const std::string& lits, const std::string& tsmcn, const std::string& cache,
+                                  const std::string& set) {
+  struct Source { std::string objDir, edgeDir, segDir, edgeExt, segExt; bool heldOut; };
+  std::vector<Source> sources;
+  if (set != "ircad") sources.push_back({lits + "/all_obj", lits + "/edges", lits + "/seg", ".edges", ".eseg", false});
+  if (set != "lits")
+    sources.push_back({tsmcn + "/3dircadb_obj", tsmcn + "/3dircadb_edges", tsmcn + "/3dircadb_eseg", ".edges", ".eseg", true});
+  if (!cache.empty()) std::filesystem::create_directories(cache);
+  std::vector<RealLiver> out;
+  for (const Source& src : sources) {
+    std::vector<std::filesystem::path> objs;
+    for (const auto& e : std::filesystem::directory_iterator(src.objDir))
+      if (e.path().extension() == ".obj") objs.push_back(e.path());
+    std::sort(objs.begin(), objs.end());
+    for (const auto& obj : objs) {
+      RealLiver l;
+      l.name = obj.stem().string(), l.heldOut = src.heldOut;
+      try {
+        Matrix3Xr raw = readObjVertices(obj.string());
+        raw.col(0) *= -1.0, raw.col(1) *= -1.0; // RAS -> LPS
+        const LabelledEdges edges = readMeshCnnEdges(src.edgeDir + "/" + l.name + src.edgeExt, src.segDir + "/" + l.name + src.segExt);
+        l.ligament = lpsCurve(raw, edges, 2), l.ridge = lpsCurve(raw, edges, 3);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: %s; left out\n", l.name.c_str(), e.what());
+        continue;
+      }
+      l.surface = preparedSurface(obj.string(), cache, l.prepared);
+      l.reference = labelReferences(l);
+      out.push_back(std::move(l));
+    }
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, LandmarkTemplate>> templatesIn(const std::string& dir) {
+  std::vector<std::pair<std::string, LandmarkTemplate>> out;
+  for (const char* id : {"shape-model-11", "hepatectomy-11"}) {
+    if (dir.empty()) out.emplace_back(id, *builtInLandmarkTemplate(id));
+    else out.emplace_back(id, loadLandmarkTemplate(dir + "/" + id + ".landmarks.json"));
+  }
+  return out;
+}
+
+// Which template landmark is measured against which labelled reference.
+const std::vector<std::tuple<std::string, std::string, std::string>> kRealTargets{
+    {"shape-model-11", "1", "ridge-bottom"}, {"shape-model-11", "3", "notch"},
+    {"hepatectomy-11", "2", "notch"}, {"hepatectomy-11", "1", "ligament-superior"}};
+
+std::string summary(std::vector<double> v) {
+  if (v.empty()) return "-";
+  std::sort(v.begin(), v.end());
+  auto q = [&](double f) {
+    const double x = f * double(v.size() - 1);
+    const size_t i = size_t(x);
+    return i + 1 < v.size() ? v[i] + (x - double(i)) * (v[i + 1] - v[i]) : v[i];
+  };
+  double mean = 0;
+  for (double x : v) mean += x / double(v.size());
+  char text[120];
+  std::snprintf(text, sizeof text, "%5.1f [%5.1f-%5.1f] mean %5.1f (n=%zu)", q(0.5), q(0.25), q(0.75), mean, v.size());
+  return text;
+}
+
+Eigen::Vector3d parseDirection(const char* text) {
+  Eigen::Vector3d d;
+  if (std::sscanf(text, "%lf,%lf,%lf", &d[0], &d[1], &d[2]) != 3) throw std::invalid_argument(std::string("bad direction ") + text);
+  return d;
+}
+
+int realCase(int argc, char** argv) {
+  const std::string lits = argv[2], tsmcn = argv[3];
+  std::string cache, set = "all", oldDir, newDir;
+  bool verbose = false;
+  ProposalOptions options;
+  for (int i = 4; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--cache") cache = next();
+    else if (a == "--frame") options.frame = proposalFrameFromString(next());
+    else if (a == "--set") set = next();
+    else if (a == "--old") oldDir = next();
+    else if (a == "--new") newDir = next(); // rules to try without rebuilding (default: the built-in templates)
+    else if (a == "--ridge-fraction") options.ridge.radiusFraction = std::atof(next());
+    else if (a == "--epsilon") options.ridge.epsilon = std::atof(next());
+    else if (a == "--quantile") options.ridge.sharpQuantile = std::atof(next());
+    else if (a == "--max-posterior") options.ridge.maxPosterior = std::atof(next());
+    else if (a == "--max-superior") options.ridge.maxSuperior = std::atof(next());
+    else if (a == "--notch-window") options.notchWindow = std::atof(next());
+    else if (a == "--left-end") options.ridge.leftEnd = parseDirection(next());
+    else if (a == "--right-end") options.ridge.rightEnd = parseDirection(next());
+    else if (a == "--verbose") verbose = true;
+    else if (a == "--no-prepare") gNoPrepare = true;
+    else throw std::invalid_argument("unknown option " + a);
+  }
+  const auto livers = realLivers(lits, tsmcn, cache, set);
+  std::vector<std::pair<std::string, std::vector<std::pair<std::string, LandmarkTemplate>>>> variants{{"new", templatesIn(newDir)}};
+  if (!oldDir.empty()) variants.insert(variants.begin(), {"old", templatesIn(oldDir)});
+  std::map<std::string, std::vector<double>> stats; // "<set> <variant> <what>" -> distances
+  for (const RealLiver& l : livers) {
+    const std::string setName = l.heldOut ? "3D-IRCADb" : "LiTS";
+    for (const auto& [variant, templates] : variants) {
+      std::map<std::string, std::vector<LandmarkProposal>> proposed;
+      for (const auto& [id, t] : templates) proposed[id] = proposeLandmarks(l.surface, t, options);
+      for (const auto& [id, label, ref] : kRealTargets) {
+        const LandmarkProposal& p = proposed[id][size_t(std::stoi(label) - 1)];
+        if (!p.valid()) continue;
+        const double d = distance(p.point.position, l.reference.at(ref));
+        stats[setName + " " + variant + " " + id + " " + label + " -> " + ref].push_back(d);
+        if (verbose) std::printf("%-14s %s %s %-3s -> %-18s %6.1f mm %s\n", l.name.c_str(), variant.c_str(), id.c_str(),
+                                 label.c_str(), ref.c_str(), d, p.note.c_str());
+      }
+    }
+    // The traced ridge itself, in the frame the proposals use.
+    const SurfaceFrame frame = surfaceFrame(l.surface, options.frame);
+    const AnteriorRidge ridge = traceAnteriorRidge(l.surface, frame, options.ridge);
+    if (ridge.path.empty()) {
+      std::printf("%-14s no ridge traced\n", l.name.c_str());
+      continue;
+    }
+    std::vector<Vec3> traced;
+    for (int v : ridge.path) {
+      Vec3 p;
+      l.surface->GetPoint(v, p.data());
+      traced.push_back(p);
+    }
+    const double right = distance(traced.front(), l.reference.at("ridge-right"));
+    const double left = distance(traced.back(), l.reference.at("ridge-left"));
+    double toLabelled = 0, labelledCovered = 0;
+    for (const Vec3& p : traced) toLabelled += pointToPolyline(p, l.ridge) / double(traced.size());
+    for (const Vec3& p : l.ridge) labelledCovered += (pointToPolyline(p, traced) < 10.0) / double(l.ridge.size());
+    stats[setName + " ridge right end"].push_back(right);
+    stats[setName + " ridge left end"].push_back(left);
+    stats[setName + " ridge traced -> labelled mean"].push_back(toLabelled);
+    stats[setName + " ridge labelled within 10 mm of traced (%)"].push_back(100 * labelledCovered);
+    if (verbose)
+      std::printf("%-14s ridge: %zu vertices, %.0f mm, ends %.1f / %.1f mm, traced->labelled %.1f mm, labelled covered %.0f %%%s\n",
+                  l.name.c_str(), ridge.path.size(), ridge.arc.back(), right, left, toLabelled, 100 * labelledCovered,
+                  l.prepared ? "" : " (raw mesh)");
+  }
+  std::printf("\nframe %s; median [IQR] mean (mm)\n", toString(options.frame).c_str());
+  for (const auto& [k, v] : stats) std::printf("  %-62s %s\n", k.c_str(), summary(v).c_str());
+  return 0;
+}
 } // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 4 && !std::strcmp(argv[1], "--real")) return realCase(argc, argv);
   if (argc >= 3 && !std::strcmp(argv[1], "--learn-frame"))
     return learnFrameCase(frameLivers("-", argv[2], {}, false));
   if (argc >= 4 && !std::strcmp(argv[1], "--frames"))

@@ -25,7 +25,7 @@ namespace hepatica::cli {
 namespace {
 
 struct LandmarksArgs {
-  std::string mesh, output, templateName = "hepatectomy-11", compare, json, frame = "auto";
+  std::string mesh, output, templateName = "hepatectomy-11", compare, json, frame = "auto", frameWith;
   bool principalAxes = false, quiet = false;
 };
 
@@ -82,7 +82,12 @@ int runLandmarks(const LandmarksArgs& a) {
   if (!surface || surface->GetNumberOfPolys() == 0) throw io::IOError(a.mesh, "no triangles to place landmarks on");
   StderrProgress progress("landmarks", a.quiet);
   ProposalOptions options;
-  const FrameChoice frame = chooseProposalFrame(surface, requestedFrame(a));
+  vtkSmartPointer<vtkPolyData> other;
+  if (!a.frameWith.empty()) {
+    other = io::readModel(a.frameWith)->polyData();
+    if (!other || other->GetNumberOfPolys() == 0) throw io::IOError(a.frameWith, "no triangles to choose a frame from");
+  }
+  const FrameChoice frame = other ? choosePairFrame(surface, other, requestedFrame(a)) : chooseProposalFrame(surface, requestedFrame(a));
   options.frame = frame.frame;
   const auto proposals = proposeLandmarks(surface, t, options, progress.progress());
   const std::string stem = std::filesystem::path(a.mesh).stem().string();
@@ -94,6 +99,7 @@ int runLandmarks(const LandmarksArgs& a) {
   nlohmann::json report = {{"mesh", a.mesh}, {"output", a.output}, {"template", t.id},
                            {"frame", toString(options.frame)}, {"landmarks", proposalJson(proposals)}};
   if (!frame.reason.empty()) report["frame_reason"] = frame.reason;
+  if (!a.frameWith.empty()) report["frame_with"] = a.frameWith;
   int proposed = 0;
   for (const auto& p : proposals) proposed += p.valid();
   report["proposed"] = proposed;
@@ -139,6 +145,9 @@ void addLandmarksCommand(CLI::App& app, int& exitCode) {
                   "principal-axes, or auto (patient unless the shape shows the file's axes are not the patient's)")
       ->capture_default_str();
   cmd->add_flag("--principal-axes", a->principalAxes, "Same as --frame principal-axes");
+  cmd->add_option("--frame-with", a->frameWith,
+                  "The other liver of a pair (a surface mesh): --frame auto then picks one frame for both (the shape "
+                  "frame where auto would read the two differently); run landmarks on each with the other here");
   cmd->add_option("--compare", a->compare, "Hand-placed landmarks (.mrk.json/.csv): report each proposal's distance");
   cmd->add_option("--json", a->json, "Write a report as JSON ('-' = stdout)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");

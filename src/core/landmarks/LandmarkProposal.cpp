@@ -11,6 +11,7 @@
 #include <vtkPolyData.h>
 #include <vtkStaticPointLocator.h>
 
+#include "landmarks/RidgeNotch.h"
 #include "scene/MarkupsNode.h"
 
 namespace hepatica {
@@ -23,28 +24,6 @@ Eigen::Vector3d pointOf(vtkPolyData* s, vtkIdType i) {
   double p[3];
   s->GetPoint(i, p);
   return {p[0], p[1], p[2]};
-}
-
-// Area-weighted vertex normals, flipped as a whole when the surface faces inward.
-Eigen::MatrixX3d vertexNormals(vtkPolyData* s) {
-  const vtkIdType n = s->GetNumberOfPoints();
-  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(n, 3);
-  double volume = 0;
-  vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < s->GetNumberOfCells(); ++c) {
-    s->GetCellPoints(c, ids);
-    if (ids->GetNumberOfIds() != 3) continue;
-    const Eigen::Vector3d a = pointOf(s, ids->GetId(0)), b = pointOf(s, ids->GetId(1)), d = pointOf(s, ids->GetId(2));
-    const Eigen::Vector3d area2 = (b - a).cross(d - a);
-    volume += a.dot(b.cross(d));
-    for (int k = 0; k < 3; ++k) N.row(ids->GetId(k)) += area2.transpose();
-  }
-  if (volume < 0) N = -N;
-  for (vtkIdType i = 0; i < n; ++i) {
-    const double len = N.row(i).norm();
-    if (len > 0) N.row(i) /= len;
-  }
-  return N;
 }
 
 // Third-moment components of ShapeMoments::third and how often each occurs in the full tensor.
@@ -81,6 +60,27 @@ constexpr double kFileFrameTolerance = 60.0;
 Eigen::Vector3d vec3(const json& v) { return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()}; }
 
 } // namespace
+
+Eigen::MatrixX3d outwardVertexNormals(vtkPolyData* s) {
+  const vtkIdType n = s->GetNumberOfPoints();
+  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(n, 3);
+  double volume = 0;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < s->GetNumberOfCells(); ++c) {
+    s->GetCellPoints(c, ids);
+    if (ids->GetNumberOfIds() != 3) continue;
+    const Eigen::Vector3d a = pointOf(s, ids->GetId(0)), b = pointOf(s, ids->GetId(1)), d = pointOf(s, ids->GetId(2));
+    const Eigen::Vector3d area2 = (b - a).cross(d - a);
+    volume += a.dot(b.cross(d));
+    for (int k = 0; k < 3; ++k) N.row(ids->GetId(k)) += area2.transpose();
+  }
+  if (volume < 0) N = -N;
+  for (vtkIdType i = 0; i < n; ++i) {
+    const double len = N.row(i).norm();
+    if (len > 0) N.row(i) /= len;
+  }
+  return N;
+}
 
 std::string toString(ProposalFrame frame) {
   switch (frame) {
@@ -194,6 +194,20 @@ FrameChoice chooseProposalFrame(vtkPolyData* surface, ProposalFrame requested) {
   return c;
 }
 
+FrameChoice choosePairFrame(vtkPolyData* surface, vtkPolyData* other, ProposalFrame requested) {
+  FrameChoice mine = chooseProposalFrame(surface, requested);
+  if (requested != ProposalFrame::Auto) return mine;
+  const FrameChoice theirs = chooseProposalFrame(other, requested);
+  if (mine.frame == theirs.frame) {
+    mine.reason += "; the other liver of the pair too";
+    return mine;
+  }
+  mine.frame = ProposalFrame::Shape;
+  mine.reason = std::string("the pair's livers would be read in different frames (this one: ") + mine.reason +
+                "; the other: " + theirs.reason + "): both read in the shape frame";
+  return mine;
+}
+
 SurfaceFrame surfaceFrame(vtkPolyData* surface, ProposalFrame requested) {
   const ProposalFrame frame = chooseProposalFrame(surface, requested).frame;
   const bool principalAxes = frame == ProposalFrame::PrincipalAxes;
@@ -241,7 +255,7 @@ SurfaceFrame surfaceFrame(vtkPolyData* surface, ProposalFrame requested) {
 
 Eigen::VectorXd surfaceConcavity(vtkPolyData* surface, double radius) {
   const vtkIdType n = surface->GetNumberOfPoints();
-  const Eigen::MatrixX3d N = vertexNormals(surface);
+  const Eigen::MatrixX3d N = outwardVertexNormals(surface);
   vtkNew<vtkStaticPointLocator> locator;
   locator->SetDataSet(surface);
   locator->BuildLocator();
@@ -263,7 +277,7 @@ std::vector<LandmarkProposal> proposeLandmarks(vtkPolyData* surface, const Landm
   const SurfaceFrame frame = surfaceFrame(surface, options.frame);
   const vtkIdType n = surface->GetNumberOfPoints();
   progress.report(0.1, "normals and concavity");
-  const Eigen::MatrixX3d N = vertexNormals(surface);
+  const Eigen::MatrixX3d N = outwardVertexNormals(surface);
   const double radius =
       options.curvatureRadius > 0 ? options.curvatureRadius : 0.05 * (frame.hi - frame.lo).norm();
   Eigen::VectorXd concavity;
@@ -272,6 +286,19 @@ std::vector<LandmarkProposal> proposeLandmarks(vtkPolyData* surface, const Landm
     return text.find("\"concave\"") != std::string::npos || text.find("\"convex\"") != std::string::npos;
   });
   if (needConcavity) concavity = surfaceConcavity(surface, radius);
+  progress.report(0.5, "anterior ridge");
+  const bool needRidge = std::any_of(t.landmarks.begin(), t.landmarks.end(), [](const LandmarkDefinition& d) {
+    const std::string text = d.proposal.dump();
+    return text.find("\"ridge\"") != std::string::npos || text.find("\"notch\"") != std::string::npos;
+  });
+  AnteriorRidge ridge;
+  std::vector<char> onRidge(size_t(n), 0);
+  std::vector<double> indentation(size_t(n), -std::numeric_limits<double>::infinity());
+  if (needRidge) {
+    ridge = traceAnteriorRidge(surface, frame, options.ridge);
+    const std::vector<double> depth = ridgeIndentation(surface, N, ridge.path, ridge.arc, options.notchWindow);
+    for (size_t k = 0; k < ridge.path.size(); ++k) onRidge[size_t(ridge.path[k])] = 1, indentation[size_t(ridge.path[k])] = depth[k];
+  }
   progress.report(0.8, "landmark rules");
 
   Eigen::MatrixX3d Q(n, 3), U(n, 3); // frame mm, frame [0, 1]
@@ -297,13 +324,24 @@ std::vector<LandmarkProposal> proposeLandmarks(vtkPolyData* surface, const Landm
       else note += "rule refers to landmark '" + near["label"].get<std::string>() + "', which has no proposal before this one; ignored. ";
     }
     const double nearRadius = near.value("radius", 0.0);
+    // "axis": the distance along one frame axis only (a slab: "above the notch").
+    int nearAxis = -1;
+    for (int a = 0; a < 3; ++a)
+      if (near.value("axis", "") == axisNames[a]) nearAxis = a;
     const json region = rule.value("region", json::object());
     const bool withNormal = rule.contains("normal");
     const Eigen::Vector3d normal = withNormal ? Eigen::Vector3d(frame.axes * vec3(rule["normal"]).normalized())
                                               : Eigen::Vector3d::Zero();
     const double minNormal = rule.value("minNormal", 0.0);
+    // A notch is a place on the ridge; without a ridge path the rule falls back to the region.
+    const bool alongRidge = (rule.value("on", "") == "ridge" || objective == "notch") && !ridge.path.empty();
+    if ((rule.value("on", "") == "ridge" || objective == "notch") && ridge.path.empty())
+      note += "no anterior ridge was traced; the rule's region used. ";
     auto inRegion = [&](int i) {
-      if (nearVertex >= 0 && (pointOf(surface, i) - pointOf(surface, nearVertex)).norm() > nearRadius) return false;
+      if (alongRidge && !onRidge[size_t(i)]) return false;
+      if (nearVertex >= 0 && (nearAxis >= 0 ? std::abs(Q(i, nearAxis) - Q(nearVertex, nearAxis))
+                                            : (pointOf(surface, i) - pointOf(surface, nearVertex)).norm()) > nearRadius)
+        return false;
       for (int a = 0; a < 3; ++a)
         if (region.contains(axisNames[a]) &&
             (U(i, a) < region[axisNames[a]][0].get<double>() || U(i, a) > region[axisNames[a]][1].get<double>()))
@@ -325,6 +363,9 @@ std::vector<LandmarkProposal> proposeLandmarks(vtkPolyData* surface, const Landm
     } else if (objective == "nearest") {
       const Eigen::Vector3d anchor = vec3(rule["anchor"]);
       score = [&U, anchor](int i) { return -(U.row(i).transpose() - anchor).squaredNorm(); };
+    } else if (objective == "notch") {
+      if (!alongRidge && concavity.size() == 0) concavity = surfaceConcavity(surface, radius);
+      score = [&indentation, &concavity, alongRidge](int i) { return alongRidge ? indentation[size_t(i)] : concavity[i]; };
     } else {
       const double sign = objective == "concave" ? 1.0 : -1.0;
       score = [&concavity, sign](int i) { return sign * concavity[i]; };

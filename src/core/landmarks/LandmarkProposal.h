@@ -28,6 +28,7 @@
 
 #include <Eigen/Dense>
 
+#include "landmarks/AnteriorRidge.h"
 #include "landmarks/LandmarkTemplate.h"
 #include "mesh/SurfaceLocator.h"
 #include "util/Progress.h"
@@ -49,6 +50,8 @@ enum class ProposalFrame {
 struct ProposalOptions {
   double curvatureRadius = 0;    // mm; <= 0: 5 % of the bounding-box diagonal
   ProposalFrame frame = ProposalFrame::Patient;
+  RidgeOptions ridge;            // for rules "on": "ridge" and objective "notch"
+  double notchWindow = 20;       // mm each side of a ridge vertex for its indentation (RidgeNotch.h)
 };
 
 /// "patient", "shape", "principal-axes", "auto" (for the CLI and reports); parse throws std::invalid_argument.
@@ -104,6 +107,14 @@ struct FrameChoice {
 };
 FrameChoice chooseProposalFrame(vtkPolyData* surface, ProposalFrame requested);
 
+/// Auto for the two livers of a pair (docs/landmarks.md "Session 8"): one
+/// frame for both, so that their proposals are read alike. Where Auto would
+/// read them differently (one in its file's axes, the other in its shape
+/// frame) both are read in the shape frame, the one frame that does not
+/// depend on how either file is turned; otherwise what Auto picks for `surface`.
+/// Other requests are returned as they are.
+FrameChoice choosePairFrame(vtkPolyData* surface, vtkPolyData* other, ProposalFrame requested);
+
 /// The surface's frame for the proposal rules (Auto resolved as above).
 SurfaceFrame surfaceFrame(vtkPolyData* surface, ProposalFrame frame);
 
@@ -119,6 +130,9 @@ struct LandmarkProposal {
 /// Throws std::invalid_argument for a surface without triangles.
 std::vector<LandmarkProposal> proposeLandmarks(vtkPolyData* surface, const LandmarkTemplate& t,
                                                const ProposalOptions& options = {}, Progress& progress = noProgress());
+
+/// Area-weighted unit vertex normals, flipped as a whole when the surface faces inward.
+Eigen::MatrixX3d outwardVertexNormals(vtkPolyData* surface);
 
 /// Concavity of every vertex (see above), for display and tests.
 Eigen::VectorXd surfaceConcavity(vtkPolyData* surface, double radius);

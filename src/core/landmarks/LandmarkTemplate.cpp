@@ -39,10 +39,11 @@ void validateRule(const json& rule, const std::string& where) { // NOLINT(misc-n
   if (rule.empty()) return;
   if (!rule.is_object()) throw std::invalid_argument(where + ": proposal must be an object");
   const std::string objective = rule.value("objective", "");
-  static const std::set<std::string> known{"extreme", "nearest", "concave", "convex"};
+  static const std::set<std::string> known{"extreme", "nearest", "concave", "convex", "notch"};
   if (!known.count(objective))
     throw std::invalid_argument(where + ": unknown proposal objective '" + objective +
-                                "' (extreme, nearest, concave, convex)");
+                                "' (extreme, nearest, concave, convex, notch)");
+  if (rule.contains("on") && rule["on"] != "ridge") throw std::invalid_argument(where + ": on must be \"ridge\"");
   if (objective == "extreme") requireVector(rule.value("direction", json()), where + ": direction");
   if (objective == "nearest") requireVector(rule.value("anchor", json()), where + ": anchor");
   if (rule.contains("normal")) requireVector(rule["normal"], where + ": normal");
@@ -52,6 +53,8 @@ void validateRule(const json& rule, const std::string& where) { // NOLINT(misc-n
         !(near.value("label", json()).is_string() || near.value("rule", json()).is_object()))
       throw std::invalid_argument(where + ": near must be {\"label\": \"...\" or \"rule\": {...}, \"radius\": mm}");
     if (near.contains("rule")) validateRule(near["rule"], where + " (near rule)");
+    if (near.contains("axis") && near["axis"] != "L" && near["axis"] != "P" && near["axis"] != "S")
+      throw std::invalid_argument(where + ": near axis must be \"L\", \"P\" or \"S\"");
   }
   if (rule.contains("bias")) {
     if (!rule["bias"].is_object() || !rule["bias"].value("weight", json()).is_number())

@@ -14,5 +14,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_BINARY_DIR}/generated/BuiltInLandmarkTemplates.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LandmarkTemplate.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceLandmarks.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/LandmarkProposal.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/LandmarkProposal.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/AnteriorRidge.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/RidgeNotch.cpp)
 install(FILES ${_lm_resources} DESTINATION share/hepatica/landmarks)

@@ -167,6 +167,22 @@ TEST(LandmarkProposal, AutoFrameTrustsAPatientFrameAndNotAHalfTurnedOne) {
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].vertex, b[i].vertex) << "landmark " << a[i].label;
 }
 
+TEST(LandmarkProposal, PairFrameIsOneFrameForBothLivers) {
+  HEPATICA_REQUIRE_SHARED(path, "tsmcn-liver-meshes/3dircadb_obj/3Dircadb-18.obj");
+  vtkSmartPointer<vtkPolyData> ras = io::readModel(path.string())->polyData();
+  vtkNew<vtkTransform> toLps;
+  toLps->RotateZ(180);
+  const vtkSmartPointer<vtkPolyData> lps = moved(ras, toLps);
+  // Alone, auto reads them differently (above); as a pair, both in the shape frame.
+  const FrameChoice a = choosePairFrame(lps, ras, ProposalFrame::Auto), b = choosePairFrame(ras, lps, ProposalFrame::Auto);
+  EXPECT_EQ(a.frame, ProposalFrame::Shape) << a.reason;
+  EXPECT_EQ(b.frame, ProposalFrame::Shape) << b.reason;
+  EXPECT_NE(a.reason.find("both read in the shape frame"), std::string::npos) << a.reason;
+  // Two livers auto reads alike keep that frame; an explicit frame is kept.
+  EXPECT_EQ(choosePairFrame(lps, lps, ProposalFrame::Auto).frame, ProposalFrame::Patient);
+  EXPECT_EQ(choosePairFrame(lps, ras, ProposalFrame::Patient).frame, ProposalFrame::Patient);
+}
+
 TEST(LandmarkProposal, FrameNamesRoundTripAndUnknownOnesAreRefused) {
   for (ProposalFrame f : {ProposalFrame::Patient, ProposalFrame::Shape, ProposalFrame::PrincipalAxes, ProposalFrame::Auto})
     EXPECT_EQ(proposalFrameFromString(toString(f)), f);
