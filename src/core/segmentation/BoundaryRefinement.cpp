@@ -264,6 +264,30 @@ Mask brightPieces(const Mask& m, const Volume<float>& s, float above) {
   return out;
 }
 
+// Half-width of the two-sided model's liver-like class: t s, at most
+// liverClassMaxHU, but (liverClassTissueMM) never narrower than
+// liverClassTissueSigma x the spread over the interior of S smoothed within
+// the mask over that radius (mask voxels only: the surroundings do not widen
+// it). `tissue` = that spread (0 = not measured).
+double liverClassHalfWidth(const Volume<float>& s, const Mask& mask, int interiorPx, double sigma,
+                           const RefinementParameters& p, int threads, double& tissue) {
+  tissue = 0;
+  const double wide = p.outlierSigma * sigma;
+  if (!(p.liverClassMaxHU > 0)) return wide;
+  if (!(p.liverClassTissueMM > 0)) return std::min(wide, p.liverClassMaxHU);
+  Volume<float> inside(s.nx, s.ny, s.nz, s.spacing), weight(s.nx, s.ny, s.nz, s.spacing);
+  for (size_t i = 0; i < s.size(); ++i) {
+    weight.data[i] = mask.data[i] ? 1.f : 0.f;
+    inside.data[i] = weight.data[i] * s.data[i];
+  }
+  Volume<float> slow = smoothInPlane(inside, p.liverClassTissueMM, threads);
+  weight = smoothInPlane(weight, p.liverClassTissueMM, threads);
+  for (size_t i = 0; i < s.size(); ++i) slow.data[i] = weight.data[i] > 0 ? slow.data[i] / weight.data[i] : 0.f;
+  double mu = 0;
+  interiorStatistics(slow, mask, interiorPx, threads, mu, tissue);
+  return std::min(wide, std::max(p.liverClassMaxHU, p.liverClassTissueSigma * tissue));
+}
+
 // A band voxel's terminal capacities and its links to the next voxel along
 // x, y and z (< 0: that neighbour is no band voxel, or lies outside).
 struct NodeTerms {
@@ -300,7 +324,7 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
     for (size_t i = 0; i < mask.size(); ++i)
       if (mask.data[i] ? nearBg.data[i] : nearLiver.data[i] && !(keepOut.size() && keepOut.data[i])) node[i] = count++;
   }
-  if (info) *info = {mu, sigma, size_t(count)};
+  if (info) *info = {mu, sigma, size_t(count), 0.0, 0.0};
   if (count == 0) return;
   Volume<float> sEdge;
   if (p.edgeStopSigma > 0 && p.smoothingMM > 0) {
@@ -315,8 +339,9 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
   BandLevels levels;
   if (p.twoSided) {
     const int rl = std::max(1, int(std::lround(p.localRadiusMM / s.spacing[0])));
-    const double halfWidth = p.liverClassMaxHU > 0 ? std::min(p.outlierSigma * sigma, p.liverClassMaxHU)
-                                                   : p.outlierSigma * sigma;
+    double tissue = 0;
+    const double halfWidth = liverClassHalfWidth(s, mask, ri, sigma, p, threads, tissue);
+    if (info) info->tissueSigma = tissue, info->liverHalfWidth = halfWidth;
     const Classifier classOf{float(mu), float(halfWidth), float(p.fatHU), p.splitForeign};
     levels = bandLevels(s, mask, node, count, classOf, rl, std::max(4, rl), threads);
   }

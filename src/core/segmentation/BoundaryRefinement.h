@@ -67,11 +67,24 @@ struct RefinementParameters {
   /// series s is the liver's own spread (enhancement) and its darker parts go
   /// (docs: eighth round B).
   double liverClassMaxHU = 0.0;
+  /// Session 8 (0 = off; with liverClassMaxHU): the cap narrows only the
+  /// noise part of s. The class is never narrower than t x the liver's own
+  /// spread, the MAD-sigma over the interior of S smoothed in-plane within
+  /// the mask over this many mm (the noise averages out, the tissue's
+  /// variation stays): where s is mostly noise the cap applies, where s is
+  /// the liver's own enhancement the class keeps t s.
+  double liverClassTissueMM = 0.0;
+  /// ... never narrower than this many of those tissue sigmas (with
+  /// liverClassTissueMM): 3 keeps the DICOM series' class at t s (3 x 11.1 >
+  /// 2.5 x 12.8 HU) and caps the 20-30 HU phantoms at 21-25 HU (docs: ninth round B).
+  double liverClassTissueSigma = 3.0;
 };
 
 struct RefinementInfo {
   double mean = 0, sigma = 0;  ///< liver statistics of S
   size_t bandVoxels = 0;
+  double tissueSigma = 0;      ///< spread of S smoothed over liverClassTissueMM (0 = not measured)
+  double liverHalfWidth = 0;   ///< half-width of the two-sided model's liver-like class (HU)
 };
 
 /// In-plane Gaussian smoothing (separable, truncated at 3 sigma).

@@ -58,6 +58,10 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   p.refinement.enabled = p.refinement.twoSided = p.refinement.splitForeign = true;
   p.refinement.localRadiusMM = 2.5;
   p.refinement.edgeStopSigma = 3;
+  // docs: ninth round B: the liver-like class capped at 20 HU where its width is noise (harness full
+  // grid VOE 6.81 -> 6.30 %; example_ct_sm / example_ct better, the DICOM series unchanged)
+  p.refinement.liverClassMaxHU = 20;
+  p.refinement.liverClassTissueMM = 3;
   return p;
 }
 
@@ -151,7 +155,9 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"twoSided", p.refinement.twoSided}, {"localRadiusMM", p.refinement.localRadiusMM},
         {"splitForeign", p.refinement.splitForeign}, {"fatHU", p.refinement.fatHU},
         {"keepErasedOut", p.refinement.keepErasedOut}, {"edgeStopSigma", p.refinement.edgeStopSigma},
-        {"erasedBrighterHU", p.refinement.erasedBrighterHU}, {"liverClassMaxHU", p.refinement.liverClassMaxHU}}},
+        {"erasedBrighterHU", p.refinement.erasedBrighterHU}, {"liverClassMaxHU", p.refinement.liverClassMaxHU},
+        {"liverClassTissueMM", p.refinement.liverClassTissueMM},
+        {"liverClassTissueSigma", p.refinement.liverClassTissueSigma}}},
       {"voi", {{"threshold", p.voiThreshold}, {"marginMM", p.voiMarginMM}, {"stride", p.voiStride}}},
       {"seedCheck", {{"minHU", p.minSeedHU}, {"maxHU", p.maxSeedHU}}},
       {"adaptiveModel",
@@ -275,6 +281,8 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("edgeStopSigma", q.edgeStopSigma);
     r("erasedBrighterHU", q.erasedBrighterHU);
     r("liverClassMaxHU", q.liverClassMaxHU);
+    r("liverClassTissueMM", q.liverClassTissueMM);
+    r("liverClassTissueSigma", q.liverClassTissueSigma);
   });
   readSection(j, "adaptiveModel", [&](Reader& r) {
     r("enabled", p.adaptiveModel.enabled);

@@ -180,6 +180,61 @@ TEST(BoundaryRefinement, LiverClassMaxHUSeparatesARimWhenTheLiverSpreads) {
 }
 
 
+// liverClassTissueMM: the cap narrows only the noise part of s. Noisy case:
+// an even liver ball (100 HU, noise 40) behind a 75 HU rim the mask includes;
+// s is noise, the smoothed liver hardly spreads, the cap applies and the
+// result is the plain cap's. Tissue case: a quiet liver whose level rises
+// 65 -> 135 HU along x (enhancement), the mask exact; s is the liver's own
+// spread, the plain cap makes its dark end a foreign class and cuts it away,
+// with the tissue rule the class keeps t s and the result is the uncapped one.
+TEST(BoundaryRefinement, LiverClassTissueMMCapsOnlyTheNoise) {
+  auto r2 = [](double x, double y, double z) { return sq(x - 32) + sq(y - 32) + sq(z - 16); };
+  RefinementParameters p;
+  p.enabled = p.twoSided = p.splitForeign = true;
+  p.localRadiusMM = 2.5;
+  p.edgeStopSigma = 3;
+  auto run = [&](const Volume<float>& ct, const Mask& start, double capHU, double tissueMM, RefinementInfo* info) {
+    RefinementParameters q = p;
+    q.liverClassMaxHU = capHU;
+    q.liverClassTissueMM = tissueMM;
+    Mask m = start;
+    refineBoundary(ct, m, q, 2, info);
+    return m;
+  };
+  const Mask truth = maskOf(64, 64, 32, [&](int x, int y, int z) { return r2(x, y, z) <= 18 * 18; });
+
+  const auto noisy = partialVolumeCT(64, 64, 32, [&](double x, double y, double z) {
+    return r2(x, y, z) <= 18 * 18 ? 100.0 : r2(x, y, z) <= 21 * 21 ? 75.0 : -100.0;
+  }, 40.0);
+  const Mask tooLarge = maskOf(64, 64, 32, [&](int x, int y, int z) { return r2(x, y, z) <= 20 * 20; });
+  RefinementInfo noise;
+  const Mask nWide = run(noisy, tooLarge, 0, 0, nullptr), nCap = run(noisy, tooLarge, 20, 0, nullptr),
+             nTissue = run(noisy, tooLarge, 20, 3, &noise);
+
+  const auto ramp = partialVolumeCT(64, 64, 32, [&](double x, double y, double z) {
+    return r2(x, y, z) <= 18 * 18 ? 65.0 + 70.0 * (x - 14) / 36 : -100.0;
+  }, 5.0);
+  RefinementInfo tissue;
+  const Mask tWide = run(ramp, truth, 0, 0, nullptr), tCap = run(ramp, truth, 20, 0, nullptr),
+             tTissue = run(ramp, truth, 20, 3, &tissue);
+
+  std::cout << "noisy: s " << noise.sigma << " tissue " << noise.tissueSigma << " half " << noise.liverHalfWidth
+            << "; VOE t s " << voe(nWide, truth) << " %, cap " << voe(nCap, truth) << " %, cap + tissue "
+            << voe(nTissue, truth) << " %\nramp: s " << tissue.sigma << " tissue " << tissue.tissueSigma << " half "
+            << tissue.liverHalfWidth << "; VOE t s " << voe(tWide, truth) << " %, cap " << voe(tCap, truth)
+            << " %, cap + tissue " << voe(tTissue, truth) << " %\n";
+  EXPECT_GT(2.5 * noise.sigma, 25.0);  // the rim lies inside the uncapped class
+  EXPECT_LT(noise.tissueSigma, 0.5 * noise.sigma);
+  EXPECT_DOUBLE_EQ(noise.liverHalfWidth, 20.0);
+  EXPECT_EQ(nTissue.data, nCap.data);
+  EXPECT_LT(voe(nCap, truth), voe(nWide, truth) - 2.0);
+
+  EXPECT_GT(tissue.tissueSigma, 0.8 * tissue.sigma);
+  EXPECT_DOUBLE_EQ(tissue.liverHalfWidth, 2.5 * tissue.sigma);  // not capped
+  EXPECT_GT(voe(tCap, truth), voe(tWide, truth) + 3.0);
+  EXPECT_LT(voe(tTissue, truth), voe(tWide, truth) + 0.5);
+}
+
 // A liver ball (100 HU) in fat (-100 HU) with partial volume, the mask
 // exact. The in-plane smoothing pulls the ball's outer voxel layer 30-40 HU
 // toward the fat, the ramp forms splitForeign's soft class and the layer is
