@@ -21,6 +21,9 @@ target_link_libraries(hepatica_bench_segmentation PRIVATE hepatica_core benchmar
 add_executable(hepatica_bench_surface surface_bench.cpp)
 target_link_libraries(hepatica_bench_surface PRIVATE hepatica_core benchmark::benchmark)
 target_compile_definitions(hepatica_bench_surface PRIVATE HEPATICA_SHARED_DATA_DIR="${HEPATICA_SHARED_DATA_DIR}")
+# Which livers the repair's voxel rebuild and handle cutting prepare (map-prep; docs/surface.md, session 8).
+add_executable(surface_fallback_bench surface_fallback_bench.cpp)
+target_link_libraries(surface_fallback_bench PRIVATE hepatica_core)
 
 # Spherical conformal map and FLASH speed/quality (mapping engineer; docs/mapping.md).
 add_executable(hepatica_bench_mapping mapping_bench.cpp)

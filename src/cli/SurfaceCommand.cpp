@@ -27,6 +27,11 @@ struct SurfaceArgs {
   int vertices = 12000, smooth = 0, labelValue = 0;
   double edgeLength = 0;
   bool repair = false, volumetric = false, quiet = false;
+  bool alwaysRebuild = false, cutHandles = false;
+  MeshRepairOptions defaults;
+  double maxHandleLoop = defaults.maxHandleLoopLength;
+  double voxelSize = defaults.voxels.maxVoxelSize;
+  double closing = defaults.voxels.closingRadius;
 };
 
 bool segmentHasLabel(const Segment& s, int label) {
@@ -84,7 +89,17 @@ SurfacePreparationOptions preparationOptions(const SurfaceArgs& a) {
   if (a.vertices > 0 && a.vertices < 100) throw BadInputError("--vertices must be at least 100");
   if (a.edgeLength < 0) throw BadInputError("--edge-length must be > 0");
   if (a.smooth < 0) throw BadInputError("--smooth must be >= 0");
-  return surfacePreparationOptions(a.repair, a.volumetric, a.smooth, a.vertices, a.edgeLength);
+  if (!(a.maxHandleLoop >= 0)) throw BadInputError("--max-handle-loop must be >= 0 (mm)");
+  if (!(a.voxelSize > 0)) throw BadInputError("--voxel-size must be > 0 (mm)");
+  if (!(a.closing >= 0)) throw BadInputError("--closing must be >= 0 (mm)");
+  MeshRepairOptions repair;
+  repair.volumetricFallback = a.volumetric;
+  repair.alwaysRebuild = a.alwaysRebuild;
+  repair.cutHandles = a.cutHandles;
+  repair.maxHandleLoopLength = a.maxHandleLoop;
+  repair.voxels.maxVoxelSize = a.voxelSize;
+  repair.voxels.closingRadius = a.closing;
+  return surfacePreparationOptions(a.repair, repair, a.smooth, a.vertices, a.edgeLength);
 }
 
 void printSummary(const SurfacePreparationResult& r, const std::string& output) {
@@ -145,7 +160,19 @@ void addSurfaceCommand(CLI::App& app, int& exitCode) {
                 "without it a defective mesh is refused");
   cmd->add_flag("--volumetric", a->volumetric,
                 "With --repair: where cutting out self-intersections would lose over 3 % of the area, rebuild the "
-                "surface from a voxelisation instead of refusing");
+                "surface from a winding-number voxelisation instead of refusing");
+  cmd->add_flag("--rebuild", a->alwaysRebuild,
+                "With --repair: rebuild from the voxelisation even where cutting out the self-intersections works");
+  cmd->add_option("--voxel-size", a->voxelSize, "Largest voxel edge of the rebuild (mm; finer for fine meshes)")
+      ->capture_default_str();
+  cmd->add_option("--closing", a->closing, "Morphological closing of the rebuild's voxels (cube half-width, mm; 0 = none)")
+      ->capture_default_str();
+  cmd->add_flag("--cut-handles", a->cutHandles,
+                "With --repair: cut each handle whose shortest loop is at most --max-handle-loop long and close both "
+                "sides, instead of refusing the surface");
+  cmd->add_option("--max-handle-loop", a->maxHandleLoop,
+                  "Cut only handles whose shortest loop is at most this long (mm); longer ones are refused")
+      ->capture_default_str();
   cmd->add_option("--smooth", a->smooth, "Volume-keeping smoothing iterations (0 = none)")->capture_default_str();
   cmd->add_option("--label-value", a->labelValue, "Labelmap input: the label to use (0 = every nonzero voxel)")
       ->capture_default_str();

@@ -487,6 +487,34 @@ RepairCounts repair(TriangleSoup& soup, const RepairSettings& settings, Progress
   return c;
 }
 
+RepairCounts cutAroundAndRefill(TriangleSoup& soup, const std::vector<std::int64_t>& vertices,
+                                const RepairSettings& settings) {
+  RepairCounts c;
+  Mesh mesh;
+  if (!toMesh(soup, mesh)) throw std::invalid_argument("cutting needs a manifold, consistently oriented mesh");
+  FaceSet band;
+  for (std::int64_t i : vertices) {
+    const Mesh::Vertex_index v{std::uint32_t(i)};
+    for (Face f : CGAL::faces_around_target(mesh.halfedge(v), mesh))
+      if (f != Mesh::null_face()) band.insert(f);
+  }
+  c.facesRemovedAroundDefects = removeFaces(mesh, band);
+  c.facesRemovedAroundDefects += removeNonManifoldFans(mesh);
+  mesh.collect_garbage();
+  if (mesh.number_of_faces() == 0) throw std::invalid_argument("nothing left after cutting the handle");
+  RepairCounts pieces;
+  keepLargestComponent(mesh, true, pieces);
+  c.facesRemovedAroundDefects += pieces.facesDroppedWithComponents;
+  fillHoles(mesh, settings.fairHoles, c);
+  if (settings.removeSelfIntersections) {
+    cutAndRefill(mesh, settings, c, noProgress());
+    c.selfIntersectionsRemaining = countSelfIntersections(mesh);
+  }
+  orientOutward(mesh, c);
+  soup = fromMesh(mesh);
+  return c;
+}
+
 GeometryCheck checkGeometry(const TriangleSoup& soup, bool selfIntersections) {
   GeometryCheck g;
   Mesh mesh;

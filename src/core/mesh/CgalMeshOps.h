@@ -70,6 +70,13 @@ struct RepairCounts {
 /// Throws std::invalid_argument when nothing usable is left.
 RepairCounts repair(TriangleSoup& soup, const RepairSettings& settings, Progress& progress);
 
+/// Cuts a closed manifold soup open around `vertices` (every face touching
+/// one), removes the fans and loose pieces that leaves, fills the holes and
+/// then removes the self-intersections and pleats the fill made, as repair()
+/// does. Counts: facesRemovedAroundDefects, holesFound/Closed, holeFacesAdded.
+RepairCounts cutAroundAndRefill(TriangleSoup& soup, const std::vector<std::int64_t>& vertices,
+                                const RepairSettings& settings);
+
 /// Geometric checks of a soup that is already a manifold polygon mesh;
 /// returns false (and leaves counts 0) when it is not one.
 struct GeometryCheck {

@@ -9,7 +9,7 @@
 #include <vtkImageData.h>
 #include <vtkPolyData.h>
 
-#include "mesh/LabelSurface.h"
+#include "mesh/HandleCutting.h"
 
 namespace hepatica {
 
@@ -17,6 +17,14 @@ namespace {
 
 std::string plural(size_t n, const std::string& word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(digits);
+  o << v;
+  return o.str();
 }
 
 void addIf(std::vector<std::string>& out, size_t n, const std::string& text) {
@@ -37,7 +45,7 @@ std::string refusalReason(const MeshTopology& t) {
     return plural(t.components, "component") + " were kept (keep only the largest: a genus-0 surface is one piece)";
   if (t.genus() != 0)
     return "genus " + std::to_string(t.genus()) + ": the surface has " + plural(size_t(t.genus()), "handle") +
-           " (tunnels through it) that repair does not cut; a spherical map needs genus 0";
+           " (tunnels through it) that were not cut; a spherical map needs genus 0";
   return {};
 }
 
@@ -46,7 +54,7 @@ std::string refusalReason(const MeshTopology& t) {
 bool MeshRepairReport::changed() const {
   return mergedVertices || degenerateFaces || duplicateFaces || isolatedVertices || reorientedFaces ||
          nonManifoldVertices || facesDroppedWithComponents || selfIntersectionsFound || holesClosed ||
-         facesRemovedAroundDefects || volumetricRebuild ||
+         facesRemovedAroundDefects || volumetricRebuild || !handleLoopLengths.empty() ||
          orientationReversed;
 }
 
@@ -73,95 +81,24 @@ std::vector<std::string> MeshRepairReport::fixes() const {
   if (holesFound) out.push_back(plural(holesClosed, "hole") + " closed of " + std::to_string(holesFound));
   if (orientationReversed) out.push_back("orientation reversed to face outward");
   if (volumetricRebuild)
-    out.push_back("rebuilt from a " + std::to_string(voxelSize).substr(0, 4) +
-                  " mm winding-number voxelisation (cutting out the self-intersections lost " +
-                  std::to_string(int(100 * areaLossOfCut + 0.5)) + "% of the area)");
+    out.push_back("rebuilt from a " + fixed(voxelSize, 2) + " mm winding-number voxelisation (cutting out the " +
+                  "self-intersections lost " + std::to_string(int(100 * areaLossOfCut + 0.5)) + "% of the area)");
+  if (!handleLoopLengths.empty()) {
+    std::string loops;
+    for (double l : handleLoopLengths) loops += (loops.empty() ? "" : ", ") + fixed(l, 1);
+    out.push_back(plural(handleLoopLengths.size(), "handle") + " cut along the shortest loop around it and closed (" +
+                  loops + " mm)");
+  }
+  if (volumetricRebuild || !handleLoopLengths.empty())
+    out.push_back("distance to the input: mean " + fixed(distanceToInput.meanAtoB, 2) + " mm, max " +
+                  fixed(distanceToInput.maxAtoB, 2) + " mm (input to output: mean " +
+                  fixed(distanceToInput.meanBtoA, 2) + ", max " + fixed(distanceToInput.maxBtoA, 2) + " mm)");
   return out;
 }
 
-// ---- volumetric rebuild -----------------------------------------------------
+// ---- volumetric rebuild and handles -----------------------------------------
 
 namespace {
-
-struct Grid {
-  std::array<double, 3> origin{};
-  double h = 1;
-  std::array<int, 3> dims{};
-};
-
-Grid gridAround(const TriangleSoup& soup, int resolution) {
-  std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const auto& p : soup.points)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
-  Grid g;
-  g.h = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) / resolution;
-  for (int k = 0; k < 3; ++k) {
-    g.origin[k] = lo[k] - 2 * g.h;
-    g.dims[k] = int(std::ceil((hi[k] - lo[k]) / g.h)) + 5;
-  }
-  return g;
-}
-
-/// Inside = winding number >= 1 along +z rays through the voxel columns: the
-/// union of overlapping sheets, where parity would cancel them. Column
-/// centres are offset by an irrational fraction so rays miss edges.
-vtkSmartPointer<vtkImageData> windingMask(const TriangleSoup& soup, const Grid& g) {
-  auto mask = vtkSmartPointer<vtkImageData>::New();
-  mask->SetDimensions(g.dims.data());
-  mask->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
-  auto* voxels = static_cast<std::uint8_t*>(mask->GetScalarPointer());
-  std::fill(voxels, voxels + mask->GetNumberOfPoints(), 0);
-  const double jitter = 1e-4 * std::sqrt(2.0);
-  std::vector<std::vector<std::pair<double, int>>> columns(size_t(g.dims[0]) * g.dims[1]);
-  for (const auto& t : soup.triangles) {
-    const auto &a = soup.points[size_t(t[0])], &b = soup.points[size_t(t[1])], &c = soup.points[size_t(t[2])];
-    const double det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
-    if (det == 0) continue; // seen edge-on: no ray crosses it
-    const int sign = det > 0 ? -1 : 1; // an outward face seen from below is entered
-    const int i0 = std::max(0, int(std::floor((std::min({a[0], b[0], c[0]}) - g.origin[0]) / g.h)));
-    const int i1 = std::min(g.dims[0] - 1, int(std::ceil((std::max({a[0], b[0], c[0]}) - g.origin[0]) / g.h)));
-    const int j0 = std::max(0, int(std::floor((std::min({a[1], b[1], c[1]}) - g.origin[1]) / g.h)));
-    const int j1 = std::min(g.dims[1] - 1, int(std::ceil((std::max({a[1], b[1], c[1]}) - g.origin[1]) / g.h)));
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
-        const double x = g.origin[0] + (i + jitter) * g.h, y = g.origin[1] + (j + jitter * 1.7) * g.h;
-        const double u = ((b[0] - x) * (c[1] - y) - (c[0] - x) * (b[1] - y)) / det;
-        const double v = ((c[0] - x) * (a[1] - y) - (a[0] - x) * (c[1] - y)) / det;
-        const double w = 1 - u - v;
-        if (u < 0 || v < 0 || w < 0) continue;
-        columns[size_t(j) * g.dims[0] + i].push_back({u * a[2] + v * b[2] + w * c[2], sign});
-      }
-  }
-  for (int j = 0; j < g.dims[1]; ++j)
-    for (int i = 0; i < g.dims[0]; ++i) {
-      auto& hits = columns[size_t(j) * g.dims[0] + i];
-      std::sort(hits.begin(), hits.end());
-      int winding = 0;
-      size_t next = 0;
-      for (int k = 0; k < g.dims[2]; ++k) {
-        const double z = g.origin[2] + k * g.h;
-        while (next < hits.size() && hits[next].first < z) winding += hits[next++].second;
-        voxels[(size_t(k) * g.dims[1] + j) * g.dims[0] + i] = winding >= 1;
-      }
-    }
-  return mask;
-}
-
-/// The closed, consistently oriented (possibly self-intersecting) surface as
-/// a mask, back to a surface (LabelSurface: smoothed marching cubes).
-TriangleSoup volumetricRebuild(const TriangleSoup& closed, int resolution, double& voxelSize) {
-  TriangleSoup oriented = closed;
-  if (signedVolume(oriented) < 0)
-    for (auto& t : oriented.triangles) std::swap(t[1], t[2]);
-  const Grid g = gridAround(oriented, resolution);
-  voxelSize = g.h;
-  ImageGeometry geometry;
-  geometry.origin = {g.origin[0], g.origin[1], g.origin[2]};
-  geometry.spacing = {g.h, g.h, g.h};
-  LabelSurfaceOptions options;
-  options.computeNormals = false;
-  return soupFromPolyData(surfaceFromMask(windingMask(oriented, g), geometry, options));
-}
 
 cgal::RepairSettings settingsOf(const MeshRepairOptions& o) {
   cgal::RepairSettings s;
@@ -173,35 +110,56 @@ cgal::RepairSettings settingsOf(const MeshRepairOptions& o) {
   return s;
 }
 
-/// Where cutting out the intersections lost too much area, redo the repair
-/// on a voxel rebuild of the uncut (closed) surface.
+/// Where cutting out the intersections lost too much area (or when asked),
+/// redo the repair on a voxel rebuild of the uncut (closed) surface.
 void rebuildIfCutLostTooMuch(const TriangleSoup& input, const MeshRepairOptions& options, TriangleSoup& soup,
                              MeshRepairReport& r, Progress& progress) {
-  if (r.facesRemovedAroundDefects == 0) return;
+  if (r.facesRemovedAroundDefects == 0 && !options.alwaysRebuild) return;
   cgal::RepairSettings uncut = settingsOf(options);
   uncut.removeSelfIntersections = false;
   TriangleSoup closed = input;
   const cgal::RepairCounts before = cgal::repair(closed, uncut, noProgress());
   const double areaBefore = surfaceArea(closed);
-  r.areaLossOfCut = areaBefore > 0 ? 1 - surfaceArea(soup) / areaBefore : 0;
-  if (!options.volumetricFallback || r.areaLossOfCut <= options.maxAreaLoss) return;
+  if (r.facesRemovedAroundDefects > 0) r.areaLossOfCut = areaBefore > 0 ? 1 - surfaceArea(soup) / areaBefore : 0;
+  const bool refused = options.volumetricFallback && r.areaLossOfCut > options.maxAreaLoss;
+  if (!refused && !options.alwaysRebuild) return;
   if (analyzeTopology(polyDataFromSoup(closed)).boundaryEdges > 0) return; // no inside to voxelise
-  progress.report(0.5, "rebuilding from a voxelisation");
-  double voxelSize = 0;
-  TriangleSoup rebuilt = volumetricRebuild(closed, options.voxelResolution, voxelSize);
-  cgal::RepairSettings clean = settingsOf(options);
-  const cgal::RepairCounts after = cgal::repair(rebuilt, clean, noProgress());
+  Progress sub = progress.sub(0.5, 0.8);
+  TriangleSoup rebuilt = volumetricRebuild(closed, options.voxels, r.rebuild, sub);
+  const cgal::RepairCounts after = cgal::repair(rebuilt, settingsOf(options), noProgress());
   // Keep the counts of the input's own defects; the rebuild adds its note.
   const size_t cut = r.facesRemovedAroundDefects;
+  const size_t found = r.selfIntersectionsFound;
   static_cast<cgal::RepairCounts&>(r) = before;
+  r.selfIntersectionsFound = std::max(found, before.selfIntersectionsFound);
   r.facesRemovedAroundDefects = cut;
   r.facesDroppedWithComponents += after.facesDroppedWithComponents;
   r.selfIntersectionsRemaining = after.selfIntersectionsRemaining;
   r.volumetricRebuild = true;
-  r.voxelSize = voxelSize;
-  r.notes.push_back("cutting out the self-intersections lost " + std::to_string(int(100 * r.areaLossOfCut + 0.5)) +
-                    "% of the area: rebuilt from a winding-number voxelisation instead");
+  r.voxelSize = r.rebuild.voxelSize;
+  r.volumeBeforeRebuild = std::abs(signedVolume(closed));
+  r.notes.push_back(refused ? "cutting out the self-intersections lost " + std::to_string(int(100 * r.areaLossOfCut + 0.5)) +
+                                  "% of the area: rebuilt from a winding-number voxelisation instead"
+                            : "rebuilt from a winding-number voxelisation (asked for)");
   soup = std::move(rebuilt);
+}
+
+/// A closed single piece of genus > 0: cut its short handles.
+void cutShortHandles(const MeshRepairOptions& options, TriangleSoup& soup, MeshRepairReport& r, Progress& progress) {
+  if (!options.cutHandles || !options.requireGenusZero) return;
+  const MeshTopology t = analyzeTopology(polyDataFromSoup(soup));
+  if (!t.closed() || t.components != 1 || t.genus() <= 0) return;
+  HandleCutOptions o;
+  o.maxLoopLength = options.maxHandleLoopLength;
+  o.maxHandles = options.maxHandles;
+  o.refill = settingsOf(options);
+  Progress sub = progress.sub(0.8, 0.95);
+  const HandleCutReport cut = cutHandles(soup, o, sub);
+  r.handleLoopLengths = cut.loopLengths;
+  r.refusedHandleLoopLength = cut.refusedLoopLength;
+  r.handleCutFailure = cut.failure;
+  r.holeFacesAdded += cut.facesAdded;
+  if (!cut.failure.empty()) r.notes.push_back(cut.failure);
 }
 
 } // namespace
@@ -219,6 +177,8 @@ MeshRepairResult repairMesh(vtkPolyData* input, const MeshRepairOptions& options
   Progress first = progress.sub(0.0, 0.5);
   static_cast<cgal::RepairCounts&>(r) = cgal::repair(soup, settingsOf(options), first);
   rebuildIfCutLostTooMuch(original, options, soup, r, progress);
+  cutShortHandles(options, soup, r, progress);
+  if (r.volumetricRebuild || !r.handleLoopLengths.empty()) r.distanceToInput = surfaceDistance(soup, original);
   result.mesh = polyDataFromSoup(soup);
   r.outputVertices = soup.points.size();
   r.outputFaces = soup.triangles.size();
@@ -231,6 +191,9 @@ MeshRepairResult repairMesh(vtkPolyData* input, const MeshRepairOptions& options
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.report(1.0, "repaired");
   std::string reason = refusalReason(r.topologyAfter);
+  if (!reason.empty() && r.refusedHandleLoopLength > 0)
+    reason += " (its shortest loop is " + std::to_string(int(r.refusedHandleLoopLength + 0.5)) + " mm, over the " +
+              std::to_string(int(options.maxHandleLoopLength + 0.5)) + " mm limit for cutting a handle)";
   if (reason.empty() && !r.volumetricRebuild && r.areaLossOfCut > options.maxAreaLoss)
     reason = "cutting out " + plural(r.selfIntersectionsFound, "self-intersecting face pair") + " lost " +
              std::to_string(int(100 * r.areaLossOfCut + 0.5)) + "% of the area (limit " +

@@ -10,6 +10,7 @@
 
 #include "mesh/CgalMeshOps.h"
 #include "mesh/MeshTopology.h"
+#include "mesh/VolumetricRebuild.h"
 #include "util/Progress.h"
 
 class vtkPolyData;
@@ -32,13 +33,22 @@ struct MeshRepairOptions {
   bool requireGenusZero = true;
   /// Cutting out the self-intersections may lose at most maxAreaLoss of the
   /// area; beyond it (sheets folded through each other, as decimation leaves
-  /// them) the surface is refused, or with volumetricFallback rebuilt from a
-  /// winding-number voxelisation of the uncut surface (off by default: it
-  /// keeps the union of the folds, often with new handles; docs/surface.md).
+  /// them) the surface is rebuilt from a winding-number voxelisation of the
+  /// uncut surface (volumetricFallback; off: refused). It runs only where the
+  /// surface would otherwise be refused; off by default until measured on all
+  /// the livers (slow: minutes under load; docs/surface.md, session 8).
   bool volumetricFallback = false;
   double maxAreaLoss = 0.03;
-  /// Voxels along the longest side of the bounding box for that rebuild.
-  int voxelResolution = 256;
+  /// Rebuild from voxels even where the cut-and-refill repair would do.
+  bool alwaysRebuild = false;
+  VolumetricRebuildOptions voxels;
+  /// With requireGenusZero: cut handles whose shortest loop is at most
+  /// maxHandleLoopLength (mm) and close both sides; a longer one is refused.
+  /// Runs only on a result that is otherwise closed, one piece, genus > 0;
+  /// off by default for the same reason as volumetricFallback.
+  bool cutHandles = false;
+  double maxHandleLoopLength = 60;
+  int maxHandles = 4;
 };
 
 /// What repair did (the counts of cgal::RepairCounts) and what came out.
@@ -54,6 +64,12 @@ struct MeshRepairReport : cgal::RepairCounts {
   double areaLossOfCut = 0;
   bool volumetricRebuild = false; // rebuilt from a voxelisation (see options)
   double voxelSize = 0;
+  VolumetricRebuildReport rebuild;
+  double volumeBeforeRebuild = 0; ///< of the uncut closed surface (its winding-number integral)
+  SurfaceDistance distanceToInput; ///< A = the output, B = the input (only after a rebuild or a handle cut)
+  std::vector<double> handleLoopLengths; ///< of the handles cut, in order
+  double refusedHandleLoopLength = 0;    ///< shortest loop of a handle left uncut (over the limit)
+  std::string handleCutFailure;
   double seconds = 0;
   /// Did any step change the mesh?
   bool changed() const;

@@ -64,11 +64,12 @@ vtkSmartPointer<vtkPolyData> withoutUnusedPoints(vtkPolyData* input) {
 
 } // namespace
 
-SurfacePreparationOptions surfacePreparationOptions(bool repair, bool volumetricFallback, int smoothingIterations,
-                                                    int targetVertices, double targetEdgeLength) {
+SurfacePreparationOptions surfacePreparationOptions(bool repair, const MeshRepairOptions& repairOptions,
+                                                    int smoothingIterations, int targetVertices,
+                                                    double targetEdgeLength) {
   SurfacePreparationOptions o;
   o.repair = repair;
-  o.repairOptions.volumetricFallback = volumetricFallback;
+  o.repairOptions = repairOptions;
   o.smoothingIterations = smoothingIterations;
   o.remesh = targetVertices > 0 || targetEdgeLength > 0;
   o.remeshOptions.targetVertices = targetVertices > 0 ? targetVertices : 12000;
@@ -118,6 +119,34 @@ SurfacePreparationResult prepareSurface(vtkPolyData* input, const SurfacePrepara
   return r;
 }
 
+namespace {
+
+/// Null unless the output was rebuilt or cut (then it is not the input's surface).
+nlohmann::json distanceJson(const MeshRepairReport& r) {
+  if (!r.volumetricRebuild && r.handleLoopLengths.empty()) return nullptr;
+  const SurfaceDistance& d = r.distanceToInput;
+  return {{"mean_output_to_input", d.meanAtoB}, {"max_output_to_input", d.maxAtoB},
+          {"mean_input_to_output", d.meanBtoA}, {"max_input_to_output", d.maxBtoA},
+          {"hausdorff", d.hausdorff()}};
+}
+
+nlohmann::json rebuildJson(const MeshRepairReport& r) {
+  if (!r.volumetricRebuild) return nullptr;
+  const VolumetricRebuildReport& v = r.rebuild;
+  return {{"voxel_size", v.voxelSize},
+          {"grid", v.dims},
+          {"inside_voxels", v.insideVoxels},
+          {"pieces", v.pieces},
+          {"dropped_voxels", v.droppedVoxels},
+          {"filled_cavity_voxels", v.filledCavityVoxels},
+          {"closed_voxels", v.closedVoxels},
+          {"volume_before", r.volumeBeforeRebuild},
+          {"volume_after", r.volume},
+          {"volume_change", r.volumeBeforeRebuild > 0 ? r.volume / r.volumeBeforeRebuild - 1 : 0.0}};
+}
+
+} // namespace
+
 nlohmann::json toJson(const MeshRepairReport& r) {
   return {{"input_vertices", r.inputVertices},
           {"input_faces", r.inputFaces},
@@ -139,7 +168,11 @@ nlohmann::json toJson(const MeshRepairReport& r) {
           {"cleanup_rounds", r.cleanupRounds},
           {"area_loss_of_cut", r.areaLossOfCut},
           {"volumetric_rebuild", r.volumetricRebuild},
+          {"rebuilt_volumetrically", r.volumetricRebuild},
           {"voxel_size", r.voxelSize},
+          {"handles_cut", r.handleLoopLengths.size()},
+          {"handle_loop_lengths", r.handleLoopLengths},
+          {"refused_handle_loop_length", r.refusedHandleLoopLength},
           {"holes_found", r.holesFound},
           {"holes_closed", r.holesClosed},
           {"hole_faces_added", r.holeFacesAdded},
@@ -149,6 +182,8 @@ nlohmann::json toJson(const MeshRepairReport& r) {
           {"euler_characteristic", r.eulerCharacteristic},
           {"closed", r.closed},
           {"fixes", r.fixes()},
+          {"distance_to_input", distanceJson(r)},
+          {"rebuild", rebuildJson(r)},
           {"notes", r.notes},
           {"seconds", r.seconds}};
 }

@@ -45,8 +45,9 @@ SurfacePreparationResult prepareSurface(vtkPolyData* input, const SurfacePrepara
 /// The options the Surface module and `hepatica-cli surface` expose: remeshing
 /// to `targetVertices` or to `targetEdgeLength` (vertices 12,000 when only an
 /// edge length is given; both 0 = no remeshing), smoothing iterations (0 = none).
-SurfacePreparationOptions surfacePreparationOptions(bool repair, bool volumetricFallback, int smoothingIterations,
-                                                    int targetVertices, double targetEdgeLength);
+SurfacePreparationOptions surfacePreparationOptions(bool repair, const MeshRepairOptions& repairOptions,
+                                                    int smoothingIterations, int targetVertices,
+                                                    double targetEdgeLength);
 
 /// Keys: repaired, repair{...fix counts...}, smoothed, remeshed, remesh{...},
 /// vertices, faces, genus, euler_characteristic, closed, volume, area, seconds.

@@ -72,6 +72,7 @@ LabelledLiver prepareLabelledLiver(const std::string& objPath, const std::string
     ++out.attempts;
     SurfacePreparationOptions prep;
     prep.remeshOptions.targetVertices = int(factor * options.vertices);
+    prep.repairOptions.volumetricFallback = prep.repairOptions.cutHandles = options.repairFallbacks;
     try {
       out.surface = prepareSurface(input, prep).mesh;
     } catch (const std::invalid_argument& e) {

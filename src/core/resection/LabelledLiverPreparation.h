@@ -27,6 +27,9 @@ struct LabelledLiverOptions {
   /// meshes are): negate x and y (a rotation) to bring it to LPS.
   bool rasToLps = true;
   double snapSpacing = 1.0;                   ///< mm between curve samples on the prepared surface
+  /// The repair's voxel rebuild and handle cutting (docs/surface.md, session 8);
+  /// off keeps the set of livers the projection study was measured on.
+  bool repairFallbacks = false;
 };
 
 struct LabelledCurveSpec {

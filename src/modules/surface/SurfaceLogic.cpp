@@ -114,8 +114,12 @@ SurfaceResult SurfaceLogic::compute(const SurfaceInput& in, Progress& progress) 
     start = 0.3;
   }
   const SurfaceParameters& p = in.parameters;
+  MeshRepairOptions repair;
+  repair.volumetricFallback = p.volumetric;
+  repair.cutHandles = p.cutHandles;
+  repair.maxHandleLoopLength = p.maxHandleLoop;
   const SurfacePreparationOptions o =
-      surfacePreparationOptions(p.repair, p.volumetric, p.smoothingIterations, p.targetVertices, p.targetEdgeLength);
+      surfacePreparationOptions(p.repair, repair, p.smoothingIterations, p.targetVertices, p.targetEdgeLength);
   Progress sub = progress.sub(start, 1.0);
   try {
     r.preparation = prepareSurface(mesh, o, sub);

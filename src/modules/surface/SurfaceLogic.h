@@ -32,6 +32,8 @@ struct SurfaceParameters {
   std::string segmentID;      // segmentation input: the segment; empty = every segment together
   bool repair = true;
   bool volumetric = false;    // repair: rebuild from voxels where cutting self-intersections loses > 3 %
+  bool cutHandles = false;    // repair: cut handles whose shortest loop is at most maxHandleLoop mm
+  double maxHandleLoop = MeshRepairOptions().maxHandleLoopLength;
   int smoothingIterations = 0;
   int targetVertices = 12000; // 0 (and no edge length) = keep the resolution
   double targetEdgeLength = 0; // mm; > 0 remeshes to this length instead of a vertex count

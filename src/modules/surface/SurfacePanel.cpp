@@ -56,6 +56,16 @@ SurfacePanel::SurfacePanel(SurfaceLogic* logic, ModuleContext* context, QWidget*
   volumetric_->setObjectName("volumetricCheck");
   volumetric_->setToolTip(tr("Where cutting out self-intersections would lose over 3 % of the area, rebuild the "
                              "surface from a voxelisation instead of refusing"));
+  cutHandles_ = new QCheckBox(tr("Cut handles with loops up to"), this);
+  cutHandles_->setObjectName("cutHandlesCheck");
+  cutHandles_->setToolTip(tr("A surface with tunnels (genus > 0): cut each handle along its shortest loop and close "
+                             "both sides, if that loop is at most this long; longer ones are refused"));
+  maxHandleLoop_ = new QDoubleSpinBox(this);
+  maxHandleLoop_->setObjectName("maxHandleLoopSpin");
+  maxHandleLoop_->setRange(0.0, 1000.0);
+  maxHandleLoop_->setDecimals(0);
+  maxHandleLoop_->setSuffix(tr(" mm"));
+  maxHandleLoop_->setValue(SurfaceParameters().maxHandleLoop);
   smoothing_ = new QSpinBox(this);
   smoothing_->setObjectName("smoothingSpin");
   smoothing_->setRange(0, 500);
@@ -80,6 +90,7 @@ SurfacePanel::SurfacePanel(SurfaceLogic* logic, ModuleContext* context, QWidget*
   form->addRow(tr("Segment:"), segment_);
   form->addRow(QString(), repair_);
   form->addRow(QString(), volumetric_);
+  form->addRow(cutHandles_, maxHandleLoop_);
   form->addRow(tr("Smoothing:"), smoothing_);
   form->addRow(tr("Remesh to vertices:"), vertices_);
   form->addRow(tr("or edge length:"), edgeLength_);
@@ -101,6 +112,8 @@ SurfacePanel::SurfacePanel(SurfaceLogic* logic, ModuleContext* context, QWidget*
 
   connect(input_, &QComboBox::currentIndexChanged, this, &SurfacePanel::fillSegments);
   connect(repair_, &QCheckBox::toggled, volumetric_, &QWidget::setEnabled);
+  connect(repair_, &QCheckBox::toggled, cutHandles_, &QWidget::setEnabled);
+  connect(repair_, &QCheckBox::toggled, maxHandleLoop_, &QWidget::setEnabled);
   connect(check_, &QPushButton::clicked, this, &SurfacePanel::check);
   connect(run_, &QPushButton::clicked, this, &SurfacePanel::run);
   connect(context->tasks(), &TaskRunner::finished, this, [this] {
@@ -138,6 +151,8 @@ SurfaceParameters SurfacePanel::parameters() const {
   if (segment_->isEnabled() && segment != kAllSegments) p.segmentID = segment.toStdString();
   p.repair = repair_->isChecked();
   p.volumetric = volumetric_->isChecked();
+  p.cutHandles = cutHandles_->isChecked();
+  p.maxHandleLoop = maxHandleLoop_->value();
   p.smoothingIterations = smoothing_->value();
   p.targetVertices = vertices_->value();
   p.targetEdgeLength = edgeLength_->value();

@@ -40,6 +40,8 @@ private:
   QComboBox* segment_;
   QCheckBox* repair_;
   QCheckBox* volumetric_;
+  QCheckBox* cutHandles_;
+  QDoubleSpinBox* maxHandleLoop_;
   QSpinBox* smoothing_;
   QSpinBox* vertices_;
   QDoubleSpinBox* edgeLength_;

@@ -269,32 +269,6 @@ TEST(MeshRepair, SelfIntersectionsAreFoundAndReported) {
   EXPECT_LE(r.report.selfIntersectionsRemaining, r.report.selfIntersectionsFound);
 }
 
-TEST(MeshRepair, LargeFoldIsRefusedOrRebuiltVolumetrically) {
-  // Push a whole cap through the opposite side: cutting it out loses far more than 3 %.
-  TriangleSoup s = soupFromPolyData(sphere());
-  for (auto& p : s.points)
-    if (p[2] > 5.0) p[2] -= 16.0;
-  auto input = fromSoup(s);
-  try {
-    repairMesh(input);
-    FAIL() << "a large fold was cut out silently";
-  } catch (const MeshRepairRefused& e) {
-    EXPECT_NE(std::string(e.what()).find("of the area"), std::string::npos) << e.what();
-    EXPECT_GT(e.report.areaLossOfCut, 0.03);
-  }
-  // The voxel rebuild keeps the union of the folds: closed and free of
-  // intersections, though the fold may leave a tunnel (genus not required here).
-  MeshRepairOptions volumetric;
-  volumetric.volumetricFallback = true;
-  volumetric.requireGenusZero = false;
-  volumetric.voxelResolution = 64;
-  MeshRepairResult r = repairMesh(input, volumetric);
-  EXPECT_TRUE(r.report.volumetricRebuild);
-  EXPECT_TRUE(r.report.closed);
-  EXPECT_EQ(r.report.selfIntersectionsRemaining, 0u);
-  EXPECT_GT(r.report.volume, 0);
-}
-
 TEST(MeshRepair, EmptyMeshIsRejected) {
   vtkNew<vtkPolyData> empty;
   EXPECT_THROW(repairMesh(empty), std::invalid_argument);

@@ -124,6 +124,11 @@ TEST_P(SharedLiverMesh, ComesOutClosedGenusZeroAndMapsWithoutFlipsOrIsRefusedCle
     // sofa liver-smooth(UV).obj and 3Dircadb-20 folded here (8, 8 and 1
     // triangles) until the repair cut out their pleats (docs/surface.md).
     if (liver) EXPECT_EQ(q.flippedTriangles, 0) << GetParam();
+    // A rebuilt or cut surface is no longer the input's: it must stay close to it.
+    if (r.repair.volumetricRebuild || !r.repair.handleLoopLengths.empty()) {
+      EXPECT_LT(r.repair.distanceToInput.meanAtoB, 1.0) << GetParam();
+      EXPECT_LT(r.repair.distanceToInput.maxAtoB, 10.0) << GetParam();
+    }
     std::cout << "[prepared] " << GetParam() << ": " << ::testing::PrintToString(r.repair.fixes()) << " "
               << ::testing::PrintToString(r.repair.notes) << " in "
               << r.seconds << " s; sphere: angle distortion " << q.angleDistortionMean << " (SD "

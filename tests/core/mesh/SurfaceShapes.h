@@ -39,16 +39,21 @@ inline vtkSmartPointer<vtkPolyData> sphere(double radius = 10, int theta = 48, i
   return cleanTriangles(s->GetOutputPort());
 }
 
-inline vtkSmartPointer<vtkPolyData> torus() {
+/// A torus (ring radius R, tube radius r); u x v quads split in two.
+inline vtkSmartPointer<vtkPolyData> torus(double ringRadius, double tubeRadius, int u = 48, int v = 24) {
   vtkNew<vtkParametricTorus> torus;
-  torus->SetRingRadius(10);
-  torus->SetCrossSectionRadius(3);
+  torus->SetRingRadius(ringRadius);
+  torus->SetCrossSectionRadius(tubeRadius);
   vtkNew<vtkParametricFunctionSource> source;
   source->SetParametricFunction(torus);
-  source->SetUResolution(48);
-  source->SetVResolution(24);
+  source->SetUResolution(u);
+  source->SetVResolution(v);
   return cleanTriangles(source->GetOutputPort());
 }
+
+/// A genus-1 surface the repair refuses even with cutHandles: its shortest loop
+/// round the tube (2 pi 12 = 75 mm) is over the 60 mm limit for cutting a handle.
+inline vtkSmartPointer<vtkPolyData> torus() { return torus(30, 12, 48, 24); }
 
 inline double volumeOf(vtkPolyData* mesh) { return signedVolume(soupFromPolyData(mesh)); }
 

@@ -2,4 +2,4 @@ hepatica_add_gtest(test_mesh SOURCES ${CMAKE_CURRENT_LIST_DIR}/MeshTopologyTest.
 # Surface preparation (repair, smoothing, remeshing; CGAL behind hepatica_core).
 hepatica_add_gtest(test_mesh_repair SOURCES ${CMAKE_CURRENT_LIST_DIR}/MeshRepairTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceSmoothingTest.cpp ${CMAKE_CURRENT_LIST_DIR}/IsotropicRemeshingTest.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/SurfacePreparationTest.cpp LIBS hepatica_core)
+  ${CMAKE_CURRENT_LIST_DIR}/SurfacePreparationTest.cpp ${CMAKE_CURRENT_LIST_DIR}/HandleAndRebuildTest.cpp LIBS hepatica_core)
