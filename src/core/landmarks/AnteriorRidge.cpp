@@ -1,4 +1,5 @@
 #include "landmarks/AnteriorRidge.h"
+#include "landmarks/SurfacePoint3d.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,12 +17,6 @@
 namespace hepatica {
 
 namespace {
-
-Eigen::Vector3d pointOf(vtkPolyData* s, vtkIdType i) {
-  double p[3];
-  s->GetPoint(i, p);
-  return {p[0], p[1], p[2]};
-}
 
 CompressedRows edgeGraph(vtkPolyData* s) {
   std::vector<std::pair<int, int>> edges;

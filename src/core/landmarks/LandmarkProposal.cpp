@@ -1,4 +1,5 @@
 #include "landmarks/LandmarkProposal.h"
+#include "landmarks/SurfacePoint3d.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,12 +20,6 @@ namespace hepatica {
 using nlohmann::json;
 
 namespace {
-
-Eigen::Vector3d pointOf(vtkPolyData* s, vtkIdType i) {
-  double p[3];
-  s->GetPoint(i, p);
-  return {p[0], p[1], p[2]};
-}
 
 // Third-moment components of ShapeMoments::third and how often each occurs in the full tensor.
 const int kThirdIndex[10][3] = {{0, 0, 0}, {0, 0, 1}, {0, 0, 2}, {0, 1, 1}, {0, 1, 2},

@@ -1,4 +1,5 @@
 #include "landmarks/RidgeNotch.h"
+#include "landmarks/SurfacePoint3d.h"
 
 #include <algorithm>
 
@@ -7,12 +8,6 @@
 namespace hepatica {
 
 namespace {
-
-Eigen::Vector3d pointOf(vtkPolyData* s, vtkIdType i) {
-  double p[3];
-  s->GetPoint(i, p);
-  return {p[0], p[1], p[2]};
-}
 
 /// The point at arc length s along the path (linear between its vertices, clamped to the ends).
 Eigen::Vector3d atArc(vtkPolyData* surface, const std::vector<int>& path, const std::vector<double>& arc, double s) {
