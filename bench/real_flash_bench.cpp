@@ -31,6 +31,7 @@
 
 #include "BenchStats.h"
 #include "FlashCaseFile.h"
+#include "TsmcnData.h"
 #include "mapping/FlashMap.h"
 #include "mapping/MapQuality.h"
 #include "resection/LabelledLiverPreparation.h"
@@ -40,6 +41,11 @@ namespace fs = std::filesystem;
 using namespace hepatica;
 
 namespace {
+
+using bench::LiverFiles;
+using bench::naturalKey;
+using bench::TempFolder;
+using bench::unpackTsmcnTarballs;
 
 constexpr int kLigament = 2, kRidge = 3; // TSMCN edge labels
 
@@ -70,27 +76,6 @@ std::vector<std::string> split(const std::string& s) {
 
 // ---------------------------------------------------------------- livers
 
-struct LiverFiles {
-  std::string name, obj, edges, eseg;
-};
-
-class TempFolder {
-public:
-  TempFolder() {
-    char pattern[] = "/tmp/real-flash-XXXXXX";
-    if (!mkdtemp(pattern)) throw std::runtime_error("cannot create a temporary folder in /tmp");
-    path_ = pattern;
-  }
-  ~TempFolder() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
-private:
-  fs::path path_;
-};
-
 /// The 3D-IRCADb livers of the folder (their OBJ, edges and labels lie there
 /// unpacked); LiTS livers would need the tarballs and are not used.
 std::vector<LiverFiles> ircadLivers(const fs::path& data) {
@@ -102,17 +87,13 @@ std::vector<LiverFiles> ircadLivers(const fs::path& data) {
                  (data / "3dircadb_eseg" / (name + ".eseg")).string()};
     if (fs::exists(f.edges) && fs::exists(f.eseg)) out.push_back(f);
   }
-  auto number = [](const std::string& n) { return std::atoi(n.c_str() + n.rfind('-') + 1); };
-  std::sort(out.begin(), out.end(), [&](const LiverFiles& a, const LiverFiles& b) { return number(a.name) < number(b.name); });
+  std::sort(out.begin(), out.end(), [](const LiverFiles& a, const LiverFiles& b) { return naturalKey(a.name) < naturalKey(b.name); });
   return out;
 }
 
 /// The labelled livers of the LiTS tarball, unpacked into `tmp`.
 std::vector<LiverFiles> litsLivers(const fs::path& data, const fs::path& tmp) {
-  for (const char* t : {"lits_108_obj.tar.xz", "edges_all_200.tar.xz", "eseg_all_200.tar.xz"}) {
-    const std::string cmd = "tar xJf '" + (data / t).string() + "' -C '" + tmp.string() + "'";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error((data / t).string() + ": tar xJf failed");
-  }
+  unpackTsmcnTarballs(data, tmp);
   std::vector<LiverFiles> out;
   for (const auto& e : fs::directory_iterator(tmp / "all_obj")) {
     const std::string name = e.path().stem().string();
@@ -120,8 +101,7 @@ std::vector<LiverFiles> litsLivers(const fs::path& data, const fs::path& tmp) {
     LiverFiles f{name, e.path().string(), (tmp / "edges" / (name + ".edges")).string(), (tmp / "seg" / (name + ".eseg")).string()};
     if (fs::exists(f.edges) && fs::exists(f.eseg)) out.push_back(f);
   }
-  auto number = [](const std::string& n) { return std::atoi(n.c_str() + n.rfind('-') + 1); };
-  std::sort(out.begin(), out.end(), [&](const LiverFiles& a, const LiverFiles& b) { return number(a.name) < number(b.name); });
+  std::sort(out.begin(), out.end(), [](const LiverFiles& a, const LiverFiles& b) { return naturalKey(a.name) < naturalKey(b.name); });
   return out;
 }
 
@@ -328,7 +308,7 @@ int run(const Options& o) {
     if (o.data.empty()) throw std::invalid_argument("--data DIR is needed to prepare the livers");
     if (livers.empty()) {
       livers = ircadLivers(o.data);
-      tmp.emplace();
+      tmp.emplace("real-flash");
       for (const LiverFiles& f : litsLivers(o.data, tmp->path())) livers.push_back(f);
     }
     preparePairs(livers, vertices, pairs, o, cases);

@@ -59,6 +59,7 @@
 #include <vtkStaticPointLocator.h>
 
 #include "FlashCaseFile.h"
+#include "TsmcnData.h"
 #include "io/TextFile.h"
 #include "landmarks/LandmarkProposal.h"
 #include "landmarks/LandmarkTemplate.h"
@@ -80,6 +81,11 @@ using namespace hepatica;
 using nlohmann::json;
 
 namespace {
+
+using bench::LiverFiles;
+using bench::naturalKey;
+using bench::TempFolder;
+using bench::unpackTsmcnTarballs;
 
 constexpr int kLigament = 2, kRidge = 3; // TSMCN edge labels
 const char* kCurveNames[2] = {"ligament", "ridge"};
@@ -139,36 +145,9 @@ double dist(const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] 
 
 // ---------------------------------------------------------------- the data
 
-struct LiverFiles {
-  std::string name, obj, edges, eseg;
-};
-
-class TempFolder {
-public:
-  TempFolder() {
-    char pattern[] = "/tmp/tsmcn-projection-XXXXXX";
-    if (!mkdtemp(pattern)) throw std::runtime_error("cannot create a temporary folder in /tmp");
-    path_ = pattern;
-  }
-  ~TempFolder() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
-private:
-  fs::path path_;
-};
-
-void untar(const fs::path& archive, const fs::path& into) {
-  if (!fs::exists(archive)) throw std::runtime_error(archive.string() + ": missing");
-  const std::string cmd = "tar xJf '" + archive.string() + "' -C '" + into.string() + "'";
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error(archive.string() + ": tar xJf failed");
-}
-
 /// 3D-IRCADb OBJ in the folder, LiTS OBJ from the tarball; edge labels of all from the tarballs.
 std::vector<LiverFiles> listLivers(const fs::path& data, const fs::path& tmp) {
-  for (const char* t : {"lits_108_obj.tar.xz", "edges_all_200.tar.xz", "eseg_all_200.tar.xz"}) untar(data / t, tmp);
+  unpackTsmcnTarballs(data, tmp);
   std::vector<LiverFiles> out;
   auto add = [&](const fs::path& obj) {
     const std::string name = obj.stem().string();
@@ -181,11 +160,7 @@ std::vector<LiverFiles> listLivers(const fs::path& data, const fs::path& tmp) {
     for (const auto& e : fs::directory_iterator(dir))
       if (e.path().extension() == ".obj") objs.push_back(e.path());
   // Natural order (LiTS-2 before LiTS-10) so that the seeded pair choice is reproducible and readable.
-  auto key = [](const fs::path& p) {
-    const std::string s = p.stem().string();
-    const size_t dash = s.rfind('-');
-    return std::make_pair(s.substr(0, dash), std::atoi(s.c_str() + dash + 1));
-  };
+  auto key = [](const fs::path& p) { return naturalKey(p.stem().string()); };
   std::sort(objs.begin(), objs.end(), [&](auto& a, auto& b) { return key(a) < key(b); });
   for (const auto& p : objs) add(p);
   return out;
@@ -1278,7 +1253,7 @@ int run(const Options& o) {
   const auto start = std::chrono::steady_clock::now();
   fs::create_directories(o.out);
   if (!o.dumpFlash.empty()) fs::create_directories(o.dumpFlash);
-  TempFolder tmp;
+  TempFolder tmp("tsmcn-projection");
   std::vector<LiverFiles> files = listLivers(o.data, tmp.path());
   if (o.maxLivers > 0 && int(files.size()) > o.maxLivers) files.resize(size_t(o.maxLivers));
 
