@@ -22,4 +22,5 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/projection/AnnotationTransfer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/projection/MeanShapeAtlas.cpp
   ${CMAKE_CURRENT_LIST_DIR}/projection/CurveLikelihood.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/projection/CurveFeatureRefinement.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/projection/CurveFeatureRefinement.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/projection/NotchAnchoredCurve.cpp)

@@ -9,6 +9,7 @@ hepatica_add_gtest(test_resection SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/AnnotationTransferTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MeanShapeAtlasTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/CurveRefinementTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/NotchAnchorTest.cpp
   LIBS hepatica_core)
 
 # Curves carried onto prepared surfaces and the tsmcn projection pipeline on shared livers (skips without ../shared/data).

@@ -1,0 +1,65 @@
+#include "resection/projection/NotchAnchoredCurve.h"
+
+#include <stdexcept>
+
+#include <vtkPolyData.h>
+
+#include "landmarks/LandmarkProposal.h"
+#include "landmarks/RidgeNotch.h"
+#include "mesh/SurfaceLocator.h"
+#include "resection/projection/CurveProjection.h"
+#include "scene/VectorMath.h"
+
+namespace hepatica {
+
+namespace {
+
+int nearestVertex(const TriMesh& m, const Vec3& p) {
+  Eigen::Index best = 0;
+  (m.V.rowwise() - Eigen::RowVector3d(p[0], p[1], p[2])).rowwise().squaredNorm().minCoeff(&best);
+  return int(best);
+}
+
+} // namespace
+
+NotchAnchor notchOnRidge(const TriMesh& mesh, const std::vector<Vec3>& ridge, const Vec3& near,
+                         const NotchAnchorOptions& o) {
+  if (ridge.size() < 2) throw std::invalid_argument("notch on the ridge: the ridge needs at least two points");
+  if (!(o.searchRadius > 0) || !(o.window > 0))
+    throw std::invalid_argument("notch on the ridge: the search radius and the window must be > 0");
+  std::vector<int> path; // the ridge as mesh vertices, consecutive repeats dropped
+  for (const Vec3& q : ridge) {
+    const int v = nearestVertex(mesh, q);
+    if (path.empty() || path.back() != v) path.push_back(v);
+  }
+  std::vector<double> arc{0};
+  for (size_t k = 1; k < path.size(); ++k)
+    arc.push_back(arc.back() + distance(vertexPosition(mesh, path[k - 1]), vertexPosition(mesh, path[k])));
+  const vtkSmartPointer<vtkPolyData> surface = toPolyData(mesh);
+  const std::vector<double> depth = ridgeIndentation(surface, outwardVertexNormals(surface), path, arc, o.window);
+  NotchAnchor best;
+  for (size_t k = 0; k < path.size(); ++k) {
+    if (distance(vertexPosition(mesh, path[k]), near) > o.searchRadius) continue;
+    ++best.candidates;
+    if (best.vertex < 0 || depth[k] > best.indentation) best.vertex = path[k], best.indentation = depth[k];
+  }
+  if (best.vertex < 0)
+    throw std::invalid_argument("notch on the ridge: no ridge point within " + std::to_string(o.searchRadius) +
+                                " mm of the curve's end");
+  best.position = vertexPosition(mesh, best.vertex);
+  return best;
+}
+
+std::vector<Vec3> anchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& curve, int end, const Vec3& anchor) {
+  if (curve.empty()) throw std::invalid_argument("anchored curve: the curve is empty");
+  if (end != 0 && end != 1) throw std::invalid_argument("anchored curve: the end must be 0 (first) or 1 (last)");
+  const Vec3 t = sub(anchor, end == 0 ? curve.front() : curve.back());
+  const SurfaceLocator surface(toPolyData(mesh));
+  std::vector<Vec3> out;
+  for (const Vec3& q : curve) out.push_back(surface.closest(add(q, t)).position);
+  if (end == 0) out.front() = anchor; // exactly there, not the closest point of the anchor's own translation
+  else out.back() = anchor;
+  return out;
+}
+
+} // namespace hepatica

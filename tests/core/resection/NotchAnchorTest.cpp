@@ -1,0 +1,104 @@
+// The notch-anchored ligament (NotchAnchoredCurve.h) on a generated shape with
+// a known answer: an ellipsoid whose anterior rim has two notches of known
+// place and depth, and a curve that must end in the one near its end.
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/resection/GroovedEllipsoid.h"
+#include "mesh/SurfaceLocator.h"
+#include "resection/projection/CurveFeatureRefinement.h"
+#include "resection/projection/CurveProjection.h"
+#include "resection/projection/NotchAnchoredCurve.h"
+#include "scene/VectorMath.h"
+
+namespace hepatica {
+namespace {
+
+using test::ellipsoid;
+using test::kA;
+using test::kB;
+using test::kC;
+using test::normalAt;
+
+struct Notched {
+  TriMesh mesh;
+  std::vector<Vec3> rim; // the anterior half of the equator z = 0, deformed with the surface
+};
+
+/// How far a point of the ellipsoid is pushed in: notches of 8 mm at x = 0 and 12 mm at x = -60 on the anterior rim.
+Eigen::RowVector3d notched(const Eigen::RowVector3d& p) {
+  const double d1 = (p - Eigen::RowVector3d(0, -kB, 0)).norm();
+  const double d2 = (p - Eigen::RowVector3d(-60, -kB * std::sqrt(1 - 0.36), 0)).norm();
+  const double depth = 8 * std::exp(-0.5 * std::pow(d1 / 6, 2)) + 12 * std::exp(-0.5 * std::pow(d2 / 6, 2));
+  return p - depth * normalAt(p);
+}
+
+const Notched& notchedEllipsoid() {
+  static const Notched n = [] {
+    Notched n{ellipsoid(40, kA, kB, kC), {}};
+    for (Eigen::Index i = 0; i < n.mesh.V.rows(); ++i) n.mesh.V.row(i) = notched(n.mesh.V.row(i));
+    for (double t = M_PI + 0.2; t <= 2 * M_PI - 0.2; t += 0.01) {
+      const Eigen::RowVector3d q = notched(Eigen::RowVector3d(kA * std::cos(t), kB * std::sin(t), 0));
+      n.rim.push_back({q[0], q[1], q[2]});
+    }
+    return n;
+  }();
+  return n;
+}
+
+TEST(NotchAnchor, TheNotchNearTheCurvesEndIsFoundOnTheRidgeNotTheDeeperOneFarAway) {
+  const Notched& n = notchedEllipsoid();
+  const Vec3 bottom{0, -kB + 8, 0}; // the notch's bottom
+  const NotchAnchor near = notchOnRidge(n.mesh, n.rim, {12, -kB, 0}); // a projected end 12 mm off along the rim
+  EXPECT_LT(distance(near.position, bottom), 3.0);
+  EXPECT_GT(near.indentation, 3.0);
+  EXPECT_GT(near.candidates, 5);
+  NotchAnchorOptions wide;
+  wide.searchRadius = 200;
+  const NotchAnchor deeper = notchOnRidge(n.mesh, n.rim, {12, -kB, 0}, wide); // the deeper notch wins when in reach
+  const Eigen::RowVector3d far = notched(Eigen::RowVector3d(-60, -kB * std::sqrt(1 - 0.36), 0));
+  EXPECT_LT(distance(deeper.position, {far[0], far[1], far[2]}), 3.0);
+  EXPECT_GT(deeper.indentation, near.indentation);
+  EXPECT_THROW(notchOnRidge(n.mesh, n.rim, {0, kB, 0}), std::invalid_argument); // no rim point within 30 mm
+  EXPECT_THROW(notchOnRidge(n.mesh, {n.rim.front()}, bottom), std::invalid_argument);
+  wide.window = 0;
+  EXPECT_THROW(notchOnRidge(n.mesh, n.rim, bottom, wide), std::invalid_argument);
+}
+
+TEST(NotchAnchor, AnAnchoredCurveEndsOnTheAnchorAndTheRefinementKeepsIt) {
+  const Notched& n = notchedEllipsoid();
+  // A "ligament" over the anterior face from above down to the rim, projected 15 mm to the side of the notch.
+  std::vector<Vec3> ligament;
+  for (double t = 0.9; t >= 0.0; t -= 0.01) {
+    const Eigen::RowVector3d q = notched(Eigen::RowVector3d(15, -kB * std::sqrt(1 - 0.0225) * std::cos(t),
+                                                            kC * std::sqrt(1 - 0.0225) * std::sin(t)));
+    ligament.push_back({q[0], q[1], q[2]});
+  }
+  const NotchAnchor notch = notchOnRidge(n.mesh, n.rim, ligament.back());
+  const std::vector<Vec3> moved = anchoredCurve(n.mesh, ligament, 1, notch.position);
+  ASSERT_EQ(moved.size(), ligament.size());
+  EXPECT_EQ(distance(moved.back(), notch.position), 0.0);
+  const SurfaceLocator surface(toPolyData(n.mesh));
+  for (const Vec3& q : moved) EXPECT_LT(surface.closest(q).distance, 1e-6);
+  EXPECT_LT(std::abs(moved.front()[0] - 0.0), 6.0) << "the whole curve moved with its end, about 15 mm";
+  // A likelihood that prefers the far side: the free end may go there, the anchored one stays on the notch.
+  Eigen::VectorXd p(n.mesh.vertexCount());
+  for (int v = 0; v < n.mesh.vertexCount(); ++v) p[v] = n.mesh.V(v, 0) > 10 ? 0.9 : 0.1;
+  CurveRefinementOptions o;
+  o.anchoredEnd = 1;
+  const CurveRefinement r = refineCurve(n.mesh, p, moved, o);
+  EXPECT_LT(distance(r.curve.back(), notch.position), 1e-9);
+  EXPECT_GT(r.endShift[0], 1.0) << "the free end moved to the likelier side";
+  o.anchoredEnd = -1;
+  EXPECT_GT(distance(refineCurve(n.mesh, p, moved, o).curve.back(), notch.position), 1.0) << "unanchored, it moves";
+  o.anchoredEnd = 2;
+  EXPECT_THROW(refineCurve(n.mesh, p, moved, o), std::invalid_argument);
+  EXPECT_THROW(anchoredCurve(n.mesh, {}, 1, notch.position), std::invalid_argument);
+  EXPECT_THROW(anchoredCurve(n.mesh, ligament, 2, notch.position), std::invalid_argument);
+}
+
+} // namespace
+} // namespace hepatica
