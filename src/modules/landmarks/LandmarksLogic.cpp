@@ -214,6 +214,15 @@ int LandmarksLogic::propose(MarkupsNode* node, const ProposalOptions& options) {
   return n;
 }
 
+FrameChoice LandmarksLogic::proposalFrame(const MarkupsNode* node, ProposalFrame requested,
+                                          const ModelNode* pairedWith) const {
+  ModelNode* model = modelOf(node);
+  if (!model || !model->polyData()) return {requested, 0, 0, {}};
+  if (pairedWith && pairedWith != model && pairedWith->polyData() && pairedWith->polyData()->GetNumberOfPolys() > 0)
+    return choosePairFrame(model->polyData(), pairedWith->polyData(), requested);
+  return chooseProposalFrame(model->polyData(), requested);
+}
+
 std::vector<ProposalDistance> LandmarksLogic::proposalDistances(const MarkupsNode* node,
                                                                 const ProposalOptions& options) const {
   ModelNode* model = modelOf(node);

@@ -68,6 +68,11 @@ public:
   /// Fills every unplaced, unskipped landmark that has a rule with its
   /// proposal (status Preview); returns how many were filled.
   int propose(MarkupsNode* node, const ProposalOptions& options = {});
+  /// The frame the proposal rules read the node's model in: `requested` as
+  /// it resolves for that model alone, or, with `pairedWith`, for the pair
+  /// of livers it forms with that model (one frame for both, so that their
+  /// proposals correspond: choosePairFrame). The choice says why.
+  FrameChoice proposalFrame(const MarkupsNode* node, ProposalFrame requested, const ModelNode* pairedWith = nullptr) const;
   /// Proposal vs placed distances for the node's placed landmarks.
   std::vector<ProposalDistance> proposalDistances(const MarkupsNode* node, const ProposalOptions& options = {}) const;
 

@@ -1,5 +1,6 @@
 #include "LandmarksPanel.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -72,6 +73,20 @@ LandmarksPanel::LandmarksPanel(LandmarksLogic* logic, ModuleContext* context, QW
   actions->addWidget(frame_);
   actions->addWidget(acceptButton);
   layout->addLayout(actions);
+  // Two livers exported in different frames are read alike only when their
+  // frame is chosen for the pair (docs/landmarks.md "Session 8").
+  pair_ = new QCheckBox(tr("Same frame as the other liver:"), this);
+  pair_->setObjectName("pairFrameCheck");
+  pair_->setToolTip(tr("With the frame on automatic, choose one frame for this liver and the other one of the pair, "
+                       "so that the proposals on both correspond (as hepatica-cli landmarks --frame-with)"));
+  pairWith_ = new NodeComboBox<ModelNode>(logic->scene(), this);
+  pairWith_->setObjectName("pairModelCombo");
+  pairWith_->setEnabled(false);
+  auto* pairRow = new QHBoxLayout;
+  pairRow->addWidget(pair_);
+  pairRow->addWidget(pairWith_, 1);
+  layout->addLayout(pairRow);
+  connect(pair_, &QCheckBox::toggled, pairWith_, &QWidget::setEnabled);
 
   table_ = new QTableWidget(0, 4, this);
   table_->setObjectName("landmarkTable");
@@ -260,10 +275,15 @@ void LandmarksPanel::propose() {
   MarkupsNode* node = currentLandmarks();
   if (!node) return;
   try {
+    const FrameChoice frame = logic_->proposalFrame(node, ProposalFrame(frame_->currentData().toInt()),
+                                                    pair_->isChecked() ? pairWith_->currentNode() : nullptr);
     ProposalOptions options;
-    options.frame = ProposalFrame(frame_->currentData().toInt());
+    options.frame = frame.frame;
     const int n = logic_->propose(node, options);
-    context_->showStatus(tr("Proposed %1 landmarks: accept them or move them with Re-place.").arg(n));
+    QString message = tr("Proposed %1 landmarks: accept them or move them with Re-place.").arg(n);
+    if (!frame.reason.empty()) message += " " + tr("Frame: %1.").arg(QString::fromStdString(frame.reason));
+    status_->setText(message);
+    context_->showStatus(message);
   } catch (const std::exception& e) {
     context_->showError(tr("Propose landmarks"), QString::fromStdString(e.what()));
   }

@@ -7,6 +7,7 @@
 
 #include <QWidget>
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QPushButton;
@@ -52,6 +53,8 @@ private:
   NodeComboBox<MarkupsNode>* landmarks_;
   QComboBox* template_;
   QComboBox* frame_; // the frame the proposal rules read the surface in (ProposalFrame)
+  QCheckBox* pair_;   // propose in one frame with the other liver of a pair (pairWith_)
+  NodeComboBox<ModelNode>* pairWith_;
   QPushButton* place_;
   QTableWidget* table_;
   QLabel* status_;

@@ -1,10 +1,14 @@
 #include <gtest/gtest.h>
+#include <cmath>
+
+#include <vtkPoints.h>
 #include <vtkPolyData.h>
 
 #include "DemoLivers.h"
 #include "LandmarksLogic.h"
 #include "TestData.h"
 #include "io/IOCommon.h"
+#include "io/ModelIO.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/Scene.h"
@@ -92,6 +96,50 @@ TEST_F(LandmarksLogicTest, ProposeFillsUnplacedLandmarksForConfirmation) {
   const auto d = logic.proposalDistances(node);
   ASSERT_EQ(d.size(), 10u); // every placed one; the first was placed by hand
   for (size_t i = 1; i < d.size(); ++i) EXPECT_LT(d[i].distance, 1e-6) << d[i].label;
+}
+
+TEST_F(LandmarksLogicTest, PairedWithARotatedCopyBothLiversAreReadInOneFrameAndTheirProposalsCorrespond) {
+  // A CT liver (the phantom's moments are not clearly a liver's, so auto
+  // reads it in its file's axes however it is turned), and the same liver
+  // exported turned by 180 degrees about S (an RAS file read as LPS).
+  HEPATICA_REQUIRE_SHARED(path, "tsmcn-liver-meshes/3dircadb_obj/3Dircadb-18.obj");
+  auto lps = vtkSmartPointer<vtkPolyData>::New();
+  lps->DeepCopy(io::readModel(path.string())->polyData());
+  auto turned = vtkSmartPointer<vtkPolyData>::New();
+  turned->DeepCopy(lps);
+  vtkPoints* pts = lps->GetPoints();
+  for (vtkIdType i = 0; i < pts->GetNumberOfPoints(); ++i) { // the file is RAS: to LPS
+    double p[3];
+    pts->GetPoint(i, p);
+    pts->SetPoint(i, -p[0], -p[1], p[2]);
+  }
+  liver->setPolyData(lps);
+  ModelNode* other = scene->addNew<ModelNode>("Turned liver");
+  other->setPolyData(turned);
+  MarkupsNode* mine = create("hepatectomy-11");
+  MarkupsNode* theirs = logic.createLandmarks(other, *logic.findTemplate("hepatectomy-11"));
+
+  const FrameChoice alone = logic.proposalFrame(mine, ProposalFrame::Auto);
+  const FrameChoice turnedAlone = logic.proposalFrame(theirs, ProposalFrame::Auto);
+  ASSERT_NE(alone.frame, turnedAlone.frame) << alone.reason << " / " << turnedAlone.reason;
+  const FrameChoice a = logic.proposalFrame(mine, ProposalFrame::Auto, other);
+  const FrameChoice b = logic.proposalFrame(theirs, ProposalFrame::Auto, liver);
+  EXPECT_EQ(a.frame, ProposalFrame::Shape) << a.reason;
+  EXPECT_EQ(b.frame, ProposalFrame::Shape) << b.reason;
+  EXPECT_EQ(logic.proposalFrame(mine, ProposalFrame::Patient, other).frame, ProposalFrame::Patient);
+  EXPECT_EQ(logic.proposalFrame(mine, ProposalFrame::Auto, liver).frame, alone.frame); // paired with itself: alone
+
+  ProposalOptions optA, optB;
+  optA.frame = a.frame;
+  optB.frame = b.frame;
+  const int proposed = logic.propose(mine, optA);
+  ASSERT_GT(proposed, 0);
+  ASSERT_EQ(logic.propose(theirs, optB), proposed);
+  for (int i = 0; i < mine->pointCount(); ++i) {
+    if (landmarkState(*mine, i) != LandmarkState::Proposed) continue;
+    const Vec3 p = mine->point(i).position, q = theirs->point(i).position;
+    EXPECT_LT(std::hypot(-p[0] - q[0], -p[1] - q[1], p[2] - q[2]), 1e-4) << mine->point(i).label;
+  }
 }
 
 TEST_F(LandmarksLogicTest, SaveAndLoadRebindToTheModel) {

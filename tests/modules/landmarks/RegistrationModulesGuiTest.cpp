@@ -414,11 +414,17 @@ TEST(RegistrationModulesGui, NewUserPreparesTwoLiversProposesLandmarksAndMapsThe
   // Landmarks module: propose and accept on both prepared livers.
   window.selectModule("Landmarks");
   QCoreApplication::processEvents();
+  // The two livers of the pair are proposed in one frame (automatic, chosen for the pair).
+  shown<QCheckBox>(&window, "pairFrameCheck")->setChecked(true);
   for (ModelNode* liver : {first, second}) {
+    ModelNode* otherLiver = liver == first ? second : first;
     ASSERT_TRUE(selectText(shown<QComboBox>(&window, "modelCombo"), QString::fromStdString(liver->name())));
+    ASSERT_TRUE(selectText(shown<QComboBox>(&window, "pairModelCombo"), QString::fromStdString(otherLiver->name())));
     ASSERT_TRUE(selectData(shown<QComboBox>(&window, "templateCombo"), "hepatectomy-11"));
     shown<QPushButton>(&window, "newLandmarksButton")->click();
     shown<QPushButton>(&window, "proposeButton")->click();
+    EXPECT_NE(window.statusBar()->currentMessage().toStdString().find("the other liver of the pair too"), std::string::npos)
+        << window.statusBar()->currentMessage().toStdString();
     shown<QPushButton>(&window, "acceptAllButton")->click();
   }
   std::map<std::string, MarkupsNode*> landmarksOf;
