@@ -807,6 +807,47 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     if (drop.data[i]) mask.data[i] = 0;
 }
 
+Mask erasedOrganPieces(const Mask& cut, const Mask& kept, const Volume<float>& ct, const PostProcessingParameters& p,
+                       const LeftAxis& left, const PosteriorAxis& posterior) {
+  Mask organ;
+  if (p.guardOrganHU <= 0 || !ct.sameGrid(kept) || !cut.sameGrid(kept)) return organ;
+  Mask erased = cut;
+  for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = cut.data[i] && !kept.data[i];
+  const double voxelMM3 = kept.spacing[0] * kept.spacing[1] * kept.spacing[2];
+  const auto pieces = components3D(erased, size_t(std::max(1.0, std::ceil(p.pieceMinVolumeMM3 / voxelMM3))));
+  if (pieces.empty()) return organ;
+  // Each side smoothed on its own, as in reassessCutPieces.
+  const Volume<float> keptLevel = smoothedInMask(ct, kept, p.pieceSmoothingMM);
+  std::vector<float> levels;
+  for (size_t i = 0; i < kept.size(); ++i)
+    if (kept.data[i] && !std::isnan(keptLevel.data[i])) levels.push_back(keptLevel.data[i]);
+  const float liver = medianOf(std::move(levels));
+  if (std::isnan(liver)) return organ;
+  const Volume<float> level = smoothedInMask(ct, erased, p.pieceSmoothingMM);
+  std::vector<float> keptLeft = keptCoordinates(kept, left), keptPosterior = keptCoordinates(kept, posterior);
+  organ = Mask(kept.nx, kept.ny, kept.nz, kept.spacing, 0);
+  for (const auto& piece : pieces) {
+    std::vector<float> v;
+    for (size_t i : piece)
+      if (!std::isnan(level.data[i])) v.push_back(level.data[i]);
+    if (v.empty() || medianOf(std::move(v)) - liver <= p.guardOrganHU) continue;
+    // The spleen lies at the left lobe's lateral, posterior end; a bright lobe
+    // cut off near the hilum (real CT) or the anterior left lobe is liver.
+    if (positionAlong(kept, piece, keptLeft, left) < p.guardMinLeftPosition) continue;
+    if (positionAlong(kept, piece, keptPosterior, posterior) < p.guardMinPosteriorPosition) continue;
+    for (size_t i : piece) organ.data[i] = 1;
+  }
+  return organ;
+}
+
+size_t keepOrganOut(Mask& mask, const Mask& organ) {
+  if (!organ.sameGrid(mask)) return 0;
+  size_t n = 0;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (organ.data[i] && mask.data[i]) mask.data[i] = 0, ++n;
+  return n;
+}
+
 namespace {
 // Each rim voxel of a piece (in `todo`) takes the class (1 = back to the
 // liver, 2 = stays out) of the nearest classified voxel: a breadth-first

@@ -133,6 +133,18 @@ struct PostProcessingParameters {
   /// core: a few voxels of an organ at the liver's level by noise, next to
   /// the liver, are no lobe.
   double splitPieceMinFraction = 0.15;
+  /// Our addition (docs: tenth round A): the boundary refinement grows the
+  /// pieces the post-processing erased back where they are liver-like, and
+  /// the spleen is (108 HU against 100 +- 10 on the phantoms). A 6-connected
+  /// piece of the graph cut that the post-processing erased (at least
+  /// pieceMinVolumeMM3) whose median level (CT smoothed within the piece over
+  /// pieceSmoothingMM) exceeds the kept liver's by more than this (HU), at
+  /// guardMinLeftPosition or more along the kept liver's right-to-left extent
+  /// and guardMinPosteriorPosition or more along its anterior-to-posterior
+  /// extent, is an organ: it is erased again after the refinement. 0 = off.
+  double guardOrganHU = 0;
+  double guardMinLeftPosition = 0.75;
+  double guardMinPosteriorPosition = 0.25;
 };
 
 /// The patient-left (LPS +L) component of each voxel axis: row 0 of the
@@ -221,6 +233,17 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
 /// The splitPieceHU rule: `mask` is the result of the per-slice cuts,
 /// `before` the mask they started from, `ct` on the same grid.
 void splitCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p);
+
+/// The guardOrganHU rule: the voxels of the organ pieces among what the
+/// post-processing erased from `cut` (`kept` = its result), on the same grid
+/// as `ct`; an empty mask when the rule is off or finds none.
+Mask erasedOrganPieces(const Mask& cut, const Mask& kept, const Volume<float>& ct, const PostProcessingParameters& p,
+                       const LeftAxis& left = kIndexAxesLPS,
+                       const PosteriorAxis& posterior = kIndexAxesLPSPosterior);
+
+/// Erases the voxels of `organ` (same grid, or empty = nothing) from `mask`;
+/// returns how many were erased.
+size_t keepOrganOut(Mask& mask, const Mask& organ);
 
 /// Median CT number over the mask (the liver level the hole rule compares with).
 double medianInMask(const Volume<float>& ct, const Mask& mask);

@@ -143,7 +143,9 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"splitPieceHU", q.splitPieceHU},
         {"splitPieceLowHU", q.splitPieceLowHU}, {"splitPieceErodeMM", q.splitPieceErodeMM},
         {"splitPieceSmoothingMM", q.splitPieceSmoothingMM},
-        {"splitPieceMinFraction", q.splitPieceMinFraction}}},
+        {"splitPieceMinFraction", q.splitPieceMinFraction}, {"guardOrganHU", q.guardOrganHU},
+        {"guardMinLeftPosition", q.guardMinLeftPosition},
+        {"guardMinPosteriorPosition", q.guardMinPosteriorPosition}}},
       {"separation",
        {{"enabled", p.separation.enabled}, {"coreRadiusMM", p.separation.coreRadiusMM},
         {"mergeRatio", p.separation.mergeRatio}, {"removeRegions", p.separation.removeRegions}}},
@@ -256,6 +258,9 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("splitPieceErodeMM", q.splitPieceErodeMM);
     r("splitPieceSmoothingMM", q.splitPieceSmoothingMM);
     r("splitPieceMinFraction", q.splitPieceMinFraction);
+    r("guardOrganHU", q.guardOrganHU);
+    r("guardMinLeftPosition", q.guardMinLeftPosition);
+    r("guardMinPosteriorPosition", q.guardMinPosteriorPosition);
   });
   readSection(j, "separation", [&](Reader& r) {
     r("enabled", p.separation.enabled);
@@ -614,9 +619,14 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
   anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi, &seedsVoi,
                            liverRegion.size() ? &liverRegion : nullptr, postProgress, geometry.direction[0],
                            geometry.direction[1]);
+  // The refinement grows the erased pieces back where they are liver-like; the organ ones stay out.
+  const Mask organ = p.refinement.enabled ? erasedOrganPieces(cut, liver, ctVoi, p.postProcessing,
+                                                              geometry.direction[0], geometry.direction[1])
+                                          : Mask();
   if (p.refinement.enabled) {
     timer.begin("boundary refinement", 0.8);
     refineBoundary(ctVoi, liver, p.refinement, threads, nullptr, &cut);
+    keepOrganOut(liver, organ);
     if (p.postProcessing.fillHoles) fillHolesVolume(liver, p.postProcessing, threads, &ctVoi);
     if (p.postProcessing.largestComponent) keepLargestComponent(liver);
   }

@@ -425,3 +425,81 @@ TEST(PostProcessing, SplitCutPieceLeavesAPieceWithoutABrighterPartErased) {
     EXPECT_EQ(m.data, c.after.data) << hu << " HU";
   }
 }
+
+namespace {
+// A kept liver block (x 10..49, y 5..54, 100 HU) and four pieces the graph cut
+// held and the post-processing erased: A at its left end, posterior (y >= 35),
+// 106 HU on slices 0-3; C at the same place at the liver's level on slices
+// 6-9; B at the left end, anterior (y < 20), 106 HU; D at the right end
+// (x < 10), posterior, 106 HU.
+struct ErasedPieces {
+  static bool inA(int x, int y, int z) { return x >= 50 && x < 62 && y >= 35 && y < 55 && z < 4; }
+  static bool inC(int x, int y, int z) { return x >= 50 && x < 62 && y >= 35 && y < 55 && z >= 6; }
+  static bool inB(int x, int y, int) { return x >= 50 && x < 62 && y >= 5 && y < 20; }
+  static bool inD(int x, int y, int) { return x >= 2 && x < 10 && y >= 35 && y < 55; }
+  static bool inKept(int x, int y, int) { return x >= 10 && x < 50 && y >= 5 && y < 55; }
+  Volume<float> ct = twoRegion(70, 60, 10, 106.f, 100.f,
+                               [](int x, int y, int z) { return inA(x, y, z) || inB(x, y, z) || inD(x, y, z); });
+  Mask kept = maskOf(70, 60, 10, inKept);
+  Mask cut = maskOf(70, 60, 10, [](int x, int y, int z) {
+    return inKept(x, y, z) || inA(x, y, z) || inB(x, y, z) || inC(x, y, z) || inD(x, y, z);
+  });
+  ErasedPieces() { addNoise(ct, 5.0); }
+  static PostProcessingParameters params() {
+    PostProcessingParameters p;
+    p.guardOrganHU = 2;
+    p.pieceMinVolumeMM3 = 200;
+    return p;
+  }
+};
+} // namespace
+
+TEST(PostProcessing, OrganGuardTakesOnlyTheBrighterPosteriorPieceAtTheLeftEnd) {
+  const ErasedPieces s;
+  const Mask organ = erasedOrganPieces(s.cut, s.kept, s.ct, ErasedPieces::params());
+  ASSERT_TRUE(organ.sameGrid(s.kept));
+  size_t wrong = 0, inA = 0;
+  for (int z = 0; z < 10; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 70; ++x) {
+        wrong += organ.at(x, y, z) != uint8_t(ErasedPieces::inA(x, y, z));
+        inA += ErasedPieces::inA(x, y, z);
+      }
+  EXPECT_EQ(wrong, 0u) << "the organ is A only: C is at the liver's level, B anterior, D at the right end";
+  // The rule off, or a guard above the organ's contrast: nothing.
+  PostProcessingParameters off = ErasedPieces::params();
+  off.guardOrganHU = 0;
+  EXPECT_EQ(erasedOrganPieces(s.cut, s.kept, s.ct, off).size(), 0u);
+  off.guardOrganHU = 10;
+  EXPECT_EQ(countNonZero(erasedOrganPieces(s.cut, s.kept, s.ct, off)), 0u);
+  // What the refinement grew back of A goes again, the rest stays.
+  Mask grown = maskOf(70, 60, 10, [](int x, int y, int z) {
+    return ErasedPieces::inKept(x, y, z) || ErasedPieces::inA(x, y, z) || ErasedPieces::inB(x, y, z);
+  });
+  EXPECT_EQ(keepOrganOut(grown, organ), inA);
+  for (int z = 0; z < 10; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 70; ++x)
+        ASSERT_EQ(grown.at(x, y, z), uint8_t(ErasedPieces::inKept(x, y, z) || ErasedPieces::inB(x, y, z)));
+  EXPECT_EQ(keepOrganOut(grown, Mask()), 0u) << "an empty organ mask erases nothing";
+}
+
+TEST(PostProcessing, OrganGuardFollowsThePatientAxes) {
+  // With image x = patient right, D lies at the liver's left end (and is
+  // posterior): D is the organ, A (now at the right end) is not.
+  const ErasedPieces s;
+  const LeftAxis xRight{-1, 0, 0};
+  const Mask organ = erasedOrganPieces(s.cut, s.kept, s.ct, ErasedPieces::params(), xRight);
+  size_t wrong = 0;
+  for (int z = 0; z < 10; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 70; ++x) wrong += organ.at(x, y, z) != uint8_t(ErasedPieces::inD(x, y, z));
+  EXPECT_EQ(wrong, 0u);
+  // With image y = patient anterior, B is the posterior piece at the left end.
+  const Mask flipped = erasedOrganPieces(s.cut, s.kept, s.ct, ErasedPieces::params(), kIndexAxesLPS, {0, -1, 0});
+  wrong = 0;
+  for (int z = 0; z < 10; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 70; ++x) wrong += flipped.at(x, y, z) != uint8_t(ErasedPieces::inB(x, y, z));
+  EXPECT_EQ(wrong, 0u);
+}
