@@ -23,6 +23,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -215,6 +216,7 @@ struct Outcome {
   std::string name, status = "ok", notes;
   int vertices = 0, landmarks = 0, flips = 0, unmet = 0, patches = 0, largestPatch = 0;
   double cpu = 0, wall = 0, mismatchPerEdge = 0, angleMean = 0, angleSd = 0;
+  double digest = 0; // of the map, to tell identical maps from merely close ones
   bool wholeSphere = false, coarse = false;
   std::map<std::string, double> stages;
 };
@@ -244,6 +246,8 @@ Outcome runCase(const bench::FlashCase& c, const Options& opt) {
   out.cpu = bench::median(cpu), out.wall = bench::median(wall);
   const MapQuality q = evaluateMap(c.mesh, r.sphere);
   out.angleMean = q.angleDistortionMean, out.angleSd = q.angleDistortionSd;
+  for (Eigen::Index v = 0; v < r.sphere.rows(); ++v)
+    out.digest += (1 + v % 7) * (r.sphere(v, 0) + std::sqrt(2.0) * r.sphere(v, 1) + std::sqrt(3.0) * r.sphere(v, 2));
   out.flips = r.flippedTriangles;
   out.mismatchPerEdge = r.after.mean / r.after.meanEdgeLength;
   out.unmet = int(r.unmetLandmarks.size());
@@ -329,18 +333,19 @@ int run(const Options& o) {
                 r.angleSd, r.cpu, r.wall, load.c_str(), r.patches, r.largestPatch, r.wholeSphere ? " [whole sphere]" : "",
                 r.coarse ? " [coarse-to-fine]" : "");
     for (const auto& [name, s] : r.stages) std::printf(" %s %.3f", name.c_str(), s);
-    std::printf("\n  notes: %s\n", r.notes.substr(0, 600).c_str());
+    std::printf("\n  digest %.17g\n  notes: %s\n", r.digest, r.notes.substr(0, 600).c_str());
     std::fflush(stdout);
     all.push_back(r);
   }
   if (!o.csv.empty()) {
     std::ofstream f(o.csv);
     f << "case,vertices,landmarks,status,flips,unmet,mismatch_per_edge,angle_mean_deg,angle_sd_deg,cpu_s,wall_s,patches,"
-         "largest_patch,whole_sphere,coarse_to_fine\n";
+         "largest_patch,whole_sphere,coarse_to_fine,digest\n";
     for (const Outcome& r : all)
       f << r.name << ',' << r.vertices << ',' << r.landmarks << ',' << r.status << ',' << r.flips << ',' << r.unmet << ','
         << r.mismatchPerEdge << ',' << r.angleMean << ',' << r.angleSd << ',' << r.cpu << ',' << r.wall << ',' << r.patches
-        << ',' << r.largestPatch << ',' << r.wholeSphere << ',' << r.coarse << '\n';
+        << ',' << r.largestPatch << ',' << r.wholeSphere << ',' << r.coarse << ',' << std::setprecision(17) << r.digest
+        << std::setprecision(6) << '\n';
   }
   return 0;
 }

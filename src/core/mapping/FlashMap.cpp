@@ -222,6 +222,59 @@ int firstPinnedLandmark(const PlaneFrame& f, const std::vector<int>& landmarks) 
   return -1;
 }
 
+// Pole directions by how far they are from the nearest of `points`, farthest
+// first: the centres of the circles through three of the points (where the
+// largest empty cap is centred) and farthestDirection's candidates, with
+// directions within 1 degree of a better one dropped.
+std::vector<Eigen::Vector3d> emptyCapDirections(const Matrix3Xr& points, size_t count) {
+  std::vector<std::pair<double, Eigen::Vector3d>> scored;
+  auto consider = [&](const Eigen::Vector3d& d) { scored.emplace_back((points * d).maxCoeff(), d); };
+  consider(farthestDirection(points));
+  const Eigen::Index k = points.rows();
+  for (Eigen::Index a = 0; a < k; ++a)
+    for (Eigen::Index b = a + 1; b < k; ++b)
+      for (Eigen::Index c = b + 1; c < k; ++c) {
+        const Eigen::Vector3d n = (points.row(b) - points.row(a)).cross(points.row(c) - points.row(a)).transpose();
+        if (n.norm() < 1e-12) continue;
+        consider(n.normalized()), consider(-n.normalized());
+      }
+  std::stable_sort(scored.begin(), scored.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& [score, d] : scored) {
+    if (out.size() == count) break;
+    if (std::none_of(out.begin(), out.end(), [&](const Eigen::Vector3d& e) { return e.dot(d) > std::cos(M_PI / 180.0); }))
+      out.push_back(d);
+  }
+  return out;
+}
+
+// A frame whose pole is away from the landmarks of `aligned` and the targets
+// and holds none of them (pinnedVertices' cap grows with the north face, so
+// the emptiest direction is not always the one that works); `rotation` maps
+// from the frame of `aligned`. Nothing when none of the candidates does.
+std::optional<PlaneFrame> frameAwayFromLandmarks(const Matrix3Xr& aligned, const Matrix3Xr& targets,
+                                                 const std::vector<int>& landmarks, const Faces& F, double orientation) {
+  for (const Eigen::Vector3d& d : emptyCapDirections(withRows(rowsOf(aligned, landmarks), targets), 8)) {
+    const Eigen::Matrix3d Rd = rotationToNorth(d);
+    PlaneFrame f = planeFrame(rotated(aligned, Rd), rotated(targets, Rd), F, orientation);
+    if (firstPinnedLandmark(f, landmarks) >= 0) continue;
+    f.rotation = f.rotation * Rd;
+    return f;
+  }
+  return std::nullopt;
+}
+
+// The rotation of the sphere that best brings the landmarks onto their
+// targets (least squares, no scaling): an isometry, so it cannot crowd the
+// sphere the way a Möbius or similarity alignment with a large scale does.
+Eigen::Matrix3d bestRotation(const Matrix3Xr& from, const Matrix3Xr& to) {
+  const Eigen::Matrix3d h = from.transpose() * to;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixV() * d * svd.matrixU().transpose(); // rows times its transpose
+}
+
 // The state of steps 3 to 5 in the stereographic plane.
 struct PlaneProblem {
   Eigen::VectorXcd domain;      // the aligned conformal map, projected
@@ -989,10 +1042,32 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
     frame.rotation = frame.rotation * R1;
     r.notes.push_back("pole moved away from the aligned landmarks");
   }
-  if (const int v = firstPinnedLandmark(frame, landmarks); v >= 0)
-    throw std::invalid_argument("FLASH: landmark at vertex " + std::to_string(v) +
-                                " lies next to the pole of the aligned map, where the map is held fixed; the "
-                                "landmarks surround the whole sphere or do not correspond (check their labels)");
+  if (const int v = firstPinnedLandmark(frame, landmarks); v >= 0) {
+    // The alignment crowded the sphere (its scale is large: the north face,
+    // and the cap held around it, cover the landmarks), or they surround the
+    // pole. Poles farther from them first, then the alignment by a rotation
+    // only (an isometry), which leaves the rest to steps 3-5 and, where they
+    // cannot meet the landmarks, the closest fold-free map.
+    std::optional<PlaneFrame> away = frameAwayFromLandmarks(aligned, targetsR, landmarks, source.F, orientation);
+    if (!away) {
+      const Matrix3Xr start = rotated(sourceSphere, R);
+      const Matrix3Xr rigid = rotated(start, bestRotation(rowsOf(start, landmarks), targetsR));
+      away = frameAwayFromLandmarks(rigid, targetsR, landmarks, source.F, orientation);
+      if (away) {
+        aligned = rigid;
+        r.afterSimilarity = landmarkMismatch(aligned, source.F, landmarks, targetsR);
+        r.notes.push_back("landmarks aligned by a rotation only: the Möbius/similarity alignment put landmark at vertex " +
+                          std::to_string(v) + " in the region held fixed around the pole");
+      }
+    } else {
+      r.notes.push_back("pole moved to the largest cap free of landmarks and targets");
+    }
+    if (!away)
+      throw std::invalid_argument("FLASH: landmark at vertex " + std::to_string(v) +
+                                  " lies next to the pole of the aligned map, where the map is held fixed, in every frame "
+                                  "tried; the landmarks surround the whole sphere or do not correspond (check their labels)");
+    frame = std::move(*away);
+  }
   R = frame.rotation * R;
   stage("alignment");
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <random>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <vtkDoubleArray.h>
 #include <vtkIntArray.h>
@@ -428,4 +429,53 @@ TEST(FlashMapTest, FactorReuseGivesTheSameMapAsFactorisingEverySolve) {
   std::printf("factorisations %d -> %d (+%d CG solves, %d iterations), max vertex difference %.3g of an edge\n",
               a.solves.factorizations, b.solves.factorizations, b.solves.iterativeSolves, b.solves.iterations,
               (a.sphere - b.sphere).rowwise().norm().maxCoeff() / edge);
+}
+
+namespace {
+// The points of S drawn towards `d` by the conformal dilation of the sphere
+// that fixes d and -d (z -> s z in the plane projected from -d, d at 0).
+Matrix3Xr dilatedTowards(const Matrix3Xr& S, const Eigen::Vector3d& d, double s) {
+  const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(d, -Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::VectorXcd z = projectFromNorth(S * R.transpose()) * s;
+  Matrix3Xr out = sphereFromNorthPlane(z) * R;
+  normalizeRows(out);
+  return out;
+}
+
+std::vector<int> nearestVertices(const Matrix3Xr& S, const std::vector<Eigen::Vector3d>& directions) {
+  std::vector<int> out;
+  for (const Eigen::Vector3d& d : directions) {
+    Eigen::Index best = 0;
+    (S * d.normalized()).maxCoeff(&best);
+    out.push_back(int(best));
+  }
+  return out;
+}
+} // namespace
+
+// Landmarks spread over the sphere, their targets the same points drawn
+// into a cap by a conformal dilation (local scale 0.1 to 10): the Möbius
+// alignment is refused for its scale range, and the similarity crowds the
+// sphere until the cap held around the pole covers a landmark, whichever
+// pole (session 8 refused such a pair). Aligned by a rotation only, FLASH
+// reaches every landmark without folds.
+TEST(FlashMapTest, AlignmentThatCrowdsTheSphereFallsBackToARotation) {
+  const TriMesh source = test::icosphere(14);
+  const std::vector<int> lm = nearestVertices(source.V, {{1, 1, 1}, {-1, 1, 1}, {1, -1, 1}, {-1, -1, 1}, {1, 1, -1},
+                                                         {-1, 1, -1}, {1, -1, -1}, {-1.2, -1, -0.8}});
+  const Matrix3Xr targets = dilatedTowards(test::landmarkRows(source.V, lm), Eigen::Vector3d(0.3, -0.2, 1).normalized(), 0.1);
+  FlashResult r;
+  ASSERT_NO_THROW(r = flashMap(source, source.V, lm, targets));
+  const auto rotationOnly = std::find_if(r.notes.begin(), r.notes.end(),
+                                         [](const std::string& n) { return n.find("rotation only") != std::string::npos; });
+  ASSERT_NE(rotationOnly, r.notes.end()) << "the case no longer reaches the fallback";
+  EXPECT_NE(rotationOnly->find("landmark at vertex "), std::string::npos) << *rotationOnly;
+  EXPECT_EQ(r.flippedTriangles, 0);
+  EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
+  const double edge = meanEdgeLength(r.sphere, source.F);
+  EXPECT_TRUE(r.unmetLandmarks.empty());
+  for (size_t i = 0; i < lm.size(); ++i)
+    EXPECT_LT((r.sphere.row(lm[i]) - targets.row(Eigen::Index(i))).norm(), 0.01 * edge) << "landmark " << i + 1;
+  std::printf("crowded alignment: mismatch %.3g -> %.3g (rotation) -> %.3g, angle distortion %.2f deg\n", r.before.mean,
+              r.afterSimilarity.mean, r.after.mean, evaluateMap(source, r.sphere).angleDistortionMean);
 }
