@@ -4,8 +4,12 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include <maxflow/graph.h>
+
+#include "segmentation/MaskBox.h"
+#include "util/AbandonableWork.h"
 
 namespace hepatica {
 
@@ -264,6 +268,43 @@ Mask brightPieces(const Mask& m, const Volume<float>& s, float above) {
   return out;
 }
 
+// The box of the mask grown in-plane by the radius a smoothing of sigmaMM
+// reads: every voxel the smoothing at a mask voxel reads lies inside it or
+// off the volume on both grids, so a statistic over the mask voxels is the
+// same on the box as on the whole VOI.
+Box smoothingBox(const Mask& mask, double sigmaMM, int interiorPx) {
+  Box b = nonzeroBox(mask, 0);
+  if (b.empty()) return b;
+  const int n[2] = {mask.nx, mask.ny};
+  for (int a = 0; a < 2; ++a) {
+    const int r = std::max(interiorPx, int(gaussianKernel(sigmaMM / mask.spacing[size_t(a)]).size() / 2));
+    b.lo[size_t(a)] = std::max(0, b.lo[size_t(a)] - r);
+    b.hi[size_t(a)] = std::min(n[a], b.hi[size_t(a)] + r);
+  }
+  return b;
+}
+
+// MAD-sigma over the interior of S smoothed in-plane over sigmaMM within the
+// mask only (sum G (S M) / sum G M: no surrounding tissue mixed in), on the
+// mask's box: the VOI around it holds 2-4x as many voxels.
+double tissueSpread(const Volume<float>& sAll, const Mask& maskAll, double sigmaMM, int interiorPx, int threads) {
+  const Box box = smoothingBox(maskAll, sigmaMM, interiorPx);
+  if (box.empty()) return 0;
+  const Volume<float> s = crop(sAll, box);
+  const Mask mask = crop(maskAll, box);
+  Volume<float> inside(s.nx, s.ny, s.nz, s.spacing), weight(s.nx, s.ny, s.nz, s.spacing);
+  for (size_t i = 0; i < s.size(); ++i) {
+    weight.data[i] = mask.data[i] ? 1.f : 0.f;
+    inside.data[i] = weight.data[i] * s.data[i];
+  }
+  Volume<float> slow = smoothInPlane(inside, sigmaMM, threads);
+  weight = smoothInPlane(weight, sigmaMM, threads);
+  for (size_t i = 0; i < s.size(); ++i) slow.data[i] = weight.data[i] > 0 ? slow.data[i] / weight.data[i] : 0.f;
+  double mu = 0, spread = 0;
+  interiorStatistics(slow, mask, interiorPx, threads, mu, spread);
+  return spread;
+}
+
 // Half-width of the two-sided model's liver-like class: t s, at most
 // liverClassMaxHU, but (liverClassTissueMM) never narrower than
 // liverClassTissueSigma x the spread over the interior of S smoothed within
@@ -275,16 +316,7 @@ double liverClassHalfWidth(const Volume<float>& s, const Mask& mask, int interio
   const double wide = p.outlierSigma * sigma;
   if (!(p.liverClassMaxHU > 0)) return wide;
   if (!(p.liverClassTissueMM > 0)) return std::min(wide, p.liverClassMaxHU);
-  Volume<float> inside(s.nx, s.ny, s.nz, s.spacing), weight(s.nx, s.ny, s.nz, s.spacing);
-  for (size_t i = 0; i < s.size(); ++i) {
-    weight.data[i] = mask.data[i] ? 1.f : 0.f;
-    inside.data[i] = weight.data[i] * s.data[i];
-  }
-  Volume<float> slow = smoothInPlane(inside, p.liverClassTissueMM, threads);
-  weight = smoothInPlane(weight, p.liverClassTissueMM, threads);
-  for (size_t i = 0; i < s.size(); ++i) slow.data[i] = weight.data[i] > 0 ? slow.data[i] / weight.data[i] : 0.f;
-  double mu = 0;
-  interiorStatistics(slow, mask, interiorPx, threads, mu, tissue);
+  tissue = tissueSpread(s, mask, p.liverClassTissueMM, interiorPx, threads);
   return std::min(wide, std::max(p.liverClassMaxHU, p.liverClassTissueSigma * tissue));
 }
 
@@ -297,10 +329,11 @@ struct NodeTerms {
 } // namespace
 
 void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParameters& p, int threads,
-                    RefinementInfo* info, const Mask* graphCut) {
+                    RefinementInfo* info, const Mask* graphCut, Progress& progress) {
   if (!ct.sameGrid(mask) || mask.size() == 0) return;
   const bool withCut = graphCut && graphCut->sameGrid(mask);
   const Volume<float> s = smoothInPlane(ct, p.smoothingMM, threads);
+  progress.check();
   double mu = 0, sigma = 1;
   const int ri = std::max(1, int(std::lround(p.interiorMM / ct.spacing[0])));
   interiorStatistics(s, mask, ri, threads, mu, sigma);
@@ -344,6 +377,7 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
     if (info) info->tissueSigma = tissue, info->liverHalfWidth = halfWidth;
     const Classifier classOf{float(mu), float(halfWidth), float(p.fatHU), p.splitForeign};
     levels = bandLevels(s, mask, node, count, classOf, rl, std::max(4, rl), threads);
+    progress.check();
   }
   const double cap = 0.5 * 9.0 * p.outlierSigma * p.outlierSigma;  // a voxel far off the liver costs at most 9 t^2/2
   const float dBg = float(0.5 * p.outlierSigma * p.outlierSigma);
@@ -391,25 +425,36 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
           }
       }
   });
-  FlowGraph graph(count, count * 3);
+  progress.check();
+  auto graph = std::make_shared<FlowGraph>(count, count * 3);
   // The arc array (6 arcs of 32 bytes per node, > 100 MB on a CT) is still
   // untouched: let its first touch use huge pages.
-  FlowGraph::arc_id first = graph.get_first_arc();
+  FlowGraph::arc_id first = graph->get_first_arc();
   adviseHugePages(first, size_t(6) * size_t(count) *
-                             size_t(reinterpret_cast<char*>(graph.get_next_arc(first)) - reinterpret_cast<char*>(first)));
-  graph.add_node(count);
+                             size_t(reinterpret_cast<char*>(graph->get_next_arc(first)) - reinterpret_cast<char*>(first)));
+  graph->add_node(count);
   for (size_t i = 0; i < mask.size(); ++i) {
     const int id = node[i];
     if (id < 0) continue;
     const NodeTerms& t = terms[size_t(id)];
     const size_t step[3] = {1, size_t(ct.nx), ct.sliceSize()};
     for (int k = 0; k < 3; ++k)
-      if (t.link[size_t(k)] >= 0.f) graph.add_edge(id, node[i + step[k]], t.link[size_t(k)], t.link[size_t(k)]);
-    graph.add_tweights(id, t.src, t.snk);
+      if (t.link[size_t(k)] >= 0.f) graph->add_edge(id, node[i + step[k]], t.link[size_t(k)], t.link[size_t(k)]);
+    graph->add_tweights(id, t.src, t.snk);
   }
-  graph.maxflow();
+  // libmaxflow has no callback and the flow takes about a second on a CT:
+  // Cancel abandons it, its thread frees the graph.
+  progress.report(0.5, "boundary refinement: max-flow");
+  auto source = std::make_shared<std::vector<uint8_t>>();
+  runAbandonable(
+      [graph = std::move(graph), source, count] {
+        graph->maxflow();
+        source->resize(size_t(count));
+        for (int n = 0; n < count; ++n) (*source)[size_t(n)] = graph->what_segment(n) == FlowGraph::SOURCE;
+      },
+      progress);
   for (size_t i = 0; i < mask.size(); ++i)
-    if (node[i] >= 0) mask.data[i] = graph.what_segment(node[i]) == FlowGraph::SOURCE ? 1 : 0;
+    if (node[i] >= 0) mask.data[i] = (*source)[size_t(node[i])];
 }
 
 } // namespace hepatica

@@ -11,6 +11,7 @@
 // S = in-plane Gaussian-smoothed CT, mu / s = median / MAD-sigma of S over
 // the interior. Voxels outside the band keep their label (terminal links).
 #include "segmentation/Volume.h"
+#include "util/Progress.h"
 
 namespace hepatica {
 
@@ -92,7 +93,10 @@ Volume<float> smoothInPlane(const Volume<float>& v, double sigmaMM, int threads 
 
 /// Refines `mask` (same grid as `ct`) in place. `graphCut` (same grid, or
 /// null) is the main cut's result before the post-processing (keepErasedOut).
+/// Cancellable during the max-flow too (runAbandonable); `mask` is left as it
+/// was when Cancelled is thrown.
 void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParameters& p, int threads = 2,
-                    RefinementInfo* info = nullptr, const Mask* graphCut = nullptr);
+                    RefinementInfo* info = nullptr, const Mask* graphCut = nullptr,
+                    Progress& progress = noProgress());
 
 } // namespace hepatica

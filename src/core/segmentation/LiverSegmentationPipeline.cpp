@@ -625,7 +625,8 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
                                           : Mask();
   if (p.refinement.enabled) {
     timer.begin("boundary refinement", 0.8);
-    refineBoundary(ctVoi, liver, p.refinement, threads, nullptr, &cut);
+    Progress refineProgress = progress.sub(0.8, 0.85);
+    refineBoundary(ctVoi, liver, p.refinement, threads, nullptr, &cut, refineProgress);
     keepOrganOut(liver, organ);
     if (p.postProcessing.fillHoles) fillHolesVolume(liver, p.postProcessing, threads, &ctVoi);
     if (p.postProcessing.largestComponent) keepLargestComponent(liver);

@@ -4,18 +4,23 @@
 // slice it finishes, so the reports count the slices processed.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <future>
+#include <memory>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "segmentation/AnatomicalPostProcessing.h"
+#include "segmentation/BoundaryRefinement.h"
 #include "segmentation/LiverGraphCut.h"
 #include "segmentation/LiverSegmentationPipeline.h"
 #include "segmentation/LocalAnisotropy.h"
 #include "segmentation/MultiSliceRelaxationLabeling.h"
 #include "segmentation/SeedProbabilityModel.h"
+#include "util/AbandonableWork.h"
 #include "util/Progress.h"
 
 using namespace hepatica;
@@ -203,4 +208,56 @@ TEST(StageCancellation, VolumeOfInterestSearchStopsBetweenSlices) {
   EXPECT_THROW(volumeOfInterestStrided(coarse, 2, {kX, kY, kZ}, {1, 1, 1}, seeds, 0.5, 0.0, stridedCancelled.progress),
                Cancelled);
   EXPECT_EQ(stridedCancelled.reports.load(), 2);
+}
+
+// The refinement's max-flow (libmaxflow, no callback) runs abandonable. A work
+// an earlier Cancel abandoned keeps blocking, so the refinement cannot reach
+// its own flow: a Cancel pressed after its "max-flow" report must return it
+// (a direct maxflow() call would end normally), with the mask untouched; once
+// the blocker ends, the same call gives the uncancelled labels.
+TEST(StageCancellation, BoundaryRefinementFlowIsAbandonable) {
+  Volume<float> ct(kX, kY, kZ, {1, 1, 1}, 0.f);
+  for (int z = 0; z < kZ; ++z)
+    for (int y = 0; y < kY; ++y)
+      for (int x = 0; x < kX; ++x) {
+        const double r = std::sqrt(std::pow(x - 24, 2) + std::pow(y - 22, 2) + std::pow(z - 15, 2));
+        ct.at(x, y, z) = (r < 16.5 ? 100.f : 40.f) + float(int((ct.index(x, y, z) * 7919) % 17) - 8);
+      }
+  const RefinementParameters params = LiverSegmentationParameters::best().refinement;
+  const Mask start = ballMask();
+  Mask expected = start;
+  refineBoundary(ct, expected, params, 2);
+  ASSERT_NE(expected.data, start.data);  // the refinement grows the mask toward the bright ball
+
+  auto gate = std::make_shared<std::promise<void>>();
+  std::shared_future<void> opened = gate->get_future().share();
+  auto blockerStarted = std::make_shared<std::atomic<bool>>(false);
+  Progress cancelBlocker;
+  std::thread presser([&] {
+    while (!*blockerStarted) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    cancelBlocker.cancel();
+  });
+  EXPECT_THROW(runAbandonable([opened, blockerStarted] { *blockerStarted = true, opened.wait(); }, cancelBlocker),
+               Cancelled);
+  presser.join();
+
+  std::atomic<bool> atFlow{false};
+  Progress progress([&](double, const std::string& message) {
+    if (message.find("max-flow") != std::string::npos) atFlow = true;
+  });
+  std::thread canceller([&] {
+    for (int i = 0; i < 20000 && !atFlow; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    progress.cancel();
+  });
+  Mask m = start;
+  EXPECT_THROW(refineBoundary(ct, m, params, 2, nullptr, nullptr, progress), Cancelled);
+  canceller.join();
+  EXPECT_TRUE(atFlow);
+  EXPECT_EQ(m.data, start.data);
+
+  gate->set_value();
+  Mask again = start;
+  refineBoundary(ct, again, params, 2);
+  EXPECT_EQ(again.data, expected.data);
 }
