@@ -10,6 +10,7 @@
 #include <vtkSmartPointer.h>
 
 #include "mesh/MeshTopology.h"
+#include "scene/ImageGeometry.h"
 
 class vtkPolyData;
 
@@ -24,6 +25,9 @@ struct TriMesh {
   int vertexCount() const { return int(V.rows()); }
   int faceCount() const { return int(F.rows()); }
 };
+
+/// Vertex v as a point (curves, planes and locators work on Vec3; the mesh keeps Eigen rows).
+inline Vec3 vertexPosition(const TriMesh& m, int v) { return {m.V(v, 0), m.V(v, 1), m.V(v, 2)}; }
 
 /// What fromPolyData had to change; empty `changes` means the mesh is the
 /// input's points and triangles in their order.

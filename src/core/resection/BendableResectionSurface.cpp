@@ -30,7 +30,7 @@ std::vector<Vec3> handleGridOnPlane(const Plane& plane, const TriMesh& liver, in
   const ResectionSurface frame = ResectionSurface::fromPlane(plane);
   Range2 r;
   for (int i = 0; i < liver.vertexCount(); ++i) {
-    const Vec3 d = sub({liver.V(i, 0), liver.V(i, 1), liver.V(i, 2)}, plane.point);
+    const Vec3 d = sub(vertexPosition(liver, i), plane.point);
     r.add(dot(d, frame.u()), dot(d, frame.v()));
   }
   const double insetA = 0.1 * (r.a1 - r.a0), insetB = 0.1 * (r.b1 - r.b0);

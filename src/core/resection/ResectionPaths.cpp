@@ -36,7 +36,7 @@ std::vector<int> vertexSegments(const TriMesh& mesh, const PlacedMask& labels, i
   std::vector<int> out(mesh.vertexCount(), 0);
   const Mask& m = labels.mask;
   for (int v = 0; v < mesh.vertexCount(); ++v) {
-    const Vec3 p{mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)};
+    const Vec3 p = vertexPosition(mesh, v);
     const Vec3 ijk = labels.geometry.physicalToIndex(p);
     const int c[3] = {int(std::lround(ijk[0])), int(std::lround(ijk[1])), int(std::lround(ijk[2]))};
     double best = 1e300;

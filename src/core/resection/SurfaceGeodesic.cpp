@@ -19,7 +19,7 @@ SurfaceGraph::SurfaceGraph(const TriMesh& mesh, int steinerPoints) {
   if (mesh.vertexCount() == 0 || mesh.faceCount() == 0) throw std::invalid_argument("surface: the mesh is empty");
   if (steinerPoints < 0) throw std::invalid_argument("surface: steiner points per edge must be >= 0");
   vertices_ = mesh.vertexCount();
-  for (int v = 0; v < vertices_; ++v) position_.push_back({mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)});
+  for (int v = 0; v < vertices_; ++v) position_.push_back(vertexPosition(mesh, v));
   std::unordered_map<uint64_t, int> edgeBase;
   auto edgeNodes = [&](int a, int b, std::vector<int>& out) {
     const int lo = std::min(a, b), hi = std::max(a, b);

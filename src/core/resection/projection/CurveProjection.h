@@ -43,8 +43,6 @@ struct CurveDistance {
 CurveDistance curveDistance(const std::vector<Vec3>& a, const std::vector<Vec3>& b);
 /// Distance (mm) from p to the polyline c (its segments; a single point when c has one).
 double pointToPolyline(const Vec3& p, const std::vector<Vec3>& c);
-/// Vertex v of the mesh as a point (the curves here are Vec3 polylines, the meshes Eigen rows).
-inline Vec3 vertexPosition(const TriMesh& m, int v) { return {m.V(v, 0), m.V(v, 1), m.V(v, 2)}; }
 /// The mean of each statistic over curves (the tables' "Average" row).
 CurveDistance averageDistance(const std::vector<CurveDistance>& perCurve);
 
