@@ -26,8 +26,14 @@
 //        "direct+curve@C:E[:EPS][:flags]"; flags: span (CurveRefinementOptions::keepSpan), boost[D][xR] (boosted
 //        trees of depth D, default 1, R rounds, default 200, instead of the logistic model), train=MM (the model's
 //        training corridor), shift=MM / pen=X (CurveRefinementOptions::shiftRadius / shiftPenalty), oracle (B's own curve as the likelihood: the bound the corridor and end rule allow,
-//        a diagnostic, never a result); pairs.csv also has shift_mm / after_shift_mm (the whole-curve offset to B's
-//        curve and the mean distance left without it) and b_in_corridor (B's curve within 25 mm of the projection))
+//        a diagnostic, never a result), notch[=ridge|prop|oracle] / nr=MM (the ligament's lower end anchored before
+//        the path, NotchAnchoredCurve.h: at the notch on B's refined ridge within nr mm, default 30, of the projected
+//        lower end; ridge: the refined ridge's point nearest that end; prop: B's proposed notch, shape-model 3;
+//        oracle: B's own lower end, a diagnostic), rel (the model also has the channels relative to each liver's
+//        proposed notch, CurveLikelihood.h withAnchorChannels); pairs.csv also has shift_mm / after_shift_mm (the whole-curve
+//        offset to B's curve and the mean distance left without it), b_in_corridor (B's curve within 25 mm of the
+//        projection), lower_end_mm (the curve's last point to B's: the ligament's inferior end) and, on refined rows,
+//        auc (the likelihood's ROC AUC on B's curve against its corridor, the pair left out of the model))
 //   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
 // The tarballs are unpacked into a temporary folder that is removed at exit.
@@ -73,6 +79,7 @@
 #include "resection/projection/CurveLikelihood.h"
 #include "resection/projection/CurveProjection.h"
 #include "resection/projection/MeanShapeAtlas.h"
+#include "resection/projection/NotchAnchoredCurve.h"
 #include "io/ModelIO.h"
 #include "scene/ModelNode.h"
 
@@ -121,6 +128,10 @@ struct Options {
     CurveRefinementOptions refinement;
     CurveTrainingOptions training; // the model's (boost: boosted trees; train=MM: training corridor)
     bool oracle = false; // B's own curve as the likelihood: what the corridor and end rule allow at best
+    /// The ligament's lower end anchored before the path (the ridge's rows are refined without it).
+    enum class Anchor { None, RidgeNotch, RidgeNearest, ProposedNotch, Own } anchor = Anchor::None;
+    NotchAnchorOptions notch;
+    bool notchRelative = false; // "rel": the model also has channels relative to each liver's proposed notch
   };
   std::vector<RefineVariant> refineVariants;
 };
@@ -396,6 +407,8 @@ struct Row {
   /// the mean distance left after moving the curve by it, and the share of B's curve within 25 mm of the curve
   /// before refinement (the corridor the refinement may use).
   double shift = 0, afterShift = 0, bInCorridor = 0;
+  double auc = std::nan(""); // refined rows: ROC AUC of the likelihood used, B's curve (3 mm) against its corridor
+  double lowerEnd = 0; // mm from the curve's last point to B's (the ligament's inferior end; the ridge's left end)
   std::string error;
   double shapeDisplacementDeg = 0; // mean sphere displacement of the shape refinement, summed over legs
   double shapeResidualBefore = 0, shapeResidualAfter = 0; // RMS feature difference of the last stage, first leg
@@ -469,6 +482,7 @@ Row compare(const Liver& a, const Liver& b, const std::string& route, const std:
   r.endGap = endGap(projected, b.curves[curve].points);
   shiftOf(projected, b.curves[curve].points, r);
   r.bInCorridor = shareWithin(b.curves[curve].points, before ? *before : projected, 25.0);
+  if (!projected.empty()) r.lowerEnd = dist(projected.back(), b.curves[curve].points.back());
   return r;
 }
 
@@ -749,7 +763,15 @@ struct CurveModels {
   std::vector<int> foldOf;
   std::map<std::string, CurveLikelihoodModel> models; // "curve|folds"
   std::vector<AnnotatedCurve> annotated[2];
+  /// The same livers with the channels relative to their proposed notch (variant flag "rel"), made on first use.
+  std::vector<AnnotatedCurve> anchoredAnnotated[2];
 };
+
+/// A liver's curve channels plus those relative to its proposed umbilical notch (shape-model 3): no annotation used.
+std::shared_ptr<const ShapeFeatures> notchRelativeFeatures(const Liver& l) {
+  return std::make_shared<const ShapeFeatures>(
+      withAnchorChannels(*l.curveFeatures, l.mesh, vertexPosition(l.mesh, l.proposed.at(2))));
+}
 
 CurveModels prepareCurveModels(std::vector<Liver>& livers, size_t ref, const Options& o) {
   CurveModels ctx;
@@ -772,16 +794,19 @@ std::vector<std::string> inFolds(const CurveModels& ctx, const std::vector<Liver
 }
 
 const CurveLikelihoodModel& curveModel(CurveModels& ctx, const std::vector<Liver>& livers, const std::set<int>& held,
-                                       int curve, const CurveTrainingOptions& training) {
+                                       int curve, const CurveTrainingOptions& training, bool notchRelative = false) {
   std::string k = std::string(kCurveNames[curve]) + '|';
   for (int h : held) k += std::to_string(h) + ' ';
   k += '|' + std::to_string(training.boostedRounds) + ' ' + std::to_string(training.treeDepth) + ' ' +
        std::to_string(training.corridorRadius) + ' ' + std::to_string(training.positiveRadius) + ' ' +
-       std::to_string(training.learningRate);
+       std::to_string(training.learningRate) + (notchRelative ? " rel" : "");
   auto it = ctx.models.find(k);
   if (it == ctx.models.end()) {
     const auto start = std::chrono::steady_clock::now();
-    it = ctx.models.emplace(k, trainCurveLikelihood(kCurveNames[curve], ctx.annotated[curve], inFolds(ctx, livers, held),
+    std::vector<AnnotatedCurve>& annotated = notchRelative ? ctx.anchoredAnnotated[curve] : ctx.annotated[curve];
+    if (annotated.empty())
+      for (const Liver& l : livers) annotated.push_back({l.name, &l.mesh, notchRelativeFeatures(l), l.curves[curve].points});
+    it = ctx.models.emplace(k, trainCurveLikelihood(kCurveNames[curve], annotated, inFolds(ctx, livers, held),
                                                     training)).first;
     std::printf("model %s (%s) trained in %.1f s\n", k.c_str(), training.boostedRounds ? "boosted" : "logistic",
                 seconds(start));
@@ -864,10 +889,41 @@ void featureAucTable(CurveModels& ctx, const std::vector<Liver>& livers, const O
   std::fflush(stdout);
 }
 
-/// A's projected curve refined on B with the pair's model (trained without A's and B's folds).
+/// The likelihood of curve c on B from the pair's model (trained without A's and B's folds).
+Eigen::VectorXd pairLikelihood(const Liver& a, const Liver& b, const std::vector<Liver>& livers, CurveModels& ctx, int c,
+                               const CurveTrainingOptions& training, bool notchRelative = false) {
+  const std::set<int> held{ctx.foldOf[size_t(&a - livers.data())], ctx.foldOf[size_t(&b - livers.data())]};
+  const CurveLikelihoodModel& model = curveModel(ctx, livers, held, c, training, notchRelative);
+  for (const std::string& n : model.trainedOn)
+    if (n == a.name || n == b.name) throw std::logic_error("leave-out broken: " + n + " in the model of its own pair");
+  return model.probability(notchRelative ? *notchRelativeFeatures(b) : *b.curveFeatures);
+}
+
+/// Where the ligament's lower end is anchored on B (NotchAnchoredCurve.h); `ridge`: B's refined projected ridge.
+Vec3 ligamentAnchor(const Liver& b, const std::vector<Vec3>& projected, const std::vector<Vec3>& ridge,
+                    const Options::RefineVariant& v) {
+  using Anchor = Options::RefineVariant::Anchor;
+  switch (v.anchor) {
+  case Anchor::RidgeNotch: return notchOnRidge(b.mesh, ridge, projected.back(), v.notch).position;
+  case Anchor::RidgeNearest: {
+    Vec3 best = ridge.front();
+    for (const Vec3& q : ridge)
+      if (dist(q, projected.back()) < dist(best, projected.back())) best = q;
+    return best;
+  }
+  case Anchor::ProposedNotch: return vertexPosition(b.mesh, b.proposed.at(2)); // shape-model 3, the umbilical notch
+  case Anchor::Own: return b.curves[0].points.back();
+  case Anchor::None: break;
+  }
+  throw std::logic_error("no anchor");
+}
+
+/// A's projected curve refined on B with the pair's model (trained without A's and B's folds); the ligament first
+/// anchored at its lower end where the variant says (`ridge`: B's refined projected ridge, for the notch).
 void refineRow(const Liver& a, const Liver& b, const std::vector<Liver>& livers, CurveModels& ctx, const std::string& set,
                int c, const std::vector<Vec3>& moved, const Row& base, std::vector<Row>& rows,
-               const std::string& route, const Options::RefineVariant& variant) {
+               const std::string& route, const Options::RefineVariant& variant,
+               const std::function<const std::vector<Vec3>&()>& ridge = {}) {
   try {
     const auto start = std::chrono::steady_clock::now();
     Eigen::VectorXd p;
@@ -876,15 +932,19 @@ void refineRow(const Liver& a, const Liver& b, const std::vector<Liver>& livers,
       p = Eigen::VectorXd::Zero(b.mesh.vertexCount());
       for (size_t v = 0; v < label.size(); ++v) p[Eigen::Index(v)] = label[v] == 1;
     } else {
-      const std::set<int> held{ctx.foldOf[size_t(&a - livers.data())], ctx.foldOf[size_t(&b - livers.data())]};
-      const CurveLikelihoodModel& model = curveModel(ctx, livers, held, c, variant.training);
-      for (const std::string& n : model.trainedOn)
-        if (n == a.name || n == b.name) throw std::logic_error("leave-out broken: " + n + " in the model of its own pair");
-      p = model.probability(*b.curveFeatures);
+      p = pairLikelihood(a, b, livers, ctx, c, variant.training, variant.notchRelative);
     }
-    const CurveRefinement r = refineCurve(b.mesh, p, moved, variant.refinement);
+    std::vector<Vec3> from = moved;
+    CurveRefinementOptions options = variant.refinement;
+    if (c == 0 && variant.anchor != Options::RefineVariant::Anchor::None) {
+      static const std::vector<Vec3> none;
+      from = anchoredCurve(b.mesh, moved, 1, ligamentAnchor(b, moved, ridge ? ridge() : none, variant));
+      options.anchoredEnd = 1;
+    }
+    const CurveRefinement r = refineCurve(b.mesh, p, from, options);
     rows.push_back(
-        compare(a, b, route, set, c, r.curve, base.landmarks, base.mismatch, base.seconds + seconds(start), &moved));
+        compare(a, b, route, set, c, r.curve, base.landmarks, base.mismatch, base.seconds + seconds(start), &from));
+    rows.back().auc = rocAuc(p, curveLabels(b.mesh, b.curves[c].points, variant.training));
   } catch (const std::exception& e) {
     Row r{a.name, b.name, route, set, kCurveNames[c]};
     r.error = e.what();
@@ -958,10 +1018,20 @@ void projectPair(const Liver& a, const Liver& b, const Liver* reference, const L
       }
       if (curveModels) {
         const Row base = rows.back();
+        // B's ridge, projected with the same alignment and refined with the default options: where the notch is.
+        std::optional<std::vector<Vec3>> refinedRidge;
+        auto ridge = [&]() -> const std::vector<Vec3>& {
+          if (!refinedRidge) {
+            const std::vector<Vec3> r = projectTargetCurves(*route, {a.curves[1].points}).front();
+            refinedRidge = refineCurve(b.mesh, pairLikelihood(a, b, *livers, *curveModels, 1, o.curveTraining), r,
+                                       o.refinement).curve;
+          }
+          return *refinedRidge;
+        };
         refineRow(a, b, *livers, *curveModels, set.name, c, moved, base, rows, "direct+curve",
                   {"", o.refinement, o.curveTraining, false});
         for (const auto& v : o.refineVariants)
-          refineRow(a, b, *livers, *curveModels, set.name, c, moved, base, rows, "direct+curve@" + v.name, v);
+          refineRow(a, b, *livers, *curveModels, set.name, c, moved, base, rows, "direct+curve@" + v.name, v, ridge);
       }
     } catch (const std::exception& e) {
       Row r{a.name, b.name, routeName, set.name, kCurveNames[c]};
@@ -1052,7 +1122,7 @@ void writeCsv(const std::vector<Row>& rows, const std::string& path) {
   std::ostringstream s;
   s << "a,b,route,set,curve,max_mm,min_mm,mean_mm,rms_mm,landmarks,landmark_mismatch,length_a_mm,length_b_mm,"
        "length_projected_mm,end_gap_mm,seconds,error,shape_displacement_deg,shape_residual_before,shape_residual_after,"
-       "shift_mm,after_shift_mm,b_in_corridor\n";
+       "shift_mm,after_shift_mm,b_in_corridor,lower_end_mm,auc\n";
   for (const Row& r : rows) {
     std::string err = r.error;
     std::replace(err.begin(), err.end(), ',', ';');
@@ -1061,7 +1131,7 @@ void writeCsv(const std::vector<Row>& rows, const std::string& path) {
       << r.d.mean << ',' << r.d.rms << ',' << r.landmarks << ',' << r.mismatch << ',' << r.lengthA << ',' << r.lengthB
       << ',' << r.lengthProjected << ',' << r.endGap << ',' << r.seconds << ',' << err << ',' << r.shapeDisplacementDeg
       << ',' << r.shapeResidualBefore << ',' << r.shapeResidualAfter << ',' << r.shift << ',' << r.afterShift << ','
-      << r.bInCorridor << '\n';
+      << r.bInCorridor << ',' << r.lowerEnd << ',' << r.auc << '\n';
   }
   io::writeTextFile(path, s.str());
 }
@@ -1202,6 +1272,12 @@ Options parse(int argc, char** argv) {
           } else if (f[k].rfind("train=", 0) == 0) r.training.corridorRadius = std::stod(f[k].substr(6));
           else if (f[k].rfind("shift=", 0) == 0) r.refinement.shiftRadius = std::stod(f[k].substr(6));
           else if (f[k].rfind("pen=", 0) == 0) r.refinement.shiftPenalty = std::stod(f[k].substr(4));
+          else if (f[k] == "rel") r.notchRelative = true;
+          else if (f[k] == "notch") r.anchor = Options::RefineVariant::Anchor::RidgeNotch;
+          else if (f[k] == "notch=ridge") r.anchor = Options::RefineVariant::Anchor::RidgeNearest;
+          else if (f[k] == "notch=prop") r.anchor = Options::RefineVariant::Anchor::ProposedNotch;
+          else if (f[k] == "notch=oracle") r.anchor = Options::RefineVariant::Anchor::Own;
+          else if (f[k].rfind("nr=", 0) == 0) r.notch.searchRadius = std::stod(f[k].substr(3));
           else throw std::invalid_argument("--refine-variants: unknown flag '" + f[k] + "' in " + v);
         }
         o.refineVariants.push_back(r);

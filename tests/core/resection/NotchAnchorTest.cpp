@@ -2,6 +2,8 @@
 // a known answer: an ellipsoid whose anterior rim has two notches of known
 // place and depth, and a curve that must end in the one near its end.
 #include <cmath>
+#include <memory>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -10,6 +12,7 @@
 #include "core/resection/GroovedEllipsoid.h"
 #include "mesh/SurfaceLocator.h"
 #include "resection/projection/CurveFeatureRefinement.h"
+#include "resection/projection/CurveLikelihood.h"
 #include "resection/projection/CurveProjection.h"
 #include "resection/projection/NotchAnchoredCurve.h"
 #include "scene/VectorMath.h"
@@ -98,6 +101,48 @@ TEST(NotchAnchor, AnAnchoredCurveEndsOnTheAnchorAndTheRefinementKeepsIt) {
   EXPECT_THROW(refineCurve(n.mesh, p, moved, o), std::invalid_argument);
   EXPECT_THROW(anchoredCurve(n.mesh, {}, 1, notch.position), std::invalid_argument);
   EXPECT_THROW(anchoredCurve(n.mesh, ligament, 2, notch.position), std::invalid_argument);
+}
+
+/// A curve with no shape of its own (a meridian x = g of a smooth ellipsoid's anterior face), ending at `anchor`.
+std::vector<Vec3> meridian(double g, Vec3& anchor) {
+  std::vector<Vec3> c;
+  const double s = std::sqrt(1 - (g / kA) * (g / kA));
+  for (double t = 0.9; t >= 0.0; t -= 0.01) c.push_back({g, -kB * s * std::cos(t), kC * s * std::sin(t)});
+  anchor = c.back();
+  return c;
+}
+
+TEST(CurveLikelihood, ChannelsRelativeToAnAnchorFindACurveThatOnlyTheAnchorPlaces) {
+  const TriMesh mesh = ellipsoid(25, kA, kB, kC);
+  const ShapeFeatures plain = curveFeatures(mesh);
+  std::vector<std::vector<Vec3>> curves;
+  std::vector<std::shared_ptr<const ShapeFeatures>> plainF, anchoredF;
+  std::vector<AnnotatedCurve> withoutAnchor, withAnchor;
+  for (double g : {-40.0, -15.0, 20.0, 45.0, 0.0}) { // the last one is the test liver
+    Vec3 anchor;
+    curves.push_back(meridian(g, anchor));
+    plainF.push_back(std::make_shared<const ShapeFeatures>(plain));
+    anchoredF.push_back(std::make_shared<const ShapeFeatures>(withAnchorChannels(plain, mesh, anchor)));
+  }
+  for (size_t k = 0; k + 1 < curves.size(); ++k) {
+    withoutAnchor.push_back({"m" + std::to_string(k), &mesh, plainF[k], curves[k]});
+    withAnchor.push_back({"m" + std::to_string(k), &mesh, anchoredF[k], curves[k]});
+  }
+  const std::vector<int> labels = curveLabels(mesh, curves.back(), CurveTrainingOptions{});
+  const double plainAuc = rocAuc(trainCurveLikelihood("m", withoutAnchor).probability(*plainF.back()), labels);
+  const double anchoredAuc = rocAuc(trainCurveLikelihood("m", withAnchor).probability(*anchoredF.back()), labels);
+  EXPECT_GT(anchoredAuc, 0.9);
+  EXPECT_GT(anchoredAuc, plainAuc + 0.1) << "the same surface everywhere: only the anchor says where the curve is";
+  const ShapeFeatures& f = *anchoredF.back();
+  ASSERT_EQ(f.names.size(), plain.names.size() + 7);
+  EXPECT_EQ(f.names.back(), "anchor:distance");
+  Eigen::Index nearest = 0;
+  (mesh.V.rowwise() - Eigen::RowVector3d(curves.back().back()[0], curves.back().back()[1], curves.back().back()[2]))
+      .rowwise().squaredNorm().minCoeff(&nearest);
+  const Eigen::Index last = f.values.cols() - 1; // anchor:distance is least at the vertex nearest the anchor
+  EXPECT_EQ(f.values(nearest, last), f.values.col(last).minCoeff());
+  TriMesh other = ellipsoid(10, kA, kB, kC);
+  EXPECT_THROW(withAnchorChannels(plain, other, {0, 0, 0}), std::invalid_argument);
 }
 
 } // namespace

@@ -181,9 +181,13 @@ CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& p, const
   std::vector<int> ids = cheapestPath(mesh, adj, p, inside, o.epsilon, s, t);
   if (ids.empty() && (s != s0 || t != t0)) ids = cheapestPath(mesh, adj, p, inside, o.epsilon, s0, t0); // an end moved
   // into a piece of the corridor the other end does not reach (seen on 1 of 60 real pairs): keep the ends
-  if (ids.empty())
+  if (ids.empty()) {
+    double gap = 0; // the likeliest cause: the curve jumps (e.g. across a thin lobe), splitting the corridor
+    for (size_t k = 1; k < projected.size(); ++k) gap = std::max(gap, distance(projected[k - 1], projected[k]));
     throw std::invalid_argument("curve refinement: the curve's ends are not connected within the " +
-                                std::to_string(o.corridorRadius) + " mm corridor");
+                                std::to_string(o.corridorRadius) + " mm corridor (largest step along the curve " +
+                                std::to_string(gap) + " mm)");
+  }
   std::vector<Vec3> path;
   for (int v : ids) path.push_back(vertexPosition(mesh, v));
   r.endShift[0] = distance(path.front(), input.front()), r.endShift[1] = distance(path.back(), input.back());

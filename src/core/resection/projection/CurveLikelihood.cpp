@@ -170,6 +170,31 @@ ShapeFeatures curveFeatures(const TriMesh& mesh) {
   return f;
 }
 
+ShapeFeatures withAnchorChannels(const ShapeFeatures& features, const TriMesh& mesh, const Vec3& anchor) {
+  const Eigen::Index n = mesh.V.rows(), c0 = features.values.cols();
+  if (features.values.rows() != n)
+    throw std::invalid_argument("anchor channels: " + std::to_string(features.values.rows()) + " feature rows for " +
+                                std::to_string(n) + " vertices");
+  ShapeFeatures f = features;
+  f.values.conservativeResize(n, c0 + 7);
+  const char* axes[3] = {"L", "P", "S"};
+  double meanSd = 0;
+  for (int a = 0; a < 3; ++a) {
+    const Eigen::VectorXd x = mesh.V.col(a);
+    const double sd = std::sqrt((x.array() - x.mean()).square().sum() / double(std::max<Eigen::Index>(1, n)));
+    meanSd += sd / 3;
+    f.values.col(c0 + a) = (x.array() - anchor[size_t(a)]) / (sd > 0 ? sd : 1.0);
+    f.values.col(c0 + 3 + a) = f.values.col(c0 + a).array().square().matrix();
+  }
+  for (Eigen::Index v = 0; v < n; ++v)
+    f.values(v, c0 + 6) = (mesh.V.row(v) - Eigen::RowVector3d(anchor[0], anchor[1], anchor[2])).norm() /
+                          (meanSd > 0 ? meanSd : 1.0);
+  for (int a = 0; a < 3; ++a) f.names.push_back(std::string("anchor:") + axes[a]);
+  for (int a = 0; a < 3; ++a) f.names.push_back(std::string("anchor:") + axes[a] + "^2");
+  f.names.push_back("anchor:distance");
+  return f;
+}
+
 std::vector<int> curveLabels(const TriMesh& mesh, const std::vector<Vec3>& curve, const CurveTrainingOptions& o) {
   if (curve.empty()) throw std::invalid_argument("curve labels: the curve has no points");
   std::vector<int> label(size_t(mesh.vertexCount()), -1);

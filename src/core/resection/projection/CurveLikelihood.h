@@ -32,6 +32,11 @@ namespace hepatica {
 /// The model's input channels on one liver, each standardised over its vertices.
 ShapeFeatures curveFeatures(const TriMesh& mesh);
 
+/// `features` with channels relative to an anchor on the liver (e.g. its umbilical notch, where the ligament
+/// ends): the offset from the anchor along L, P and S over the liver's spread along that axis (as the position
+/// channels), their squares, and the distance over the mean spread; names "anchor:L" ... "anchor:distance".
+ShapeFeatures withAnchorChannels(const ShapeFeatures& features, const TriMesh& mesh, const Vec3& anchor);
+
 /// One annotated liver for training: its surface, its features
 /// (curveFeatures; computed when null) and the marked curve on it (LPS mm).
 struct AnnotatedCurve {
