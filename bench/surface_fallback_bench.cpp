@@ -15,6 +15,7 @@
 //       (6000 vertices, retries), repairFallbacks off and on
 //   [--closing MM] [--max-loop MM]   (--shared only: the rebuild's closing, the handle-loop limit)
 //   [--skip-old]                     (only the new path)
+//   [--save DIR]                     (--shared: each new-path surface as DIR/<name>.vtp)
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +44,7 @@ namespace {
 
 double gClosing = 0;    // --closing MM: the rebuild's morphological closing (new path)
 double gMaxLoop = -1;   // --max-loop MM: the handle-loop limit (new path; -1 = the default)
+std::string gSave;      // --save DIR: the new path's prepared surfaces, for looking at them without re-preparing
 
 const char* kSharedLivers[] = {
     "sofa-liver/liver.obj", "sofa-liver/liver2.obj", "sofa-liver/liver-smooth.obj", "sofa-liver/liver-smoothUV.obj",
@@ -192,6 +194,7 @@ int main(int argc, char** argv) {
       std::stringstream s(value());
       for (std::string n; std::getline(s, n, ',');) only.insert(n);
     } else if (a == "--skip-old") skipOld = true; // only the new path (the old one is then not compared)
+    else if (a == "--save") gSave = value();
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
@@ -210,7 +213,14 @@ int main(int argc, char** argv) {
       if (!only.empty() && !only.count(liver)) continue;
       auto model = io::readModel(path.string());
       const Outcome old = skipOld ? Outcome{} : prepareShared(model->polyData(), false);
-      compare(csv, liver, old, prepareShared(model->polyData(), true));
+      const Outcome now = prepareShared(model->polyData(), true);
+      compare(csv, liver, old, now);
+      if (!gSave.empty() && now.ok) {
+        fs::create_directories(gSave);
+        auto node = vtkSmartPointer<ModelNode>::New();
+        node->setPolyData(now.surface);
+        io::writeModel(*node, (fs::path(gSave) / (path.stem().string() + ".vtp")).string());
+      }
     }
   if (!tsmcn.empty()) {
     std::vector<std::string> names;

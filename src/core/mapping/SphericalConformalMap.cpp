@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "mapping/LinearBeltramiSolver.h"
 #include "mapping/MappingGeometry.h"
@@ -64,10 +65,11 @@ Eigen::VectorXcd complexRows(const Eigen::MatrixXd& x) {
   return z;
 }
 
-Eigen::VectorXcd harmonicToPlane(const TriMesh& mesh, int face, double orientation, ConstrainedSystem& system) {
+Eigen::VectorXcd harmonicToPlane(const TriMesh& mesh, int face, double orientation, ConstrainedSystem& system,
+                                 const ElementMatrices& elements) {
   const std::vector<int> pinned{mesh.F(face, 0), mesh.F(face, 1), mesh.F(face, 2)};
   system.setConstrained(pinned);
-  if (!system.factorize(cotangentElements(mesh.V, mesh.F)))
+  if (!system.factorize(elements))
     throw std::invalid_argument("the cotangent Laplacian is not positive definite (degenerate triangles?); "
                                 "repair the mesh first (hepatica-cli surface --repair)");
   const Eigen::VectorXcd pin = pinnedPositions(mesh, face, orientation);
@@ -83,6 +85,43 @@ Eigen::VectorXcd harmonicToPlane(const TriMesh& mesh, int face, double orientati
 
 double meanPlanarEdge(const Eigen::VectorXcd& z, const Faces& F, int f) {
   return (std::abs(z[F(f, 0)] - z[F(f, 1)]) + std::abs(z[F(f, 1)] - z[F(f, 2)]) + std::abs(z[F(f, 2)] - z[F(f, 0)])) / 3.0;
+}
+
+/// Raises every edge weight cot(alpha) + cot(beta) below `floor` to it, by
+/// setting the edge's entry in both its faces' elements (the entry of an
+/// element is -cot/2 of the angle opposite the edge) and the diagonals to
+/// the rows' negative sums: the assembled matrix is then a graph Laplacian
+/// with positive weights, whose map of the punctured mesh onto the
+/// puncture's (convex) triangle is an embedding (Tutte, Floater 2003). The
+/// cotangent weights are negative across edges whose opposite angles sum
+/// beyond pi, the obtuse triangles of sharp creases, and the map folds
+/// there. Returns how many edges were raised.
+int raiseEdgeWeights(const Faces& F, ElementMatrices& K, double floor) {
+  // Slots 3, 4, 5 hold the corner pairs (1,0), (2,1), (2,0): edges 0-1, 1-2, 2-0.
+  static constexpr int kSlot[3] = {3, 4, 5};
+  std::unordered_map<std::uint64_t, std::vector<std::pair<int, int>>> edges;
+  edges.reserve(size_t(F.rows()) * 2);
+  for (int f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t a = std::uint32_t(F(f, k)), b = std::uint32_t(F(f, (k + 1) % 3));
+      edges[a < b ? (a << 32 | b) : (b << 32 | a)].emplace_back(f, kSlot[k]);
+    }
+  std::vector<char> touched(size_t(F.rows()), 0);
+  int raised = 0;
+  for (auto& [key, slots] : edges) {
+    double entry = 0;
+    for (auto [f, slot] : slots) entry += K(f, slot);
+    if (-2.0 * entry >= floor) continue;
+    ++raised;
+    for (auto [f, slot] : slots) K(f, slot) = -floor / (2.0 * double(slots.size())), touched[size_t(f)] = 1;
+  }
+  for (int f = 0; f < F.rows(); ++f)
+    if (touched[size_t(f)]) {
+      K(f, 0) = -(K(f, 3) + K(f, 5));
+      K(f, 1) = -(K(f, 3) + K(f, 4));
+      K(f, 2) = -(K(f, 4) + K(f, 5));
+    }
+  return raised;
 }
 
 // Scale the plane so that the triangles at both poles end up the same size
@@ -144,6 +183,33 @@ Matrix3Xr fixNorthDistortion(const TriMesh& mesh, const Matrix3Xr& sphere, const
 
 namespace {
 
+/// The harmonic map of the punctured mesh, balanced and projected to the sphere.
+Matrix3Xr harmonicSphere(const TriMesh& mesh, int puncture, double orientation, ConstrainedSystem& system,
+                         const ElementMatrices& elements) {
+  Eigen::VectorXcd z = harmonicToPlane(mesh, puncture, orientation, system, elements);
+  balancePoles(z, mesh.F, puncture);
+  Matrix3Xr sphere = sphereFromNorthPlane(z);
+  if (!sphere.allFinite())
+    throw std::runtime_error("harmonic map failed (non-finite coordinates); the mesh is probably badly "
+                             "triangulated: repair or remesh it (hepatica-cli surface --repair)");
+  return sphere;
+}
+
+void retryWithPositiveWeights(const TriMesh& mesh, const SphericalConformalOptions& options, ConstrainedSystem& system,
+                              const ElementMatrices& cotangent, SphericalConformalResult& r) {
+  ElementMatrices raised = cotangent;
+  const int edges = raiseEdgeWeights(mesh.F, raised, options.minEdgeWeight);
+  if (edges == 0) return;
+  Matrix3Xr sphere = harmonicSphere(mesh, r.punctureFace, r.orientation, system, raised);
+  const int flips = countFlipped(sphere, mesh.F, r.orientation);
+  r.notes.push_back("the cotangent harmonic map folded " + std::to_string(r.harmonicFlips) + " triangles; with the " +
+                    std::to_string(edges) + " edge weights below " + std::to_string(options.minEdgeWeight).substr(0, 5) +
+                    " raised to it: " + std::to_string(flips) + (flips < r.harmonicFlips ? " (kept)" : " (not kept)"));
+  if (flips >= r.harmonicFlips) return;
+  r.sphere = std::move(sphere);
+  r.raisedEdgeWeights = edges;
+}
+
 // The pole fix with the reference's retry (5x more fixed vertices when the
 // solve degenerates); reverted when it would fold triangles.
 void applyPoleFix(const TriMesh& mesh, const SphericalConformalOptions& options, ConstrainedSystem& system,
@@ -193,14 +259,15 @@ SphericalConformalResult sphericalConformalMap(const TriMesh& mesh, const Spheri
   // Dirichlet sets, so the pole fix needs no second pattern, ordering,
   // analysis or factor memory (docs/mapping.md, "Session 7").
   ConstrainedSystem system(mesh.vertexCount(), mesh.F, {}, ConstrainedSystem::KeepAllVertices{}, options.backend);
-  Eigen::VectorXcd z = harmonicToPlane(mesh, r.punctureFace, r.orientation, system);
+  const ElementMatrices cotangent = cotangentElements(mesh.V, mesh.F);
+  r.sphere = harmonicSphere(mesh, r.punctureFace, r.orientation, system, cotangent);
   stage("harmonic");
-  balancePoles(z, mesh.F, r.punctureFace);
-  r.sphere = sphereFromNorthPlane(z);
-  if (!r.sphere.allFinite())
-    throw std::runtime_error("harmonic map failed (non-finite coordinates); the mesh is probably badly "
-                             "triangulated: repair or remesh it (hepatica-cli surface --repair)");
-  stage("projection");
+  r.harmonicFlips = countFlipped(r.sphere, mesh.F, r.orientation);
+  if (r.harmonicFlips > 0 && options.positiveWeightRetry) {
+    progress.report(0.3, "harmonic map with positive weights");
+    retryWithPositiveWeights(mesh, options, system, cotangent, r);
+    stage("positive weights");
+  }
   if (options.poleFix) {
     progress.report(0.5, "fixing the distortion at the pole");
     applyPoleFix(mesh, options, system, r);

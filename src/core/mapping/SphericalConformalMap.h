@@ -20,6 +20,13 @@ struct SphericalConformalOptions {
   bool poleFix = true;              // the Beltrami fix of the puncture's distortion
   bool areaNormalization = false;   // Möbius normalisation towards relative surface areas
   bool requireBijective = true;     // throw when the result has flipped triangles
+  // Where the cotangent harmonic map folds (edges whose opposite angles sum
+  // beyond pi have negative weights: sharp creases), redo it with every
+  // edge weight raised to at least minEdgeWeight, a positive-weight (Tutte)
+  // embedding; kept when it folds fewer triangles. Maps that do not fold
+  // are not touched (docs/surface.md, "Session 9").
+  bool positiveWeightRetry = true;
+  double minEdgeWeight = 0.2;       // of cot(alpha) + cot(beta); 1.15 for equilateral triangles
   // CholmodTwoThreads splits each system over two threads: it pays only with
   // a free second core (docs/mapping.md, "Session 4"), so not the default.
   SparseBackend backend = SparseBackend::Auto;
@@ -30,6 +37,8 @@ struct SphericalConformalResult {
   int punctureFace = -1;
   int flippedTriangles = 0;         // orientation on the sphere differs from the surface's
   int poleFixFixedVertices = 0;     // 0 when the pole fix was skipped or reverted
+  int harmonicFlips = 0;            // folded triangles of the cotangent harmonic map (before any retry)
+  int raisedEdgeWeights = 0;        // edges whose weight the positive-weight retry raised (0: no retry kept)
   double orientation = 1.0;         // +1 outward-oriented input, -1 inward
   std::vector<std::string> notes;   // what fell back or was reverted, for the user
   double seconds = 0.0;

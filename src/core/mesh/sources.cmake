@@ -1,6 +1,8 @@
 target_sources(hepatica_core PRIVATE ${CMAKE_CURRENT_LIST_DIR}/MeshTopology.cpp ${CMAKE_CURRENT_LIST_DIR}/LabelSurface.cpp
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceLocator.cpp)
-# Surface preparation (docs/surface.md). CGAL is used by CgalMeshOps.cpp and HandleCutting.cpp only.
+# Surface preparation (docs/surface.md). In this folder CGAL is included by CgalMeshOps.cpp
+# (Polygon_mesh_processing) and HandleCutting.cpp (Surface_mesh_topology) only; outside it by
+# mapping/CoarseSphereMesh.cpp (convex hull, linked in mapping/sources.cmake). Eigen3_support: hole fairing.
 target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/CgalMeshOps.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MeshRepair.cpp

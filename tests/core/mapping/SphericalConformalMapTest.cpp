@@ -63,6 +63,52 @@ TEST(SphericalConformalMapTest, InwardOrientedMeshKeepsItsOrientation) {
   EXPECT_EQ(evaluateMap(m, r.sphere).flippedTriangles, 0);
 }
 
+namespace {
+
+/// A sphere whose easternmost vertex is pushed sideways past its neighbours:
+/// the faces round it fold over each other (a pleat, as rebuilt liver
+/// surfaces have them at sharp creases), their angles opposite the shared
+/// edges sum beyond pi and the cotangent weights there turn negative.
+TriMesh sphereWithPleat() {
+  TriMesh m = test::icosphere(12);
+  int v = 0;
+  for (int i = 0; i < m.vertexCount(); ++i)
+    if (m.V(i, 0) > m.V(v, 0)) v = i;
+  m.V(v, 1) += 0.3;
+  return m;
+}
+
+} // namespace
+
+TEST(SphericalConformalMapTest, CreaseThatFoldsTheCotangentMapIsMappedWithPositiveWeights) {
+  const TriMesh m = sphereWithPleat();
+  SphericalConformalOptions o;
+  o.requireBijective = false;
+  o.positiveWeightRetry = false;
+  const SphericalConformalResult plain = sphericalConformalMap(m, o);
+  ASSERT_GT(plain.flippedTriangles, 0) << "the pleat must fold the cotangent map for this test to mean anything";
+  EXPECT_EQ(plain.raisedEdgeWeights, 0);
+  o.positiveWeightRetry = true;
+  const SphericalConformalResult fixed = sphericalConformalMap(m, o);
+  EXPECT_EQ(fixed.harmonicFlips, plain.harmonicFlips);
+  EXPECT_GT(fixed.raisedEdgeWeights, 0);
+  EXPECT_EQ(fixed.flippedTriangles, 0);
+  EXPECT_EQ(evaluateMap(m, fixed.sphere).flippedTriangles, 0);
+  EXPECT_NO_THROW(sphericalConformalMap(m)) << "the default map is bijective";
+}
+
+TEST(SphericalConformalMapTest, MapsThatDoNotFoldAreUntouchedByThePositiveWeightRetry) {
+  const TriMesh m = test::liverLike(12);
+  SphericalConformalOptions o;
+  o.positiveWeightRetry = false;
+  const SphericalConformalResult plain = sphericalConformalMap(m, o);
+  o.positiveWeightRetry = true;
+  const SphericalConformalResult withRetry = sphericalConformalMap(m, o);
+  EXPECT_EQ(withRetry.harmonicFlips, 0);
+  EXPECT_EQ(withRetry.raisedEdgeWeights, 0);
+  EXPECT_TRUE(withRetry.sphere == plain.sphere) << "bitwise the same map";
+}
+
 TEST(SphericalConformalMapTest, TorusRefusedWithGenus) {
   try {
     sphericalConformalMap(test::torus(30, 16));
