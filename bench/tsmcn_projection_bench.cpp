@@ -30,7 +30,8 @@
 //        the path, NotchAnchoredCurve.h: at the notch on B's refined ridge within nr mm, default 30, of the projected
 //        lower end; ridge: the refined ridge's point nearest that end; prop: B's proposed notch, shape-model 3;
 //        oracle: B's own lower end, a diagnostic), rel (the model also has the channels relative to each liver's
-//        proposed notch, CurveLikelihood.h withAnchorChannels); pairs.csv also has shift_mm / after_shift_mm (the whole-curve
+//        proposed notch, CurveLikelihood.h withAnchorChannels), fade (the anchor's displacement falls along the
+//        curve to none at its upper end); pairs.csv also has shift_mm / after_shift_mm (the whole-curve
 //        offset to B's curve and the mean distance left without it), b_in_corridor (B's curve within 25 mm of the
 //        projection), lower_end_mm (the curve's last point to B's: the ligament's inferior end) and, on refined rows,
 //        auc (the likelihood's ROC AUC on B's curve against its corridor, the pair left out of the model))
@@ -131,6 +132,7 @@ struct Options {
     /// The ligament's lower end anchored before the path (the ridge's rows are refined without it).
     enum class Anchor { None, RidgeNotch, RidgeNearest, ProposedNotch, Own } anchor = Anchor::None;
     NotchAnchorOptions notch;
+    bool fade = false;          // "fade": the anchor's displacement falls along the curve to none at its upper end
     bool notchRelative = false; // "rel": the model also has channels relative to each liver's proposed notch
   };
   std::vector<RefineVariant> refineVariants;
@@ -938,7 +940,7 @@ void refineRow(const Liver& a, const Liver& b, const std::vector<Liver>& livers,
     CurveRefinementOptions options = variant.refinement;
     if (c == 0 && variant.anchor != Options::RefineVariant::Anchor::None) {
       static const std::vector<Vec3> none;
-      from = anchoredCurve(b.mesh, moved, 1, ligamentAnchor(b, moved, ridge ? ridge() : none, variant));
+      from = anchoredCurve(b.mesh, moved, 1, ligamentAnchor(b, moved, ridge ? ridge() : none, variant), variant.fade);
       options.anchoredEnd = 1;
     }
     const CurveRefinement r = refineCurve(b.mesh, p, from, options);
@@ -1273,6 +1275,7 @@ Options parse(int argc, char** argv) {
           else if (f[k].rfind("shift=", 0) == 0) r.refinement.shiftRadius = std::stod(f[k].substr(6));
           else if (f[k].rfind("pen=", 0) == 0) r.refinement.shiftPenalty = std::stod(f[k].substr(4));
           else if (f[k] == "rel") r.notchRelative = true;
+          else if (f[k] == "fade") r.fade = true;
           else if (f[k] == "notch") r.anchor = Options::RefineVariant::Anchor::RidgeNotch;
           else if (f[k] == "notch=ridge") r.anchor = Options::RefineVariant::Anchor::RidgeNearest;
           else if (f[k] == "notch=prop") r.anchor = Options::RefineVariant::Anchor::ProposedNotch;

@@ -50,13 +50,20 @@ NotchAnchor notchOnRidge(const TriMesh& mesh, const std::vector<Vec3>& ridge, co
   return best;
 }
 
-std::vector<Vec3> anchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& curve, int end, const Vec3& anchor) {
+std::vector<Vec3> anchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& curve, int end, const Vec3& anchor,
+                                bool fade) {
   if (curve.empty()) throw std::invalid_argument("anchored curve: the curve is empty");
   if (end != 0 && end != 1) throw std::invalid_argument("anchored curve: the end must be 0 (first) or 1 (last)");
   const Vec3 t = sub(anchor, end == 0 ? curve.front() : curve.back());
+  std::vector<double> arc{0}; // from the first point
+  for (size_t k = 1; k < curve.size(); ++k) arc.push_back(arc.back() + distance(curve[k - 1], curve[k]));
   const SurfaceLocator surface(toPolyData(mesh));
   std::vector<Vec3> out;
-  for (const Vec3& q : curve) out.push_back(surface.closest(add(q, t)).position);
+  for (size_t k = 0; k < curve.size(); ++k) {
+    const double fromAnchor = arc.back() > 0 ? (end == 0 ? arc[k] : arc.back() - arc[k]) / arc.back() : 0.0;
+    const double w = fade ? 1.0 - fromAnchor : 1.0;
+    out.push_back(surface.closest(add(curve[k], {w * t[0], w * t[1], w * t[2]})).position);
+  }
   if (end == 0) out.front() = anchor; // exactly there, not the closest point of the anchor's own translation
   else out.back() = anchor;
   return out;

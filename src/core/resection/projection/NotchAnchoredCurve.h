@@ -34,9 +34,13 @@ struct NotchAnchor {
 NotchAnchor notchOnRidge(const TriMesh& mesh, const std::vector<Vec3>& ridge, const Vec3& near,
                          const NotchAnchorOptions& options = {});
 
-/// `curve` moved as a whole so that its point `end` (0: first, 1: last) lies on
-/// `anchor`, every point then put on its closest point of the surface.
-/// Throws std::invalid_argument for an empty curve or an end other than 0 / 1.
-std::vector<Vec3> anchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& curve, int end, const Vec3& anchor);
+/// `curve` moved so that its point `end` (0: first, 1: last) lies on `anchor`:
+/// as a whole, or with `fade` by a displacement that falls linearly along the
+/// arc to none at the other end (the projection's error is largest at the
+/// ligament's lower end, so its upper part keeps its place); every point then
+/// put on its closest point of the surface. Throws std::invalid_argument for
+/// an empty curve or an end other than 0 / 1.
+std::vector<Vec3> anchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& curve, int end, const Vec3& anchor,
+                                bool fade = false);
 
 } // namespace hepatica
