@@ -835,7 +835,8 @@ Mask erasedOrganPieces(const Mask& cut, const Mask& kept, const Volume<float>& c
     // cut off near the hilum (real CT) or the anterior left lobe is liver.
     if (positionAlong(kept, piece, keptLeft, left) < p.guardMinLeftPosition) continue;
     if (positionAlong(kept, piece, keptPosterior, posterior) < p.guardMinPosteriorPosition) continue;
-    for (size_t i : piece) organ.data[i] = 1;
+    for (size_t i : piece)
+      organ.data[i] = p.guardVoxelHU <= 0 || level.data[i] - liver > p.guardVoxelHU;
   }
   return organ;
 }

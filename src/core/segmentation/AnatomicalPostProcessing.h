@@ -145,6 +145,10 @@ struct PostProcessingParameters {
   double guardOrganHU = 0;
   double guardMinLeftPosition = 0.75;
   double guardMinPosteriorPosition = 0.25;
+  /// When > 0, only the voxels of such a piece whose level exceeds the kept
+  /// liver's by more than this (HU) stay out: the liver the necks cut off
+  /// together with the organ may come back. 0 = the whole piece stays out.
+  double guardVoxelHU = 0;
 };
 
 /// The patient-left (LPS +L) component of each voxel axis: row 0 of the

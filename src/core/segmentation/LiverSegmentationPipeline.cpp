@@ -53,6 +53,9 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   p.postProcessing.leftCoreMinVolumeMM3 = 10000;
   p.postProcessing.leftCoreEdgeHU = 3;
   p.postProcessing.leftCoreMinPosteriorPosition = 0.25;
+  // docs: tenth round A: the organ pieces the post-processing erased stay out of the refinement's growth
+  // (harness full grid VOE 6.30 -> 5.62 %, ASD 1.58 -> 1.39 mm; real CT unchanged)
+  p.postProcessing.guardOrganHU = 2;
   p.adaptiveModel.enabled = true;  // docs: fourth round (real CT; the phantoms' seeds need no global model)
   // docs: seventh round B (full grid VOE 9.74 -> 8.74 %, ASD 2.64 -> 2.20 mm; real CT DICOM 12.88 -> 8.44 %)
   p.refinement.enabled = p.refinement.twoSided = p.refinement.splitForeign = true;

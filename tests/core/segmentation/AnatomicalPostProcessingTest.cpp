@@ -503,3 +503,32 @@ TEST(PostProcessing, OrganGuardFollowsThePatientAxes) {
       for (int x = 0; x < 70; ++x) wrong += flipped.at(x, y, z) != uint8_t(ErasedPieces::inB(x, y, z));
   EXPECT_EQ(wrong, 0u);
 }
+
+TEST(PostProcessing, OrganGuardVoxelLevelLetsTheLiverOfAMixedPieceBack) {
+  // One erased piece at the left, posterior end: 106 HU on slices 0-4 (the
+  // organ), the liver's 100 HU on slices 5-9 (liver cut off with it). Its
+  // median is brighter than the liver, so the whole piece is an organ; with
+  // guardVoxelHU only its bright voxels are (slices 4-5 lie in between: the
+  // level is smoothed over three slices).
+  auto inPiece = [](int x, int y, int) { return x >= 50 && x < 62 && y >= 35 && y < 55; };
+  Volume<float> ct = twoRegion(70, 60, 10, 106.f, 100.f, [&](int x, int y, int z) { return inPiece(x, y, z) && z < 6; });
+  addNoise(ct, 5.0);
+  const Mask kept = maskOf(70, 60, 10, ErasedPieces::inKept);
+  const Mask cut = maskOf(70, 60, 10, [&](int x, int y, int z) { return ErasedPieces::inKept(x, y, z) || inPiece(x, y, z); });
+  PostProcessingParameters p = ErasedPieces::params();
+  const Mask whole = erasedOrganPieces(cut, kept, ct, p);
+  p.guardVoxelHU = 2;
+  const Mask bright = erasedOrganPieces(cut, kept, ct, p);
+  size_t wholeWrong = 0, brightMissed = 0, liverTaken = 0;
+  for (int z = 0; z < 10; ++z)
+    for (int y = 35; y < 55; ++y)
+      for (int x = 50; x < 62; ++x) {
+        wholeWrong += !whole.at(x, y, z);
+        if (z <= 3) brightMissed += !bright.at(x, y, z);
+        if (z >= 7) liverTaken += bright.at(x, y, z);
+      }
+  EXPECT_EQ(wholeWrong, 0u) << "guardVoxelHU 0: the whole piece stays out";
+  EXPECT_EQ(brightMissed, 0u);
+  EXPECT_EQ(liverTaken, 0u) << "the liver part of the piece may come back";
+  EXPECT_EQ(countNonZero(bright) + 0, countNonZero(maskOf(70, 60, 10, [&](int x, int y, int z) { return bright.at(x, y, z) && inPiece(x, y, z); })));
+}
