@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include "io/MarkupsIO.h"
 #include "io/ModelIO.h"
 #include "landmarks/LandmarkProposal.h"
+#include "landmarks/PathLandmarks.h"
 #include "landmarks/SurfaceLandmarks.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
@@ -26,6 +28,7 @@ namespace {
 
 struct LandmarksArgs {
   std::string mesh, output, templateName = "hepatectomy-11", compare, json, frame = "auto", frameWith;
+  std::vector<std::string> paths; // resection-path curves (.mrk.json), e.g. from `hepatica-cli resection`
   bool principalAxes = false, quiet = false;
 };
 
@@ -64,6 +67,23 @@ vtkSmartPointer<MarkupsNode> landmarkList(const LandmarkTemplate& t, const std::
   return node;
 }
 
+/// Every curve of the files (markup name = path name: LHV, MHV, RHV, LPV, RPV).
+std::vector<SurfaceCurve> readPaths(const std::vector<std::string>& files) {
+  std::vector<SurfaceCurve> paths;
+  for (const std::string& f : files) {
+    const auto nodes = io::readMarkups(f);
+    if (nodes.empty()) throw io::IOError(f, "no markups in the file");
+    for (const auto& n : nodes) {
+      try {
+        paths.push_back(curveFromMarkups(*n));
+      } catch (const std::invalid_argument& e) {
+        throw io::IOError(f, e.what());
+      }
+    }
+  }
+  return paths;
+}
+
 nlohmann::json proposalJson(const std::vector<LandmarkProposal>& proposals) {
   nlohmann::json list = nlohmann::json::array();
   for (const auto& p : proposals) {
@@ -89,7 +109,8 @@ int runLandmarks(const LandmarksArgs& a) {
   }
   const FrameChoice frame = other ? choosePairFrame(surface, other, requestedFrame(a)) : chooseProposalFrame(surface, requestedFrame(a));
   options.frame = frame.frame;
-  const auto proposals = proposeLandmarks(surface, t, options, progress.progress());
+  auto proposals = proposeLandmarks(surface, t, options, progress.progress());
+  const int fromPaths = a.paths.empty() ? 0 : placeOnResectionPaths(proposals, surface, t, readPaths(a.paths));
   const std::string stem = std::filesystem::path(a.mesh).stem().string();
   auto node = landmarkList(t, proposals, stem + " landmarks");
   io::WriteOptions write;
@@ -103,6 +124,7 @@ int runLandmarks(const LandmarksArgs& a) {
   int proposed = 0;
   for (const auto& p : proposals) proposed += p.valid();
   report["proposed"] = proposed;
+  if (!a.paths.empty()) report["from_paths"] = fromPaths;
   if (!a.compare.empty()) {
     const auto hand = io::readMarkups(a.compare);
     if (hand.empty()) throw io::IOError(a.compare, "no markups in the file");
@@ -148,6 +170,11 @@ void addLandmarksCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--frame-with", a->frameWith,
                   "The other liver of a pair (a surface mesh): --frame auto then picks one frame for both (the shape "
                   "frame where auto would read the two differently); run landmarks on each with the other here");
+  cmd->add_option("--paths", a->paths,
+                  "Resection-path curves (.mrk.json, named LHV, MHV, RHV, LPV, RPV: the output of `resection`): the "
+                  "template's landmarks defined on the paths (hepatectomy-11: 3-5, 7-11) are placed on them instead "
+                  "of proposed from the surface alone")
+      ->expected(1, -1);
   cmd->add_option("--compare", a->compare, "Hand-placed landmarks (.mrk.json/.csv): report each proposal's distance");
   cmd->add_option("--json", a->json, "Write a report as JSON ('-' = stdout)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");

@@ -21,6 +21,7 @@
 #include "io/ModelIO.h"
 #include "mapping/MappingPipeline.h"
 #include "mesh/SurfaceLocator.h"
+#include "resection/ResectionPaths.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "cli/CliRunner.h"
@@ -394,6 +395,40 @@ TEST(MappingCliTest, LandmarksProposesATemplateOnTheSurfaceForMapAndRegister) {
   r = cli("landmarks --quiet --mesh " + (dir / "missing.vtp").string() + " --output " + (dir / "x.mrk.json").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("missing.vtp"), std::string::npos) << r.err;
+}
+
+// --paths: the landmarks on the resection paths are placed at the paths'
+// ends (the LHV curve's superior end is landmark 3, its inferior end 4); a
+// file that holds no curve is refused with its name.
+TEST(MappingCliTest, LandmarksOnTheResectionPathsArePlacedFromThePathFiles) {
+  const fs::path dir = test::tempDir("landmarks-paths-cli");
+  const TriMesh liver = test::liverLike(16);
+  const std::string mesh = test::writeMeshFile(liver, dir / "liver.vtp");
+  Eigen::Index top, bottom;
+  liver.V.col(2).maxCoeff(&top);
+  liver.V.col(2).minCoeff(&bottom);
+  SurfaceCurve lhv;
+  lhv.name = "LHV";
+  lhv.points = {vertexPosition(liver, int(bottom)), vertexPosition(liver, int(top))}; // drawn bottom up
+  io::writeMarkups(std::vector<vtkSmartPointer<MarkupsNode>>{curveToMarkups(lhv)}, (dir / "LHV.mrk.json").string());
+  const std::string out = (dir / "liver.mrk.json").string();
+  CliRun r = cli("landmarks --quiet --mesh " + mesh + " --output " + out + " --paths " + (dir / "LHV.mrk.json").string() +
+                 " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_EQ(report["from_paths"], 2);
+  EXPECT_EQ(report["landmarks"][2]["vertex"], int(top));
+  EXPECT_EQ(report["landmarks"][3]["vertex"], int(bottom));
+  EXPECT_NE(report["landmarks"][7]["note"].get<std::string>().find("no RHV path given"), std::string::npos);
+  const auto lists = io::readMarkups(out);
+  auto near = [](const Vec3& a, const Vec3& b) { return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) < 1e-6; };
+  EXPECT_TRUE(near(lists.at(0)->point(2).position, vertexPosition(liver, int(top))));
+  EXPECT_TRUE(near(lists.at(0)->point(3).position, vertexPosition(liver, int(bottom))));
+
+  r = cli("landmarks --quiet --mesh " + mesh + " --output " + (dir / "x.mrk.json").string() + " --paths " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("liver.mrk.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not a curve"), std::string::npos) << r.err;
 }
 
 // --frame shape: a turned and moved copy of the surface gets the same

@@ -71,6 +71,15 @@ void validateRule(const json& rule, const std::string& where) { // NOLINT(misc-n
   }
 }
 
+void validatePathRule(const json& rule, const std::string& where) {
+  if (rule.empty()) return;
+  if (!rule.is_object() || !rule.value("path", json()).is_string() || rule["path"].get<std::string>().empty())
+    throw std::invalid_argument(where + ": fromPath must be {\"path\": \"LHV\", \"at\": ...}");
+  static const std::set<std::string> at{"superior", "inferior", "concave"};
+  if (!at.count(rule.value("at", "")))
+    throw std::invalid_argument(where + ": fromPath at must be \"superior\", \"inferior\" or \"concave\"");
+}
+
 } // namespace
 
 LandmarkTemplate landmarkTemplateFromJson(const json& j) {
@@ -95,10 +104,12 @@ LandmarkTemplate landmarkTemplateFromJson(const json& j) {
       d.name = l.value("name", d.label);
       d.description = l.value("description", "");
       d.proposal = l.value("proposal", json::object());
+      d.fromPath = l.value("fromPath", json::object());
       const std::string where = "template '" + t.id + "', landmark '" + d.label + "'";
       if (d.label.empty()) throw std::invalid_argument("template '" + t.id + "': a landmark has no label");
       if (!labels.insert(d.label).second) throw std::invalid_argument(where + ": label repeated");
       validateRule(d.proposal, where);
+      validatePathRule(d.fromPath, where);
       t.landmarks.push_back(std::move(d));
     }
   } catch (const json::exception& e) {
@@ -116,6 +127,7 @@ json toJson(const LandmarkTemplate& t) {
     json l{{"label", d.label}, {"name", d.name}};
     if (!d.description.empty()) l["description"] = d.description;
     if (!d.proposal.empty()) l["proposal"] = d.proposal;
+    if (!d.fromPath.empty()) l["fromPath"] = d.fromPath;
     list.push_back(l);
   }
   j["landmarks"] = list;

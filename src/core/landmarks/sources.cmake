@@ -16,5 +16,6 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceLandmarks.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LandmarkProposal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/AnteriorRidge.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/RidgeNotch.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/RidgeNotch.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/PathLandmarks.cpp)
 install(FILES ${_lm_resources} DESTINATION share/hepatica/landmarks)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "scene/MarkupsNode.h"
@@ -145,6 +146,18 @@ vtkSmartPointer<MarkupsNode> curveToMarkups(const SurfaceCurve& curve) {
   node->setType(curve.closed ? MarkupsNode::Type::ClosedCurve : MarkupsNode::Type::OpenCurve);
   for (const Vec3& p : curve.points) node->addPoint(p);
   return node;
+}
+
+SurfaceCurve curveFromMarkups(const MarkupsNode& node) {
+  const bool closed = node.type() == MarkupsNode::Type::ClosedCurve;
+  if (!closed && node.type() != MarkupsNode::Type::OpenCurve)
+    throw std::invalid_argument("markup '" + node.name() + "' is not a curve");
+  if (node.pointCount() == 0) throw std::invalid_argument("curve '" + node.name() + "' has no points");
+  SurfaceCurve c;
+  c.name = node.name();
+  c.closed = closed;
+  for (int i = 0; i < node.pointCount(); ++i) c.points.push_back(node.point(i).position);
+  return c;
 }
 
 } // namespace hepatica

@@ -47,5 +47,9 @@ std::vector<Vec3> resamplePolyline(const std::vector<Vec3>& points, bool closed,
 
 /// An OpenCurve/ClosedCurve markup named after the curve, one control point per curve point.
 vtkSmartPointer<MarkupsNode> curveToMarkups(const SurfaceCurve& curve);
+/// The inverse: a curve named after the markup, its control points in order
+/// (closed for a ClosedCurve); throws std::invalid_argument for a markup that
+/// is not a curve or has no points.
+SurfaceCurve curveFromMarkups(const MarkupsNode& node);
 
 } // namespace hepatica

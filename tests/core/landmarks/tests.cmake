@@ -4,4 +4,5 @@ hepatica_add_gtest(test_landmarks SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/SurfaceLandmarksTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LandmarkProposalTest.cpp
   ${CMAKE_CURRENT_LIST_DIR}/AnteriorRidgeTest.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/PathLandmarksTest.cpp
   LIBS hepatica_core)
