@@ -401,7 +401,7 @@ bool canStillArrive(double reached, double step, int solves) {
 enum class Shortcut { FromDomain, FromRelaxed };
 
 LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const FlashOptions& o, Progress& progress,
-                            SolveStats& solves, Shortcut shortcut = Shortcut::FromDomain) {
+                            SolveStats& solves, Shortcut shortcut = Shortcut::FromDomain, int stallLimit = 0) {
   LoopOutcome out;
   std::vector<int> hardIds = p.boundary;
   hardIds.insert(hardIds.end(), p.landmarks.begin(), p.landmarks.end());
@@ -460,7 +460,9 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
       return out;
     }
   }
+  int fewest = out.overlaps, fewestAt = 0; // for stallLimit
   while (out.overlaps > 0 && out.iterations < o.maxIterations) {
+    if (stallLimit > 0 && out.iterations - fewestAt >= stallLimit) break;
     progress.report(0.4 + 0.4 * out.iterations / o.maxIterations, "restoring bijectivity");
     tau += 0.5;
     Eigen::VectorXcd smoothMu = smoother.smooth(mu, tau);
@@ -480,6 +482,7 @@ LoopOutcome bijectivityLoop(const PlaneProblem& p, Eigen::VectorXcd map, const F
     map = next;
     mu = beltramiCoefficient(p.domain, p.faces, map);
     out.overlaps = folds(p, map, mu);
+    if (out.overlaps < fewest) fewest = out.overlaps, fewestAt = out.iterations;
   }
   out.map = map;
   if (out.overlaps == 0) tryExact(map, 24);
@@ -576,6 +579,7 @@ Patch makePatch(const PlaneProblem& p, const CompressedRows& vf, const std::vect
 struct LocalOutcome {
   Eigen::VectorXcd map;
   bool done = false; // fold-free, and the landmarks exact when asked for
+  bool overLimit = false; // stopped because the next patch would exceed the limit it was given
   int initialOverlaps = 0, patches = 0, iterations = 0, largestPatch = 0;
 };
 
@@ -586,7 +590,7 @@ struct LocalOutcome {
 // each landmark whose radius grows with the distance it still has to move.
 // Each solve is a small system instead of the whole sphere's.
 LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const FlashOptions& o, Progress& progress,
-                         SolveStats& solves) {
+                         SolveStats& solves, size_t patchLimit = 0) {
   LocalOutcome out;
   const int n = int(p.domain.size());
   const CompressedRows vf = vertexFaces(p.faces, n);
@@ -599,7 +603,7 @@ LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const 
     if (patch.freeCount == 0) return false;
     Eigen::VectorXcd start(Eigen::Index(patch.global.size()));
     for (size_t l = 0; l < patch.global.size(); ++l) start[Eigen::Index(l)] = current[patch.global[l]];
-    lo = bijectivityLoop(patch.problem, start, o, progress, solves, Shortcut::FromRelaxed);
+    lo = bijectivityLoop(patch.problem, start, o, progress, solves, Shortcut::FromRelaxed, o.patchStallIterations);
     ++out.patches;
     out.iterations += lo.iterations;
     out.largestPatch = std::max(out.largestPatch, patch.freeCount);
@@ -610,6 +614,7 @@ LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const 
   int ringCount = std::max(1, o.patchRings), failures = 0;
   for (std::vector<int> seeds = foldedVertices(p, current); !seeds.empty(); seeds = foldedVertices(p, current)) {
     const std::vector<int> moving = rings(p.faces, vf, seeds, ringCount);
+    if (patchLimit > 0 && moving.size() > patchLimit) return out.overLimit = true, out;
     if (moving.size() > maxPatch || out.patches == 30 || failures == 3) return out; // (folds between pinned vertices never go)
     LoopOutcome lo;
     if (!run(moving, lo)) ringCount *= 2, ++failures;
@@ -632,6 +637,7 @@ LocalOutcome localRepair(const PlaneProblem& p, Eigen::VectorXcd current, const 
         moving.insert(moving.end(), disk.begin(), disk.end());
       }
       if (moving.empty()) break;
+      if (patchLimit > 0 && moving.size() > patchLimit) return out.overLimit = true, out;
       if (moving.size() > maxPatch || attempt == 4) return out;
       LoopOutcome lo;
       if (!run(moving, lo) || !lo.exact) scale *= 2.0;
@@ -1088,7 +1094,9 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
   LoopOutcome loop;
   const bool coarseToo = o.localRepair && o.coarseToFine && o.exactLandmarks && source.vertexCount() > 2 * o.coarseVertices;
   const LocalOutcome local =
-      o.localRepair && !(coarseToo && o.coarseFirst) ? localRepair(p, harmonic, o, progress, r.solves) : LocalOutcome{};
+      o.localRepair && !(coarseToo && o.coarseFirst)
+          ? localRepair(p, harmonic, o, progress, r.solves, coarseToo ? size_t(std::max(0, o.coarsePatchLimit)) : 0)
+          : LocalOutcome{};
   if (local.done) {
     loop.map = local.map;
     loop.initialOverlaps = local.initialOverlaps;
@@ -1110,14 +1118,30 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
       loop.exact = true;
       r.patches = local.patches + coarse->fine.patches;
       r.largestPatch = std::max(local.largestPatch, coarse->fine.largestPatch);
-      r.notes.push_back(std::string(o.coarseFirst ? "" : "local repair did not succeed; ") + "coarse-to-fine repair on " +
+      r.notes.push_back(std::string(o.coarseFirst        ? ""
+                                    : local.overLimit ? "local repair would need a patch over " + std::to_string(o.coarsePatchLimit) + " vertices; "
+                                                      : "local repair did not succeed; ") +
+                        "coarse-to-fine repair on " +
                         std::to_string(coarse->coarseVertices) + " vertices (" + std::to_string(coarse->rings) + " rings apart" +
                         (coarse->coarseLoop ? ", its whole-sphere loop" : "") + "), " +
                         std::to_string(coarse->fine.patches) + " fine patches after it");
     } else {
       if (coarse) r.notes.push_back("coarse-to-fine repair did not succeed: " + coarse->why);
-      if (o.localRepair) r.notes.push_back("local repair did not succeed; bijectivity loop on the whole sphere");
-      loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
+      // Where only the patch limit stopped it, the local repair without the
+      // limit still beats the whole-sphere loop.
+      const LocalOutcome unlimited = local.overLimit ? localRepair(p, harmonic, o, progress, r.solves) : LocalOutcome{};
+      if (unlimited.done) {
+        loop.map = unlimited.map;
+        loop.initialOverlaps = unlimited.initialOverlaps;
+        loop.iterations = local.iterations + unlimited.iterations;
+        loop.exact = true;
+        r.patches = local.patches + unlimited.patches;
+        r.largestPatch = std::max(local.largestPatch, unlimited.largestPatch);
+        r.notes.push_back("local repair with patches over the limit of " + std::to_string(o.coarsePatchLimit) + " vertices");
+      } else {
+        if (o.localRepair) r.notes.push_back("local repair did not succeed; bijectivity loop on the whole sphere");
+        loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
+      }
     }
   }
   // Last resort when the loop left folds (or soft landmarks, when asked): from the last

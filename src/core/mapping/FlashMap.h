@@ -57,6 +57,11 @@ struct FlashOptions {
   bool localRepair = true;
   int patchRings = 4;              // first patch: the folds and this many rings of vertices around them
   double landmarkPatchRadius = 3.0; // disk around a landmark, in units of the distance it still has to move
+  /// A patch's loop gives up when this many iterations bring no fewer folds
+  /// than its best (a patch too small for its folds; the next one is twice
+  /// as wide). Patches that succeeded on the real pairs went at most 9
+  /// iterations without a new best (docs/mapping.md "Session 9"). 0: never.
+  int patchStallIterations = 15;
   /// When the local repair does not succeed on a mesh of more than
   /// 2 x coarseVertices vertices: steps 4-5 on a coarser triangulation of the
   /// same sphere (CoarseSphereMesh.h: an even spread of at most coarseVertices
@@ -66,6 +71,12 @@ struct FlashOptions {
   /// "Session 8"). Maps the local repair makes are not affected.
   bool coarseToFine = true;
   int coarseVertices = 12000;
+  /// Where coarse-to-fine runs: a patch of the local repair with more
+  /// vertices than this hands the repair to it (such patches cost about as
+  /// much as the coarse problem and grow with the mesh: docs/mapping.md
+  /// "Session 9"); the local repair resumes without the limit when the
+  /// coarse repair does not succeed. 0: no limit.
+  int coarsePatchLimit = 4000;
   /// Coarse-to-fine before the local repair instead of after it (for
   /// comparing the two; off: the local repair's maps, closer to eq. 13's
   /// minimiser outside the patches, are kept wherever it succeeds).

@@ -154,3 +154,34 @@ TEST(FlashMapTest, CoarseToFineLeavesLocalRepairMapsIdentical) {
   EXPECT_EQ(a.coarseVertices, 0) << "the local repair succeeded, so the coarse-to-fine repair must not run";
   EXPECT_EQ((a.sphere - b.sphere).cwiseAbs().maxCoeff(), 0.0);
 }
+
+// A patch of the local repair over FlashOptions::coarsePatchLimit hands the
+// repair to coarse-to-fine (session 9: such patches cost as much as the
+// coarse problem); the map is still fold-free with exact landmarks.
+TEST(FlashMapTest, PatchOverTheLimitGoesToCoarseToFine) {
+  const TwistCase& c = twistCase();
+  FlashOptions o;
+  o.coarseVertices = 2500;
+  o.coarsePatchLimit = 200;
+  const FlashResult r = flashMap(c.source, c.sphere, c.landmarks, c.targets, o);
+  ASSERT_TRUE(hasNoteStartingWith(r, "local repair would need a patch over 200 vertices; coarse-to-fine repair on"))
+      << "the limit did not hand the repair over";
+  EXPECT_GT(r.coarseVertices, 0);
+  EXPECT_EQ(r.flippedTriangles, 0);
+  EXPECT_EQ(evaluateMap(c.source, r.sphere).flippedTriangles, 0);
+  EXPECT_TRUE(r.exactLandmarks);
+  EXPECT_LT(r.after.max, 1e-9 * meanEdgeLength(r.sphere, c.source.F));
+}
+
+// Giving up on a patch whose folds stall only cuts short attempts that fail:
+// where the patches succeed, the map is the one without the rule.
+TEST(FlashMapTest, PatchStallRuleLeavesSucceedingPatchesAlone) {
+  const TwistCase& c = twistCase();
+  FlashOptions never;
+  never.patchStallIterations = 0;
+  const FlashResult a = flashMap(c.source, c.sphere, c.landmarks, c.targets);
+  const FlashResult b = flashMap(c.source, c.sphere, c.landmarks, c.targets, never);
+  EXPECT_GT(a.patches, 0);
+  EXPECT_EQ(a.patches, b.patches);
+  EXPECT_EQ((a.sphere - b.sphere).cwiseAbs().maxCoeff(), 0.0);
+}
