@@ -148,7 +148,7 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"splitPieceSmoothingMM", q.splitPieceSmoothingMM},
         {"splitPieceMinFraction", q.splitPieceMinFraction}, {"guardOrganHU", q.guardOrganHU},
         {"guardMinLeftPosition", q.guardMinLeftPosition},
-        {"guardMinPosteriorPosition", q.guardMinPosteriorPosition}}},
+        {"guardMinPosteriorPosition", q.guardMinPosteriorPosition}, {"guardVoxelHU", q.guardVoxelHU}}},
       {"separation",
        {{"enabled", p.separation.enabled}, {"coreRadiusMM", p.separation.coreRadiusMM},
         {"mergeRatio", p.separation.mergeRatio}, {"removeRegions", p.separation.removeRegions}}},
@@ -264,6 +264,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("guardOrganHU", q.guardOrganHU);
     r("guardMinLeftPosition", q.guardMinLeftPosition);
     r("guardMinPosteriorPosition", q.guardMinPosteriorPosition);
+    r("guardVoxelHU", q.guardVoxelHU);
   });
   readSection(j, "separation", [&](Reader& r) {
     r("enabled", p.separation.enabled);
