@@ -25,6 +25,7 @@
 #include <vtkPointData.h>
 #include <vtkUnsignedCharArray.h>
 #include <cstring>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -232,13 +233,18 @@ std::vector<Variant> variants(const char* only) {
   v.push_back({"first version (best before this round)", first});
   if (paramsFile) v.push_back({std::string("best + ") + paramsFile, withParams(best, paramsFile)});
   if (only) {
-    // An exact name selects that variant alone ("best"), else every name containing it.
+    // An exact name selects that variant alone ("best"), else every name containing it;
+    // "A|B" selects by A, then by B (old and new side by side on the same phantoms).
     std::vector<Variant> o;
-    for (auto& x : v)
-      if (x.name == only) o.push_back(x);
-    if (o.empty())
+    std::stringstream names(only);
+    for (std::string name; std::getline(names, name, '|');) {
+      const size_t before = o.size();
       for (auto& x : v)
-        if (x.name.find(only) != std::string::npos) o.push_back(x);
+        if (x.name == name) o.push_back(x);
+      if (o.size() == before)
+        for (auto& x : v)
+          if (x.name.find(name) != std::string::npos) o.push_back(x);
+    }
     return o;
   }
   for (auto& x : v) x.p.computeSurface = false;

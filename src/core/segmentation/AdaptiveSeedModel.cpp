@@ -63,12 +63,13 @@ SeedGaussian growGlobalModel(const LocalStatistics& coarse, const std::vector<st
   if (!(floor > 0)) throw std::invalid_argument("the covariance floor must be > 0");
   std::vector<SeedGaussian> current = models;
   SeedGaussian global;
-  size_t previous = 0, seedRegion = 0, finalRegion = 0;
+  size_t previous = 0, seedRegion = 0;
+  std::vector<size_t> finalRegion;
   int refits = 0;
   for (int it = 0; it <= std::max(1, params.iterations); ++it) {
     const auto region = connectedRegion(coarse, coarseSeeds, current, params.threshold);
     if (it == 0) seedRegion = region.size();
-    finalRegion = region.size();
+    finalRegion = region;
     // The last pass only measures the region of the last fit.
     if (it == std::max(1, params.iterations)) break;
     if (it > 0 && double(region.size()) < 1.01 * double(previous)) break;
@@ -93,7 +94,8 @@ SeedGaussian growGlobalModel(const LocalStatistics& coarse, const std::vector<st
   if (info) {
     info->refits = refits;
     info->seedRegionSamples = seedRegion;
-    info->regionSamples = finalRegion;
+    info->regionSamples = finalRegion.size();
+    info->regionMeanSpread = robustLocationScale(coarse.mean, finalRegion)[1];
   }
   return global;
 }

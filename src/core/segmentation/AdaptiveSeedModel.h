@@ -35,6 +35,9 @@ struct AdaptiveModelInfo {
   int refits = 0;
   size_t seedRegionSamples = 0;  ///< the region of the seeds' models alone
   size_t regionSamples = 0;      ///< the region with the global model
+  /// 1.4826 MAD of the window mean over that region (HU): the liver's own
+  /// slow variation plus the window noise, for SeedModelParameters::meanSpreadFromRegion.
+  double regionMeanSpread = 0;
 };
 
 /// The global model from strided statistics (`coarse`, from localStatisticsStrided)

@@ -116,7 +116,7 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
   const auto& g = p.graphCut;
   const auto& q = p.postProcessing;
   j = nlohmann::json{
-      {"seedModel", {{"window", s.window}, {"windowMM", s.windowMM}, {"covarianceFloor", s.covarianceFloor}, {"covarianceScale", s.covarianceScale}}},
+      {"seedModel", {{"window", s.window}, {"windowMM", s.windowMM}, {"covarianceFloor", s.covarianceFloor}, {"covarianceScale", s.covarianceScale}, {"meanSpreadFromRegion", s.meanSpreadFromRegion}}},
       {"mrl", {{"iterations", p.mrl.iterations}}},
       {"anisotropy",
        {{"window", a.window}, {"kernelRadius", a.kernelRadius}, {"lambda", a.lambda},
@@ -197,6 +197,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("windowMM", p.seedModel.windowMM);
     r("covarianceFloor", p.seedModel.covarianceFloor);
     r("covarianceScale", p.seedModel.covarianceScale);
+    r("meanSpreadFromRegion", p.seedModel.meanSpreadFromRegion);
   });
   readSection(j, "mrl", [&](Reader& r) { r("iterations", p.mrl.iterations); });
   readSection(j, "anisotropy", [&](Reader& r) {
@@ -506,6 +507,8 @@ std::vector<SeedGaussian> liverModels(const Volume<float>& ct, const std::vector
   const SeedGaussian global = growGlobalModel(st, cs, models, p.adaptiveModel, p.seedModel.covarianceFloor, &info);
   progress.check();  // the region growing itself has no check
   growth = double(info.regionSamples) / double(std::max<size_t>(1, info.seedRegionSamples));
+  if (p.seedModel.meanSpreadFromRegion > 0)
+    for (auto& m : models) widenMeanVariance(m, std::pow(p.seedModel.meanSpreadFromRegion * info.regionMeanSpread, 2));
   if (growth >= p.adaptiveModel.minGrowth) models.push_back(global);
   if (coarse && stride == p.voiStride) *coarse = std::move(st);
   return models;

@@ -141,6 +141,17 @@ SeedGaussian fitSeedGaussian(const LocalStatistics& stats, const std::array<int,
   return g;
 }
 
+void widenMeanVariance(SeedGaussian& g, double minVariance) {
+  const double c00 = g.covariance[0];
+  if (!(minVariance > c00) || !(c00 > 0)) return;
+  // Scaling mu's deviation by f scales the covariance term by f: the correlation stays.
+  const double f = std::sqrt(minVariance / c00);
+  const double c01 = g.covariance[1] * f, c11 = g.covariance[3];
+  g.covariance = {minVariance, c01, c01, c11};
+  g.determinant = minVariance * c11 - c01 * c01;
+  g.inverse = {c11 / g.determinant, -c01 / g.determinant, -c01 / g.determinant, minVariance / g.determinant};
+}
+
 namespace {
 // The seed models need the statistics only around the seeds.
 LocalStatistics seedPatchStatistics(const Volume<float>& ct, const std::array<int, 3>& seed, int window) {

@@ -27,6 +27,13 @@ struct SeedModelParameters {
   /// Multiplies every covariance (1 = the paper). Values > 1 make the model
   /// tolerate the smooth parenchyma inhomogeneity the seeds did not sample.
   double covarianceScale = 1.0;
+  /// Session 9 (0 = off; needs the adaptive model, whose region is grown
+  /// anyway): every seed's variance of mu is at least (this x the spread of
+  /// the window mean over the adaptive model's grown region)^2. One 9 x 9
+  /// patch sees the window noise only (seed 2 of the 10 HU phantoms: 2.9 HU),
+  /// not the liver's slow variation, and the liver 6 HU below the seed was lost
+  /// (docs/segmentation.md: ninth round B, tenth round B).
+  double meanSpreadFromRegion = 0.0;
 };
 
 /// N for an in-plane spacing (mm): `window`, or the rule of windowMM.
@@ -48,6 +55,10 @@ struct SeedGaussian {
   /// Eq. 1 as written (1/(2 pi |S|^1/2) exp(...)).
   double density(double mu, double sigma) const;
 };
+
+/// Raises the variance of mu of `g` to at least `minVariance` (HU^2), the
+/// covariance's correlation kept; no change when it is already that wide.
+void widenMeanVariance(SeedGaussian& g, double minVariance);
 
 /// P* at one sample: the maximum of normalisedDensity over `models` (0 if none).
 double maxNormalisedDensity(const std::vector<SeedGaussian>& models, double mu, double sigma);

@@ -65,6 +65,26 @@ TEST(AdaptiveSeedModel, OnAHomogeneousLiverItIsTheLiversOwnSpread) {
   EXPECT_THROW(growGlobalModel(coarse, {}, models, AdaptiveModelParameters{}, 1.0), std::invalid_argument);
 }
 
+// The region's spread of the window mean: on the 70 -> 100 HU ramp the grown
+// region spans the ramp, and 1.4826 MAD of a uniform spread of width R is
+// 1.4826 R / 4 = 11.1 HU for R = 30 (plus the flat ends and the window noise).
+TEST(AdaptiveSeedModel, ReportsTheRegionsSpreadOfTheWindowMean) {
+  const Volume<float> ct = gradientLiver();
+  const std::array<int, 3> seed{16, 22, 4};
+  SeedModelParameters sp;
+  sp.covarianceScale = 4;
+  const auto models = fitSeedModels(ct, {seed}, sp);
+  const LocalStatistics coarse = localStatisticsStrided(ct, sp.window, 2, 2);
+  AdaptiveModelParameters ap;
+  ap.enabled = true;
+  ap.spreadScale = 2.0;
+  AdaptiveModelInfo info;
+  growGlobalModel(coarse, {{seed[0] / 2, seed[1] / 2, seed[2] / 2}}, models, ap, sp.covarianceFloor, &info);
+  EXPECT_NEAR(info.regionMeanSpread, 1.4826 * 30.0 / 4.0, 1.5);
+  // The seed's own patch sees a fraction of it (window noise and 0.3 HU / voxel of ramp).
+  EXPECT_LT(std::sqrt(models[0].covariance[0]), 0.5 * info.regionMeanSpread);
+}
+
 #include "segmentation/LiverSegmentationPipeline.h"
 
 namespace {
@@ -75,7 +95,7 @@ struct GradientAbdomen {
   Mask liver;
   ImageGeometry geometry;
   std::vector<Vec3> seeds;
-  explicit GradientAbdomen(double rise = 35.0) {
+  explicit GradientAbdomen(double rise = 35.0, double noise = 8.0) {
     const int nx = 96, ny = 96, nz = 30;
     geometry.spacing = {1.0, 1.0, 2.0};
     ct = Volume<float>(nx, ny, nz, {1.0, 1.0, 2.0}, -1000.f);
@@ -90,7 +110,7 @@ struct GradientAbdomen {
           ct.at(x, y, z) = in ? float(70.0 + rise * std::clamp((y - 24) / 48.0, 0.0, 1.0)) : 30.f;
           liver.at(x, y, z) = in;
         }
-    addNoise(ct, 8.0, 11);
+    addNoise(ct, noise, 11);
     seeds = {geometry.indexToPhysical({36, 24, 15}), geometry.indexToPhysical({56, 24, 15})};
   }
 };
@@ -117,4 +137,34 @@ TEST(AdaptiveSeedModel, PipelineRecoversTheLiverTheSeedPatchesMiss) {
   const auto r2 = segmentLiver(flat.ct, flat.geometry, flat.seeds, on);
   EXPECT_LT(r2.modelGrowth, 1.2);
   EXPECT_EQ(r2.models.size(), 2u);
+}
+
+// seedModel.meanSpreadFromRegion: where the global model is left out (growth
+// < minGrowth), the seeds' models still take mu's spread from its region. A
+// 70 -> 74 HU liver at 3 HU noise: the seed patches (mu +- 2.9 HU) lose its
+// far part, the region's spread (1.4 HU) is below them until k x 1.4 > 2.9.
+TEST(AdaptiveSeedModel, MeanSpreadFromRegionWidensTheSeedModels) {
+  GradientAbdomen a(4.0, 3.0);
+  auto off = LiverSegmentationParameters::best();
+  off.computeSurface = false;
+  auto run = [&](double k) {
+    auto on = off;
+    on.seedModel.meanSpreadFromRegion = k;
+    return segmentLiver(a.ct, a.geometry, a.seeds, on);
+  };
+  const auto r0 = run(0.0), r15 = run(1.5), r3 = run(3.0), r4 = run(4.0);
+  ASSERT_EQ(r0.models.size(), 2u);  // growth < minGrowth: no global model
+  EXPECT_LT(r0.modelGrowth, off.adaptiveModel.minGrowth);
+  EXPECT_GT(voe(r0.mask, a.liver), 15.0);
+  // 1.5 x the spread is narrower than the patches: nothing changes.
+  EXPECT_EQ(r15.models[0].covariance, r0.models[0].covariance);
+  EXPECT_EQ(r15.mask.data, r0.mask.data);
+  // Wider: mu's variance is (k x spread)^2 for both seeds, and the liver is kept.
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_GT(r3.models[i].covariance[0], r0.models[i].covariance[0]);
+    EXPECT_NEAR(r4.models[i].covariance[0] / r3.models[i].covariance[0], 16.0 / 9.0, 1e-9);
+    EXPECT_EQ(r4.models[i].covariance[3], r0.models[i].covariance[3]);
+  }
+  EXPECT_LT(voe(r3.mask, a.liver), 10.0);
+  EXPECT_LT(voe(r4.mask, a.liver), 1.0);
 }

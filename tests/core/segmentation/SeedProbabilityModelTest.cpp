@@ -79,3 +79,23 @@ TEST(SeedProbability, DeterministicAcrossThreadCounts) {
   auto b = seedProbability(v, {{15, 15, 3}}, SeedModelParameters{}, 3);
   EXPECT_EQ(a.data, b.data);
 }
+
+TEST(SeedProbabilityModel, WidenMeanVarianceKeepsTheCorrelation) {
+  SeedGaussian g;
+  g.mean = {100, 10};
+  g.covariance = {4, 3, 3, 9};  // correlation 0.5
+  g.determinant = 4 * 9 - 3 * 3;
+  g.inverse = {9 / 27.0, -3 / 27.0, -3 / 27.0, 4 / 27.0};
+  SeedGaussian same = g;
+  widenMeanVariance(same, 4.0);  // not wider: unchanged
+  EXPECT_EQ(same.covariance, g.covariance);
+  widenMeanVariance(g, 16.0);
+  // mu's deviation doubled: covariance {16, 6, 6, 9}, correlation still 0.5, det 108.
+  EXPECT_DOUBLE_EQ(g.covariance[0], 16.0);
+  EXPECT_DOUBLE_EQ(g.covariance[1], 6.0);
+  EXPECT_DOUBLE_EQ(g.covariance[2], 6.0);
+  EXPECT_DOUBLE_EQ(g.covariance[3], 9.0);
+  EXPECT_DOUBLE_EQ(g.determinant, 108.0);
+  // One new mu deviation (4 HU) off at sigma's mean: d^2 = 1 / (1 - rho^2) = 4/3.
+  EXPECT_NEAR(g.normalisedDensity(104, 10), std::exp(-0.5 * 4.0 / 3.0), 1e-12);
+}
