@@ -1,9 +1,12 @@
 #include "LandmarksLogic.h"
 
+#include <set>
+
 #include <vtkPolyData.h>
 
 #include "MarkupsLogic.h"
 #include "io/MarkupsIO.h"
+#include "landmarks/PathLandmarks.h"
 #include "scene/DisplayNode.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
@@ -207,6 +210,45 @@ int LandmarksLogic::propose(MarkupsNode* node, const ProposalOptions& options) {
   for (const auto& p : proposals) {
     const int i = node->pointIndexByLabel(p.label);
     if (!p.valid() || !editable(node, i) || landmarkState(*node, i) != LandmarkState::Unplaced) continue;
+    step.save(node);
+    placeOnSurface(*node, i, *surface, p.point.position, /*proposed=*/true);
+    ++n;
+  }
+  return n;
+}
+
+std::vector<MarkupsNode*> LandmarksLogic::pathCurvesFor(const MarkupsNode* node) const {
+  ModelNode* model = modelOf(node);
+  const LandmarkTemplate* t = templateOf(node);
+  if (!model || !t) return {};
+  std::set<std::string> names;
+  for (const auto& d : t->landmarks)
+    if (!d.fromPath.empty()) names.insert(d.fromPath.value("path", ""));
+  std::vector<MarkupsNode*> ofModel, named;
+  for (MarkupsNode* n : scene_->nodesOfType<MarkupsNode>()) {
+    const bool curve = n->type() == MarkupsNode::Type::OpenCurve || n->type() == MarkupsNode::Type::ClosedCurve;
+    if (!curve || !names.count(n->name()) || n->pointCount() == 0) continue;
+    (n->attribute("resection.liver") == model->id() ? ofModel : named).push_back(n);
+  }
+  return ofModel.empty() ? named : ofModel;
+}
+
+int LandmarksLogic::placeOnPaths(MarkupsNode* node, const std::vector<MarkupsNode*>& curves) {
+  ModelNode* model = modelOf(node);
+  const LandmarkTemplate* t = templateOf(node);
+  const SurfaceLocator* surface = surfaceOf(model);
+  if (!node || node->locked() || !t || !surface || curves.empty()) return 0;
+  std::vector<SurfaceCurve> paths;
+  for (const MarkupsNode* c : curves) paths.push_back(curveFromMarkups(*c));
+  std::vector<LandmarkProposal> onPaths;
+  placeOnResectionPaths(onPaths, model->polyData(), *t, paths);
+  UndoStep step(scene_, "Landmarks on the resection paths");
+  int n = 0;
+  for (const auto& p : onPaths) {
+    const int i = node->pointIndexByLabel(p.label);
+    if (!p.valid() || !editable(node, i)) continue;
+    const LandmarkState state = landmarkState(*node, i);
+    if (state != LandmarkState::Unplaced && state != LandmarkState::Proposed) continue;
     step.save(node);
     placeOnSurface(*node, i, *surface, p.point.position, /*proposed=*/true);
     ++n;

@@ -73,6 +73,16 @@ public:
   /// of livers it forms with that model (one frame for both, so that their
   /// proposals correspond: choosePairFrame). The choice says why.
   FrameChoice proposalFrame(const MarkupsNode* node, ProposalFrame requested, const ModelNode* pairedWith = nullptr) const;
+  /// The resection-path curves of the node's model in the scene: curves
+  /// named after a path of the template's fromPath rules (LHV, ... RPV, as
+  /// the Resection module and `hepatica-cli resection` name them), those the
+  /// Resection module computed for this model first (its "resection.liver"
+  /// attribute), else any curve of that name.
+  std::vector<MarkupsNode*> pathCurvesFor(const MarkupsNode* node) const;
+  /// Places the template's landmarks defined on the resection paths
+  /// (PathLandmarks.h) on `curves`, as proposals to accept (placed or
+  /// skipped landmarks are kept); one undo step; returns how many.
+  int placeOnPaths(MarkupsNode* node, const std::vector<MarkupsNode*>& curves);
   /// Proposal vs placed distances for the node's placed landmarks.
   std::vector<ProposalDistance> proposalDistances(const MarkupsNode* node, const ProposalOptions& options = {}) const;
 

@@ -60,6 +60,9 @@ LandmarksPanel::LandmarksPanel(LandmarksLogic* logic, ModuleContext* context, QW
   place_->setCheckable(true);
   auto* proposeButton = button(tr("Propose"), "proposeButton", this);
   auto* acceptButton = button(tr("Accept all"), "acceptAllButton", this);
+  auto* pathsButton = button(tr("On paths"), "onPathsButton", this);
+  pathsButton->setToolTip(tr("Place the landmarks defined on the resection paths (hepatectomy-11: 3-5, 7-11) on this "
+                             "model's LHV ... RPV curves from the Resection module"));
   // Automatic: the model's axes unless its shape shows they are not the
   // patient's; from the shape: the same proposals however the model is turned.
   frame_ = new QComboBox(this);
@@ -71,6 +74,7 @@ LandmarksPanel::LandmarksPanel(LandmarksLogic* logic, ModuleContext* context, QW
   actions->addWidget(place_);
   actions->addWidget(proposeButton);
   actions->addWidget(frame_);
+  actions->addWidget(pathsButton);
   actions->addWidget(acceptButton);
   layout->addLayout(actions);
   // Two livers exported in different frames are read alike only when their
@@ -124,6 +128,7 @@ LandmarksPanel::LandmarksPanel(LandmarksLogic* logic, ModuleContext* context, QW
     if (!on) replaceRow_ = -1;
   });
   connect(proposeButton, &QPushButton::clicked, this, &LandmarksPanel::propose);
+  connect(pathsButton, &QPushButton::clicked, this, &LandmarksPanel::placeOnPaths);
   connect(acceptButton, &QPushButton::clicked, this, [this] { logic_->confirmAll(currentLandmarks()); });
   connect(replaceButton, &QPushButton::clicked, this, [this] {
     replaceRow_ = selectedRow();
@@ -286,6 +291,28 @@ void LandmarksPanel::propose() {
     context_->showStatus(message);
   } catch (const std::exception& e) {
     context_->showError(tr("Propose landmarks"), QString::fromStdString(e.what()));
+  }
+}
+
+void LandmarksPanel::placeOnPaths() {
+  MarkupsNode* node = currentLandmarks();
+  if (!node) return;
+  const std::vector<MarkupsNode*> curves = logic_->pathCurvesFor(node);
+  if (curves.empty()) {
+    status_->setText(tr("No resection paths (LHV ... RPV) for this model: compute them in the Resection module first."));
+    return;
+  }
+  try {
+    const int n = logic_->placeOnPaths(node, curves);
+    QStringList names;
+    for (const MarkupsNode* c : curves) names << QString::fromStdString(c->name());
+    const QString message = tr("Placed %1 landmarks on the resection paths (%2): accept them or move them with Re-place.")
+                                .arg(n)
+                                .arg(names.join(", "));
+    status_->setText(message);
+    context_->showStatus(message);
+  } catch (const std::exception& e) {
+    context_->showError(tr("Landmarks on the resection paths"), QString::fromStdString(e.what()));
   }
 }
 

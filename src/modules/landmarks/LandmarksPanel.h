@@ -42,6 +42,7 @@ private:
   void createLandmarks();
   void loadTemplate();
   void propose();
+  void placeOnPaths();
   void save();
   void load();
   void withSelected(bool (LandmarksLogic::*edit)(MarkupsNode*, int));

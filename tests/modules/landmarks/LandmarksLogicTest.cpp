@@ -142,6 +142,40 @@ TEST_F(LandmarksLogicTest, PairedWithARotatedCopyBothLiversAreReadInOneFrameAndT
   }
 }
 
+TEST_F(LandmarksLogicTest, LandmarksOnTheResectionPathsComeFromTheModelsPathCurves) {
+  MarkupsNode* node = create("hepatectomy-11");
+  vtkPolyData* s = liver->polyData();
+  vtkIdType top = 0, bottom = 0;
+  for (vtkIdType i = 0; i < s->GetNumberOfPoints(); ++i) {
+    if (s->GetPoint(i)[2] > s->GetPoint(top)[2]) top = i;
+    if (s->GetPoint(i)[2] < s->GetPoint(bottom)[2]) bottom = i;
+  }
+  auto curve = [&](const std::string& name, vtkIdType a, vtkIdType b) {
+    auto* c = scene->addNew<MarkupsNode>(name);
+    c->setType(MarkupsNode::Type::OpenCurve);
+    c->addPoint({s->GetPoint(a)[0], s->GetPoint(a)[1], s->GetPoint(a)[2]});
+    c->addPoint({s->GetPoint(b)[0], s->GetPoint(b)[1], s->GetPoint(b)[2]});
+    return c;
+  };
+  MarkupsNode* other = curve("LHV", 0, 1); // a plan of some other liver
+  other->setAttribute("resection.liver", "elsewhere");
+  MarkupsNode* mine = curve("LHV", bottom, top);
+  mine->setAttribute("resection.liver", liver->id());
+  curve("Drawn curve", 0, 1);
+  EXPECT_EQ(logic.pathCurvesFor(node), std::vector<MarkupsNode*>{mine});
+
+  EXPECT_TRUE(logic.skip(node, node->pointIndexByLabel("4")));
+  EXPECT_EQ(logic.placeOnPaths(node, logic.pathCurvesFor(node)), 1); // 3 only: 4 is skipped
+  const int three = node->pointIndexByLabel("3");
+  EXPECT_EQ(landmarkState(*node, three), LandmarkState::Proposed);
+  const Vec3 p = node->point(three).position;
+  EXPECT_LT(std::hypot(p[0] - s->GetPoint(top)[0], p[1] - s->GetPoint(top)[1], p[2] - s->GetPoint(top)[2]), 1e-6);
+  EXPECT_EQ(landmarkState(*node, node->pointIndexByLabel("4")), LandmarkState::Skipped);
+  ASSERT_TRUE(scene->undoStack().undo());
+  EXPECT_EQ(landmarkState(*node, three), LandmarkState::Unplaced);
+  EXPECT_EQ(logic.placeOnPaths(node, {}), 0);
+}
+
 TEST_F(LandmarksLogicTest, SaveAndLoadRebindToTheModel) {
   MarkupsNode* node = create();
   logic.propose(node);
