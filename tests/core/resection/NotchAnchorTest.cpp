@@ -87,6 +87,12 @@ TEST(NotchAnchor, AnAnchoredCurveEndsOnTheAnchorAndTheRefinementKeepsIt) {
   const SurfaceLocator surface(toPolyData(n.mesh));
   for (const Vec3& q : moved) EXPECT_LT(surface.closest(q).distance, 1e-6);
   EXPECT_LT(std::abs(moved.front()[0] - 0.0), 6.0) << "the whole curve moved with its end, about 15 mm";
+  // Faded: the end goes onto the anchor, the other end stays where the projection put it.
+  const std::vector<Vec3> faded = anchoredCurve(n.mesh, ligament, 1, notch.position, true);
+  EXPECT_EQ(distance(faded.back(), notch.position), 0.0);
+  EXPECT_LT(distance(faded.front(), ligament.front()), 1.0);
+  EXPECT_GT(distance(faded[faded.size() / 2], ligament[ligament.size() / 2]), 3.0) << "the middle moved about half";
+  for (const Vec3& q : faded) EXPECT_LT(surface.closest(q).distance, 1e-6);
   // A likelihood that prefers the far side: the free end may go there, the anchored one stays on the notch.
   Eigen::VectorXd p(n.mesh.vertexCount());
   for (int v = 0; v < n.mesh.vertexCount(); ++v) p[v] = n.mesh.V(v, 0) > 10 ? 0.9 : 0.1;
