@@ -232,8 +232,29 @@ size_t countSelfIntersections(const Mesh& mesh) {
   return pairs.size();
 }
 
+/// A fan of triangles round a new vertex at the border's centroid: where
+/// every triangulation of the border's own vertices would repeat an edge the
+/// mesh already has (a small hole whose diagonal exists on the other side,
+/// 3Dircadb-8), a new vertex makes only new edges. Intersections the fan
+/// makes are left to the caller's self-intersection clean-up.
+bool fillHoleWithFan(Mesh& mesh, Halfedge border, RepairCounts& c) {
+  double sum[3] = {0, 0, 0};
+  size_t n = 0;
+  for (Halfedge h : CGAL::halfedges_around_face(border, mesh)) {
+    const Point& p = mesh.point(mesh.target(h));
+    sum[0] += p.x(), sum[1] += p.y(), sum[2] += p.z(), ++n;
+  }
+  if (n < 3) return false;
+  CGAL::Euler::fill_hole(border, mesh); // one polygon on the border's halfedges
+  const Halfedge spoke = CGAL::Euler::add_center_vertex(border, mesh);
+  mesh.point(mesh.target(spoke)) = Point(sum[0] / double(n), sum[1] / double(n), sum[2] / double(n));
+  c.holeFacesAdded += n;
+  c.notes.push_back("a hole of " + std::to_string(n) + " edges that no triangulation of its own vertices closes was closed with a fan round its centroid");
+  return true;
+}
+
 /// Fills one hole; returns false when CGAL found no triangulation for it.
-bool fillHole(Mesh& mesh, Halfedge border, bool fair, RepairCounts& c) {
+bool fillHole(Mesh& mesh, Halfedge border, bool fair, bool fan, RepairCounts& c) {
   std::vector<Face> faces;
   std::vector<Mesh::Vertex_index> vertices;
   bool faired = true;
@@ -243,20 +264,23 @@ bool fillHole(Mesh& mesh, Halfedge border, bool fair, RepairCounts& c) {
   } else {
     PMP::triangulate_and_refine_hole(mesh, border, std::back_inserter(faces), std::back_inserter(vertices));
   }
-  if (faces.empty()) return false;
+  if (faces.empty()) return fan && fillHoleWithFan(mesh, border, c);
   if (!faired) ++c.holesFairingFailed;
   c.holeFacesAdded += faces.size();
   return true;
 }
 
-void fillHoles(Mesh& mesh, bool fair, RepairCounts& c) {
+/// `fan`: close what no triangulation closes with a fan (fillHoleWithFan);
+/// only for the input's own holes, so that the cut-and-refill rounds of
+/// meshes that prepared before stay as they were.
+void fillHoles(Mesh& mesh, bool fair, RepairCounts& c, bool fan = false) {
   std::vector<Halfedge> borders;
   PMP::extract_boundary_cycles(mesh, std::back_inserter(borders));
   c.holesFound += borders.size();
   for (Halfedge h : borders) {
     if (!mesh.is_border(h)) continue; // closed together with an earlier cycle
     try {
-      if (fillHole(mesh, h, fair, c)) ++c.holesClosed;
+      if (fillHole(mesh, h, fair, fan, c)) ++c.holesClosed;
     } catch (const std::exception& e) {
       c.notes.push_back(std::string("hole filling failed: ") + e.what());
     }
@@ -473,7 +497,7 @@ RepairCounts repair(TriangleSoup& soup, const RepairSettings& settings, Progress
   c.nonManifoldVertices += PMP::duplicate_non_manifold_vertices(mesh);
   progress.report(0.35, "closing holes");
   c.selfIntersectionsFound = c.selfIntersectionsRemaining = countSelfIntersections(mesh);
-  if (settings.fillHoles && borderEdges(mesh) > 0) fillHoles(mesh, settings.fairHoles, c);
+  if (settings.fillHoles && borderEdges(mesh) > 0) fillHoles(mesh, settings.fairHoles, c, true);
   progress.report(0.45, "self-intersections");
   if (settings.removeSelfIntersections) {
     Progress sub = progress.sub(0.45, 0.9);
