@@ -59,9 +59,9 @@ struct FlashOptions {
   double landmarkPatchRadius = 3.0; // disk around a landmark, in units of the distance it still has to move
   /// A patch's loop gives up when this many iterations bring no fewer folds
   /// than its best (a patch too small for its folds; the next one is twice
-  /// as wide). Patches that succeeded on the real pairs went at most 9
-  /// iterations without a new best (docs/mapping.md "Session 9"). 0: never.
-  int patchStallIterations = 15;
+  /// as wide). Off (0: never): at 15 it saves ~0.1 s on the slow 50k pairs
+  /// but changes the generated 10k map (docs/mapping.md "Session 9").
+  int patchStallIterations = 0;
   /// When the local repair does not succeed on a mesh of more than
   /// 2 x coarseVertices vertices: steps 4-5 on a coarser triangulation of the
   /// same sphere (CoarseSphereMesh.h: an even spread of at most coarseVertices

@@ -173,13 +173,15 @@ TEST(FlashMapTest, PatchOverTheLimitGoesToCoarseToFine) {
   EXPECT_LT(r.after.max, 1e-9 * meanEdgeLength(r.sphere, c.source.F));
 }
 
-// Giving up on a patch whose folds stall only cuts short attempts that fail:
-// where the patches succeed, the map is the one without the rule.
+// Giving up on a patch whose folds stall (opt-in) cuts short attempts that
+// fail: on this case, where the patches succeed, the map is the one without
+// the rule (on the generated 10k bench case it is not: docs/mapping.md).
 TEST(FlashMapTest, PatchStallRuleLeavesSucceedingPatchesAlone) {
   const TwistCase& c = twistCase();
-  FlashOptions never;
+  FlashOptions stall, never;
+  stall.patchStallIterations = 15;
   never.patchStallIterations = 0;
-  const FlashResult a = flashMap(c.source, c.sphere, c.landmarks, c.targets);
+  const FlashResult a = flashMap(c.source, c.sphere, c.landmarks, c.targets, stall);
   const FlashResult b = flashMap(c.source, c.sphere, c.landmarks, c.targets, never);
   EXPECT_GT(a.patches, 0);
   EXPECT_EQ(a.patches, b.patches);
