@@ -229,21 +229,25 @@ TEST(MappingCliTest, RegisterCoarseMeshIsFoldFree) {
 }
 
 // Landmarks whose labels are swapped pairwise on the target do not
-// correspond: bad input (exit 2) naming the mesh, never "internal error"
-// (here the aligned landmarks leave no room for the map's fixed pole).
-TEST(MappingCliTest, RegisterRefusesNonCorrespondingLandmarks) {
+// correspond, and their alignment leaves no room for the map's fixed pole.
+// Since session 9 FLASH tries poles at the largest empty caps and then a
+// rotation-only alignment: the closest fold-free map is returned, with the
+// unmet landmarks named and the advice to check their labels (never
+// "internal error", never a folded map).
+TEST(MappingCliTest, RegisterWithNonCorrespondingLandmarksGivesTheClosestFoldFreeMapAndSaysSo) {
   const fs::path dir = test::tempDir("register-cli-folded");
   const TriMesh source = test::liverLike(8);
   const CliRun r = cli("register --quiet --source " + test::writeMeshFile(source, dir / "s.vtp") + " --source-landmarks " +
                        writeLandmarks(source, dir / "s.mrk.json", {"1", "2", "3", "4", "5", "6"}) + " --target " +
                        test::writeMeshFile(source, dir / "t.vtp") + " --target-landmarks " +
                        writeLandmarks(source, dir / "t.mrk.json", {"2", "1", "4", "3", "6", "5"}) + " --output-dir " +
-                       (dir / "out").string());
-  EXPECT_EQ(r.code, 2) << r.err;
+                       (dir / "out").string() + " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("s.vtp: FLASH: landmark at vertex"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("landmarks not met"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("check their labels"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir / "out" / "registered_source.vtp"));
+  EXPECT_EQ(nlohmann::json::parse(r.out)["flipped_triangles"], 0);
+  EXPECT_TRUE(fs::exists(dir / "out" / "registered_source.vtp"));
 }
 
 // A mesh whose only defect is local (a duplicated triangle) is repaired, with
