@@ -17,21 +17,30 @@ Volume<float> gradientLiver() {
   addNoise(v, 8.0, 3);
   return v;
 }
+
+// The seed model at x = 16 of the ramp and the global model grown from it.
+struct RampGrowth {
+  Volume<float> ct = gradientLiver();
+  SeedModelParameters sp;
+  AdaptiveModelParameters ap;
+  std::vector<SeedGaussian> models;
+  AdaptiveModelInfo info;
+  SeedGaussian global;
+  RampGrowth() {
+    const std::array<int, 3> seed{16, 22, 4};
+    sp.covarianceScale = 4;
+    models = fitSeedModels(ct, {seed}, sp);
+    const LocalStatistics coarse = localStatisticsStrided(ct, sp.window, 2, 2);
+    ap.enabled = true;
+    ap.spreadScale = 2.0;
+    global = growGlobalModel(coarse, {{seed[0] / 2, seed[1] / 2, seed[2] / 2}}, models, ap, sp.covarianceFloor, &info);
+  }
+};
 } // namespace
 
 TEST(AdaptiveSeedModel, GrowsAlongTheLiverAndStopsAtAnotherTissue) {
-  const Volume<float> ct = gradientLiver();
-  const std::array<int, 3> seed{16, 22, 4};
-  SeedModelParameters sp;
-  sp.covarianceScale = 4;
-  const auto models = fitSeedModels(ct, {seed}, sp);
-  const LocalStatistics coarse = localStatisticsStrided(ct, sp.window, 2, 2);
-  AdaptiveModelParameters ap;
-  ap.enabled = true;
-  ap.spreadScale = 2.0;
-  AdaptiveModelInfo info;
-  const SeedGaussian g = growGlobalModel(coarse, {{seed[0] / 2, seed[1] / 2, seed[2] / 2}}, models, ap,
-                                         sp.covarianceFloor, &info);
+  const RampGrowth ramp;
+  const auto& [ct, sp, ap, models, info, g] = ramp;
   const LocalStatistics full = localStatistics(ct, sp.window, 2);
   auto at = [&](const SeedGaussian& m, int x, int y) { return m.normalisedDensity(full.mean.at(x, y, 4), full.stddev.at(x, y, 4)); };
   // The seed's own model misses the far (100 HU) end; the grown one covers it.
@@ -69,17 +78,9 @@ TEST(AdaptiveSeedModel, OnAHomogeneousLiverItIsTheLiversOwnSpread) {
 // region spans the ramp, and 1.4826 MAD of a uniform spread of width R is
 // 1.4826 R / 4 = 11.1 HU for R = 30 (plus the flat ends and the window noise).
 TEST(AdaptiveSeedModel, ReportsTheRegionsSpreadOfTheWindowMean) {
-  const Volume<float> ct = gradientLiver();
-  const std::array<int, 3> seed{16, 22, 4};
-  SeedModelParameters sp;
-  sp.covarianceScale = 4;
-  const auto models = fitSeedModels(ct, {seed}, sp);
-  const LocalStatistics coarse = localStatisticsStrided(ct, sp.window, 2, 2);
-  AdaptiveModelParameters ap;
-  ap.enabled = true;
-  ap.spreadScale = 2.0;
-  AdaptiveModelInfo info;
-  growGlobalModel(coarse, {{seed[0] / 2, seed[1] / 2, seed[2] / 2}}, models, ap, sp.covarianceFloor, &info);
+  const RampGrowth ramp;
+  const auto& info = ramp.info;
+  const auto& models = ramp.models;
   EXPECT_NEAR(info.regionMeanSpread, 1.4826 * 30.0 / 4.0, 1.5);
   // The seed's own patch sees a fraction of it (window noise and 0.3 HU / voxel of ramp).
   EXPECT_LT(std::sqrt(models[0].covariance[0]), 0.5 * info.regionMeanSpread);
