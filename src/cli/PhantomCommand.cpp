@@ -11,6 +11,7 @@
 #include "io/VolumeIO.h"
 #include "phantom/AbdominalPhantom.h"
 #include "phantom/PhantomScene.h"
+#include "phantom/PhantomVessels.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/SegmentationNode.h"
@@ -20,7 +21,7 @@ namespace hepatica::cli {
 
 namespace {
 struct PhantomArgs {
-  std::string ct, label, mesh, seedsOut, size = "384,384,120", spacing = "0.75,0.75,2.0";
+  std::string ct, label, mesh, seedsOut, portalOut, hepaticOut, size = "384,384,120", spacing = "0.75,0.75,2.0";
   uint64_t seed = 1;
   double noise = 15.0;
   bool quiet = false;
@@ -44,6 +45,8 @@ int runPhantom(const PhantomArgs& a) {
   if (!a.mesh.empty()) w.protectedInputs = {a.mesh};
   io::writeVolume(*p.ct, a.ct, w);
   io::writeSegmentation(*p.liverLabel, a.label, w);
+  if (!a.portalOut.empty()) io::writeSegmentation(*phantomVesselLabel(p, phantom::VesselKind::Portal), a.portalOut, w);
+  if (!a.hepaticOut.empty()) io::writeSegmentation(*phantomVesselLabel(p, phantom::VesselKind::Hepatic), a.hepaticOut, w);
   if (!a.seedsOut.empty()) io::writeMarkups(std::vector<vtkSmartPointer<MarkupsNode>>{phantomSeedsNode(p)}, a.seedsOut, w);
   std::cerr << "phantom: wrote " << a.ct << " and " << a.label << " (liver " << p.liverVolumeML << " ml)\n";
   return Success;
@@ -61,6 +64,10 @@ void addPhantomCommand(CLI::App& app, int& exitCode) {
   cmd->add_option("--seed", a->seed, "Random seed (the output is deterministic for a seed)")->capture_default_str();
   cmd->add_option("--noise", a->noise, "Noise standard deviation in HU")->capture_default_str();
   cmd->add_option("--seeds-out", a->seedsOut, "Write two seed points inside the liver (.mrk.json or .csv)");
+  cmd->add_option("--output-portal-veins", a->portalOut,
+                  "Write the portal venous tree as a label (for `hepatica-cli resection --portal-veins`)");
+  cmd->add_option("--output-hepatic-veins", a->hepaticOut,
+                  "Write the hepatic venous tree as a label (for `hepatica-cli resection --hepatic-veins`)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &exitCode] { exitCode = runGuarded("phantom", [&] { return runPhantom(*a); }); });
 }

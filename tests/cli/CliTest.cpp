@@ -55,6 +55,34 @@ TEST(Cli, CorruptFileIsBadInputNotACrash) {
   }
 }
 
+// The phantom's venous trees written apart, for planning on the demo case:
+// both non-empty, inside the liver but for their roots, and not the same voxels.
+TEST(Cli, PhantomWritesItsPortalAndHepaticVeins) {
+  fs::path dir = test::tempDir("cli-phantom-vessels");
+  const std::string ct = (dir / "ct.nrrd").string(), label = (dir / "liver.seg.nrrd").string();
+  const std::string pv = (dir / "pv.seg.nrrd").string(), hv = (dir / "hv.seg.nrrd").string();
+  CliRun r = cli("phantom --quiet --output-ct " + ct + " --output-label " + label + " --size 256,192,64 --spacing 0.8,0.8,2.0 " +
+                 "--output-portal-veins " + pv + " --output-hepatic-veins " + hv);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto liver = io::readSegmentation(label), portal = io::readSegmentation(pv), hepatic = io::readSegmentation(hv);
+  ASSERT_EQ(portal->segments().size(), 1u);
+  EXPECT_EQ(portal->segments().front().name, "Portal veins");
+  EXPECT_EQ(hepatic->segments().front().name, "Hepatic veins");
+  auto voxels = [](const SegmentationNode& s) { return static_cast<const uint8_t*>(s.layer(0)->GetScalarPointer()); };
+  const size_t n = size_t(256) * 192 * 64;
+  size_t p = 0, h = 0, pInside = 0, hInside = 0, both = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const bool inLiver = voxels(*liver)[i] != 0, inP = voxels(*portal)[i] != 0, inH = voxels(*hepatic)[i] != 0;
+    p += inP, h += inH, pInside += inP && inLiver, hInside += inH && inLiver, both += inP && inH;
+  }
+  EXPECT_GT(p, 1000u);
+  EXPECT_GT(h, 1000u);
+  EXPECT_GT(double(pInside), 0.5 * double(p)) << "the portal tree lies in the liver but for its trunk";
+  EXPECT_GT(double(hInside), 0.5 * double(h)) << "the hepatic veins lie in the liver but for their roots";
+  // The grown trees cross in places (5 % of the smaller one on this grid), they are not one tree twice.
+  EXPECT_LT(double(both), 0.1 * double(std::min(p, h)));
+}
+
 TEST(Cli, PhantomThenInfoAndConvert) {
   fs::path dir = test::tempDir("cli-phantom");
   const std::string ct = (dir / "ct.nrrd").string(), label = (dir / "liver.seg.nrrd").string();
