@@ -6,15 +6,12 @@
 #include <limits>
 #include <memory>
 
-#include <maxflow/graph.h>
-
+#include "segmentation/FlowGraph.h"
 #include "segmentation/MaskBox.h"
-#include "util/AbandonableWork.h"
 
 namespace hepatica {
 
 namespace {
-using FlowGraph = maxflow::Graph<float, float, float>;
 
 std::vector<float> gaussianKernel(double sigmaPx) {
   const int r = std::max(1, int(std::ceil(3 * sigmaPx)));
@@ -427,11 +424,7 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
   });
   progress.check();
   auto graph = std::make_shared<FlowGraph>(count, count * 3);
-  // The arc array (6 arcs of 32 bytes per node, > 100 MB on a CT) is still
-  // untouched: let its first touch use huge pages.
-  FlowGraph::arc_id first = graph->get_first_arc();
-  adviseHugePages(first, size_t(6) * size_t(count) *
-                             size_t(reinterpret_cast<char*>(graph->get_next_arc(first)) - reinterpret_cast<char*>(first)));
+  adviseArcHugePages(*graph, size_t(6) * size_t(count)); // 3 edges per node
   graph->add_node(count);
   for (size_t i = 0; i < mask.size(); ++i) {
     const int id = node[i];
@@ -442,19 +435,11 @@ void refineBoundary(const Volume<float>& ct, Mask& mask, const RefinementParamet
       if (t.link[size_t(k)] >= 0.f) graph->add_edge(id, node[i + step[k]], t.link[size_t(k)], t.link[size_t(k)]);
     graph->add_tweights(id, t.src, t.snk);
   }
-  // libmaxflow has no callback and the flow takes about a second on a CT:
-  // Cancel abandons it, its thread frees the graph.
+  // About a second on a CT: Cancel abandons it.
   progress.report(0.5, "boundary refinement: max-flow");
-  auto source = std::make_shared<std::vector<uint8_t>>();
-  runAbandonable(
-      [graph = std::move(graph), source, count] {
-        graph->maxflow();
-        source->resize(size_t(count));
-        for (int n = 0; n < count; ++n) (*source)[size_t(n)] = graph->what_segment(n) == FlowGraph::SOURCE;
-      },
-      progress);
+  const FlowResult r = solveFlowAbandonable(std::move(graph), count, progress);
   for (size_t i = 0; i < mask.size(); ++i)
-    if (node[i] >= 0) mask.data[i] = (*source)[size_t(node[i])];
+    if (node[i] >= 0) mask.data[i] = r.source[size_t(node[i])];
 }
 
 } // namespace hepatica

@@ -7,14 +7,11 @@
 #include <mutex>
 #include <stdexcept>
 
-#include <maxflow/graph.h>
-
-#include "util/AbandonableWork.h"
+#include "segmentation/FlowGraph.h"
 
 namespace hepatica {
 
 namespace {
-using FlowGraph = maxflow::Graph<float, float, float>;
 constexpr float kHard = 1e9f;
 
 struct Offset {
@@ -98,29 +95,6 @@ struct CutContext {
   float alpha, inv2d2;
 };
 
-// The flow of one graph and which nodes end on the source (liver) side.
-struct FlowResult {
-  double flow = 0.0;
-  std::vector<uint8_t> source;
-};
-
-FlowResult solveFlow(FlowGraph& graph, int count) {
-  FlowResult r;
-  r.flow = graph.maxflow();
-  r.source.resize(size_t(count));
-  for (int n = 0; n < count; ++n) r.source[size_t(n)] = graph.what_segment(n) == FlowGraph::SOURCE;
-  return r;
-}
-
-// libmaxflow's max-flow has no callback; on the 3D cut it runs for seconds
-// (7 s on 12 M nodes), so there it runs abandonable: Cancel returns at once and
-// the flow ends on its own thread, which owns the graph and frees it.
-FlowResult solveFlowAbandonable(std::shared_ptr<FlowGraph> graph, int count, const Progress& progress) {
-  auto result = std::make_shared<FlowResult>();
-  runAbandonable([graph = std::move(graph), result, count] { *result = solveFlow(*graph, count); }, progress);
-  return std::move(*result);
-}
-
 // Builds and solves the graph over voxels of z in [z0, z1); writes the labels.
 // Cancel is honoured per slice of the graph build, just before the flow and,
 // with `abandonable` (the one big 3D graph), during it. `reuse` is reused when
@@ -142,9 +116,7 @@ size_t cutBlock(const CutContext& c, int z0, int z1, Mask& out, double& flow, Pr
   } else {
     const int edges = int(std::min<size_t>(size_t(count) * c.offsets.size(), 1u << 30));
     reuse = std::make_shared<FlowGraph>(count, edges);
-    FlowGraph::arc_id first = reuse->get_first_arc();  // untouched yet: first touch on huge pages
-    adviseHugePages(first, 2 * size_t(edges) *
-                               size_t(reinterpret_cast<char*>(reuse->get_next_arc(first)) - reinterpret_cast<char*>(first)));
+    adviseArcHugePages(*reuse, 2 * size_t(edges));
   }
   FlowGraph& graph = *reuse;
   graph.add_node(count);

@@ -4,6 +4,7 @@ target_sources(hepatica_core PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/SeedProbabilityModel.cpp
   ${CMAKE_CURRENT_LIST_DIR}/MultiSliceRelaxationLabeling.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LocalAnisotropy.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/FlowGraph.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LiverGraphCut.cpp
   ${CMAKE_CURRENT_LIST_DIR}/AnatomicalPostProcessing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/TouchingOrganSeparation.cpp
