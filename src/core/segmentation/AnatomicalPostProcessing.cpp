@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -537,30 +538,57 @@ namespace {
 struct HUWindow {
   float lo = -std::numeric_limits<float>::infinity(), hi = std::numeric_limits<float>::infinity();
 };
+
+// The part of the grid smoothedInMask computes for the voxels of `object`:
+// whole rows (OpenCV's filters then see the same rows as on the whole slice,
+// so the values are the same to the bit) within the Gaussian's reach (OpenCV's
+// float kernel: radius round(4 sigma)) and the erosion's, on the object's
+// slices and one more on either side (the three-slice sum).
+Box smoothingRows(const Box& object, const Mask& grid, double sigmaPx, int erodePx) {
+  if (object.empty()) return Box{};
+  const int reach = int(std::ceil(4 * sigmaPx)) + erodePx + 1;
+  return Box{{0, std::max(0, object.lo[1] - reach), std::max(0, object.lo[2] - 1)},
+             {grid.nx, std::min(grid.ny, object.hi[1] + reach), std::min(grid.nz, object.hi[2] + 1)}};
+}
+
+// Beyond those rows no mask weight reaches, so the result there is NaN as on the
+// whole grid: only the rows are computed (the mask is small next to the VOI).
+// With `around` (a box inside the mask's), only the values in that box are
+// exact (NaN beyond its rows; `core` only there): the caller reads no others.
 Volume<float> smoothedInMask(const Volume<float>& ct, const Mask& mask, double sigmaMM, int erodePx = 1,
-                             Mask* core = nullptr, HUWindow window = {}) {
-  Volume<float> num(ct.nx, ct.ny, ct.nz, ct.spacing, 0.f), den = num;
+                             Mask* core = nullptr, HUWindow window = {}, const Box* around = nullptr,
+                             int threads = 1) {
   const double sigmaPx = std::max(0.5, sigmaMM / ct.spacing[0]);
-  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * erodePx + 1, 2 * erodePx + 1});
-  if (core) *core = Mask(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
-  for (int z = 0; z < ct.nz; ++z) {
-    cv::Mat m(ct.ny, ct.nx, CV_8U, const_cast<uint8_t*>(mask.slice(z))), w;
-    cv::erode(m, w, disc);
-    if (core) std::copy(w.data, w.data + ct.sliceSize(), core->slice(z));
-    w.convertTo(w, CV_32F);
-    const cv::Mat c(ct.ny, ct.nx, CV_32F, const_cast<float*>(ct.slice(z)));
-    if (std::isfinite(window.lo) || std::isfinite(window.hi)) w.setTo(0.f, (c < window.lo) | (c > window.hi));
-    cv::Mat n(ct.ny, ct.nx, CV_32F, num.slice(z)), d(ct.ny, ct.nx, CV_32F, den.slice(z));
-    cv::GaussianBlur(c.mul(w), n, {0, 0}, sigmaPx);
-    cv::GaussianBlur(w, d, {0, 0}, sigmaPx);
-  }
+  const Box rows = smoothingRows(around ? *around : nonzeroBox(mask, 0), mask, sigmaPx, erodePx);
   Volume<float> out(ct.nx, ct.ny, ct.nz, ct.spacing, std::nanf(""));
-  for (int z = 0; z < ct.nz; ++z)
-    for (size_t i = 0; i < ct.sliceSize(); ++i) {
-      double n = 0, d = 0;
-      for (int k = std::max(0, z - 1); k <= std::min(ct.nz - 1, z + 1); ++k) n += num.slice(k)[i], d += den.slice(k)[i];
-      if (d > 0.1) out.slice(z)[i] = float(n / d);
+  if (core) *core = Mask(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
+  if (rows.empty()) return out;
+  const int ny = rows.size(1), y0 = rows.lo[1], z0 = rows.lo[2];
+  const size_t offset = size_t(y0) * ct.nx, n = size_t(ny) * ct.nx;
+  Volume<float> num(ct.nx, ny, rows.size(2), ct.spacing, 0.f), den = num;
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * erodePx + 1, 2 * erodePx + 1});
+  parallelFor(0, rows.size(2), threads, [&](int k) {
+    const int z = z0 + k;
+    cv::Mat m(ny, ct.nx, CV_8U, const_cast<uint8_t*>(mask.slice(z)) + offset), w;
+    cv::erode(m, w, disc);
+    if (core) std::copy(w.data, w.data + n, core->slice(z) + offset);
+    w.convertTo(w, CV_32F);
+    const cv::Mat c(ny, ct.nx, CV_32F, const_cast<float*>(ct.slice(z)) + offset);
+    if (std::isfinite(window.lo) || std::isfinite(window.hi)) w.setTo(0.f, (c < window.lo) | (c > window.hi));
+    cv::Mat nm(ny, ct.nx, CV_32F, num.slice(k)), d(ny, ct.nx, CV_32F, den.slice(k));
+    cv::GaussianBlur(c.mul(w), nm, {0, 0}, sigmaPx);
+    cv::GaussianBlur(w, d, {0, 0}, sigmaPx);
+  });
+  // The slices next to the rows' slices hold no mask weight there: they add nothing.
+  parallelFor(0, rows.size(2), threads, [&](int k) {
+    float* o = out.slice(z0 + k) + offset;
+    const int q0 = std::max(0, k - 1), q1 = std::min(rows.size(2) - 1, k + 1);
+    for (size_t i = 0; i < n; ++i) {
+      double s = 0, d = 0;
+      for (int q = q0; q <= q1; ++q) s += num.slice(q)[i], d += den.slice(q)[i];
+      if (d > 0.1) o[i] = float(s / d);
     }
+  });
   return out;
 }
 
@@ -674,44 +702,43 @@ double patientCoordinate(const Mask& m, size_t i, const PatientAxis& axis) {
   return axis[0] * m.spacing[0] * index[0] + axis[1] * m.spacing[1] * index[1] + axis[2] * m.spacing[2] * index[2];
 }
 
-// Where a piece's centroid lies along the kept liver's extent on a patient
-// axis (its 1st to 99th percentile, so a stray rim does not stretch it):
-// 0 = the low end (right, anterior), 1 = the high end (left, posterior).
-// `kept` holds the kept voxels' coordinates on that axis.
-double positionAlong(const Mask& m, const std::vector<size_t>& piece, std::vector<float>& kept,
-                     const PatientAxis& axis) {
-  if (kept.size() < 2) return 0;
+// The kept liver's extent on a patient axis: the 1st to 99th percentile of its
+// voxels' coordinates, so a stray rim does not stretch it (lo = hi = 0 with
+// fewer than two voxels). Measured once per mask: each percentile is a pass
+// over all the kept voxels.
+struct Extent {
+  double lo = 0, hi = 0;
+};
+Extent keptExtent(const Mask& mask, const PatientAxis& axis) {
+  std::vector<float> kept;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (mask.data[i]) kept.push_back(float(patientCoordinate(mask, i, axis)));
+  if (kept.size() < 2) return {};
   auto at = [&](double q) {
     auto it = kept.begin() + std::ptrdiff_t(q * double(kept.size() - 1));
     std::nth_element(kept.begin(), it, kept.end());
     return double(*it);
   };
-  const double lo = at(0.01), hi = at(0.99);
-  double sum = 0;
-  for (size_t i : piece) sum += patientCoordinate(m, i, axis);
-  return hi > lo ? (sum / double(piece.size()) - lo) / (hi - lo) : 0;
+  const double lo = at(0.01);
+  return {lo, at(0.99)};
 }
 
-std::vector<float> keptCoordinates(const Mask& mask, const PatientAxis& axis) {
-  std::vector<float> out;
-  for (size_t i = 0; i < mask.size(); ++i)
-    if (mask.data[i]) out.push_back(float(patientCoordinate(mask, i, axis)));
-  return out;
+// Where a piece's centroid lies along the kept liver's extent on a patient
+// axis: 0 = the low end (right, anterior), 1 = the high end (left, posterior).
+double positionAlong(const Mask& m, const std::vector<size_t>& piece, const Extent& kept, const PatientAxis& axis) {
+  if (kept.hi <= kept.lo) return 0;
+  double sum = 0;
+  for (size_t i : piece) sum += patientCoordinate(m, i, axis);
+  return (sum / double(piece.size()) - kept.lo) / (kept.hi - kept.lo);
 }
 
 // The 6-connected parts (at least minVoxels) of the kept voxels brighter than
 // `above` whose left position (as positionAlong) is at least minPosition: an
 // organ the cuts never reached, where no neck was found on any slice.
 std::vector<std::vector<size_t>> brightLeftCores(const Mask& mask, const Volume<float>& level, float above,
-                                                 std::vector<float>& keptLeft, const LeftAxis& left,
-                                                 double minPosition, size_t minVoxels) {
-  if (keptLeft.size() < 2) return {};
-  auto at = [&](double q) {
-    auto it = keptLeft.begin() + std::ptrdiff_t(q * double(keptLeft.size() - 1));
-    std::nth_element(keptLeft.begin(), it, keptLeft.end());
-    return double(*it);
-  };
-  const double lo = at(0.01), hi = at(0.99);
+                                                 const Extent& keptLeft, const LeftAxis& left, double minPosition,
+                                                 size_t minVoxels) {
+  const double lo = keptLeft.lo, hi = keptLeft.hi;
   if (hi <= lo) return {};
   const double from = lo + minPosition * (hi - lo);
   Mask bright(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
@@ -722,7 +749,7 @@ std::vector<std::vector<size_t>> brightLeftCores(const Mask& mask, const Volume<
 } // namespace
 
 void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p,
-                       const LeftAxis& left, const PosteriorAxis& posterior) {
+                       const LeftAxis& left, const PosteriorAxis& posterior, int threads) {
   if (p.pieceContrastHU <= 0 || p.pieceReachMM <= 0 || !ct.sameGrid(mask) || !before.sameGrid(mask)) return;
   Mask erased = before;
   for (size_t i = 0; i < erased.size(); ++i) erased.data[i] = before.data[i] && !mask.data[i];
@@ -737,20 +764,20 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     const float raw = float(medianInMask(ct, mask));
     window = {raw - float(p.pieceWindowHU), raw + float(p.pieceWindowHU)};
   }
-  Volume<float> level = smoothedInMask(ct, mask, p.pieceSmoothingMM, 1, nullptr, window);
+  Volume<float> level = smoothedInMask(ct, mask, p.pieceSmoothingMM, 1, nullptr, window, nullptr, threads);
   std::vector<float> keptLevels;
   for (size_t i = 0; i < mask.size(); ++i)
     if (mask.data[i] && !std::isnan(level.data[i])) keptLevels.push_back(level.data[i]);
   const float liver = medianOf(std::move(keptLevels));
   if (std::isnan(liver)) return;
   {
-    const Volume<float> cut = smoothedInMask(ct, erased, p.pieceSmoothingMM, 1, nullptr, window);
+    const Volume<float> cut = smoothedInMask(ct, erased, p.pieceSmoothingMM, 1, nullptr, window, nullptr, threads);
     for (size_t i = 0; i < level.size(); ++i)
       if (erased.data[i]) level.data[i] = cut.data[i];
   }
-  std::vector<float> keptLeft, keptPosterior;
-  if (p.pieceMinLeftPosition > 0) keptLeft = keptCoordinates(mask, left);
-  if (cores && p.leftCoreMinPosteriorPosition > 0) keptPosterior = keptCoordinates(mask, posterior);
+  Extent keptLeft, keptPosterior;
+  if (p.pieceMinLeftPosition > 0) keptLeft = keptExtent(mask, left);
+  if (cores && p.leftCoreMinPosteriorPosition > 0) keptPosterior = keptExtent(mask, posterior);
   if (cores) {
     auto more = brightLeftCores(mask, level, liver + float(p.pieceContrastHU), keptLeft, left, p.pieceMinLeftPosition,
                                 size_t(std::ceil(p.leftCoreMinVolumeMM3 / voxelMM3)));
@@ -807,8 +834,21 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     if (drop.data[i]) mask.data[i] = 0;
 }
 
+namespace {
+// The box (voxel indices) around a set of pieces.
+Box boxOf(const Mask& grid, const std::vector<std::vector<size_t>>& pieces) {
+  Box b{{grid.nx, grid.ny, grid.nz}, {0, 0, 0}};
+  for (const auto& piece : pieces)
+    for (size_t i : piece) {
+      const int v[3] = {int(i % grid.nx), int((i / grid.nx) % grid.ny), int(i / grid.sliceSize())};
+      for (int a = 0; a < 3; ++a) b.lo[a] = std::min(b.lo[a], v[a]), b.hi[a] = std::max(b.hi[a], v[a] + 1);
+    }
+  return b;
+}
+} // namespace
+
 Mask erasedOrganPieces(const Mask& cut, const Mask& kept, const Volume<float>& ct, const PostProcessingParameters& p,
-                       const LeftAxis& left, const PosteriorAxis& posterior) {
+                       const LeftAxis& left, const PosteriorAxis& posterior, int threads) {
   Mask organ;
   if (p.guardOrganHU <= 0 || !ct.sameGrid(kept) || !cut.sameGrid(kept)) return organ;
   Mask erased = cut;
@@ -817,14 +857,17 @@ Mask erasedOrganPieces(const Mask& cut, const Mask& kept, const Volume<float>& c
   const auto pieces = components3D(erased, size_t(std::max(1.0, std::ceil(p.pieceMinVolumeMM3 / voxelMM3))));
   if (pieces.empty()) return organ;
   // Each side smoothed on its own, as in reassessCutPieces.
-  const Volume<float> keptLevel = smoothedInMask(ct, kept, p.pieceSmoothingMM);
+  const Volume<float> keptLevel = smoothedInMask(ct, kept, p.pieceSmoothingMM, 1, nullptr, {}, nullptr, threads);
   std::vector<float> levels;
   for (size_t i = 0; i < kept.size(); ++i)
     if (kept.data[i] && !std::isnan(keptLevel.data[i])) levels.push_back(keptLevel.data[i]);
   const float liver = medianOf(std::move(levels));
   if (std::isnan(liver)) return organ;
-  const Volume<float> level = smoothedInMask(ct, erased, p.pieceSmoothingMM);
-  std::vector<float> keptLeft = keptCoordinates(kept, left), keptPosterior = keptCoordinates(kept, posterior);
+  // Only the pieces' levels are read: the erased slivers elsewhere need none.
+  const Box around = boxOf(erased, pieces);
+  const Volume<float> level = smoothedInMask(ct, erased, p.pieceSmoothingMM, 1, nullptr, {}, &around, threads);
+  // The kept liver's extents only once a piece is bright enough to need them.
+  std::optional<Extent> keptLeft, keptPosterior;
   organ = Mask(kept.nx, kept.ny, kept.nz, kept.spacing, 0);
   for (const auto& piece : pieces) {
     std::vector<float> v;
@@ -833,8 +876,10 @@ Mask erasedOrganPieces(const Mask& cut, const Mask& kept, const Volume<float>& c
     if (v.empty() || medianOf(std::move(v)) - liver <= p.guardOrganHU) continue;
     // The spleen lies at the left lobe's lateral, posterior end; a bright lobe
     // cut off near the hilum (real CT) or the anterior left lobe is liver.
-    if (positionAlong(kept, piece, keptLeft, left) < p.guardMinLeftPosition) continue;
-    if (positionAlong(kept, piece, keptPosterior, posterior) < p.guardMinPosteriorPosition) continue;
+    if (!keptLeft) keptLeft = keptExtent(kept, left);
+    if (positionAlong(kept, piece, *keptLeft, left) < p.guardMinLeftPosition) continue;
+    if (!keptPosterior) keptPosterior = keptExtent(kept, posterior);
+    if (positionAlong(kept, piece, *keptPosterior, posterior) < p.guardMinPosteriorPosition) continue;
     for (size_t i : piece)
       organ.data[i] = p.guardVoxelHU <= 0 || level.data[i] - liver > p.guardVoxelHU;
   }
@@ -996,7 +1041,7 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
     if (pieces) {
       progress.report(0.6, "cut-off pieces");
       if (split) splitCutPieces(mask, before, *ct, p);
-      reassessCutPieces(mask, before, *ct, p, left, posterior);
+      reassessCutPieces(mask, before, *ct, p, left, posterior, threads);
     }
   }
   if (p.fillHoles) {

@@ -229,10 +229,10 @@ void restoreConsistentPieces(Mask& mask, const Mask& before, double overlap);
 
 /// The pieceContrastHU rule: `mask` is the result of the per-slice cuts,
 /// `before` the mask they started from, `ct` on the same grid; `left` orients
-/// pieceMinLeftPosition.
+/// pieceMinLeftPosition. The smoothing runs on `threads` (same result for any).
 void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, const PostProcessingParameters& p,
                        const LeftAxis& left = kIndexAxesLPS,
-                       const PosteriorAxis& posterior = kIndexAxesLPSPosterior);
+                       const PosteriorAxis& posterior = kIndexAxesLPSPosterior, int threads = 2);
 
 /// The splitPieceHU rule: `mask` is the result of the per-slice cuts,
 /// `before` the mask they started from, `ct` on the same grid.
@@ -240,10 +240,11 @@ void splitCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, con
 
 /// The guardOrganHU rule: the voxels of the organ pieces among what the
 /// post-processing erased from `cut` (`kept` = its result), on the same grid
-/// as `ct`; an empty mask when the rule is off or finds none.
+/// as `ct`; an empty mask when the rule is off or finds none. The smoothing
+/// runs on `threads` (slices in parallel; the result does not depend on them).
 Mask erasedOrganPieces(const Mask& cut, const Mask& kept, const Volume<float>& ct, const PostProcessingParameters& p,
                        const LeftAxis& left = kIndexAxesLPS,
-                       const PosteriorAxis& posterior = kIndexAxesLPSPosterior);
+                       const PosteriorAxis& posterior = kIndexAxesLPSPosterior, int threads = 2);
 
 /// Erases the voxels of `organ` (same grid, or empty = nothing) from `mask`;
 /// returns how many were erased.

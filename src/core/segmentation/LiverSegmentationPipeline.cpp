@@ -628,7 +628,7 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
                            geometry.direction[1]);
   // The refinement grows the erased pieces back where they are liver-like; the organ ones stay out.
   const Mask organ = p.refinement.enabled ? erasedOrganPieces(cut, liver, ctVoi, p.postProcessing,
-                                                              geometry.direction[0], geometry.direction[1])
+                                                              geometry.direction[0], geometry.direction[1], threads)
                                           : Mask();
   if (p.refinement.enabled) {
     timer.begin("boundary refinement", 0.8);

@@ -484,6 +484,19 @@ TEST(PostProcessing, OrganGuardTakesOnlyTheBrighterPosteriorPieceAtTheLeftEnd) {
   EXPECT_EQ(keepOrganOut(grown, Mask()), 0u) << "an empty organ mask erases nothing";
 }
 
+TEST(PostProcessing, OrganGuardIsTheSameOnAnyThreadCount) {
+  // The smoothing runs over slices in parallel (and only on the rows the
+  // pieces' levels read): the organ mask must not depend on the split.
+  const ErasedPieces s;
+  PostProcessingParameters p = ErasedPieces::params();
+  p.guardVoxelHU = 1;  // per-voxel levels: any difference in the smoothing shows
+  const Mask one = erasedOrganPieces(s.cut, s.kept, s.ct, p, kIndexAxesLPS, kIndexAxesLPSPosterior, 1);
+  ASSERT_GT(countNonZero(one), 0u);
+  for (int threads : {2, 3, 7})
+    EXPECT_EQ(erasedOrganPieces(s.cut, s.kept, s.ct, p, kIndexAxesLPS, kIndexAxesLPSPosterior, threads).data, one.data)
+        << threads << " threads";
+}
+
 TEST(PostProcessing, OrganGuardFollowsThePatientAxes) {
   // With image x = patient right, D lies at the liver's left end (and is
   // posterior): D is the organ, A (now at the right end) is not.
