@@ -110,7 +110,9 @@ int runLandmarks(const LandmarksArgs& a) {
   const FrameChoice frame = other ? choosePairFrame(surface, other, requestedFrame(a)) : chooseProposalFrame(surface, requestedFrame(a));
   options.frame = frame.frame;
   auto proposals = proposeLandmarks(surface, t, options, progress.progress());
-  const int fromPaths = a.paths.empty() ? 0 : placeOnResectionPaths(proposals, surface, t, readPaths(a.paths));
+  PathLandmarkOptions onPaths;
+  onPaths.frame = options.frame; // the path rules' sides in the proposals' frame
+  const int fromPaths = a.paths.empty() ? 0 : placeOnResectionPaths(proposals, surface, t, readPaths(a.paths), onPaths);
   const std::string stem = std::filesystem::path(a.mesh).stem().string();
   auto node = landmarkList(t, proposals, stem + " landmarks");
   io::WriteOptions write;

@@ -266,6 +266,8 @@ Eigen::VectorXd surfaceConcavity(vtkPolyData* surface, double radius) {
   return c;
 }
 
+double defaultCurvatureRadius(const SurfaceFrame& frame) { return 0.05 * (frame.hi - frame.lo).norm(); }
+
 std::vector<LandmarkProposal> proposeLandmarks(vtkPolyData* surface, const LandmarkTemplate& t,
                                                const ProposalOptions& options, Progress& progress) {
   const SurfaceLocator locator(surface); // validates the surface
@@ -273,8 +275,7 @@ std::vector<LandmarkProposal> proposeLandmarks(vtkPolyData* surface, const Landm
   const vtkIdType n = surface->GetNumberOfPoints();
   progress.report(0.1, "normals and concavity");
   const Eigen::MatrixX3d N = outwardVertexNormals(surface);
-  const double radius =
-      options.curvatureRadius > 0 ? options.curvatureRadius : 0.05 * (frame.hi - frame.lo).norm();
+  const double radius = options.curvatureRadius > 0 ? options.curvatureRadius : defaultCurvatureRadius(frame);
   Eigen::VectorXd concavity;
   const bool needConcavity = std::any_of(t.landmarks.begin(), t.landmarks.end(), [](const LandmarkDefinition& d) {
     const std::string text = d.proposal.dump(); // nested "near" rules included

@@ -48,7 +48,7 @@ enum class ProposalFrame {
 };
 
 struct ProposalOptions {
-  double curvatureRadius = 0;    // mm; <= 0: 5 % of the bounding-box diagonal
+  double curvatureRadius = 0;    // mm; <= 0: defaultCurvatureRadius
   ProposalFrame frame = ProposalFrame::Patient;
   RidgeOptions ridge;            // for rules "on": "ridge" and objective "notch"
   double notchWindow = 20;       // mm each side of a ridge vertex for its indentation (RidgeNotch.h)
@@ -117,6 +117,11 @@ FrameChoice choosePairFrame(vtkPolyData* surface, vtkPolyData* other, ProposalFr
 
 /// The surface's frame for the proposal rules (Auto resolved as above).
 SurfaceFrame surfaceFrame(vtkPolyData* surface, ProposalFrame frame);
+
+/// The concavity radius when none is asked for: 5 % of the diagonal of the
+/// surface's extent in its frame (wide enough to ignore voxel steps, narrow
+/// enough to keep the gallbladder bed and the hilum apart).
+double defaultCurvatureRadius(const SurfaceFrame& frame);
 
 struct LandmarkProposal {
   std::string label, name;

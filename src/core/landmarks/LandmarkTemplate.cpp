@@ -75,9 +75,25 @@ void validatePathRule(const json& rule, const std::string& where) {
   if (rule.empty()) return;
   if (!rule.is_object() || !rule.value("path", json()).is_string() || rule["path"].get<std::string>().empty())
     throw std::invalid_argument(where + ": fromPath must be {\"path\": \"LHV\", \"at\": ...}");
-  static const std::set<std::string> at{"superior", "inferior", "concave"};
-  if (!at.count(rule.value("at", "")))
-    throw std::invalid_argument(where + ": fromPath at must be \"superior\", \"inferior\" or \"concave\"");
+  static const std::set<std::string> at{"superior", "inferior", "concave", "outline", "crossing"};
+  const std::string kind = rule.value("at", "");
+  if (!at.count(kind))
+    throw std::invalid_argument(where + ": fromPath at must be \"superior\", \"inferior\", \"concave\", "
+                                        "\"outline\" or \"crossing\"");
+  static const std::set<std::string> outlineSides{"superior", "inferior"};
+  static const std::set<std::string> sides{"anterior", "posterior", "superior", "inferior", "left", "right"};
+  const std::string side = rule.value("side", "");
+  if (kind == "outline" && !outlineSides.count(side))
+    throw std::invalid_argument(where + ": fromPath outline needs \"side\": \"superior\" or \"inferior\", got '" +
+                                side + "'");
+  if (kind == "crossing") {
+    if (!rule.value("with", json()).is_string() || rule["with"].get<std::string>().empty() ||
+        rule["with"] == rule["path"])
+      throw std::invalid_argument(where + ": fromPath crossing needs \"with\": another path's name");
+    if (!sides.count(side))
+      throw std::invalid_argument(where + ": fromPath crossing needs \"side\": anterior, posterior, superior, "
+                                          "inferior, left or right, got '" + side + "'");
+  }
 }
 
 } // namespace

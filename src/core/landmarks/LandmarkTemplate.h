@@ -17,7 +17,9 @@ struct LandmarkDefinition {
   std::string description;
   nlohmann::json proposal = nlohmann::json::object(); // rule of LandmarkProposal.h; empty = no proposal
   /// Where the landmark lies on a resection path when a plan exists
-  /// (PathLandmarks.h): {"path": "LHV", "at": "superior" | "inferior" | "concave"}; empty = not on a path.
+  /// (PathLandmarks.h): {"path": "LHV", "at": "superior" | "inferior" | "concave"}, {"path": "LHV", "at":
+  /// "outline", "side": "superior"}, {"path": "LHV", "at": "crossing", "with": "LPV", "side": "anterior"};
+  /// empty = not on a path.
   nlohmann::json fromPath = nlohmann::json::object();
 };
 

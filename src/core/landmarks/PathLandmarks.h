@@ -1,7 +1,7 @@
 #pragma once
 // Template landmarks that lie on the resection paths (the paper's Figure 6:
-// 3-5 and 7-9 are where the paths along the left, middle and right hepatic
-// veins meet the other paths, 10 and 11 where the virtual paths along the
+// 3-5 and 7-9 are "intersections of resection paths" along the left, middle
+// and right hepatic veins, 10 and 11 where the virtual paths along the
 // portal veins leave the surface where it curves most), placed from a
 // hepatectomy plan's paths rather than by the surface-only proposal rules,
 // which can only guess where the veins run. A landmark's "fromPath" rule
@@ -9,9 +9,29 @@
 //   superior / inferior - the open path's end farther along S / -S (the end
 //                         of a boundary between two segment groups is where
 //                         it meets another path); on a closed path, its
-//                         point farthest that way;
+//                         point farthest that way. The three hepatic-vein
+//                         paths end at the same two junctions (the
+//                         confluence, the hilum), so on them this rule
+//                         gives nearly one point for three landmarks;
 //   concave             - the path point where the surface is most concave
-//                         (surfaceConcavity, LandmarkProposal.h).
+//                         (surfaceConcavity, LandmarkProposal.h);
+//   outline, side superior / inferior
+//                       - where the path crosses the liver's outline in the
+//                         anterior view (the outward normal turns from facing
+//                         anterior to facing posterior), the crossing
+//                         farthest along side: for a hepatic-vein path, the
+//                         top of the dome and the inferior border, apart for
+//                         each vein; without a crossing on that side of the
+//                         path's centroid, the path's point farthest along
+//                         side;
+//   crossing, with PATH, side anterior / posterior / superior / inferior /
+//   left / right        - where the path meets the other path (the Couinaud
+//                         portal plane cuts each hepatic-vein plane on the
+//                         anterior and on the posterior surface), the meeting
+//                         farthest along side; with the other path missing,
+//                         not met, or met only on the other side, the path's
+//                         point farthest along side (noted).
+// Sides are read in the proposal frame (ProposalFrame), as the surface rules.
 #include <vector>
 
 #include "landmarks/LandmarkProposal.h"
@@ -23,7 +43,12 @@ class vtkPolyData;
 namespace hepatica {
 
 struct PathLandmarkOptions {
-  double curvatureRadius = 0; // mm, for "concave"; <= 0: 5 % of the bounding-box diagonal
+  double curvatureRadius = 0; // mm, for "concave"; <= 0: defaultCurvatureRadius of the frame
+  ProposalFrame frame = ProposalFrame::Patient; // the axes the sides are read along (Auto resolved)
+  /// Two paths meet where their polylines come this close (mm); <= 0: twice
+  /// the larger mean point spacing of the two (a path that ends on another
+  /// stops within a triangle of it).
+  double crossingTolerance = 0;
 };
 
 /// Places every landmark of `t` whose fromPath rule names one of `paths`
@@ -36,5 +61,10 @@ struct PathLandmarkOptions {
 /// without triangles or a `proposals` of another length.
 int placeOnResectionPaths(std::vector<LandmarkProposal>& proposals, vtkPolyData* surface, const LandmarkTemplate& t,
                           const std::vector<SurfaceCurve>& paths, const PathLandmarkOptions& options = {});
+
+/// Where polyline `a` comes within `tolerance` mm of polyline `b`: one
+/// point of `a` per run of consecutive points within reach (the closest of
+/// the run), in the order of `a`.
+std::vector<Vec3> pathMeetings(const SurfaceCurve& a, const SurfaceCurve& b, double tolerance);
 
 } // namespace hepatica

@@ -233,15 +233,22 @@ std::vector<MarkupsNode*> LandmarksLogic::pathCurvesFor(const MarkupsNode* node)
   return ofModel.empty() ? named : ofModel;
 }
 
-int LandmarksLogic::placeOnPaths(MarkupsNode* node, const std::vector<MarkupsNode*>& curves) {
+int LandmarksLogic::placeOnPaths(MarkupsNode* node, const std::vector<MarkupsNode*>& curves,
+                                 const PathLandmarkOptions& options) {
   ModelNode* model = modelOf(node);
   const LandmarkTemplate* t = templateOf(node);
   const SurfaceLocator* surface = surfaceOf(model);
   if (!node || node->locked() || !t || !surface || curves.empty()) return 0;
+  // A curve's points are in its own node's coordinates, the surface in the
+  // model's: under different transforms they differ by both.
   std::vector<SurfaceCurve> paths;
-  for (const MarkupsNode* c : curves) paths.push_back(curveFromMarkups(*c));
+  for (const MarkupsNode* c : curves) {
+    SurfaceCurve path = curveFromMarkups(*c);
+    for (Vec3& p : path.points) p = worldPointToNode(model, nodePointToWorld(c, p));
+    paths.push_back(std::move(path));
+  }
   std::vector<LandmarkProposal> onPaths;
-  placeOnResectionPaths(onPaths, model->polyData(), *t, paths);
+  placeOnResectionPaths(onPaths, model->polyData(), *t, paths, options);
   UndoStep step(scene_, "Landmarks on the resection paths");
   int n = 0;
   for (const auto& p : onPaths) {

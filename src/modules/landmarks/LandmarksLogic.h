@@ -11,6 +11,7 @@
 
 #include "landmarks/LandmarkProposal.h"
 #include "landmarks/LandmarkTemplate.h"
+#include "landmarks/PathLandmarks.h"
 #include "landmarks/SurfaceLandmarks.h"
 #include "scene/ImageGeometry.h"
 
@@ -81,8 +82,10 @@ public:
   std::vector<MarkupsNode*> pathCurvesFor(const MarkupsNode* node) const;
   /// Places the template's landmarks defined on the resection paths
   /// (PathLandmarks.h) on `curves`, as proposals to accept (placed or
-  /// skipped landmarks are kept); one undo step; returns how many.
-  int placeOnPaths(MarkupsNode* node, const std::vector<MarkupsNode*>& curves);
+  /// skipped landmarks are kept); one undo step; returns how many. Curves
+  /// and model may be under different transforms (each curve is read in the
+  /// model's frame); `options.frame` is the proposals' frame.
+  int placeOnPaths(MarkupsNode* node, const std::vector<MarkupsNode*>& curves, const PathLandmarkOptions& options = {});
   /// Proposal vs placed distances for the node's placed landmarks.
   std::vector<ProposalDistance> proposalDistances(const MarkupsNode* node, const ProposalOptions& options = {}) const;
 

@@ -303,7 +303,12 @@ void LandmarksPanel::placeOnPaths() {
     return;
   }
   try {
-    const int n = logic_->placeOnPaths(node, curves);
+    // The sides of the path rules (superior, anterior, ...) are read in the proposals' frame.
+    PathLandmarkOptions options;
+    options.frame = logic_->proposalFrame(node, ProposalFrame(frame_->currentData().toInt()),
+                                          pair_->isChecked() ? pairWith_->currentNode() : nullptr)
+                        .frame;
+    const int n = logic_->placeOnPaths(node, curves, options);
     QStringList names;
     for (const MarkupsNode* c : curves) names << QString::fromStdString(c->name());
     const QString message = tr("Placed %1 landmarks on the resection paths (%2): accept them or move them with Re-place.")

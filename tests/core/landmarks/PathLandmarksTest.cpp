@@ -118,6 +118,122 @@ TEST(PathLandmarks, ProposalsAreReplacedOnlyWherePathsAreGivenAndMismatchesRefus
   EXPECT_THROW(placeOnResectionPaths(wrong, surface, t, {}), std::invalid_argument);
 }
 
+// A sphere cut by known planes (Couinaud's scheme on a ball): the hepatic-vein
+// paths lie in the sagittal planes x = 20 (LHV), 0 (MHV), -20 (RHV), each an
+// arc from posterior-superior over the top, down the anterior face, under
+// the bottom and up the back to just above the equator; the portal paths lie in the transverse
+// plane z = -10, LPV on the left (x > 0), RPV on the right ending on MHV.
+constexpr double kPortalZ = -10;
+
+SurfaceCurve sagittalArc(const std::string& name, double x) {
+  SurfaceCurve c;
+  c.name = name;
+  const double r = std::sqrt(kRadius * kRadius - x * x);
+  for (int k = 0; k <= 200; ++k) {
+    const double t = (60 + 320.0 * k / 200) * M_PI / 180; // 60 and 380 deg: y > 0 (posterior), z > 0
+    c.points.push_back({x, r * std::cos(t), r * std::sin(t)});
+  }
+  return c;
+}
+
+SurfaceCurve portalArc(const std::string& name, double fromDeg, double toDeg) {
+  SurfaceCurve c;
+  c.name = name;
+  const double r = std::sqrt(kRadius * kRadius - kPortalZ * kPortalZ);
+  for (int k = 0; k <= 200; ++k) {
+    const double t = (fromDeg + (toDeg - fromDeg) * k / 200) * M_PI / 180;
+    c.points.push_back({r * std::cos(t), r * std::sin(t), kPortalZ});
+  }
+  return c;
+}
+
+// Where the sagittal plane x meets the portal plane on the sphere, on the
+// posterior (+1) or anterior (-1) side.
+Vec3 portalMeeting(double x, double posterior) {
+  return {x, posterior * std::sqrt(kRadius * kRadius - x * x - kPortalZ * kPortalZ), kPortalZ};
+}
+
+LandmarkTemplate pathTemplate(const nlohmann::json& rules) {
+  nlohmann::json j = {{"id", "paths-test"}, {"landmarks", nlohmann::json::array()}};
+  int label = 1;
+  for (const auto& r : rules) j["landmarks"].push_back({{"label", std::to_string(label++)}, {"fromPath", r}});
+  return landmarkTemplateFromJson(j);
+}
+
+std::vector<SurfaceCurve> couinaudPaths() {
+  return {sagittalArc("LHV", 20), sagittalArc("MHV", 0), sagittalArc("RHV", -20), portalArc("LPV", -80, 80),
+          portalArc("RPV", 90, 270)};
+}
+
+TEST(PathLandmarks, CrossingsAreWhereEachHepaticVeinPathMeetsThePortalPathsInFrontAndBehind) {
+  const auto surface = sphere();
+  const LandmarkTemplate t = pathTemplate({
+      {{"path", "LHV"}, {"at", "crossing"}, {"with", "LPV"}, {"side", "anterior"}},
+      {{"path", "LHV"}, {"at", "crossing"}, {"with", "LPV"}, {"side", "posterior"}},
+      {{"path", "MHV"}, {"at", "crossing"}, {"with", "RPV"}, {"side", "anterior"}},
+      {{"path", "MHV"}, {"at", "crossing"}, {"with", "RPV"}, {"side", "posterior"}},
+      {{"path", "RHV"}, {"at", "crossing"}, {"with", "RPV"}, {"side", "anterior"}},
+      {{"path", "RHV"}, {"at", "crossing"}, {"with", "RPV"}, {"side", "posterior"}},
+  });
+  std::vector<LandmarkProposal> proposals;
+  ASSERT_EQ(placeOnResectionPaths(proposals, surface, t, couinaudPaths()), 6);
+  const std::vector<Vec3> expected{portalMeeting(20, -1), portalMeeting(20, 1), portalMeeting(0, -1),
+                                   portalMeeting(0, 1),   portalMeeting(-20, -1), portalMeeting(-20, 1)};
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_LT(dist(proposals[i].point.position, expected[i]), 1.5) << t.landmarks[i].label;
+    EXPECT_NE(proposals[i].note.find("meets"), std::string::npos) << proposals[i].note;
+  }
+  // Six distinct points: the closest two are the 20 mm between neighbouring planes.
+  for (size_t i = 0; i < 6; ++i)
+    for (size_t j = i + 1; j < 6; ++j) EXPECT_GT(dist(proposals[i].point.position, proposals[j].point.position), 15);
+}
+
+TEST(PathLandmarks, ACrossingNotMadeOnTheAskedSideFallsBackToThePathsFarthestPoint) {
+  const auto surface = sphere();
+  const LandmarkTemplate t = pathTemplate({
+      {{"path", "LHV"}, {"at", "crossing"}, {"with", "LPV"}, {"side", "anterior"}},
+      {{"path", "LHV"}, {"at", "crossing"}, {"with", "LPV"}, {"side", "posterior"}},
+      {{"path", "MHV"}, {"at", "crossing"}, {"with", "RPV"}, {"side", "anterior"}},
+  });
+  // LPV only behind (y > 0), no RPV at all.
+  std::vector<LandmarkProposal> proposals;
+  ASSERT_EQ(placeOnResectionPaths(proposals, surface, t, {sagittalArc("LHV", 20), sagittalArc("MHV", 0),
+                                                          portalArc("LPV", 0, 80)}),
+            3);
+  const double r20 = std::sqrt(kRadius * kRadius - 400);
+  EXPECT_LT(dist(proposals[0].point.position, {20, -r20, 0}), 1.5) << "the LHV path's most anterior point";
+  EXPECT_NE(proposals[0].note.find("only on the other side"), std::string::npos) << proposals[0].note;
+  EXPECT_LT(dist(proposals[1].point.position, portalMeeting(20, 1)), 1.5);
+  EXPECT_LT(dist(proposals[2].point.position, {0, -kRadius, 0}), 1.5) << "the MHV path's most anterior point";
+  EXPECT_NE(proposals[2].note.find("no RPV path given"), std::string::npos) << proposals[2].note;
+}
+
+TEST(PathLandmarks, MeetingsAreOnePointPerApproachIncludingAPathThatEndsOnTheOther) {
+  const std::vector<Vec3> meetings = pathMeetings(sagittalArc("MHV", 0), portalArc("RPV", 90, 270), 3.0);
+  ASSERT_EQ(meetings.size(), 2u) << "RPV starts and ends on MHV";
+  EXPECT_LT(dist(meetings[0], portalMeeting(0, -1)), 1.0) << "in the order of the MHV path: in front first";
+  EXPECT_LT(dist(meetings[1], portalMeeting(0, 1)), 1.0);
+  EXPECT_TRUE(pathMeetings(sagittalArc("LHV", 20), sagittalArc("RHV", -20), 3.0).empty());
+}
+
+TEST(PathLandmarks, OutlineIsWhereThePathCrossesTheRimOfTheAnteriorView) {
+  // The anterior view's outline of a sphere is its coronal great circle y = 0:
+  // the LHV arc crosses it at its top and its bottom, not at its ends.
+  const auto surface = sphere();
+  const LandmarkTemplate t = pathTemplate({
+      {{"path", "LHV"}, {"at", "outline"}, {"side", "superior"}},
+      {{"path", "LHV"}, {"at", "outline"}, {"side", "inferior"}},
+      {{"path", "LHV"}, {"at", "superior"}},
+  });
+  std::vector<LandmarkProposal> proposals;
+  ASSERT_EQ(placeOnResectionPaths(proposals, surface, t, {sagittalArc("LHV", 20)}), 3);
+  const double r20 = std::sqrt(kRadius * kRadius - 400);
+  EXPECT_LT(dist(proposals[0].point.position, {20, 0, r20}), 3.0);
+  EXPECT_LT(dist(proposals[1].point.position, {20, 0, -r20}), 3.0);
+  EXPECT_NE(proposals[0].note.find("outline"), std::string::npos) << proposals[0].note;
+  EXPECT_GT(dist(proposals[2].point.position, proposals[0].point.position), 20) << "the superior end is elsewhere";
+}
+
 TEST(PathLandmarks, TemplateRuleIsCheckedAndRoundTrips) {
   nlohmann::json j = toJson(hepatectomy());
   EXPECT_EQ(landmarkTemplateFromJson(j).landmarks[2].fromPath, hepatectomy().landmarks[2].fromPath);
@@ -131,6 +247,21 @@ TEST(PathLandmarks, TemplateRuleIsCheckedAndRoundTrips) {
   }
   j["landmarks"][2]["fromPath"] = {{"at", "superior"}};
   EXPECT_THROW(landmarkTemplateFromJson(j), std::invalid_argument);
+  auto refused = [&](const nlohmann::json& rule, const std::string& why) {
+    j["landmarks"][2]["fromPath"] = rule;
+    try {
+      landmarkTemplateFromJson(j);
+      ADD_FAILURE() << rule.dump() << ": no exception";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  refused({{"path", "LHV"}, {"at", "crossing"}, {"side", "anterior"}}, "\"with\": another path");
+  refused({{"path", "LHV"}, {"at", "crossing"}, {"with", "LHV"}, {"side", "anterior"}}, "\"with\": another path");
+  refused({{"path", "LHV"}, {"at", "crossing"}, {"with", "LPV"}, {"side", "front"}}, "got 'front'");
+  refused({{"path", "LHV"}, {"at", "outline"}, {"side", "anterior"}}, "outline needs");
+  j["landmarks"][2]["fromPath"] = {{"path", "LHV"}, {"at", "crossing"}, {"with", "LPV"}, {"side", "anterior"}};
+  EXPECT_EQ(landmarkTemplateFromJson(j).landmarks[2].fromPath["with"], "LPV");
 }
 
 } // namespace

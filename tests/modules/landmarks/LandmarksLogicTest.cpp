@@ -217,6 +217,45 @@ TEST_F(LandmarksLogicTest, UserTemplatesAreLoadedBesideTheBuiltInOnes) {
 namespace hepatica {
 namespace {
 
+TEST_F(LandmarksLogicTest, PathCurvesAreReadInTheModelsFrameWhenTheModelIsUnderATransform) {
+  // The model is shown 40 mm to the left and 10 mm up; the plan's curves
+  // were drawn in world coordinates (no transform), where the view shows the
+  // model's top and bottom. The landmark is stored in the model's frame.
+  auto* shift = scene->addNew<TransformNode>("shift");
+  vtkNew<vtkMatrix4x4> m;
+  m->SetElement(0, 3, 40);
+  m->SetElement(2, 3, 10);
+  shift->setMatrixToParent(m);
+  liver->setReference(role::Transform, shift->id());
+  LandmarkTemplate ends;
+  ends.id = "lhv-ends";
+  for (const char* at : {"superior", "inferior"}) {
+    LandmarkDefinition d;
+    d.label = at == std::string("superior") ? "3" : "4";
+    d.fromPath = {{"path", "LHV"}, {"at", at}};
+    ends.landmarks.push_back(d);
+  }
+  logic.addTemplate(ends);
+  MarkupsNode* node = create("lhv-ends");
+  vtkPolyData* s = liver->polyData();
+  vtkIdType top = 0, bottom = 0;
+  for (vtkIdType i = 0; i < s->GetNumberOfPoints(); ++i) {
+    if (s->GetPoint(i)[2] > s->GetPoint(top)[2]) top = i;
+    if (s->GetPoint(i)[2] < s->GetPoint(bottom)[2]) bottom = i;
+  }
+  auto shown = [&](vtkIdType v) { return Vec3{s->GetPoint(v)[0] + 40, s->GetPoint(v)[1], s->GetPoint(v)[2] + 10}; };
+  auto* lhv = scene->addNew<MarkupsNode>("LHV");
+  lhv->setType(MarkupsNode::Type::OpenCurve);
+  lhv->addPoint(shown(bottom));
+  lhv->addPoint(shown(top));
+  ASSERT_EQ(logic.placeOnPaths(node, {lhv}), 2);
+  const Vec3 p = node->point(node->pointIndexByLabel("3")).position, q = node->point(node->pointIndexByLabel("4")).position;
+  EXPECT_LT(std::hypot(p[0] - s->GetPoint(top)[0], p[1] - s->GetPoint(top)[1], p[2] - s->GetPoint(top)[2]), 1e-6);
+  EXPECT_LT(std::hypot(q[0] - s->GetPoint(bottom)[0], q[1] - s->GetPoint(bottom)[1], q[2] - s->GetPoint(bottom)[2]),
+            1e-6);
+  EXPECT_LT(bindingResidual(*node, s), 1e-9);
+}
+
 TEST_F(LandmarksLogicTest, OnATransformedModelPlacementIsInTheModelsCoordinatesAndSurvivesFiles) {
   // The model is shown 40 mm to the patient's left and 10 mm up: clicks come in world coordinates.
   auto* shift = scene->addNew<TransformNode>("shift");
