@@ -416,8 +416,10 @@ TEST(MappingCliTest, LandmarksOnTheResectionPathsArePlacedFromThePathFiles) {
   lhv.points = {vertexPosition(liver, int(bottom)), vertexPosition(liver, int(top))}; // drawn bottom up
   io::writeMarkups(std::vector<vtkSmartPointer<MarkupsNode>>{curveToMarkups(lhv)}, (dir / "LHV.mrk.json").string());
   const std::string out = (dir / "liver.mrk.json").string();
-  CliRun r = cli("landmarks --quiet --mesh " + mesh + " --output " + out + " --paths " + (dir / "LHV.mrk.json").string() +
-                 " --json -");
+  // The sides (superior, inferior) are read in the proposals' frame: the
+  // file's axes here (auto reads this synthetic shape in its shape frame).
+  CliRun r = cli("landmarks --quiet --frame patient --mesh " + mesh + " --output " + out + " --paths " +
+                 (dir / "LHV.mrk.json").string() + " --json -");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto report = nlohmann::json::parse(r.out);
   EXPECT_EQ(report["from_paths"], 2);
