@@ -31,6 +31,7 @@
 
 #include <vtkImageData.h>
 
+#include "evaluation/DistanceTransform.h"
 #include "evaluation/SegmentationMetrics.h"
 #include "io/SegmentationIO.h"
 #include "io/VolumeIO.h"
@@ -298,6 +299,8 @@ std::string sliceRuns(const Mask& seg, const Mask& ref) {
   return out;
 }
 
+uint64_t onlySeed = 0;  // --phantom-seed N: only that phantom seed's nine cases (a grid split over processes)
+
 int accuracy(bool quick, const char* only) {
   std::vector<Case> cases;
   for (uint64_t seed : {1, 2, 3})
@@ -310,6 +313,7 @@ int accuracy(bool quick, const char* only) {
         c.spacing = {0.75, 0.75, dz};
         c.size = {384, 384, int(240.0 / dz)};
         if (quick && !(dz == 2.0 && (noise == 20.0 || seed == 1))) continue;
+        if (onlySeed && seed != onlySeed) continue;
         cases.push_back(c);
       }
   auto vs = variants(only);
@@ -634,6 +638,68 @@ int diagnose(int argc, char** argv, int at) {
   return 0;
 }
 
+// Where the kidney contact's surface error is made (docs: session 10): on one
+// phantom, the graph cut, the post-processing (best without the refinement)
+// and the final mask, each with its ASD split into the kidney taken (border
+// voxels of the segmentation in the kidney) and the liver lost near the kidney
+// (border voxels of the reference within 10 mm of it that the segmentation
+// misses, and segmentation border voxels more than 1 mm inside the liver there).
+//   --contact SEED NOISE SLICE_MM [--params P.json]
+int contact(int argc, char** argv, int at) {
+  Case c;
+  c.seed = std::stoull(argv[at + 1]);
+  c.noise = std::stod(argv[at + 2]);
+  c.sliceMM = std::stod(argv[at + 3]);
+  c.spacing = {0.75, 0.75, c.sliceMM};
+  c.size = {384, 384, int(240.0 / c.sliceMM)};
+  auto p = paramsFile ? withParams(LiverSegmentationParameters::best(), paramsFile) : LiverSegmentationParameters::best();
+  (void)argc;
+  p.computeSurface = false;
+  explainErrors = true;
+  Phantom ph = makePhantom(c);
+  const Mask ref = referenceMask(*ph.liverLabel, {c.spacing[0], c.spacing[1], c.spacing[2]});
+  const uint8_t* organ = static_cast<const uint8_t*>(ph.organs->layer(0)->GetScalarPointer());
+  auto keep = p;
+  keep.keepIntermediateMaps = true;
+  auto r = segmentLiver(*ph.ct, ph.seeds, keep);
+  Mask cut(ref.nx, ref.ny, ref.nz, ref.spacing, 0);
+  paste(r.graphCut, r.voi, cut);
+  auto noRefine = p;
+  noRefine.refinement.enabled = false;
+  const Mask post = segmentLiver(*ph.ct, ph.seeds, noRefine).mask;
+  ByteMask kidney(ref.size());
+  for (size_t i = 0; i < ref.size(); ++i) kidney[i] = organ[i] == uint8_t(phantom::Organ::Kidney);
+  VoxelBuffer kd;
+  squaredDistanceTransform(kidney, {ref.nx, ref.ny, ref.nz}, {ref.spacing[0], ref.spacing[1], ref.spacing[2]}, 2, kd);
+  const std::pair<const char*, const Mask*> stages[] = {{"graph cut", &cut}, {"post-processing", &post}, {"final", &r.mask}};
+  for (const auto& [name, seg] : stages) {
+    const auto m = evaluate(*seg, ref);
+    const auto bd = borderDistances(seg->data.data(), ref.data.data(), {ref.nx, ref.ny, ref.nz},
+                                    {ref.spacing[0], ref.spacing[1], ref.spacing[2]});
+    const double n = double(bd.segmentationToReference.size() + bd.referenceToSegmentation.size());
+    double taken = 0, lostIn = 0, lostRef = 0, zLo = 1e9, zHi = -1;
+    for (const auto& b : bd.segmentationToReference) {
+      const size_t i = ref.index(b.ijk[0], b.ijk[1], b.ijk[2]);
+      if (kidney[i]) taken += b.mm, zLo = std::min(zLo, double(b.ijk[2])), zHi = std::max(zHi, double(b.ijk[2]));
+      else if (ref.data[i] && b.mm > 1 && kd[i] < 100) lostIn += b.mm;
+    }
+    for (const auto& b : bd.referenceToSegmentation) {
+      const size_t i = ref.index(b.ijk[0], b.ijk[1], b.ijk[2]);
+      if (!seg->data[i] && kd[i] < 100) lostRef += b.mm;
+    }
+    size_t fpKidney = 0, fnNear = 0, fpNear = 0;
+    for (size_t i = 0; i < ref.size(); ++i) {
+      fpKidney += seg->data[i] && kidney[i];
+      fnNear += !seg->data[i] && ref.data[i] && kd[i] < 100;
+      fpNear += seg->data[i] && !ref.data[i] && !kidney[i] && kd[i] < 100;
+    }
+    std::printf("%-16s VOE %.2f ASD %.3f | kidney taken %.3f mm (%zu vox, z %g-%g); near the kidney: liver lost %.3f + %.3f mm "
+                "(%zu vox), other FP %zu vox\n",
+                name, m.voe, m.asd, taken / n, fpKidney, zLo, zHi, lostRef / n, lostIn / n, fnNear, fpNear);
+  }
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -645,11 +711,13 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[i + 1];
     if (!std::strcmp(argv[i], "--params") && i + 1 < argc) paramsFile = argv[i + 1];
     if (!std::strcmp(argv[i], "--png") && i + 1 < argc) pngDir = argv[i + 1];
+    if (!std::strcmp(argv[i], "--phantom-seed") && i + 1 < argc) onlySeed = std::stoull(argv[i + 1]);
   }
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--accuracy")) return accuracy(quick, only);
     if (!std::strcmp(argv[i], "--totalseg") && i + 1 < argc) return totalseg(argv[i + 1], only);
     if (!std::strcmp(argv[i], "--diagnose") && i + 3 < argc) return diagnose(argc, argv, i);
+    if (!std::strcmp(argv[i], "--contact") && i + 3 < argc) return contact(argc, argv, i);
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

@@ -1028,9 +1028,35 @@ void fillHolesVolume(Mask& mask, const PostProcessingParameters& p, int threads,
   });
 }
 
+void eraseBrightInferiorParts(Mask& mask, const Volume<float>& ct, const PostProcessingParameters& p,
+                              const PosteriorAxis& posterior, const SuperiorAxis& superior, int threads) {
+  if (p.brightPartHU <= 0 || !ct.sameGrid(mask)) return;
+  const Volume<float> level = smoothedInMask(ct, mask, p.pieceSmoothingMM, 1, nullptr, {}, nullptr, threads);
+  std::vector<float> levels;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (mask.data[i] && !std::isnan(level.data[i])) levels.push_back(level.data[i]);
+  const float liver = medianOf(std::move(levels));
+  if (std::isnan(liver)) return;
+  Mask bright(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
+  const float above = liver + float(p.brightPartHU);
+  for (size_t i = 0; i < mask.size(); ++i) bright.data[i] = mask.data[i] && level.data[i] > above;
+  const double voxelMM3 = mask.spacing[0] * mask.spacing[1] * mask.spacing[2];
+  const auto parts = components3D(bright, size_t(std::max(1.0, std::ceil(p.brightPartMinVolumeMM3 / voxelMM3))));
+  if (parts.empty()) return;
+  // The kidney lies below and behind the right lobe; the liver's own bright
+  // parts (the portal and hepatic veins' trunks) lie at the hilum and above.
+  const Extent keptSuperior = keptExtent(mask, superior), keptPosterior = keptExtent(mask, posterior);
+  for (const auto& part : parts) {
+    if (positionAlong(mask, part, keptSuperior, superior) > p.brightPartMaxSuperiorPosition) continue;
+    if (positionAlong(mask, part, keptPosterior, posterior) < p.brightPartMinPosteriorPosition) continue;
+    for (size_t i : part) mask.data[i] = 0;
+  }
+}
+
 void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int threads, const Volume<float>* ct,
                               const std::vector<std::array<int, 3>>* seeds, const Mask* liverRegion,
-                              Progress& progress, const LeftAxis& left, const PosteriorAxis& posterior) {
+                              Progress& progress, const LeftAxis& left, const PosteriorAxis& posterior,
+                              const SuperiorAxis& superior) {
   if (p.bottleneck) {
     const bool split = p.splitPieceHU > 0 && ct && ct->sameGrid(mask);
     const bool pieces = (p.pieceContrastHU > 0 || split) && ct && ct->sameGrid(mask);
@@ -1044,6 +1070,7 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
       reassessCutPieces(mask, before, *ct, p, left, posterior, threads);
     }
   }
+  if (ct) eraseBrightInferiorParts(mask, *ct, p, posterior, superior, threads);
   if (p.fillHoles) {
     Progress sub = progress.sub(0.6, 0.8);
     fillHolesVolume(mask, p, threads, ct, sub);

@@ -149,6 +149,20 @@ struct PostProcessingParameters {
   /// liver's by more than this (HU) stay out: the liver the necks cut off
   /// together with the organ may come back. 0 = the whole piece stays out.
   double guardVoxelHU = 0;
+  /// Our addition (docs: session 10, the kidney contact): the graph cut takes
+  /// the kidney where it lies against the liver's inferior, posterior surface
+  /// (cortex +55 HU, medulla +20 HU on the phantoms), and on the slices where
+  /// the liver is small there is no neck to cut. A 6-connected part of the kept
+  /// voxels whose level (CT smoothed within the mask, pieceSmoothingMM) exceeds
+  /// the kept liver's by more than this (HU), of at least brightPartMinVolumeMM3,
+  /// whose centroid lies at most brightPartMaxSuperiorPosition along the kept
+  /// liver's inferior (0) to superior (1) extent and at least
+  /// brightPartMinPosteriorPosition along its anterior-to-posterior extent, is
+  /// erased. 0 = off. Needs the CT.
+  double brightPartHU = 0;
+  double brightPartMinVolumeMM3 = 2000;
+  double brightPartMaxSuperiorPosition = 0.4;
+  double brightPartMinPosteriorPosition = 0.5;
 };
 
 /// The patient-left (LPS +L) component of each voxel axis: row 0 of the
@@ -160,6 +174,9 @@ constexpr LeftAxis kIndexAxesLPS{1, 0, 0};
 /// direction matrix.
 using PosteriorAxis = PatientAxis;
 constexpr PosteriorAxis kIndexAxesLPSPosterior{0, 1, 0};
+/// The patient-superior (LPS +S) component of each voxel axis: row 2.
+using SuperiorAxis = PatientAxis;
+constexpr SuperiorAxis kIndexAxesLPSSuperior{0, 0, 1};
 
 /// T_s for a slice distance D (mm), clamped to [0.05, 0.95].
 double interSliceThreshold(const PostProcessingParameters& p, double sliceDistanceMM);
@@ -215,7 +232,13 @@ void anatomicalPostProcessing(Mask& mask, const PostProcessingParameters& p, int
                               const std::vector<std::array<int, 3>>* seeds = nullptr,
                               const Mask* liverRegion = nullptr, Progress& progress = noProgress(),
                               const LeftAxis& left = kIndexAxesLPS,
-                              const PosteriorAxis& posterior = kIndexAxesLPSPosterior);
+                              const PosteriorAxis& posterior = kIndexAxesLPSPosterior,
+                              const SuperiorAxis& superior = kIndexAxesLPSSuperior);
+
+/// The brightPartHU rule on the kept mask (in place); `ct` on the same grid.
+void eraseBrightInferiorParts(Mask& mask, const Volume<float>& ct, const PostProcessingParameters& p,
+                              const PosteriorAxis& posterior = kIndexAxesLPSPosterior,
+                              const SuperiorAxis& superior = kIndexAxesLPSSuperior, int threads = 2);
 
 /// Bottleneck removal over all slices (in parallel, or outward from the
 /// seed slice of largest area with sliceConsistency); seeds are never cut off.

@@ -148,7 +148,10 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
         {"splitPieceSmoothingMM", q.splitPieceSmoothingMM},
         {"splitPieceMinFraction", q.splitPieceMinFraction}, {"guardOrganHU", q.guardOrganHU},
         {"guardMinLeftPosition", q.guardMinLeftPosition},
-        {"guardMinPosteriorPosition", q.guardMinPosteriorPosition}, {"guardVoxelHU", q.guardVoxelHU}}},
+        {"guardMinPosteriorPosition", q.guardMinPosteriorPosition}, {"guardVoxelHU", q.guardVoxelHU},
+        {"brightPartHU", q.brightPartHU}, {"brightPartMinVolumeMM3", q.brightPartMinVolumeMM3},
+        {"brightPartMaxSuperiorPosition", q.brightPartMaxSuperiorPosition},
+        {"brightPartMinPosteriorPosition", q.brightPartMinPosteriorPosition}}},
       {"separation",
        {{"enabled", p.separation.enabled}, {"coreRadiusMM", p.separation.coreRadiusMM},
         {"mergeRatio", p.separation.mergeRatio}, {"removeRegions", p.separation.removeRegions}}},
@@ -266,6 +269,10 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("guardMinLeftPosition", q.guardMinLeftPosition);
     r("guardMinPosteriorPosition", q.guardMinPosteriorPosition);
     r("guardVoxelHU", q.guardVoxelHU);
+    r("brightPartHU", q.brightPartHU);
+    r("brightPartMinVolumeMM3", q.brightPartMinVolumeMM3);
+    r("brightPartMaxSuperiorPosition", q.brightPartMaxSuperiorPosition);
+    r("brightPartMinPosteriorPosition", q.brightPartMinPosteriorPosition);
   });
   readSection(j, "separation", [&](Reader& r) {
     r("enabled", p.separation.enabled);
@@ -625,7 +632,7 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
   Progress postProgress = progress.sub(0.75, 0.8);
   anatomicalPostProcessing(liver, p.postProcessing, threads, &ctVoi, &seedsVoi,
                            liverRegion.size() ? &liverRegion : nullptr, postProgress, geometry.direction[0],
-                           geometry.direction[1]);
+                           geometry.direction[1], geometry.direction[2]);
   // The refinement grows the erased pieces back where they are liver-like; the organ ones stay out.
   const Mask organ = p.refinement.enabled ? erasedOrganPieces(cut, liver, ctVoi, p.postProcessing,
                                                               geometry.direction[0], geometry.direction[1], threads)

@@ -497,6 +497,75 @@ TEST(PostProcessing, OrganGuardIsTheSameOnAnyThreadCount) {
         << threads << " threads";
 }
 
+namespace {
+// A kept liver block (100 HU) holding three 150 HU parts: K at its inferior
+// (low z), posterior (high y) corner (the kidney the cut took), V at the same
+// place at its superior end (a vessel trunk), A inferior but anterior.
+struct BrightParts {
+  static bool inK(int x, int y, int z) { return x >= 10 && x < 25 && y >= 42 && y < 55 && z < 8; }
+  static bool inV(int x, int y, int z) { return x >= 10 && x < 25 && y >= 42 && y < 55 && z >= 22; }
+  static bool inA(int x, int y, int z) { return x >= 10 && x < 25 && y >= 5 && y < 18 && z < 8; }
+  static bool inKept(int x, int y, int) { return x >= 5 && x < 55 && y >= 5 && y < 55; }
+  Volume<float> ct = twoRegion(60, 60, 30, 150.f, 100.f,
+                               [](int x, int y, int z) { return inK(x, y, z) || inV(x, y, z) || inA(x, y, z); });
+  Mask kept = maskOf(60, 60, 30, inKept);
+  BrightParts() { addNoise(ct, 5.0); }
+  static PostProcessingParameters params() {
+    PostProcessingParameters p;
+    p.brightPartHU = 15;
+    p.brightPartMinVolumeMM3 = 500;
+    return p;
+  }
+  // Erased voxels inside the part's box, and erased voxels farther than 3 voxels from it.
+  static std::pair<size_t, size_t> erased(const Mask& before, const Mask& after, bool (*part)(int, int, int)) {
+    size_t inside = 0, away = 0;
+    for (int z = 0; z < before.nz; ++z)
+      for (int y = 0; y < before.ny; ++y)
+        for (int x = 0; x < before.nx; ++x) {
+          if (!before.at(x, y, z) || after.at(x, y, z)) continue;
+          bool near = false;
+          for (int d = -3; d <= 3 && !near; ++d)
+            near = part(x + d, y, z) || part(x, y + d, z) || part(x, y, z + d);
+          if (part(x, y, z)) ++inside;
+          else if (!near) ++away;
+        }
+    return {inside, away};
+  }
+};
+} // namespace
+
+TEST(PostProcessing, BrightInferiorPosteriorPartOfTheKeptMaskIsErased) {
+  const BrightParts s;
+  Mask m = s.kept;
+  eraseBrightInferiorParts(m, s.ct, BrightParts::params());
+  size_t kCore = 0, kLeft = 0, vOrA = 0;
+  for (int z = 0; z < 30; ++z)
+    for (int y = 0; y < 60; ++y)
+      for (int x = 0; x < 60; ++x) {
+        const bool core = x >= 12 && x < 23 && y >= 44 && y < 53 && z < 6;
+        kCore += core;
+        kLeft += core && m.at(x, y, z);
+        vOrA += (BrightParts::inV(x, y, z) || BrightParts::inA(x, y, z)) && !m.at(x, y, z);
+      }
+  EXPECT_EQ(kLeft, 0u) << "of " << kCore << " core voxels of the inferior posterior part";
+  EXPECT_EQ(vOrA, 0u) << "the superior and the anterior part are liver";
+  EXPECT_EQ(BrightParts::erased(s.kept, m, BrightParts::inK).second, 0u) << "nothing erased away from it";
+  // Superior = -z: the part at high z is now the inferior one.
+  Mask flipped = s.kept;
+  eraseBrightInferiorParts(flipped, s.ct, BrightParts::params(), kIndexAxesLPSPosterior, {0, 0, -1});
+  EXPECT_GT(BrightParts::erased(s.kept, flipped, BrightParts::inV).first, 0u);
+  EXPECT_EQ(BrightParts::erased(s.kept, flipped, BrightParts::inV).second, 0u);
+  // Off, or a contrast above the parts': nothing.
+  PostProcessingParameters off = BrightParts::params();
+  off.brightPartHU = 0;
+  Mask same = s.kept;
+  eraseBrightInferiorParts(same, s.ct, off);
+  EXPECT_EQ(same.data, s.kept.data);
+  off.brightPartHU = 60;
+  eraseBrightInferiorParts(same, s.ct, off);
+  EXPECT_EQ(same.data, s.kept.data);
+}
+
 TEST(PostProcessing, OrganGuardFollowsThePatientAxes) {
   // With image x = patient right, D lies at the liver's left end (and is
   // posterior): D is the organ, A (now at the right end) is not.
