@@ -31,9 +31,14 @@
 //        lower end; ridge: the refined ridge's point nearest that end; prop: B's proposed notch, shape-model 3;
 //        oracle: B's own lower end, a diagnostic), rel (the model also has the channels relative to each liver's
 //        proposed notch, CurveLikelihood.h withAnchorChannels), fade (the anchor's displacement falls along the
-//        curve to none at its upper end); pairs.csv also has shift_mm / after_shift_mm (the whole-curve
+//        curve to none at its upper end), top=oracle|hep1|mix (the upper end anchored too, both ends' displacements
+//        blended along the curve, NotchAnchoredCurve.h bothEndsAnchoredCurve: B's own superior end, a diagnostic;
+//        B's proposed hepatectomy-11 landmark 1; the midpoint of that and the projected upper end; off: B's proposed
+//        notch plus the median notch-to-superior-end offset, per axis over each liver's extent, of the livers outside
+//        A's and B's folds; offmix: the midpoint of that and the projected upper end), raw (the ligament
+//        anchored but not refined: the anchors and the projection alone); pairs.csv also has shift_mm / after_shift_mm (the whole-curve
 //        offset to B's curve and the mean distance left without it), b_in_corridor (B's curve within 25 mm of the
-//        projection), lower_end_mm (the curve's last point to B's: the ligament's inferior end) and, on refined rows,
+//        projection), lower_end_mm / upper_end_mm (the curve's last / first point to B's: the ligament's inferior / superior end) and, on refined rows,
 //        auc (the likelihood's ROC AUC on B's curve against its corridor, the pair left out of the model))
 //   tsmcn_projection_bench --plot-from DIR/pairs.csv --out DIR   (redraw the box plots)
 //
@@ -131,6 +136,13 @@ struct Options {
     bool oracle = false; // B's own curve as the likelihood: what the corridor and end rule allow at best
     /// The ligament's lower end anchored before the path (the ridge's rows are refined without it).
     enum class Anchor { None, RidgeNotch, RidgeNearest, ProposedNotch, Own } anchor = Anchor::None;
+    /// The ligament's upper end anchored too ("top=..."): B's own superior end (oracle, a diagnostic), B's
+    /// proposed hepatectomy-11 landmark 1 ("hep1"), or the midpoint of that and the projected upper end ("mix").
+    /// "off": B's proposed notch plus the median offset from the proposed notch to the labelled superior end over
+    /// the livers outside A's and B's folds (per axis, in units of each liver's extent); "offmix": the midpoint of
+    /// that and the projected upper end.
+    enum class Top { None, Own, Hepatectomy1, Mix, NotchOffset, NotchOffsetMix } top = Top::None;
+    bool raw = false; // "raw": the anchored curve as it is, no likelihood path (what the CLI does without a model)
     NotchAnchorOptions notch;
     bool fade = false;          // "fade": the anchor's displacement falls along the curve to none at its upper end
     bool notchRelative = false; // "rel": the model also has channels relative to each liver's proposed notch
@@ -189,6 +201,7 @@ struct Liver {
   SurfaceCurve curves[2];               // ligament, ridge on the prepared surface
   double snapMax[2] = {0, 0};
   std::vector<int> proposed;            // shape-model-11, in template order
+  int superior = -1;                    // hepatectomy-11 landmark 1 proposed: the ligament's superior end
   std::vector<int> extremal;            // extreme vertices: 6 axis directions, then 8 diagonals
   std::vector<int> onCurve[2];          // 5 points along each curve (ends, quartiles)
   /// Where the ligament meets the ridge (the umbilical notch), derived from
@@ -301,6 +314,7 @@ std::optional<Liver> prepareLiver(const LiverFiles& f, const Options& o, Prepara
   rec.notchToLigament = l.notchToLigament;
   for (const LandmarkProposal& p : proposeLandmarks(l.surface, *builtInLandmarkTemplate("shape-model-11")))
     l.proposed.push_back(p.vertex);
+  l.superior = proposeLandmarks(l.surface, *builtInLandmarkTemplate("hepatectomy-11")).at(0).vertex;
   l.extremal = extremalVertices(l.mesh, true);
   l.prepareSeconds = rec.seconds = seconds(start);
   rec.status = "ok";
@@ -411,6 +425,7 @@ struct Row {
   double shift = 0, afterShift = 0, bInCorridor = 0;
   double auc = std::nan(""); // refined rows: ROC AUC of the likelihood used, B's curve (3 mm) against its corridor
   double lowerEnd = 0; // mm from the curve's last point to B's (the ligament's inferior end; the ridge's left end)
+  double upperEnd = 0; // mm from the curve's first point to B's (the ligament's superior end; the ridge's right end)
   std::string error;
   double shapeDisplacementDeg = 0; // mean sphere displacement of the shape refinement, summed over legs
   double shapeResidualBefore = 0, shapeResidualAfter = 0; // RMS feature difference of the last stage, first leg
@@ -485,6 +500,7 @@ Row compare(const Liver& a, const Liver& b, const std::string& route, const std:
   shiftOf(projected, b.curves[curve].points, r);
   r.bInCorridor = shareWithin(b.curves[curve].points, before ? *before : projected, 25.0);
   if (!projected.empty()) r.lowerEnd = dist(projected.back(), b.curves[curve].points.back());
+  if (!projected.empty()) r.upperEnd = dist(projected.front(), b.curves[curve].points.front());
   return r;
 }
 
@@ -920,6 +936,54 @@ Vec3 ligamentAnchor(const Liver& b, const std::vector<Vec3>& projected, const st
   throw std::logic_error("no anchor");
 }
 
+Eigen::RowVector3d extent(const TriMesh& m) { return m.V.colwise().maxCoeff() - m.V.colwise().minCoeff(); }
+
+/// The median offset (per axis, over the liver's extent) from a liver's proposed notch to its labelled superior
+/// ligament end, over the livers outside the folds of A and B.
+Eigen::RowVector3d notchToSuperior(const std::vector<Liver>& livers, const CurveModels& ctx, const Liver& a,
+                                   const Liver& b) {
+  const int fa = ctx.foldOf[size_t(&a - livers.data())], fb = ctx.foldOf[size_t(&b - livers.data())];
+  std::vector<double> d[3];
+  for (size_t k = 0; k < livers.size(); ++k) {
+    if (ctx.foldOf[k] == fa || ctx.foldOf[k] == fb) continue;
+    const Liver& l = livers[k];
+    const Vec3 notch = vertexPosition(l.mesh, l.proposed.at(2)), top = l.curves[0].points.front();
+    const Eigen::RowVector3d e = extent(l.mesh);
+    for (int i = 0; i < 3; ++i) d[i].push_back((top[size_t(i)] - notch[size_t(i)]) / e[i]);
+  }
+  if (d[0].empty()) throw std::runtime_error("no liver outside the pair's folds for the notch-to-superior offset");
+  Eigen::RowVector3d out;
+  for (int i = 0; i < 3; ++i) {
+    std::nth_element(d[i].begin(), d[i].begin() + long(d[i].size() / 2), d[i].end());
+    out[i] = d[i][d[i].size() / 2];
+  }
+  return out;
+}
+
+/// Where the ligament's upper end is anchored on B (variant flag top=...).
+Vec3 ligamentTop(const Liver& a, const Liver& b, const std::vector<Liver>& livers, const CurveModels& ctx,
+                 const std::vector<Vec3>& projected, const Options::RefineVariant& v) {
+  using Top = Options::RefineVariant::Top;
+  auto midpoint = [&](const Vec3& q) {
+    const Vec3& p = projected.front();
+    return vertexPosition(b.mesh, closestVertex(b.mesh, {0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])}));
+  };
+  auto offset = [&] {
+    const Eigen::RowVector3d t = notchToSuperior(livers, ctx, a, b).cwiseProduct(extent(b.mesh));
+    const Vec3 n = vertexPosition(b.mesh, b.proposed.at(2));
+    return vertexPosition(b.mesh, closestVertex(b.mesh, {n[0] + t[0], n[1] + t[1], n[2] + t[2]}));
+  };
+  switch (v.top) {
+  case Top::Own: return b.curves[0].points.front();
+  case Top::Hepatectomy1: return vertexPosition(b.mesh, b.superior);
+  case Top::Mix: return midpoint(vertexPosition(b.mesh, b.superior));
+  case Top::NotchOffset: return offset();
+  case Top::NotchOffsetMix: return midpoint(offset());
+  case Top::None: break;
+  }
+  throw std::logic_error("no top anchor");
+}
+
 /// A's projected curve refined on B with the pair's model (trained without A's and B's folds); the ligament first
 /// anchored at its lower end where the variant says (`ridge`: B's refined projected ridge, for the notch).
 void refineRow(const Liver& a, const Liver& b, const std::vector<Liver>& livers, CurveModels& ctx, const std::string& set,
@@ -938,14 +1002,20 @@ void refineRow(const Liver& a, const Liver& b, const std::vector<Liver>& livers,
     }
     std::vector<Vec3> from = moved;
     CurveRefinementOptions options = variant.refinement;
+    const bool top = c == 0 && variant.top != Options::RefineVariant::Top::None;
     if (c == 0 && variant.anchor != Options::RefineVariant::Anchor::None) {
       static const std::vector<Vec3> none;
-      from = anchoredCurve(b.mesh, moved, 1, ligamentAnchor(b, moved, ridge ? ridge() : none, variant), variant.fade);
-      options.anchoredEnd = 1;
+      const Vec3 lower = ligamentAnchor(b, moved, ridge ? ridge() : none, variant);
+      from = top ? bothEndsAnchoredCurve(b.mesh, moved, ligamentTop(a, b, livers, ctx, moved, variant), lower)
+                 : anchoredCurve(b.mesh, moved, 1, lower, variant.fade);
+      options.anchoredEnd = top ? 2 : 1;
+    } else if (top) {
+      from = anchoredCurve(b.mesh, moved, 0, ligamentTop(a, b, livers, ctx, moved, variant), variant.fade);
+      options.anchoredEnd = 0;
     }
-    const CurveRefinement r = refineCurve(b.mesh, p, from, options);
+    const std::vector<Vec3> out = variant.raw && c == 0 ? from : refineCurve(b.mesh, p, from, options).curve;
     rows.push_back(
-        compare(a, b, route, set, c, r.curve, base.landmarks, base.mismatch, base.seconds + seconds(start), &from));
+        compare(a, b, route, set, c, out, base.landmarks, base.mismatch, base.seconds + seconds(start), &from));
     rows.back().auc = rocAuc(p, curveLabels(b.mesh, b.curves[c].points, variant.training));
   } catch (const std::exception& e) {
     Row r{a.name, b.name, route, set, kCurveNames[c]};
@@ -1124,7 +1194,7 @@ void writeCsv(const std::vector<Row>& rows, const std::string& path) {
   std::ostringstream s;
   s << "a,b,route,set,curve,max_mm,min_mm,mean_mm,rms_mm,landmarks,landmark_mismatch,length_a_mm,length_b_mm,"
        "length_projected_mm,end_gap_mm,seconds,error,shape_displacement_deg,shape_residual_before,shape_residual_after,"
-       "shift_mm,after_shift_mm,b_in_corridor,lower_end_mm,auc\n";
+       "shift_mm,after_shift_mm,b_in_corridor,lower_end_mm,auc,upper_end_mm\n";
   for (const Row& r : rows) {
     std::string err = r.error;
     std::replace(err.begin(), err.end(), ',', ';');
@@ -1133,7 +1203,7 @@ void writeCsv(const std::vector<Row>& rows, const std::string& path) {
       << r.d.mean << ',' << r.d.rms << ',' << r.landmarks << ',' << r.mismatch << ',' << r.lengthA << ',' << r.lengthB
       << ',' << r.lengthProjected << ',' << r.endGap << ',' << r.seconds << ',' << err << ',' << r.shapeDisplacementDeg
       << ',' << r.shapeResidualBefore << ',' << r.shapeResidualAfter << ',' << r.shift << ',' << r.afterShift << ','
-      << r.bInCorridor << ',' << r.lowerEnd << ',' << r.auc << '\n';
+      << r.bInCorridor << ',' << r.lowerEnd << ',' << r.auc << ',' << r.upperEnd << '\n';
   }
   io::writeTextFile(path, s.str());
 }
@@ -1280,6 +1350,12 @@ Options parse(int argc, char** argv) {
           else if (f[k] == "notch=ridge") r.anchor = Options::RefineVariant::Anchor::RidgeNearest;
           else if (f[k] == "notch=prop") r.anchor = Options::RefineVariant::Anchor::ProposedNotch;
           else if (f[k] == "notch=oracle") r.anchor = Options::RefineVariant::Anchor::Own;
+          else if (f[k] == "top=oracle") r.top = Options::RefineVariant::Top::Own;
+          else if (f[k] == "top=hep1") r.top = Options::RefineVariant::Top::Hepatectomy1;
+          else if (f[k] == "top=mix") r.top = Options::RefineVariant::Top::Mix;
+          else if (f[k] == "top=off") r.top = Options::RefineVariant::Top::NotchOffset;
+          else if (f[k] == "top=offmix") r.top = Options::RefineVariant::Top::NotchOffsetMix;
+          else if (f[k] == "raw") r.raw = true;
           else if (f[k].rfind("nr=", 0) == 0) r.notch.searchRadius = std::stod(f[k].substr(3));
           else throw std::invalid_argument("--refine-variants: unknown flag '" + f[k] + "' in " + v);
         }

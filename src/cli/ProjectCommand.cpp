@@ -38,6 +38,8 @@ struct ProjectArgs {
   bool refineShape = false;
   std::string curveModels; // --refine-curves MODEL.json
   CurveRefinementOptions curveRefinement;
+  std::vector<std::string> notchAnchored; // --anchor-notch NAME,...
+  bool anchorSuperior = false;            // --anchor-superior
   bool quiet = false;
 };
 
@@ -85,6 +87,9 @@ ProjectionStudyInput studyInput(const ProjectArgs& a) {
     in.curveModels = readCurveModels(a.curveModels);
     in.curveRefinement = a.curveRefinement;
   }
+  for (const std::string& names : a.notchAnchored)
+    for (const std::string& n : splitCommaList(names)) in.notchAnchoredCurves.push_back(n);
+  in.anchorSuperiorEnd = a.anchorSuperior;
   return in;
 }
 
@@ -121,6 +126,10 @@ void checkOptions(const ProjectArgs& a) {
                                          : "--output " + a.output + ": needs --target-curves");
   if (!a.sourceCurves.empty() && a.targetCurves.empty())
     throw BadInputError("--source-curves " + a.sourceCurves + ": needs --target-curves");
+  if (!a.notchAnchored.empty() && a.targetCurves.empty())
+    throw BadInputError("--anchor-notch: needs --target-curves (it names the curves to anchor)");
+  if (a.anchorSuperior && a.notchAnchored.empty())
+    throw BadInputError("--anchor-superior: needs --anchor-notch (the curves whose ends are anchored)");
   if (!a.targetSegments.empty() && (a.sourceLabel.empty() || a.outputSegments.empty()))
     throw BadInputError("--target-segments " + a.targetSegments + ": needs --source-label and --output-segments");
   if (a.targetSegments.empty() && !(a.sourceLabel.empty() && a.outputSegments.empty()))
@@ -208,6 +217,8 @@ int runProject(const ProjectArgs& a) {
                                   {"corridor_mm", a.curveRefinement.corridorRadius},
                                   {"end_radius_mm", a.curveRefinement.endRadius},
                                   {"shift_radius_mm", a.curveRefinement.shiftRadius}};
+  if (!a.notchAnchored.empty())
+    report["notch_anchor"] = {{"anchored", first.anchored}, {"superior_end", a.anchorSuperior}};
   if (!first.distances.empty()) report["average"] = toJson(first.average);
   if (study.subsets.size() > 1 && !in.sourceCurves.empty()) {
     nlohmann::json all = nlohmann::json::object();
@@ -271,6 +282,13 @@ void addProjectCommand(CLI::App& app, int& exitCode) {
                   "is likeliest (0: not moved)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--anchor-notch", a->notchAnchored,
+                  "Curves (names, comma-separated) whose end at the umbilical notch is put on the source's proposed "
+                  "notch (shape-model-11 landmark 3 on both livers), the shift faded along the curve; a refinement "
+                  "keeps that end (a falciform ligament; docs/resection.md \"Session 10\")");
+  cmd->add_flag("--anchor-superior", a->anchorSuperior,
+                "With --anchor-notch: the curve's other end on the source's proposed superior end of the ligament "
+                "(hepatectomy-11 landmark 1) too");
   cmd->add_option("--json", a->json, "Write a report as JSON ('-' = stdout)");
   cmd->add_flag("--quiet", a->quiet, "No progress on stderr");
   cmd->callback([a, &exitCode] { exitCode = runGuarded("project", [&] { return runProject(*a); }); });

@@ -1,5 +1,6 @@
 // hepatica-cli project: curves of a rotated, moved copy of a surface
-// projected back land on the original's curves; names kept; bad input exit 2.
+// projected back land on the original's curves; names kept; bad input exit 2;
+// --anchor-notch puts a curve's notch end on the source's proposed notch.
 #include <filesystem>
 #include <fstream>
 
@@ -14,10 +15,12 @@
 #include "io/SegmentationIO.h"
 #include "io/ModelIO.h"
 #include "resection/LiverGrid.h"
+#include "resection/projection/NotchAnchoredCurve.h"
 #include "resection/SurfaceGeodesic.h"
 #include "scene/MarkupsNode.h"
 #include "scene/ModelNode.h"
 #include "scene/SegmentationNode.h"
+#include "scene/VectorMath.h"
 
 using namespace hepatica;
 using hepatica::test::cli;
@@ -337,4 +340,40 @@ TEST(ProjectCli, ShapeRefinedProjectionOfARotatedCopyLandsOnTheOriginal) {
   EXPECT_LT(j["shape_refinement"]["mean_sphere_displacement_deg"].get<double>(), 0.5);
   for (const char* name : {"LHV", "RHV"}) EXPECT_LT(j["curves"][name]["mean"].get<double>(), 0.5) << name;
   EXPECT_EQ(io::readMarkups((dir / "pc.mrk.json").string())[0]->pointCount(), int(lhvPoints));
+}
+
+TEST(ProjectCli, NotchAnchoredCurveEndsOnTheSourcesProposedNotch) {
+  const fs::path dir = test::tempDir("cli-project-notch");
+  const auto [base, lhvPoints] = rotatedCopyCase(dir);
+  (void)lhvPoints;
+  // LHV stands in for a ligament: the end nearer the target's proposed notch goes onto the source's proposed notch.
+  // The livers as the CLI reads them (the file's precision).
+  const LigamentEnds source = proposedLigamentEnds(fromPolyData(io::readModel((dir / "source.vtk").string())->polyData()));
+  const LigamentEnds targetEnds = proposedLigamentEnds(fromPolyData(io::readModel((dir / "target.vtk").string())->polyData()));
+  const auto lhv = io::readMarkups((dir / "tc.mrk.json").string())[0];
+  const bool lastAtNotch = distance(lhv->points().back().position, targetEnds.notch) <=
+                           distance(lhv->points().front().position, targetEnds.notch);
+  auto notchEnd = [&](const fs::path& file) {
+    const auto out = io::readMarkups(file.string());
+    return lastAtNotch ? out[0]->points().back().position : out[0]->points().front().position;
+  };
+  ASSERT_EQ(cli(base + " --quiet").code, 0);
+  ASSERT_GT(distance(notchEnd(dir / "pc.mrk.json"), source.notch), 1.0) << "the test needs a projected end off the notch";
+  const auto r = cli(base + " --quiet --anchor-notch LHV --json " + (dir / "r.json").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LT(distance(notchEnd(dir / "pc.mrk.json"), source.notch), 1e-3);
+  std::ifstream in(dir / "r.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["notch_anchor"]["anchored"], nlohmann::json::array({"LHV"})) << j.dump();
+  EXPECT_EQ(j["notch_anchor"]["superior_end"], false);
+  ASSERT_EQ(cli(base + " --quiet --anchor-notch LHV --anchor-superior").code, 0);
+  const auto out = io::readMarkups((dir / "pc.mrk.json").string());
+  EXPECT_LT(distance(lastAtNotch ? out[0]->points().front().position : out[0]->points().back().position, source.superior),
+            1e-3);
+  auto bad = cli(base + " --quiet --anchor-notch Ligament");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("'Ligament'"), std::string::npos) << bad.err;
+  bad = cli(base + " --quiet --anchor-superior");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--anchor-notch"), std::string::npos) << bad.err;
 }

@@ -1,5 +1,6 @@
 #include "ResectionProjectionLogic.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -136,6 +137,13 @@ ResectionProjectionInput ResectionProjectionLogic::gather(const ResectionProject
   s.sourceCurves = curveCopies(scene_, p.sourceCurveIDs);
   s.alignment.gamma = p.gamma;
   s.alignment.refineByShape = p.refineByShape;
+  s.notchAnchoredCurves = splitList(p.notchAnchoredCurves, ',');
+  s.anchorSuperiorEnd = p.anchorSuperiorEnd;
+  if (s.anchorSuperiorEnd && s.notchAnchoredCurves.empty())
+    throw std::invalid_argument("anchoring the superior end needs the curves to anchor on the notch (their names)");
+  for (const std::string& name : s.notchAnchoredCurves)
+    if (std::none_of(s.targetCurves.begin(), s.targetCurves.end(), [&](const auto& c) { return c->name() == name; }))
+      throw std::invalid_argument("notch anchor: no selected target curve is named '" + name + "'");
   return in;
 }
 

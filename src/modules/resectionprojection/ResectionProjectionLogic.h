@@ -39,6 +39,13 @@ struct ResectionProjectionParameters {
   /// After FLASH, warp the source sphere so the livers' shape features match
   /// (AlignmentOptions::refineByShape): seconds more per alignment.
   bool refineByShape = false;
+  /// Target curves (names, comma-separated; empty: none) whose end at the
+  /// umbilical notch goes onto the source's proposed notch, the shift faded
+  /// along the curve (ProjectionStudyInput::notchAnchoredCurves: a falciform
+  /// ligament); with anchorSuperiorEnd the other end onto the source's
+  /// proposed superior end of the ligament too.
+  std::string notchAnchoredCurves;
+  bool anchorSuperiorEnd = false;
 };
 
 struct ResectionProjectionInput {

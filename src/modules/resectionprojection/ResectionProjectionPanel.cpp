@@ -132,6 +132,18 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   refineByShape_->setToolTip(tr("After the landmark alignment, warp the source's sphere so that the two livers' "
                                 "hull depth and concavity agree (landmarks kept). Costs seconds per alignment "
                                 "(each subset, each leg of a reference route)."));
+  anchorNotch_ = new QCheckBox(tr("Anchor on the umbilical notch:"), this);
+  anchorNotch_->setObjectName("anchorNotchCheck");
+  anchorNotch_->setToolTip(tr("The named curves (a falciform ligament) end on the source's umbilical notch, proposed "
+                              "on both livers' surfaces: the end nearer the target's notch is moved there, the shift "
+                              "fading along the curve (docs/resection.md, Session 10)"));
+  anchorCurves_ = new QLineEdit(QStringLiteral("ligament"), this);
+  anchorCurves_->setObjectName("anchorCurvesEdit");
+  anchorCurves_->setToolTip(tr("Names of the target curves to anchor, comma-separated"));
+  anchorSuperior_ = new QCheckBox(tr("Anchor the superior end too"), this);
+  anchorSuperior_->setObjectName("anchorSuperiorCheck");
+  anchorSuperior_->setToolTip(tr("The curves' other end on the source's proposed superior end of the ligament "
+                                 "(hepatectomy-11 landmark 1)"));
   form->addRow(tr("Source liver:"), sourceModel_);
   form->addRow(tr("Source landmarks:"), sourceLandmarks_);
   form->addRow(tr("Target liver:"), targetModel_);
@@ -147,6 +159,8 @@ ResectionProjectionPanel::ResectionProjectionPanel(ResectionProjectionLogic* log
   form->addRow(tr("Landmark subsets:"), subsets_);
   form->addRow(tr("γ (landmark weight):"), gamma_);
   form->addRow(refineByShape_);
+  form->addRow(anchorNotch_, anchorCurves_);
+  form->addRow(anchorSuperior_);
   layout->addLayout(form);
   const RunCancelButtons buttons = addRunCancelRow(this, layout, context->tasks());
   run_ = buttons.run;
@@ -276,6 +290,10 @@ void ResectionProjectionPanel::run() {
   p.subsets = subsets_->text().toStdString();
   p.gamma = gamma_->value();
   p.refineByShape = refineByShape_->isChecked();
+  if (anchorNotch_->isChecked()) {
+    p.notchAnchoredCurves = anchorCurves_->text().toStdString();
+    p.anchorSuperiorEnd = anchorSuperior_->isChecked();
+  }
   std::shared_ptr<const ResectionProjectionInput> in;
   try {
     in = std::make_shared<const ResectionProjectionInput>(logic_->gather(p));

@@ -65,6 +65,9 @@ private:
   QLineEdit* subsets_;
   QDoubleSpinBox* gamma_;
   QCheckBox* refineByShape_;
+  QCheckBox* anchorNotch_;   // the named curves' end at the umbilical notch onto the source's proposed notch
+  QLineEdit* anchorCurves_;  // their names
+  QCheckBox* anchorSuperior_; // and their other end onto the proposed superior end
   QPushButton* run_;
   QPushButton* cancel_;
   QTableWidget* table_;

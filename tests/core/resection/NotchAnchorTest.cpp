@@ -103,10 +103,45 @@ TEST(NotchAnchor, AnAnchoredCurveEndsOnTheAnchorAndTheRefinementKeepsIt) {
   EXPECT_GT(r.endShift[0], 1.0) << "the free end moved to the likelier side";
   o.anchoredEnd = -1;
   EXPECT_GT(distance(refineCurve(n.mesh, p, moved, o).curve.back(), notch.position), 1.0) << "unanchored, it moves";
-  o.anchoredEnd = 2;
+  o.anchoredEnd = 3;
   EXPECT_THROW(refineCurve(n.mesh, p, moved, o), std::invalid_argument);
   EXPECT_THROW(anchoredCurve(n.mesh, {}, 1, notch.position), std::invalid_argument);
   EXPECT_THROW(anchoredCurve(n.mesh, ligament, 2, notch.position), std::invalid_argument);
+}
+
+TEST(NotchAnchor, ACurveAnchoredAtBothEndsRunsBetweenTheAnchorsAndTheRefinementKeepsBoth) {
+  const Notched& n = notchedEllipsoid();
+  // The same ligament 15 mm to the side of the notch; its upper end to be anchored 10 mm to the other side.
+  std::vector<Vec3> ligament;
+  for (double t = 0.9; t >= 0.0; t -= 0.01) {
+    const Eigen::RowVector3d q = notched(Eigen::RowVector3d(15, -kB * std::sqrt(1 - 0.0225) * std::cos(t),
+                                                            kC * std::sqrt(1 - 0.0225) * std::sin(t)));
+    ligament.push_back({q[0], q[1], q[2]});
+  }
+  const NotchAnchor notch = notchOnRidge(n.mesh, n.rim, ligament.back());
+  const SurfaceLocator surface(toPolyData(n.mesh));
+  const Vec3 aside = add(ligament.front(), {-25, 0, 0});
+  Eigen::Index v = 0; // a vertex, as the anchors are (the path runs along edges)
+  (n.mesh.V.rowwise() - Eigen::RowVector3d(aside[0], aside[1], aside[2])).rowwise().squaredNorm().minCoeff(&v);
+  const Vec3 top = vertexPosition(n.mesh, int(v));
+  const std::vector<Vec3> moved = bothEndsAnchoredCurve(n.mesh, ligament, top, notch.position);
+  ASSERT_EQ(moved.size(), ligament.size());
+  EXPECT_EQ(distance(moved.front(), top), 0.0);
+  EXPECT_EQ(distance(moved.back(), notch.position), 0.0);
+  for (const Vec3& q : moved) EXPECT_LT(surface.closest(q).distance, 1e-6);
+  // Halfway the displacement is the mean of the two ends' (-25 and about -15 along x).
+  EXPECT_NEAR(moved[moved.size() / 2][0] - ligament[ligament.size() / 2][0], -20.0, 4.0);
+  // A likelihood that pulls to one side: with both ends anchored neither end moves; with one, the other does.
+  Eigen::VectorXd p(n.mesh.vertexCount());
+  for (int v = 0; v < n.mesh.vertexCount(); ++v) p[v] = n.mesh.V(v, 0) > 0 ? 0.9 : 0.1;
+  CurveRefinementOptions o;
+  o.anchoredEnd = 2;
+  const CurveRefinement both = refineCurve(n.mesh, p, moved, o);
+  EXPECT_LT(distance(both.curve.front(), top), 1e-9);
+  EXPECT_LT(distance(both.curve.back(), notch.position), 1e-9);
+  o.anchoredEnd = 1;
+  EXPECT_GT(refineCurve(n.mesh, p, moved, o).endShift[0], 1.0) << "with the lower end only, the upper end moves";
+  EXPECT_THROW(bothEndsAnchoredCurve(n.mesh, {ligament.front()}, top, notch.position), std::invalid_argument);
 }
 
 /// A curve with no shape of its own (a meridian x = g of a smooth ellipsoid's anterior face), ending at `anchor`.

@@ -22,7 +22,7 @@ struct ProjectionScene {
   ModelNode *source = nullptr, *target = nullptr, *reference = nullptr;
   MarkupsNode *sourceLandmarks = nullptr, *targetLandmarks = nullptr, *referenceLandmarks = nullptr;
   std::vector<MarkupsNode*> targetCurves, sourceCurves;
-  TriMesh sourceMesh;
+  TriMesh sourceMesh, targetMesh;
 };
 
 inline Eigen::Matrix3d projectionRotation() {
@@ -39,6 +39,7 @@ inline ProjectionScene buildProjectionScene(Scene* scene, int resolution = 12, b
     return m;
   };
   const TriMesh tgt = moved(projectionRotation(), {40, -25, 10});
+  s.targetMesh = tgt;
   const TriMesh ref = moved(Eigen::AngleAxisd(-1.1, Eigen::Vector3d(1, -0.4, 0.5).normalized()).toRotationMatrix(), {-15, 60, 5});
   std::vector<int> lm;
   for (int a = 0; a < 3; ++a) {

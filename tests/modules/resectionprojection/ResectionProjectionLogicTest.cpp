@@ -1,7 +1,8 @@
 // Resection Projection module logic on scene nodes: a curve of a rotated copy
 // lands on the source's own, names kept, table and chart filled, several
 // subsets and a reference route; the shape refinement reaches the alignment;
-// segments carried onto the source liver;
+// segments carried onto the source liver; a notch-anchored curve ends on the
+// source's proposed notch;
 // bad input says what to run first; a cancelled run changes nothing.
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,8 @@
 #include "ProjectionScene.h"
 #include "ResectionProjectionLogic.h"
 #include "TestData.h"
+#include "resection/projection/NotchAnchoredCurve.h"
+#include "scene/VectorMath.h"
 #include "scene/SegmentationNode.h"
 #include "scene/UndoStack.h"
 
@@ -176,4 +179,37 @@ TEST_F(ResectionProjectionTest, SegmentsOfTheTargetLandOnTheSourceLiver) {
   // Only one of the two inputs: refused.
   p.sourceLabelID.clear();
   EXPECT_NE(errorOf(p).find("needs both"), std::string::npos) << errorOf(p);
+}
+
+TEST_F(ResectionProjectionTest, ANotchAnchoredCurveEndsOnTheSourcesProposedNotch) {
+  // LHV stands in for a ligament: its end nearer the target's proposed notch goes onto the source's, faded.
+  const LigamentEnds source = proposedLigamentEnds(s.sourceMesh), target = proposedLigamentEnds(s.targetMesh);
+  std::vector<Vec3> lhv;
+  for (const auto& q : s.targetCurves[0]->points()) lhv.push_back(q.position);
+  const bool lastAtNotch = distance(lhv.back(), target.notch) <= distance(lhv.front(), target.notch);
+  auto projectedEnds = [&](const ResectionProjectionParameters& p, std::vector<std::string>* anchored = nullptr) {
+    ResectionProjectionResult r;
+    const auto ids = ResectionProjectionLogic(scene).run(p, &r);
+    if (anchored) *anchored = r.study.subsets.front().anchored;
+    const auto* n = MarkupsNode::SafeDownCast(scene->nodeByID(ids.curveIDs[0]));
+    return std::make_pair(n->points().front().position, n->points().back().position);
+  };
+  ResectionProjectionParameters p = parameters();
+  const auto plain = projectedEnds(p);
+  const Vec3 plainNotchEnd = lastAtNotch ? plain.second : plain.first;
+  ASSERT_GT(distance(plainNotchEnd, source.notch), 1.0) << "the test needs a projected end off the notch";
+  p.notchAnchoredCurves = "LHV";
+  std::vector<std::string> anchored;
+  const auto one = projectedEnds(p, &anchored);
+  EXPECT_LT(distance(lastAtNotch ? one.second : one.first, source.notch), 1e-6);
+  EXPECT_LT(distance(lastAtNotch ? one.first : one.second, lastAtNotch ? plain.first : plain.second), 1.0)
+      << "faded: the other end stays where the projection put it";
+  EXPECT_EQ(anchored, std::vector<std::string>{"LHV"});
+  p.anchorSuperiorEnd = true;
+  const auto both = projectedEnds(p);
+  EXPECT_LT(distance(lastAtNotch ? both.first : both.second, source.superior), 1e-6);
+  p.notchAnchoredCurves = "Ligament";
+  EXPECT_NE(errorOf(p).find("'Ligament'"), std::string::npos) << errorOf(p);
+  p.notchAnchoredCurves.clear();
+  EXPECT_NE(errorOf(p).find("superior end"), std::string::npos) << errorOf(p);
 }

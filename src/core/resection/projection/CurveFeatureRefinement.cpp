@@ -162,9 +162,9 @@ CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& p, const
                                 std::to_string(mesh.V.rows()) + " vertices");
   if (input.size() < 2) throw std::invalid_argument("curve refinement: the curve needs at least two points");
   if (!(o.corridorRadius > 0) || !(o.epsilon > 0) || o.endRadius < 0 || !(o.spacing > 0) || o.shiftRadius < 0 ||
-      !(o.shiftStep > 0) || o.shiftPenalty < 0 || o.anchoredEnd < -1 || o.anchoredEnd > 1)
+      !(o.shiftStep > 0) || o.shiftPenalty < 0 || o.anchoredEnd < -1 || o.anchoredEnd > 2)
     throw std::invalid_argument("curve refinement: corridor, epsilon, spacing and shift step must be > 0, the end and "
-                                "shift radii and the shift penalty >= 0, the anchored end -1, 0 or 1");
+                                "shift radii and the shift penalty >= 0, the anchored end -1, 0, 1 or 2");
   const int n = mesh.vertexCount();
   std::vector<char> inside(size_t(n), 0);
   CurveRefinement r;
@@ -175,7 +175,8 @@ CurveRefinement refineCurve(const TriMesh& mesh, const Eigen::VectorXd& p, const
     if (pointToPolyline(vertexPosition(mesh, v), projected) <= o.corridorRadius) inside[size_t(v)] = 1, ++r.corridorVertices;
   const CompressedRows adj = vertexNeighbours(mesh.F, n);
   const int s0 = index.nearest(projected.front(), inside), t0 = index.nearest(projected.back(), inside);
-  const double radius0 = o.anchoredEnd == 0 ? 0.0 : o.endRadius, radius1 = o.anchoredEnd == 1 ? 0.0 : o.endRadius;
+  const bool keepFirst = o.anchoredEnd == 0 || o.anchoredEnd == 2, keepLast = o.anchoredEnd == 1 || o.anchoredEnd == 2;
+  const double radius0 = keepFirst ? 0.0 : o.endRadius, radius1 = keepLast ? 0.0 : o.endRadius;
   const int s = movedEnd(mesh, index, adj, p, inside, s0, radius0, o.keepSpan ? &projected.back() : nullptr);
   const int t = movedEnd(mesh, index, adj, p, inside, t0, radius1, o.keepSpan ? &projected.front() : nullptr);
   std::vector<int> ids = cheapestPath(mesh, adj, p, inside, o.epsilon, s, t);

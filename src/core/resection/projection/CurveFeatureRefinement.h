@@ -37,7 +37,8 @@ struct CurveRefinementOptions {
   /// Likelihood units subtracted per shiftRadius of translation (0: every translation in the ball is as plausible).
   double shiftPenalty = 0.0;
   /// 0 / 1: the curve's first / last point is an anchor (e.g. the ligament's lower end put on the umbilical notch,
-  /// NotchAnchoredCurve.h) and does not move; -1: none. An anchored curve is not shifted as a whole.
+  /// NotchAnchoredCurve.h) and does not move; 2: both ends are (the path then runs between two anchors through the
+  /// likelihood's corridor); -1: none. An anchored curve is not shifted as a whole.
   int anchoredEnd = -1;
 };
 

@@ -5,6 +5,7 @@
 #include <vtkPolyData.h>
 
 #include "landmarks/LandmarkProposal.h"
+#include "landmarks/LandmarkTemplate.h"
 #include "landmarks/RidgeNotch.h"
 #include "mesh/SurfaceLocator.h"
 #include "resection/projection/CurveProjection.h"
@@ -20,7 +21,45 @@ int nearestVertex(const TriMesh& m, const Vec3& p) {
   return int(best);
 }
 
+/// One landmark of a built-in template proposed on the mesh (only that rule is run).
+Vec3 proposedPoint(const TriMesh& mesh, const std::string& templateId, const std::string& label,
+                   const std::string& liverName) {
+  LandmarkTemplate t = *builtInLandmarkTemplate(templateId);
+  const int k = t.indexOf(label);
+  if (k < 0) throw std::logic_error(templateId + " has no landmark " + label);
+  t.landmarks = {t.landmarks[size_t(k)]};
+  const LandmarkProposal p = proposeLandmarks(toPolyData(mesh), t).front();
+  if (!p.valid())
+    throw std::invalid_argument(liverName + ": no " + p.name + " proposed (" + templateId + " " + label +
+                                (p.note.empty() ? "" : ": " + p.note) + ")");
+  return vertexPosition(mesh, p.vertex);
+}
+
 } // namespace
+
+LigamentEnds proposedLigamentEnds(const TriMesh& mesh, const std::string& liverName) {
+  return {proposedPoint(mesh, "shape-model-11", "3", liverName), proposedPoint(mesh, "hepatectomy-11", "1", liverName)};
+}
+
+AnchoredProjection anchorOnLigamentEnds(const TriMesh& source, const LigamentEnds& sourceEnds,
+                                        const LigamentEnds& targetEnds, const std::vector<Vec3>& targetCurve,
+                                        const std::vector<Vec3>& projected, bool superior) {
+  if (targetCurve.size() < 2 || projected.size() < 2)
+    throw std::invalid_argument("anchored projection: the curves need at least two points");
+  // The projection keeps the point order, so the target's notch end is the projected one's too.
+  const int notchEnd =
+      distance(targetCurve.back(), targetEnds.notch) <= distance(targetCurve.front(), targetEnds.notch) ? 1 : 0;
+  AnchoredProjection out;
+  if (!superior) {
+    out.curve = anchoredCurve(source, projected, notchEnd, sourceEnds.notch, true);
+    out.anchoredEnd = notchEnd;
+  } else {
+    out.curve = notchEnd == 1 ? bothEndsAnchoredCurve(source, projected, sourceEnds.superior, sourceEnds.notch)
+                              : bothEndsAnchoredCurve(source, projected, sourceEnds.notch, sourceEnds.superior);
+    out.anchoredEnd = 2;
+  }
+  return out;
+}
 
 NotchAnchor notchOnRidge(const TriMesh& mesh, const std::vector<Vec3>& ridge, const Vec3& near,
                          const NotchAnchorOptions& o) {
@@ -66,6 +105,23 @@ std::vector<Vec3> anchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& cu
   }
   if (end == 0) out.front() = anchor; // exactly there, not the closest point of the anchor's own translation
   else out.back() = anchor;
+  return out;
+}
+
+std::vector<Vec3> bothEndsAnchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& curve, const Vec3& first,
+                                        const Vec3& last) {
+  if (curve.size() < 2) throw std::invalid_argument("anchored curve: both ends anchored needs at least two points");
+  const Vec3 t0 = sub(first, curve.front()), t1 = sub(last, curve.back());
+  std::vector<double> arc{0};
+  for (size_t k = 1; k < curve.size(); ++k) arc.push_back(arc.back() + distance(curve[k - 1], curve[k]));
+  const SurfaceLocator surface(toPolyData(mesh));
+  std::vector<Vec3> out;
+  for (size_t k = 0; k < curve.size(); ++k) {
+    const double f = arc.back() > 0 ? arc[k] / arc.back() : double(k) / double(curve.size() - 1);
+    const Vec3 t{(1 - f) * t0[0] + f * t1[0], (1 - f) * t0[1] + f * t1[1], (1 - f) * t0[2] + f * t1[2]};
+    out.push_back(surface.closest(add(curve[k], t)).position);
+  }
+  out.front() = first, out.back() = last;
   return out;
 }
 

@@ -8,6 +8,7 @@
 // put the ligament's lower end, and the projected ligament is moved as a
 // whole to end there before its path is refined (CurveFeatureRefinement.h,
 // `anchoredEnd`).
+#include <string>
 #include <vector>
 
 #include "mapping/TriMesh.h"
@@ -42,5 +43,40 @@ NotchAnchor notchOnRidge(const TriMesh& mesh, const std::vector<Vec3>& ridge, co
 /// an empty curve or an end other than 0 / 1.
 std::vector<Vec3> anchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& curve, int end, const Vec3& anchor,
                                 bool fade = false);
+
+/// `curve` with both ends on anchors (`first` for its first point, `last` for
+/// its last): each point moved by the two ends' displacements blended by its
+/// arc-length fraction (the first end's falls linearly to none at the last
+/// end, and the other way round), then put on its closest surface point. The
+/// projection gives the curve's course between ends found on the liver itself
+/// (e.g. the ligament between its superior end and the umbilical notch).
+/// Throws std::invalid_argument for a curve of fewer than two points.
+std::vector<Vec3> bothEndsAnchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& curve, const Vec3& first,
+                                        const Vec3& last);
+
+/// The ligament's end points proposed on a liver's own surface (LPS): the
+/// umbilical notch (shape-model-11 landmark 3: the deepest indentation of the
+/// traced anterior ridge, docs/landmarks.md "Session 8") and the ligament's
+/// superior end (hepatectomy-11 landmark 1). No annotation is used.
+struct LigamentEnds {
+  Vec3 notch{0, 0, 0}, superior{0, 0, 0};
+};
+/// Throws std::invalid_argument (naming `liverName`) when a rule places nothing.
+LigamentEnds proposedLigamentEnds(const TriMesh& mesh, const std::string& liverName = "liver");
+
+/// A curve projected from a target liver onto a source liver, anchored on the
+/// source's proposed ligament ends: the end of `targetCurve` nearer the
+/// target's notch marks which projected end goes to the source's notch (faded,
+/// anchoredCurve), and with `superior` the other end goes to the source's
+/// superior end too (bothEndsAnchoredCurve). `anchoredEnd` is for
+/// CurveRefinementOptions::anchoredEnd (0 / 1: the notch end; 2: both).
+struct AnchoredProjection {
+  std::vector<Vec3> curve;
+  int anchoredEnd = -1;
+};
+/// Throws std::invalid_argument for curves of fewer than two points.
+AnchoredProjection anchorOnLigamentEnds(const TriMesh& source, const LigamentEnds& sourceEnds,
+                                        const LigamentEnds& targetEnds, const std::vector<Vec3>& targetCurve,
+                                        const std::vector<Vec3>& projected, bool superior);
 
 } // namespace hepatica

@@ -6,6 +6,7 @@
 
 #include "mapping/MappingPipeline.h"
 #include "resection/projection/CurveFeatureRefinement.h"
+#include "resection/projection/NotchAnchoredCurve.h"
 #include "scene/MarkupsNode.h"
 
 namespace hepatica {
@@ -106,15 +107,19 @@ SubsetLandmarks subsetLandmarks(const ProjectionStudyInput& in, const LandmarkSu
 }
 
 /// Each projected curve named like a model's curve, refined on the source by that model (CurveFeatureRefinement.h).
+/// `anchoredEnd[k]`: the end(s) of curve k anchored on the notch (CurveRefinementOptions::anchoredEnd).
 void refineByModels(const ProjectionStudyInput& in, const std::vector<vtkSmartPointer<MarkupsNode>>& kept,
-                    std::vector<std::vector<Vec3>>& moved, SubsetProjection& r, std::vector<std::string>& warnings) {
+                    const std::vector<int>& anchoredEnd, std::vector<std::vector<Vec3>>& moved, SubsetProjection& r,
+                    std::vector<std::string>& warnings) {
   if (in.curveModels.empty()) return;
   const ShapeFeatures features = curveFeatures(in.source->mesh);
   for (size_t k = 0; k < kept.size(); ++k)
     for (const CurveLikelihoodModel& m : in.curveModels) {
       if (m.curve != kept[k]->name()) continue;
       try {
-        moved[k] = refineCurve(in.source->mesh, m.probability(features), moved[k], in.curveRefinement).curve;
+        CurveRefinementOptions options = in.curveRefinement;
+        options.anchoredEnd = anchoredEnd[k];
+        moved[k] = refineCurve(in.source->mesh, m.probability(features), moved[k], options).curve;
         r.refined.push_back(m.curve);
       } catch (const std::invalid_argument& e) {
         warnings.push_back(kept[k]->name() + ": not refined: " + e.what());
@@ -123,7 +128,43 @@ void refineByModels(const ProjectionStudyInput& in, const std::vector<vtkSmartPo
     }
 }
 
-SubsetProjection projectSubset(const ProjectionStudyInput& in, const LandmarkSubset& subset,
+/// Both livers' proposed ligament ends, when some curve is to be anchored on them.
+struct StudyAnchors {
+  bool wanted = false;
+  LigamentEnds source, target;
+};
+
+StudyAnchors studyAnchors(const ProjectionStudyInput& in) {
+  StudyAnchors a;
+  for (const std::string& name : in.notchAnchoredCurves)
+    if (std::none_of(in.targetCurves.begin(), in.targetCurves.end(), [&](const auto& c) { return c->name() == name; }))
+      throw std::invalid_argument("notch anchor: no target curve named '" + name + "'");
+  if (in.notchAnchoredCurves.empty()) return a;
+  a.wanted = true;
+  a.source = proposedLigamentEnds(in.source->mesh, "source liver");
+  a.target = proposedLigamentEnds(in.target->mesh, "target liver");
+  return a;
+}
+
+/// The projected curves named in notchAnchoredCurves put on the source's ligament ends; the anchored end per curve.
+std::vector<int> anchorCurves(const ProjectionStudyInput& in, const StudyAnchors& a,
+                              const std::vector<vtkSmartPointer<MarkupsNode>>& kept,
+                              const std::vector<std::vector<Vec3>>& curves, std::vector<std::vector<Vec3>>& moved,
+                              SubsetProjection& r) {
+  std::vector<int> ends(kept.size(), -1);
+  if (!a.wanted) return ends;
+  const auto& names = in.notchAnchoredCurves;
+  for (size_t k = 0; k < kept.size(); ++k) {
+    if (std::find(names.begin(), names.end(), kept[k]->name()) == names.end() || curves[k].size() < 2) continue;
+    AnchoredProjection p = anchorOnLigamentEnds(in.source->mesh, a.source, a.target, curves[k], moved[k],
+                                                in.anchorSuperiorEnd);
+    moved[k] = std::move(p.curve), ends[k] = p.anchoredEnd;
+    r.anchored.push_back(kept[k]->name());
+  }
+  return ends;
+}
+
+SubsetProjection projectSubset(const ProjectionStudyInput& in, const StudyAnchors& anchors, const LandmarkSubset& subset,
                                std::vector<std::string>& warnings, Progress& progress) {
   const SubsetLandmarks lm = subsetLandmarks(in, subset, warnings);
   SubsetProjection r;
@@ -145,7 +186,8 @@ SubsetProjection projectSubset(const ProjectionStudyInput& in, const LandmarkSub
     curves.push_back(std::move(pts));
   }
   std::vector<std::vector<Vec3>> moved = projectTargetCurves(r.route, curves);
-  refineByModels(in, kept, moved, r, warnings);
+  const std::vector<int> anchoredEnd = anchorCurves(in, anchors, kept, curves, moved, r);
+  refineByModels(in, kept, anchoredEnd, moved, r, warnings);
   std::vector<CurveDistance> stats;
   for (size_t k = 0; k < kept.size(); ++k) {
     auto out = vtkSmartPointer<MarkupsNode>::Take(MarkupsNode::New());
@@ -173,11 +215,12 @@ ProjectionStudy runProjectionStudy(const ProjectionStudyInput& in, Progress& pro
   ProjectionStudy study;
   study.throughReference = in.reference != nullptr;
   checkCurves(in, study.warnings);
+  const StudyAnchors anchors = studyAnchors(in);
   const std::vector<LandmarkSubset> subsets = in.subsets.empty() ? std::vector<LandmarkSubset>{LandmarkSubset{}} : in.subsets;
   for (size_t s = 0; s < subsets.size(); ++s) {
     const double step = 1.0 / double(subsets.size());
     Progress part = progress.sub(step * double(s), step * double(s + 1));
-    study.subsets.push_back(projectSubset(in, subsets[s], study.warnings, part));
+    study.subsets.push_back(projectSubset(in, anchors, subsets[s], study.warnings, part));
   }
   return study;
 }

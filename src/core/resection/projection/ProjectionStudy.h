@@ -46,6 +46,14 @@ struct ProjectionStudyInput {
   /// source by its likelihood (CurveFeatureRefinement.h) before the distances.
   std::vector<CurveLikelihoodModel> curveModels;
   CurveRefinementOptions curveRefinement;
+  /// Optional: target curves with these names (a falciform ligament) have the
+  /// projected end at the umbilical notch put on the source's proposed notch,
+  /// the displacement faded along the curve, and with anchorSuperiorEnd the
+  /// other end on the source's proposed superior end; a refinement then keeps
+  /// the anchored ends (NotchAnchoredCurve.h anchorOnLigamentEnds). The notch
+  /// and superior end are proposed on both livers' own surfaces (LPS).
+  std::vector<std::string> notchAnchoredCurves;
+  bool anchorSuperiorEnd = false;
 };
 
 struct NamedDistance {
@@ -62,6 +70,7 @@ struct SubsetProjection {
   std::vector<NamedDistance> distances; ///< curves the source has a namesake of, in target order
   CurveDistance average;                ///< of `distances` (zero when there are none)
   std::vector<std::string> refined;     ///< the curves refined by a curve model, in target order
+  std::vector<std::string> anchored;    ///< the curves anchored on the source's notch, in target order
 };
 
 struct ProjectionStudy {
@@ -72,7 +81,8 @@ struct ProjectionStudy {
 
 /// Throws std::invalid_argument for bad landmarks (naming the set and the
 /// label), different landmark counts, livers that are not genus 0, curves
-/// given but none with defined points. Progress: one equal share per subset.
+/// given but none with defined points, a notch-anchored name no target curve
+/// has, a liver on which the notch cannot be proposed. Progress: one equal share per subset.
 ProjectionStudy runProjectionStudy(const ProjectionStudyInput& input, Progress& progress = noProgress());
 
 /// The paper's Figure 10: one group per curve, per subset two bars, the
