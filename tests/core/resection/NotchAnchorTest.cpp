@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "core/resection/GroovedEllipsoid.h"
+#include "landmarks/LandmarkProposal.h"
+#include "landmarks/LandmarkTemplate.h"
 #include "mesh/SurfaceLocator.h"
 #include "resection/projection/CurveFeatureRefinement.h"
 #include "resection/projection/CurveLikelihood.h"
@@ -142,6 +144,17 @@ TEST(NotchAnchor, ACurveAnchoredAtBothEndsRunsBetweenTheAnchorsAndTheRefinementK
   o.anchoredEnd = 1;
   EXPECT_GT(refineCurve(n.mesh, p, moved, o).endShift[0], 1.0) << "with the lower end only, the upper end moves";
   EXPECT_THROW(bothEndsAnchoredCurve(n.mesh, {ligament.front()}, top, notch.position), std::invalid_argument);
+}
+
+TEST(NotchAnchor, TheProposedLigamentEndsAreTheTemplatesOwnProposals) {
+  // The CLI and the module propose the two ends alone; the tsmcn bench measured the full templates' proposals.
+  const Notched& n = notchedEllipsoid();
+  const LigamentEnds ends = proposedLigamentEnds(n.mesh);
+  const auto shape = proposeLandmarks(toPolyData(n.mesh), *builtInLandmarkTemplate("shape-model-11"));
+  const auto hepatectomy = proposeLandmarks(toPolyData(n.mesh), *builtInLandmarkTemplate("hepatectomy-11"));
+  ASSERT_TRUE(shape.at(2).valid() && hepatectomy.at(0).valid());
+  EXPECT_EQ(distance(ends.notch, vertexPosition(n.mesh, shape.at(2).vertex)), 0.0);
+  EXPECT_EQ(distance(ends.superior, vertexPosition(n.mesh, hepatectomy.at(0).vertex)), 0.0);
 }
 
 /// A curve with no shape of its own (a meridian x = g of a smooth ellipsoid's anterior face), ending at `anchor`.

@@ -1,7 +1,8 @@
 // The Resection Projection module through the main window with the real
 // plugin (xvfb-run): a liver and its rotated copy with landmarks and curves;
 // Run on the task runner -> projected curves on the source (mean < 1 mm),
-// the table filled, the chart drawn; a cancelled run leaves the scene as it was.
+// the table filled, the chart drawn; a cancelled run leaves the scene as it was;
+// 'Anchor on the umbilical notch' puts the named curve's end on the source's notch.
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -20,6 +21,8 @@
 #include "TestData.h"
 #include "app/MainWindowTestUtils.h"
 #include "resection/projection/CurveProjection.h"
+#include "resection/projection/NotchAnchoredCurve.h"
+#include "scene/VectorMath.h"
 #include "scene/SegmentationNode.h"
 #include "scene/UndoStack.h"
 #include "shell/MainWindow.h"
@@ -213,4 +216,32 @@ TEST(ResectionProjectionGui, CurveListsFollowAddRemoveAndRenameButNotPointMoves)
   EXPECT_EQ(targetCurves->count(), 4);
   scene->removeNode(s.targetCurves.back());
   EXPECT_EQ(targetCurves->count(), 3);
+}
+
+TEST(ResectionProjectionGui, AnchorOnTheNotchPutsTheNamedCurvesEndOnTheSourcesProposedNotch) {
+  MainWindow window;
+  ASSERT_TRUE(showWithPlugin(window));
+  Scene* scene = window.scene();
+  const test::ProjectionScene s = test::buildProjectionScene(scene);
+  window.selectModule("Resection Projection");
+  QCoreApplication::processEvents();
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "sourceModelCombo"), "Source liver"));
+  ASSERT_TRUE(selectText(inPanel<QComboBox>(window, "targetModelCombo"), "Target liver"));
+  check(inPanel<QListWidget>(window, "targetCurvesList"), s.targetCurves);
+  auto* anchor = inPanel<QCheckBox>(window, "anchorNotchCheck");
+  auto* names = inPanel<QLineEdit>(window, "anchorCurvesEdit");
+  ASSERT_TRUE(anchor && names && inPanel<QCheckBox>(window, "anchorSuperiorCheck"));
+  EXPECT_FALSE(anchor->isChecked()); // opt-in
+  anchor->setChecked(true);
+  names->setText("LHV");
+  inPanel<QPushButton>(window, "runButton")->click();
+  window.tasks()->waitForFinished();
+  QCoreApplication::processEvents();
+  const Vec3 notch = proposedLigamentEnds(s.sourceMesh).notch;
+  MarkupsNode* lhv = nullptr;
+  for (auto* n : scene->nodesOfType<MarkupsNode>())
+    if (n->hasAttribute("projection.subset") && n->name() == "LHV") lhv = n;
+  ASSERT_TRUE(lhv) << inPanel<QLabel>(window, "notesLabel")->text().toStdString();
+  const std::vector<Vec3> pts = pointsOf(*lhv);
+  EXPECT_LT(std::min(distance(pts.front(), notch), distance(pts.back(), notch)), 1e-6);
 }
