@@ -54,6 +54,17 @@ const Notched& notchedEllipsoid() {
   return n;
 }
 
+/// A "ligament" over the anterior face from above down to the rim, 15 mm to the side of the notch at x = 0.
+std::vector<Vec3> sideLigament() {
+  std::vector<Vec3> ligament;
+  for (double t = 0.9; t >= 0.0; t -= 0.01) {
+    const Eigen::RowVector3d q = notched(Eigen::RowVector3d(15, -kB * std::sqrt(1 - 0.0225) * std::cos(t),
+                                                            kC * std::sqrt(1 - 0.0225) * std::sin(t)));
+    ligament.push_back({q[0], q[1], q[2]});
+  }
+  return ligament;
+}
+
 TEST(NotchAnchor, TheNotchNearTheCurvesEndIsFoundOnTheRidgeNotTheDeeperOneFarAway) {
   const Notched& n = notchedEllipsoid();
   const Vec3 bottom{0, -kB + 8, 0}; // the notch's bottom
@@ -76,12 +87,7 @@ TEST(NotchAnchor, TheNotchNearTheCurvesEndIsFoundOnTheRidgeNotTheDeeperOneFarAwa
 TEST(NotchAnchor, AnAnchoredCurveEndsOnTheAnchorAndTheRefinementKeepsIt) {
   const Notched& n = notchedEllipsoid();
   // A "ligament" over the anterior face from above down to the rim, projected 15 mm to the side of the notch.
-  std::vector<Vec3> ligament;
-  for (double t = 0.9; t >= 0.0; t -= 0.01) {
-    const Eigen::RowVector3d q = notched(Eigen::RowVector3d(15, -kB * std::sqrt(1 - 0.0225) * std::cos(t),
-                                                            kC * std::sqrt(1 - 0.0225) * std::sin(t)));
-    ligament.push_back({q[0], q[1], q[2]});
-  }
+  const std::vector<Vec3> ligament = sideLigament();
   const NotchAnchor notch = notchOnRidge(n.mesh, n.rim, ligament.back());
   const std::vector<Vec3> moved = anchoredCurve(n.mesh, ligament, 1, notch.position);
   ASSERT_EQ(moved.size(), ligament.size());
@@ -114,12 +120,7 @@ TEST(NotchAnchor, AnAnchoredCurveEndsOnTheAnchorAndTheRefinementKeepsIt) {
 TEST(NotchAnchor, ACurveAnchoredAtBothEndsRunsBetweenTheAnchorsAndTheRefinementKeepsBoth) {
   const Notched& n = notchedEllipsoid();
   // The same ligament 15 mm to the side of the notch; its upper end to be anchored 10 mm to the other side.
-  std::vector<Vec3> ligament;
-  for (double t = 0.9; t >= 0.0; t -= 0.01) {
-    const Eigen::RowVector3d q = notched(Eigen::RowVector3d(15, -kB * std::sqrt(1 - 0.0225) * std::cos(t),
-                                                            kC * std::sqrt(1 - 0.0225) * std::sin(t)));
-    ligament.push_back({q[0], q[1], q[2]});
-  }
+  const std::vector<Vec3> ligament = sideLigament();
   const NotchAnchor notch = notchOnRidge(n.mesh, n.rim, ligament.back());
   const SurfaceLocator surface(toPolyData(n.mesh));
   const Vec3 aside = add(ligament.front(), {-25, 0, 0});
