@@ -186,12 +186,14 @@ struct Outcome {
   Mask mask;
   double seconds = 0;
   double modelGrowth = 0;
+  std::vector<SeedGaussian> models;
+  AdaptiveModelInfo modelRegion;
 };
 
 Outcome runVariant(const Variant& v, const Phantom& ph) {
   if (!v.regionGrowing) {
     auto r = segmentLiver(*ph.ct, ph.seeds, v.p);
-    return {std::move(r.mask), r.totalSeconds(), r.modelGrowth};
+    return {std::move(r.mask), r.totalSeconds(), r.modelGrowth, std::move(r.models), r.modelRegion};
   }
   const auto t0 = std::chrono::steady_clock::now();
   const Volume<float> ct = volumeFromNode(*ph.ct);
@@ -300,6 +302,70 @@ std::string sliceRuns(const Mask& seg, const Mask& ref) {
 }
 
 uint64_t onlySeed = 0;  // --phantom-seed N: only that phantom seed's nine cases (a grid split over processes)
+// The ASD split by what the wrong surface touches (--explain): every border voxel's distance to
+// the other border, summed by kind and divided by the pooled border count, so the parts add up to
+// the ASD. A segmentation border voxel more than 1 mm off counts, inside the reference (liver left
+// out), as "missing in <the tissue it lies in: Liver, Liver vessels, Tumour>", else as the phantom
+// organ it lies in; a reference border voxel more than 1 mm off as "missing at <organ>" outside the
+// segmentation, else (the segmentation reaches beyond it) as "<organ>", with <organ> the one next to
+// it (the most frequent one among its 26 neighbours outside the reference); "<=1mm" the rest.
+std::string asdBreakdown(const Mask& seg, const Mask& ref, const uint8_t* organ) {
+  const BorderDistances bd = borderDistances(seg.data.data(), ref.data.data(), {seg.nx, seg.ny, seg.nz},
+                                             {seg.spacing[0], seg.spacing[1], seg.spacing[2]});
+  std::map<std::string, double> part;
+  auto neighbourOrgan = [&](const std::array<int, 3>& v) {
+    std::map<int, int> count;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (ref.contains(v[0] + dx, v[1] + dy, v[2] + dz)) {
+            const size_t j = ref.index(v[0] + dx, v[1] + dy, v[2] + dz);
+            if (!ref.data[j]) ++count[organ[j]];
+          }
+    int best = 0, n = 0;
+    for (const auto& [o, c] : count)
+      if (c > n) best = o, n = c;
+    return best;
+  };
+  for (const auto& b : bd.segmentationToReference) {
+    const size_t i = seg.index(b.ijk[0], b.ijk[1], b.ijk[2]);
+    const std::string tissue = phantom::organName(phantom::Organ(organ[i]));
+    part[b.mm <= 1.0 ? "<=1mm" : ref.data[i] ? "missing in " + tissue : tissue] += b.mm;
+  }
+  for (const auto& b : bd.referenceToSegmentation) {
+    const size_t i = ref.index(b.ijk[0], b.ijk[1], b.ijk[2]);
+    const std::string next = phantom::organName(phantom::Organ(neighbourOrgan(b.ijk)));
+    part[b.mm <= 1.0 ? "<=1mm" : !seg.data[i] ? "missing at " + next : next] += b.mm;
+  }
+  const double n = double(bd.segmentationToReference.size() + bd.referenceToSegmentation.size());
+  std::vector<std::pair<double, std::string>> v;
+  double total = 0;
+  for (const auto& [k, d] : part) v.push_back({d / n, k}), total += d / n;
+  std::sort(v.rbegin(), v.rend());
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "; ASD %.2f =", total);
+  std::string out = buf;
+  for (const auto& [d, k] : v)
+    if (d >= 0.005) {
+      std::snprintf(buf, sizeof buf, " %s %.2f,", k.c_str(), d);
+      out += buf;
+    }
+  return out;
+}
+
+// "; region mu 100.2 +- 6.3; models mu 108.1 +- 2.9 sd 10.2 +- 1.1, ...": what the seed models
+// and the adaptive model's region saw (the mu deviations after meanSpreadFromRegion).
+std::string modelSummary(const std::vector<SeedGaussian>& models, const AdaptiveModelInfo& region) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "; region mu %.1f +- %.1f; models", region.regionMeanMedian, region.regionMeanSpread);
+  std::string s = buf;
+  for (const auto& m : models) {
+    std::snprintf(buf, sizeof buf, " mu %.1f +- %.1f sd %.1f +- %.1f,", m.mean[0], std::sqrt(m.covariance[0]),
+                  m.mean[1], std::sqrt(m.covariance[3]));
+    s += buf;
+  }
+  return s;
+}
 
 int accuracy(bool quick, const char* only) {
   std::vector<Case> cases;
@@ -342,9 +408,10 @@ int accuracy(bool quick, const char* only) {
                   (unsigned long long)c.seed, c.noise, c.sliceMM, m.voe, m.rvd, m.asd, m.rmsd, m.msd, m.scores.total,
                   r.seconds);
       if (explainErrors && ph.organs)
-        std::printf("    explain: %s;%s; adaptive model growth %.2f\n",
+        std::printf("    explain: %s;%s; adaptive model growth %.2f%s%s\n",
                     organBreakdown(r.mask, ref, static_cast<const uint8_t*>(ph.organs->layer(0)->GetScalarPointer())).c_str(),
-                    sliceRuns(r.mask, ref).c_str(), r.modelGrowth);
+                    sliceRuns(r.mask, ref).c_str(), r.modelGrowth, modelSummary(r.models, r.modelRegion).c_str(),
+                    asdBreakdown(r.mask, ref, static_cast<const uint8_t*>(ph.organs->layer(0)->GetScalarPointer())).c_str());
       std::fflush(stdout);
     }
   }
@@ -517,7 +584,9 @@ int totalseg(const std::string& dir, const char* only) {
                       r.totalSeconds());
           if (explainErrors && labels.sameGrid(r.mask)) {
             std::printf("    explain: %s\n", labelBreakdown(r.mask, ref, labels).c_str());
-            if (v.p.adaptiveModel.enabled) std::printf("    adaptive model: region growth %.2f\n", r.modelGrowth);
+            if (v.p.adaptiveModel.enabled)
+              std::printf("    adaptive model: region growth %.2f, window mean %.1f +- %.1f\n", r.modelGrowth,
+                          r.modelRegion.regionMeanMedian, r.modelRegion.regionMeanSpread);
             for (const auto& m : r.models)
               std::printf("    model: mu %.1f +- %.1f, sigma %.1f +- %.1f\n", m.mean[0], std::sqrt(m.covariance[0]),
                           m.mean[1], std::sqrt(m.covariance[3]));
@@ -616,7 +685,9 @@ int diagnose(int argc, char** argv, int at) {
   const auto m = evaluate(r.mask, ref);
   std::printf("VOE %.2f RVD %.2f ASD %.2f RMSD %.2f MSD %.1f score %.1f time %.2f s delta %.1f\n", m.voe, m.rvd, m.asd,
               m.rmsd, m.msd, m.scores.total, r.totalSeconds(), r.noiseSigma);
-  if (p.adaptiveModel.enabled) std::printf("adaptive model: region growth %.2f\n", r.modelGrowth);
+  if (p.adaptiveModel.enabled)
+    std::printf("adaptive model: region growth %.2f, window mean %.1f +- %.1f\n", r.modelGrowth,
+                r.modelRegion.regionMeanMedian, r.modelRegion.regionMeanSpread);
   for (const auto& g : r.models)
     std::printf("model: mu %.1f +- %.1f, sigma %.1f +- %.1f\n", g.mean[0], std::sqrt(g.covariance[0]), g.mean[1],
                 std::sqrt(g.covariance[3]));
@@ -630,7 +701,7 @@ int diagnose(int argc, char** argv, int at) {
   for (auto& [k, v] : fp) std::printf(" %s %zu", phantom::organName(phantom::Organ(k)), v);
   std::printf("\nFN %zu:", nfn);
   for (auto& [k, v] : fn) std::printf(" %s %zu", phantom::organName(phantom::Organ(k)), v);
-  std::printf("\n");
+  std::printf("\n%s\n", asdBreakdown(r.mask, ref, organ).c_str() + 2);
   for (const auto& t : r.timings) std::printf("  %s %.2f s\n", t.stage.c_str(), t.seconds);
   const Volume<float> ct = volumeFromNode(*ph.ct);
   for (int i = 1; i + 1 < argc; ++i)

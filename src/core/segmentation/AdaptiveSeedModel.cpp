@@ -95,9 +95,17 @@ SeedGaussian growGlobalModel(const LocalStatistics& coarse, const std::vector<st
     info->refits = refits;
     info->seedRegionSamples = seedRegion;
     info->regionSamples = finalRegion.size();
-    info->regionMeanSpread = robustLocationScale(coarse.mean, finalRegion)[1];
+    const auto m = robustLocationScale(coarse.mean, finalRegion);
+    info->regionMeanMedian = m[0];
+    info->regionMeanSpread = m[1];
   }
   return global;
+}
+
+double regionMeanDeviationFloor(double seedMean, const AdaptiveModelInfo& region, double k, double reach) {
+  const double full = k * region.regionMeanSpread;
+  if (!(reach > 0)) return full;
+  return std::max(0.0, full - std::fabs(seedMean - region.regionMeanMedian) / reach);
 }
 
 } // namespace hepatica

@@ -38,6 +38,7 @@ struct AdaptiveModelInfo {
   /// 1.4826 MAD of the window mean over that region (HU): the liver's own
   /// slow variation plus the window noise, for SeedModelParameters::meanSpreadFromRegion.
   double regionMeanSpread = 0;
+  double regionMeanMedian = 0;  ///< the median of the window mean over that region (HU)
 };
 
 /// The global model from strided statistics (`coarse`, from localStatisticsStrided)
@@ -45,5 +46,13 @@ struct AdaptiveModelInfo {
 SeedGaussian growGlobalModel(const LocalStatistics& coarse, const std::vector<std::array<int, 3>>& coarseSeeds,
                              const std::vector<SeedGaussian>& models, const AdaptiveModelParameters& params,
                              double floor, AdaptiveModelInfo* info = nullptr);
+
+/// The deviation of mu a seed model is widened to (SeedModelParameters::meanSpreadFromRegion = k):
+/// k x the region's spread of the window mean. With `reach` t > 0 (meanSpreadWithinRegion) at most
+/// k x spread - |seedMean - region median| / t: the model's +-t deviations stay inside the region's
+/// median +- t k spread, so a seed off the region's middle widens only towards it by what is left
+/// (a bright seed's symmetric widening reached the brighter organ next to the liver: the kidney of
+/// phantom 1, docs/segmentation.md session 10). 0 when nothing is left.
+double regionMeanDeviationFloor(double seedMean, const AdaptiveModelInfo& region, double k, double reach);
 
 } // namespace hepatica

@@ -56,6 +56,10 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   // docs: tenth round A: the organ pieces the post-processing erased stay out of the refinement's growth
   // (harness full grid VOE 6.30 -> 5.62 %, ASD 1.58 -> 1.39 mm; real CT unchanged)
   p.postProcessing.guardOrganHU = 2;
+  // docs: session 10 (seg-seed): every seed's mu widened to 1.5 x the grown region's spread, kept
+  // inside the region's range (bench full grid VOE 5.62 -> 5.27 %, ASD 1.39 -> 1.31 mm; real CT not worse)
+  p.seedModel.meanSpreadFromRegion = 1.5;
+  p.seedModel.meanSpreadWithinRegion = 1;
   p.adaptiveModel.enabled = true;  // docs: fourth round (real CT; the phantoms' seeds need no global model)
   // docs: seventh round B (full grid VOE 9.74 -> 8.74 %, ASD 2.64 -> 2.20 mm; real CT DICOM 12.88 -> 8.44 %)
   p.refinement.enabled = p.refinement.twoSided = p.refinement.splitForeign = true;
@@ -116,7 +120,7 @@ void to_json(nlohmann::json& j, const LiverSegmentationParameters& p) {
   const auto& g = p.graphCut;
   const auto& q = p.postProcessing;
   j = nlohmann::json{
-      {"seedModel", {{"window", s.window}, {"windowMM", s.windowMM}, {"covarianceFloor", s.covarianceFloor}, {"covarianceScale", s.covarianceScale}, {"meanSpreadFromRegion", s.meanSpreadFromRegion}}},
+      {"seedModel", {{"window", s.window}, {"windowMM", s.windowMM}, {"covarianceFloor", s.covarianceFloor}, {"covarianceScale", s.covarianceScale}, {"meanSpreadFromRegion", s.meanSpreadFromRegion}, {"meanSpreadWithinRegion", s.meanSpreadWithinRegion}}},
       {"mrl", {{"iterations", p.mrl.iterations}}},
       {"anisotropy",
        {{"window", a.window}, {"kernelRadius", a.kernelRadius}, {"lambda", a.lambda},
@@ -201,6 +205,7 @@ void from_json(const nlohmann::json& j, LiverSegmentationParameters& p) {
     r("covarianceFloor", p.seedModel.covarianceFloor);
     r("covarianceScale", p.seedModel.covarianceScale);
     r("meanSpreadFromRegion", p.seedModel.meanSpreadFromRegion);
+    r("meanSpreadWithinRegion", p.seedModel.meanSpreadWithinRegion);
   });
   readSection(j, "mrl", [&](Reader& r) { r("iterations", p.mrl.iterations); });
   readSection(j, "anisotropy", [&](Reader& r) {
@@ -503,7 +508,7 @@ namespace {
 // stride-2 statistics when the VOI map is not strided).
 std::vector<SeedGaussian> liverModels(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
                                       const LiverSegmentationParameters& p, int threads, LocalStatistics* coarse,
-                                      double& growth, Progress& progress) {
+                                      double& growth, AdaptiveModelInfo* regionInfo, Progress& progress) {
   auto models = fitSeedModels(ct, seeds, p.seedModel);
   if (!p.adaptiveModel.enabled) return models;
   const int stride = std::max(2, p.voiStride);
@@ -515,7 +520,11 @@ std::vector<SeedGaussian> liverModels(const Volume<float>& ct, const std::vector
   progress.check();  // the region growing itself has no check
   growth = double(info.regionSamples) / double(std::max<size_t>(1, info.seedRegionSamples));
   if (p.seedModel.meanSpreadFromRegion > 0)
-    for (auto& m : models) widenMeanVariance(m, std::pow(p.seedModel.meanSpreadFromRegion * info.regionMeanSpread, 2));
+    for (auto& m : models)
+      widenMeanVariance(m, std::pow(regionMeanDeviationFloor(m.mean[0], info, p.seedModel.meanSpreadFromRegion,
+                                                             p.seedModel.meanSpreadWithinRegion),
+                                    2));
+  if (regionInfo) *regionInfo = info;
   if (growth >= p.adaptiveModel.minGrowth) models.push_back(global);
   if (coarse && stride == p.voiStride) *coarse = std::move(st);
   return models;
@@ -539,12 +548,12 @@ Volume<float> probabilityOf(const LocalStatistics& st, const std::vector<SeedGau
 Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::array<int, 3>>& seeds,
                                const LiverSegmentationParameters& p, int threads, Box& voi, Volume<float>& ctVoi,
                                StageTimer& timer, std::vector<SeedGaussian>& models, double& growth,
-                               Progress& progress) {
+                               AdaptiveModelInfo* regionInfo, Progress& progress) {
   const int window = p.seedModel.window;
   if (p.voiStride <= 1) {
     timer.begin("seed probability", 0.02);
     Progress modelProgress = progress.sub(0.02, 0.05);
-    models = liverModels(ct, seeds, p, threads, nullptr, growth, modelProgress);
+    models = liverModels(ct, seeds, p, threads, nullptr, growth, regionInfo, modelProgress);
     Progress sub = progress.sub(0.05, 0.15);
     Volume<float> prob = seedProbability(ct, models, window, threads, nullptr, sub);
     timer.begin("volume of interest", 0.15);
@@ -556,7 +565,7 @@ Volume<float> probabilityOnVoi(const Volume<float>& ct, const std::vector<std::a
   timer.begin("volume of interest", 0.02);
   LocalStatistics st;
   Progress modelProgress = progress.sub(0.02, 0.06);
-  models = liverModels(ct, seeds, p, threads, &st, growth, modelProgress);
+  models = liverModels(ct, seeds, p, threads, &st, growth, regionInfo, modelProgress);
   Progress coarseProgress = progress.sub(0.06, 0.09);
   const Volume<float> coarse = st.mean.size() ? probabilityOf(st, models, threads, coarseProgress)
                                               : seedProbabilityStrided(ct, models, window, p.voiStride, threads,
@@ -587,7 +596,7 @@ LiverSegmentationResult segmentLiver(const Volume<float>& ct, const ImageGeometr
 
   Volume<float> ctVoi;
   Volume<float> probVoi =
-      probabilityOnVoi(ct, seeds, p, threads, r.voi, ctVoi, timer, r.models, r.modelGrowth, progress);
+      probabilityOnVoi(ct, seeds, p, threads, r.voi, ctVoi, timer, r.models, r.modelGrowth, &r.modelRegion, progress);
   const Box& voi = r.voi;
   std::vector<std::array<int, 3>> seedsVoi;
   for (const auto& s : seeds) seedsVoi.push_back({s[0] - voi.lo[0], s[1] - voi.lo[1], s[2] - voi.lo[2]});

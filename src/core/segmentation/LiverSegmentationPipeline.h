@@ -96,6 +96,8 @@ struct LiverSegmentationResult {
   std::vector<SeedGaussian> models;
   /// The adaptive model's region over the seeds' own (0 = adaptiveModel off).
   double modelGrowth = 0;
+  /// The adaptive model's grown region (its window-mean median and spread; zeros when off).
+  AdaptiveModelInfo modelRegion;
   double noiseSigma = 0;         ///< delta used by the graph cut (HU)
   size_t graphNodes = 0;
   double totalSeconds() const;

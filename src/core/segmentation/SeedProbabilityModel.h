@@ -34,6 +34,11 @@ struct SeedModelParameters {
   /// not the liver's slow variation, and the liver 6 HU below the seed was lost
   /// (docs/segmentation.md: ninth round B, tenth round B).
   double meanSpreadFromRegion = 0.0;
+  /// Session 10 (0 = off): with meanSpreadFromRegion, a seed's widened model keeps its
+  /// +-this many deviations of mu inside the region's median +- this x k x spread
+  /// (regionMeanDeviationFloor): a seed brighter or darker than the region's middle
+  /// widens less, so it does not reach the organ beyond the liver's own range.
+  double meanSpreadWithinRegion = 0.0;
 };
 
 /// N for an in-plane spacing (mm): `window`, or the rule of windowMM.

@@ -148,6 +148,8 @@ TEST(AdaptiveSeedModel, MeanSpreadFromRegionWidensTheSeedModels) {
   GradientAbdomen a(4.0, 3.0);
   auto off = LiverSegmentationParameters::best();
   off.computeSurface = false;
+  off.seedModel.meanSpreadFromRegion = 0;
+  off.seedModel.meanSpreadWithinRegion = 0;  // the symmetric widening (the gate: the test below)
   auto run = [&](double k) {
     auto on = off;
     on.seedModel.meanSpreadFromRegion = k;
@@ -168,4 +170,116 @@ TEST(AdaptiveSeedModel, MeanSpreadFromRegionWidensTheSeedModels) {
   }
   EXPECT_LT(voe(r3.mask, a.liver), 10.0);
   EXPECT_LT(voe(r4.mask, a.liver), 1.0);
+}
+
+// seedModel.meanSpreadWithinRegion: the widened deviation of mu is k x spread, less
+// |seed mean - region median| / t, so the model's +-t deviations end inside median +- t k spread.
+TEST(AdaptiveSeedModel, MeanSpreadWithinRegionWidensAnOffCentreSeedLess) {
+  AdaptiveModelInfo region;
+  region.regionMeanMedian = 100;
+  region.regionMeanSpread = 6;
+  EXPECT_DOUBLE_EQ(regionMeanDeviationFloor(108, region, 1.5, 0), 9.0);  // off: k x spread for every seed
+  EXPECT_DOUBLE_EQ(regionMeanDeviationFloor(100, region, 1.5, 2), 9.0);  // at the median: the same
+  EXPECT_DOUBLE_EQ(regionMeanDeviationFloor(108, region, 1.5, 2), 5.0);  // 8 HU off: 9 - 8 / 2
+  EXPECT_DOUBLE_EQ(regionMeanDeviationFloor(92, region, 1.5, 2), 5.0);   // below: symmetric
+  EXPECT_DOUBLE_EQ(108 + 2 * regionMeanDeviationFloor(108, region, 1.5, 2), 100 + 2 * 9.0);
+  EXPECT_DOUBLE_EQ(regionMeanDeviationFloor(130, region, 1.5, 2), 0.0);  // nothing left: no widening
+}
+
+namespace {
+// A liver whose level rises from 80 HU (y <= 24) to 100 HU (y >= 72) in a 30 HU body, one seed
+// in its darker half and one at its bright end; against that end an organ like phantom 1's kidney: a core at
+// `organHU` in a 3-voxel 160 HU capsule, so the region grown from the seeds does not enter it.
+struct BrightNeighbour {
+  Volume<float> ct;
+  Mask liver, core;
+  ImageGeometry geometry;
+  std::vector<Vec3> seeds;
+  explicit BrightNeighbour(float organHU) {
+    const int nx = 96, ny = 104, nz = 30;
+    geometry.spacing = {1.0, 1.0, 2.0};
+    ct = Volume<float>(nx, ny, nz, {1.0, 1.0, 2.0}, -1000.f);
+    liver = Mask(nx, ny, nz, ct.spacing, 0);
+    core = liver;
+    for (int z = 0; z < nz; ++z)
+      for (int y = 0; y < ny; ++y)
+        for (int x = 0; x < nx; ++x) {
+          const double bx = (x - 48) / 47.0, by = (y - 52) / 51.0;
+          if (bx * bx + by * by > 1) continue;
+          const double lx = (x - 48) / 34.0, ly = (y - 46) / 32.0, lz = (z - 15) / 13.0;
+          const bool in = lx * lx + ly * ly + lz * lz <= 1;
+          const int dx = std::abs(x - 48), dy = std::abs(y - 90), dz = std::abs(z - 15);
+          const bool capsule = !in && dx <= 24 && dy <= 12 && dz <= 12;
+          const bool inner = dx <= 21 && dy <= 9 && dz <= 10;
+          ct.at(x, y, z) = in ? float(80.0 + 20.0 * std::clamp((y - 24) / 48.0, 0.0, 1.0))
+                              : inner ? organHU : capsule ? 160.f : 30.f;
+          liver.at(x, y, z) = in;
+          // The core's windows see neither the capsule nor the liver.
+          core.at(x, y, z) = dx <= 16 && dy <= 4 && dz <= 10;
+        }
+    addNoise(ct, 8.0, 13);
+    seeds = {geometry.indexToPhysical({48, 39, 15}), geometry.indexToPhysical({48, 67, 15})};
+  }
+};
+// The mean of a VOI map over `m` (on the CT grid).
+double meanOver(const Volume<float>& voiMap, const Box& voi, const Mask& m) {
+  double sum = 0;
+  size_t n = 0;
+  for (int z = 0; z < m.nz; ++z)
+    for (int y = 0; y < m.ny; ++y)
+      for (int x = 0; x < m.nx; ++x)
+        if (m.at(x, y, z)) {
+          const bool in = x >= voi.lo[0] && x < voi.hi[0] && y >= voi.lo[1] && y < voi.hi[1] && z >= voi.lo[2] &&
+                          z < voi.hi[2];
+          sum += in ? voiMap.at(x - voi.lo[0], y - voi.lo[1], z - voi.lo[2]) : 0.0;
+          ++n;
+        }
+  return n ? sum / double(n) : 0.0;
+}
+} // namespace
+
+// The gate on a generated volume: the bright seed's symmetric widening gives the organ's core a
+// high seed probability (the kidney of phantom 1 / 10 / 1); kept inside the region's range
+// (meanSpreadWithinRegion 1) the bright seed widens little and the core stays as unlikely as
+// without the widening, while the dark seed still widens over the liver's middle.
+TEST(AdaptiveSeedModel, MeanSpreadWithinRegionKeepsTheBrighterOrganOut) {
+  const BrightNeighbour a(106.f);
+  auto base = LiverSegmentationParameters::best();
+  base.computeSurface = false;
+  base.keepIntermediateMaps = true;
+  base.adaptiveModel.minGrowth = 100;  // the global model left out of P*, as on the phantoms
+  auto run = [&](double k, double t) {
+    auto p = base;
+    p.seedModel.meanSpreadFromRegion = k;
+    p.seedModel.meanSpreadWithinRegion = t;
+    return segmentLiver(a.ct, a.geometry, a.seeds, p);
+  };
+  const auto r0 = run(0, 0), r1 = run(1.5, 0), r2 = run(1.5, 1);
+  ASSERT_EQ(r1.models.size(), 2u);
+  const auto& region = r1.modelRegion;
+  const double full = 1.5 * region.regionMeanSpread;
+  // The region spans the ramp only (the capsule keeps it out of the organ).
+  EXPECT_GT(region.regionMeanMedian, 85);
+  EXPECT_LT(region.regionMeanMedian, 95);
+  EXPECT_LT(region.regionMeanSpread, 10);
+  // The bright seed lies well above the region's median. Widened: k x spread (off), k x spread -
+  // |offset| (on), never below the seed's own deviation.
+  EXPECT_GT(r1.models[1].mean[0] - region.regionMeanMedian, 5);
+  for (size_t i = 0; i < 2; ++i) {
+    const double offset = std::fabs(r1.models[i].mean[0] - region.regionMeanMedian);
+    EXPECT_NEAR(std::sqrt(r1.models[i].covariance[0]), full, 1e-9);
+    const double gated = std::max(full - offset, std::sqrt(r0.models[i].covariance[0]));
+    EXPECT_NEAR(std::sqrt(r2.models[i].covariance[0]), gated, 1e-9);
+  }
+  const double p0 = meanOver(r0.probability, r0.voi, a.core), p1 = meanOver(r1.probability, r1.voi, a.core),
+               p2 = meanOver(r2.probability, r2.voi, a.core);
+  EXPECT_LT(p0, 0.05);
+  EXPECT_GT(p1, 0.2);   // the symmetric widening reaches the organ
+  EXPECT_LT(p2, 0.05);  // the gated one does not
+  // The liver: the dark seed's widening still recovers what the seed patches miss.
+  EXPECT_GT(voe(r0.mask, a.liver), 10.0);
+  EXPECT_LT(voe(r2.mask, a.liver), 1.0);
+  std::printf("region %.1f +- %.1f; P* over the organ core %.3f / %.3f / %.3f; VOE %.1f / %.1f / %.1f\n",
+              region.regionMeanMedian, region.regionMeanSpread, p0, p1, p2, voe(r0.mask, a.liver),
+              voe(r1.mask, a.liver), voe(r2.mask, a.liver));
 }
