@@ -148,7 +148,11 @@ def project(cli, out, variant, a, b, chart):
         cmd += ["--landmark-subset", s]
     if chart:
         cmd += ["--chart", stem + ".svg"]
-    run(cmd, stem + ".log")
+    try:
+        run(cmd, stem + ".log")
+    except Failed as e:  # e.g. two landmarks on one vertex: the projection refuses them
+        open(stem + ".failed", "w").write(str(e) + "\n")
+        print(e, file=sys.stderr)
     return stem + ".json"
 
 
@@ -268,10 +272,14 @@ def main():
 
 def report(out, seeds, variants):
     """Tables and chart over the pairs whose every variant has a report."""
-    done = lambda v, a, b: os.path.exists(os.path.join(out, "project", v, "%d_from_%d.log.ok" % (a, b)))
-    pairs = [(a, b) for a, b in itertools.permutations(seeds, 2) if all(done(v, a, b) for v in variants)]
-    rows = [r for a, b in pairs for v in variants
-            for r in rows_of(os.path.join(out, "project", v, "%d_from_%d.json" % (a, b)), v, a, b)]
+    stem = lambda v, a, b: os.path.join(out, "project", v, "%d_from_%d" % (a, b))
+    ok = lambda v, a, b: os.path.exists(stem(v, a, b) + ".log.ok")
+    failed = lambda v, a, b: os.path.exists(stem(v, a, b) + ".failed")
+    pairs = [(a, b) for a, b in itertools.permutations(seeds, 2)
+             if all(ok(v, a, b) or failed(v, a, b) for v in variants)]
+    rows = [r for a, b in pairs for v in variants if ok(v, a, b)
+            for r in rows_of(stem(v, a, b) + ".json", v, a, b)]
+    refused = {v: ["%d<-%d" % (a, b) for a, b in pairs if failed(v, a, b)] for v in variants}
     args = argparse.Namespace(out=out)
     keys = ["source", "target", "variant", "subset", "path", "max", "min", "mean", "rms"]
     with open(os.path.join(args.out, "pairs.csv"), "w", newline="") as f:
@@ -279,7 +287,10 @@ def report(out, seeds, variants):
         w.writeheader()
         w.writerows(rows)
     text = "%d ordered pairs (source <- target): %s\n\n" % (len(pairs), " ".join("%d<-%d" % p for p in pairs))
-    text += table(rows, variants)
+    for v, which in refused.items():
+        if which:
+            text += "%s: projection refused on %s (see project/%s/*.failed)\n" % (v, " ".join(which), v)
+    text += "\n" + table(rows, variants)
     open(os.path.join(args.out, "table.md"), "w").write(text)
     figure10(rows, variants, os.path.join(args.out, "figure10.svg"))
     print(text)

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <regex>
+#include <set>
 #include <sys/wait.h>
 #include <vtkIntArray.h>
 #include <vtkPointData.h>
@@ -19,6 +20,7 @@
 #include "core/mapping/MappingTestMeshes.h"
 #include "io/MarkupsIO.h"
 #include "io/ModelIO.h"
+#include "landmarks/LandmarkTemplate.h"
 #include "mapping/MappingPipeline.h"
 #include "mesh/SurfaceLocator.h"
 #include "resection/ResectionPaths.h"
@@ -416,10 +418,20 @@ TEST(MappingCliTest, LandmarksOnTheResectionPathsArePlacedFromThePathFiles) {
   lhv.points = {vertexPosition(liver, int(bottom)), vertexPosition(liver, int(top))}; // drawn bottom up
   io::writeMarkups(std::vector<vtkSmartPointer<MarkupsNode>>{curveToMarkups(lhv)}, (dir / "LHV.mrk.json").string());
   const std::string out = (dir / "liver.mrk.json").string();
+  // hepatectomy-11 with 3-5, 7-9 at the paths' ends (the session-9 rule), as a template file.
+  nlohmann::json ends = toJson(*builtInLandmarkTemplate("hepatectomy-11"));
+  const std::set<std::string> superior{"3", "5", "8"};
+  for (auto& l : ends["landmarks"]) {
+    const std::string path = l.contains("fromPath") ? l["fromPath"]["path"].get<std::string>() : "";
+    if (path == "LHV" || path == "MHV" || path == "RHV")
+      l["fromPath"] = {{"path", path}, {"at", superior.count(l["label"].get<std::string>()) ? "superior" : "inferior"}};
+  }
+  const std::string templateFile = (dir / "ends.landmarks.json").string();
+  std::ofstream(templateFile) << ends.dump();
   // The sides (superior, inferior) are read in the proposals' frame: the
   // file's axes here (auto reads this synthetic shape in its shape frame).
-  CliRun r = cli("landmarks --quiet --frame patient --mesh " + mesh + " --output " + out + " --paths " +
-                 (dir / "LHV.mrk.json").string() + " --json -");
+  CliRun r = cli("landmarks --quiet --frame patient --template " + templateFile + " --mesh " + mesh + " --output " + out +
+                 " --paths " + (dir / "LHV.mrk.json").string() + " --json -");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto report = nlohmann::json::parse(r.out);
   EXPECT_EQ(report["from_paths"], 2);

@@ -54,6 +54,16 @@ SurfaceCurve meridian(const std::string& name, double lon, double fromLat, doubl
 
 LandmarkTemplate hepatectomy() { return *builtInLandmarkTemplate("hepatectomy-11"); }
 
+// hepatectomy-11 with the session-9 rule for 3-5, 7-9: the paths' ends.
+LandmarkTemplate hepatectomyAtPathEnds() {
+  LandmarkTemplate t = hepatectomy();
+  const std::map<std::string, std::string> at{{"3", "superior"}, {"4", "inferior"}, {"5", "superior"},
+                                              {"7", "inferior"}, {"8", "superior"}, {"9", "inferior"}};
+  for (auto& d : t.landmarks)
+    if (at.count(d.label)) d.fromPath = {{"path", d.fromPath.value("path", "")}, {"at", at.at(d.label)}};
+  return t;
+}
+
 TEST(PathLandmarks, TheHepatectomyTemplateDefinesItsPathLandmarksOnThePaths) {
   const LandmarkTemplate t = hepatectomy();
   const std::map<std::string, std::string> path{{"3", "LHV"}, {"4", "LHV"}, {"5", "MHV"}, {"7", "MHV"},
@@ -69,8 +79,8 @@ TEST(PathLandmarks, SuperiorAndInferiorAreThePathsEndsAlongS) {
   // The LHV path is drawn from its inferior end up; the MHV path top down.
   const std::vector<SurfaceCurve> paths{meridian("LHV", 30, -50, 65), meridian("MHV", -20, 70, -40)};
   std::vector<LandmarkProposal> proposals;
-  EXPECT_EQ(placeOnResectionPaths(proposals, surface, hepatectomy(), paths), 4);
-  const LandmarkTemplate t = hepatectomy();
+  const LandmarkTemplate t = hepatectomyAtPathEnds();
+  EXPECT_EQ(placeOnResectionPaths(proposals, surface, t, paths), 4);
   auto at = [&](const std::string& label) { return proposals[size_t(t.indexOf(label))]; };
   EXPECT_LT(dist(at("3").point.position, onSphere(65, 30)), 0.5);
   EXPECT_LT(dist(at("4").point.position, onSphere(-50, 30)), 0.5);
@@ -232,6 +242,22 @@ TEST(PathLandmarks, OutlineIsWhereThePathCrossesTheRimOfTheAnteriorView) {
   EXPECT_LT(dist(proposals[1].point.position, {20, 0, -r20}), 3.0);
   EXPECT_NE(proposals[0].note.find("outline"), std::string::npos) << proposals[0].note;
   EXPECT_GT(dist(proposals[2].point.position, proposals[0].point.position), 20) << "the superior end is elsewhere";
+}
+
+TEST(PathLandmarks, TheHepatectomyTemplateTakesTheAnteriorPortalCrossingsAndTheInferiorBorder) {
+  // Session 10's reading (docs/resection.md "Session 10: Table 4 on phantom
+  // pairs"): 3, 5, 8 where LPV / RPV meet the hepatic-vein path in front,
+  // 4, 7, 9 where the path crosses the anterior view's outline below.
+  const auto surface = sphere();
+  const LandmarkTemplate t = hepatectomy();
+  std::vector<LandmarkProposal> proposals;
+  ASSERT_EQ(placeOnResectionPaths(proposals, surface, t, couinaudPaths()), 8);
+  auto at = [&](const std::string& label) { return proposals[size_t(t.indexOf(label))].point.position; };
+  const std::map<std::string, Vec3> expected{
+      {"3", portalMeeting(20, -1)}, {"5", portalMeeting(0, -1)}, {"8", portalMeeting(-20, -1)},
+      {"4", {20, 0, -std::sqrt(kRadius * kRadius - 400)}}, {"7", {0, 0, -kRadius}},
+      {"9", {-20, 0, -std::sqrt(kRadius * kRadius - 400)}}};
+  for (const auto& [label, point] : expected) EXPECT_LT(dist(at(label), point), 3.0) << label;
 }
 
 TEST(PathLandmarks, TemplateRuleIsCheckedAndRoundTrips) {

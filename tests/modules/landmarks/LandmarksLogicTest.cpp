@@ -142,8 +142,22 @@ TEST_F(LandmarksLogicTest, PairedWithARotatedCopyBothLiversAreReadInOneFrameAndT
   }
 }
 
+// Landmarks 3 and 4 at the LHV path's superior and inferior ends.
+LandmarkTemplate lhvEnds() {
+  LandmarkTemplate ends;
+  ends.id = "lhv-ends";
+  for (const char* at : {"superior", "inferior"}) {
+    LandmarkDefinition d;
+    d.label = at == std::string("superior") ? "3" : "4";
+    d.fromPath = {{"path", "LHV"}, {"at", at}};
+    ends.landmarks.push_back(d);
+  }
+  return ends;
+}
+
 TEST_F(LandmarksLogicTest, LandmarksOnTheResectionPathsComeFromTheModelsPathCurves) {
-  MarkupsNode* node = create("hepatectomy-11");
+  logic.addTemplate(lhvEnds());
+  MarkupsNode* node = create("lhv-ends");
   vtkPolyData* s = liver->polyData();
   vtkIdType top = 0, bottom = 0;
   for (vtkIdType i = 0; i < s->GetNumberOfPoints(); ++i) {
@@ -227,15 +241,7 @@ TEST_F(LandmarksLogicTest, PathCurvesAreReadInTheModelsFrameWhenTheModelIsUnderA
   m->SetElement(2, 3, 10);
   shift->setMatrixToParent(m);
   liver->setReference(role::Transform, shift->id());
-  LandmarkTemplate ends;
-  ends.id = "lhv-ends";
-  for (const char* at : {"superior", "inferior"}) {
-    LandmarkDefinition d;
-    d.label = at == std::string("superior") ? "3" : "4";
-    d.fromPath = {{"path", "LHV"}, {"at", at}};
-    ends.landmarks.push_back(d);
-  }
-  logic.addTemplate(ends);
+  logic.addTemplate(lhvEnds());
   MarkupsNode* node = create("lhv-ends");
   vtkPolyData* s = liver->polyData();
   vtkIdType top = 0, bottom = 0;
