@@ -27,7 +27,7 @@ Writes OUT/pairs.csv (one row per pair, variant, subset, path), OUT/table.md
 and 5) and OUT/figure10.svg (mean with min-max per path and variant, the
 paper's Figure 10). Re-running reuses what exists (delete OUT to start over).
 
-  scripts/table4-phantom-pairs.py --bin build/bin --out /tmp/table4 --seeds 1,2,3,4
+  scripts/table4-phantom-pairs.py --bin build/bin --out /tmp/table4 --seeds 1,2,5
 """
 import argparse
 import csv
@@ -238,8 +238,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bin", required=True, help="folder with hepatica-cli")
     ap.add_argument("--out", required=True)
-    ap.add_argument("--seeds", default="1,2,3,4")
-    ap.add_argument("--variants", default="proposals,ends,crossing,outline")
+    ap.add_argument("--seeds", default="1,2,5", help="seeds 3, 4 and 6 do not plan (their hepatic veins are not named)")
+    ap.add_argument("--variants", default="proposals,ends,crossing,outline,mixed")
     ap.add_argument("--jobs", type=int, default=1, help="project runs at once")
     ap.add_argument("--report-only", action="store_true",
                     help="run nothing: tabulate the pairs whose every variant has finished")
