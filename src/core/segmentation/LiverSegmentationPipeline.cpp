@@ -56,6 +56,9 @@ LiverSegmentationParameters LiverSegmentationParameters::best() {
   // docs: tenth round A: the organ pieces the post-processing erased stay out of the refinement's growth
   // (harness full grid VOE 6.30 -> 5.62 %, ASD 1.58 -> 1.39 mm; real CT unchanged)
   p.postProcessing.guardOrganHU = 2;
+  // docs: session 10: the kidney the graph cut took at the liver's inferior, posterior end goes
+  // (bench full grid VOE 5.62 -> 5.26 %, ASD 1.39 -> 1.25 mm, score 65.8 -> 68.5; real CT identical)
+  p.postProcessing.brightPartHU = 15;
   // docs: session 10 (seg-seed): every seed's mu widened to 1.5 x the grown region's spread, kept
   // inside the region's range (bench full grid VOE 5.62 -> 5.27 %, ASD 1.39 -> 1.31 mm; real CT not worse)
   p.seedModel.meanSpreadFromRegion = 1.5;
