@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 #include <cmath>
+#include <tuple>
 
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -142,6 +143,16 @@ TEST_F(LandmarksLogicTest, PairedWithARotatedCopyBothLiversAreReadInOneFrameAndT
   }
 }
 
+// The surface's highest and lowest vertices (along S).
+std::pair<vtkIdType, vtkIdType> highestAndLowest(vtkPolyData* s) {
+  vtkIdType top = 0, bottom = 0;
+  for (vtkIdType i = 0; i < s->GetNumberOfPoints(); ++i) {
+    if (s->GetPoint(i)[2] > s->GetPoint(top)[2]) top = i;
+    if (s->GetPoint(i)[2] < s->GetPoint(bottom)[2]) bottom = i;
+  }
+  return {top, bottom};
+}
+
 // Landmarks 3 and 4 at the LHV path's superior and inferior ends.
 LandmarkTemplate lhvEnds() {
   LandmarkTemplate ends;
@@ -160,10 +171,7 @@ TEST_F(LandmarksLogicTest, LandmarksOnTheResectionPathsComeFromTheModelsPathCurv
   MarkupsNode* node = create("lhv-ends");
   vtkPolyData* s = liver->polyData();
   vtkIdType top = 0, bottom = 0;
-  for (vtkIdType i = 0; i < s->GetNumberOfPoints(); ++i) {
-    if (s->GetPoint(i)[2] > s->GetPoint(top)[2]) top = i;
-    if (s->GetPoint(i)[2] < s->GetPoint(bottom)[2]) bottom = i;
-  }
+  std::tie(top, bottom) = highestAndLowest(s);
   auto curve = [&](const std::string& name, vtkIdType a, vtkIdType b) {
     auto* c = scene->addNew<MarkupsNode>(name);
     c->setType(MarkupsNode::Type::OpenCurve);
@@ -245,10 +253,7 @@ TEST_F(LandmarksLogicTest, PathCurvesAreReadInTheModelsFrameWhenTheModelIsUnderA
   MarkupsNode* node = create("lhv-ends");
   vtkPolyData* s = liver->polyData();
   vtkIdType top = 0, bottom = 0;
-  for (vtkIdType i = 0; i < s->GetNumberOfPoints(); ++i) {
-    if (s->GetPoint(i)[2] > s->GetPoint(top)[2]) top = i;
-    if (s->GetPoint(i)[2] < s->GetPoint(bottom)[2]) bottom = i;
-  }
+  std::tie(top, bottom) = highestAndLowest(s);
   auto shown = [&](vtkIdType v) { return Vec3{s->GetPoint(v)[0] + 40, s->GetPoint(v)[1], s->GetPoint(v)[2] + 10}; };
   auto* lhv = scene->addNew<MarkupsNode>("LHV");
   lhv->setType(MarkupsNode::Type::OpenCurve);
