@@ -10,6 +10,7 @@
 //       [--pairs 5] [--vertices 12000,50000] [--big 200000] [--big-pairs 1]
 //       [--sets curves-10,curves+extremal-16] [--repeat 3] [--filter SUBSTRING]
 //       [--csv FILE] [--no-coarse] (FlashOptions::coarseToFine off) [--coarse-first] (FlashOptions::coarseFirst)
+//       [--pair A:B] (prepare this pair too, e.g. 3Dircadb-18:LiTS-0, whichever livers lie between them)
 //
 // Prepared pairs are written to DIR/cases as FLASH case files
 // (FlashCaseFile.h) and read from there on the next run, so only the first
@@ -55,6 +56,7 @@ struct Options {
   int pairs = 5, bigPairs = 1, repeat = 3, big = 200000;
   std::vector<int> vertices{12000, 50000};
   std::vector<std::string> sets{"curves-10", "curves+extremal-16"};
+  std::vector<std::pair<std::string, std::string>> extraPairs; // --pair A:B
   bool coarse = true, coarseFirst = false;
 };
 
@@ -286,6 +288,12 @@ Options parse(int argc, char** argv) {
     else if (a == "--csv") o.csv = next();
     else if (a == "--no-coarse") o.coarse = false;
     else if (a == "--coarse-first") o.coarseFirst = true;
+    else if (a == "--pair") {
+      const std::string v = next();
+      const size_t colon = v.find(':');
+      if (colon == std::string::npos) throw std::invalid_argument("--pair " + v + ": expected SOURCE:TARGET");
+      o.extraPairs.emplace_back(v.substr(0, colon), v.substr(colon + 1));
+    }
     else throw std::invalid_argument("unknown option " + a);
   }
   if (o.out.empty()) throw std::invalid_argument("--out DIR is required");
@@ -307,16 +315,31 @@ int run(const Options& o) {
   if (o.big > 0 && o.bigPairs > 0) sizes.emplace_back(o.big, o.bigPairs);
   std::optional<TempFolder> tmp;
   std::vector<LiverFiles> livers;
+  auto loadLivers = [&] {
+    if (!livers.empty()) return;
+    if (o.data.empty()) throw std::invalid_argument("--data DIR is needed to prepare the livers");
+    livers = ircadLivers(o.data);
+    tmp.emplace("real-flash");
+    for (const LiverFiles& f : litsLivers(o.data, tmp->path())) livers.push_back(f);
+  };
   for (const auto& [vertices, pairs] : sizes) {
     if (cached(vertices) >= pairs * int(o.sets.size())) continue;
-    if (o.data.empty()) throw std::invalid_argument("--data DIR is needed to prepare the livers");
-    if (livers.empty()) {
-      livers = ircadLivers(o.data);
-      tmp.emplace("real-flash");
-      for (const LiverFiles& f : litsLivers(o.data, tmp->path())) livers.push_back(f);
-    }
+    loadLivers();
     preparePairs(livers, vertices, pairs, o, cases);
   }
+  // --pair A:B: that pair at every size, when not cached yet.
+  for (const auto& [a, b] : o.extraPairs)
+    for (const auto& [vertices, pairs] : sizes) {
+      if (fs::exists(cases / caseName(a, b, o.sets.front(), vertices))) continue;
+      loadLivers();
+      std::vector<LiverFiles> two;
+      for (const std::string& name : {a, b})
+        for (const LiverFiles& f : livers)
+          if (f.name == name) two.push_back(f);
+      if (two.size() != 2) throw std::invalid_argument("--pair " + a + ":" + b + ": no such labelled livers");
+      if (preparePairs(two, vertices, 1, o, cases).empty())
+        throw std::invalid_argument("--pair " + a + ":" + b + ": one of them does not prepare at " + std::to_string(vertices));
+    }
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(cases))
     if (e.path().extension() == ".txt" && (o.filter.empty() || e.path().filename().string().find(o.filter) != std::string::npos))

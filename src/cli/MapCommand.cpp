@@ -97,6 +97,8 @@ int runMap(const MapArgs& a, Progress& progress) {
       report["exact_landmarks"] = f.exactLandmarks;
       report["closest_fold_free"] = f.closestFoldFree;
       report["unmet_landmarks"] = unmetJson(f, pairs.labels);
+      report["flash_repair"] = f.repair;
+      report["left_out_landmarks"] = leftOutJson(f, pairs.labels);
     }
     for (const auto& w : warnings) std::cerr << "map: warning: " << w << "\n";
     report["warnings"] = warnings;
@@ -109,6 +111,8 @@ int runMap(const MapArgs& a, Progress& progress) {
   }
   report.update(qualityJson(m.mesh, q));
   report["puncture_face"] = conformal.punctureFace;
+  report["harmonic_flips"] = conformal.harmonicFlips;
+  report["raised_edge_weights"] = conformal.raisedEdgeWeights;
   report["output"] = a.output;
   finishReport(report, a.json, start);
   progress.report(1.0, "done");

@@ -107,6 +107,12 @@ int runRegister(const RegisterArgs& a, Progress& progress) {
   report["exact_landmarks"] = f.exactLandmarks;
   report["closest_fold_free"] = f.closestFoldFree;
   report["unmet_landmarks"] = unmetJson(f, pairs.labels);
+  report["flash_repair"] = f.repair;
+  report["left_out_landmarks"] = leftOutJson(f, pairs.labels);
+  report["harmonic_flips"] = s1.harmonicFlips;
+  report["raised_edge_weights"] = s1.raisedEdgeWeights;
+  report["target_map"]["harmonic_flips"] = s2.harmonicFlips;
+  report["target_map"]["raised_edge_weights"] = s2.raisedEdgeWeights;
   report["registration"] = registrationJson(reg);
   report["warnings"] = warnings;
   report["outputs"] = {"source_sphere.vtp", "target_sphere.vtp", "registered_source.vtp", "report.json"};

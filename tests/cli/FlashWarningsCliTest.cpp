@@ -38,6 +38,15 @@ TEST(FlashWarningsCliTest, RegisterWithSwappedLabelsReturnsAFoldFreeMapAndNamesT
     swappedNamed |= u["label"] == "1" || u["label"] == "3";
   }
   EXPECT_TRUE(swappedNamed) << report["unmet_landmarks"].dump();
+  // The path to it: a closest-map step, and the landmarks left out are among those not met.
+  const std::string repair = report["flash_repair"].get<std::string>();
+  EXPECT_TRUE(repair == "closest flow" || repair == "aligned conformal map" || repair.rfind("leave-out, then ", 0) == 0) << repair;
+  EXPECT_EQ(repair.rfind("leave-out", 0) == 0, !report["left_out_landmarks"].empty()) << report.dump();
+  for (const auto& out : report["left_out_landmarks"]) {
+    bool unmet = false;
+    for (const auto& u : report["unmet_landmarks"]) unmet |= u["label"] == out;
+    EXPECT_TRUE(unmet) << out << " left out but not listed as unmet";
+  }
   EXPECT_GT(report["landmark_mismatch_after"].get<double>(), 0.0);
   bool warned = false;
   for (const auto& w : report["warnings"]) warned |= w.get<std::string>().find("do not lie in the same order") != std::string::npos;

@@ -252,6 +252,40 @@ TEST(MappingCliTest, RegisterWithNonCorrespondingLandmarksGivesTheClosestFoldFre
   EXPECT_TRUE(fs::exists(dir / "out" / "registered_source.vtp"));
 }
 
+// A pleated sphere (a crease folds the cotangent map) needs the conformal
+// map's positive-weight retry: `map` and `register` say so in their reports
+// (harmonic_flips, raised_edge_weights, for both maps of `register`), and
+// `register` names the step that made FLASH's map (flash_repair) and the
+// landmarks it left out (none here: the same landmarks on the same mesh).
+TEST(MappingCliTest, ReportsTheConformalRetryAndTheFlashRepair) {
+  const fs::path dir = test::tempDir("map-cli-retry");
+  const TriMesh pleat = test::sphereWithPleat();
+  const std::string mesh = test::writeMeshFile(pleat, dir / "pleat.vtp");
+  const CliRun m = cli("map --quiet --mesh " + mesh + " --output " + (dir / "sphere.vtp").string() + " --json -");
+  ASSERT_EQ(m.code, 0) << m.err;
+  const auto mapReport = nlohmann::json::parse(m.out);
+  EXPECT_GT(mapReport["harmonic_flips"].get<int>(), 0) << mapReport.dump();
+  EXPECT_GT(mapReport["raised_edge_weights"].get<int>(), 0);
+  EXPECT_EQ(mapReport["flipped_triangles"], 0);
+  EXPECT_FALSE(mapReport.contains("flash_repair")) << "no FLASH without target landmarks";
+
+  const std::vector<std::string> labels{"1", "2", "3", "4", "5", "6"};
+  const std::string lm = writeLandmarks(pleat, dir / "pleat.mrk.json", labels);
+  const CliRun r = cli("register --quiet --source " + mesh + " --source-landmarks " + lm + " --target " + mesh +
+                       " --target-landmarks " + lm + " --output-dir " + (dir / "out").string() + " --json -");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = nlohmann::json::parse(r.out);
+  EXPECT_GT(report["harmonic_flips"].get<int>(), 0) << report.dump();
+  EXPECT_GT(report["raised_edge_weights"].get<int>(), 0);
+  EXPECT_EQ(report["target_map"]["harmonic_flips"], report["harmonic_flips"]);
+  EXPECT_EQ(report["target_map"]["raised_edge_weights"], report["raised_edge_weights"]);
+  EXPECT_EQ(report["flash_repair"], "local repair");
+  EXPECT_TRUE(report["left_out_landmarks"].is_array());
+  EXPECT_TRUE(report["left_out_landmarks"].empty());
+  EXPECT_TRUE(report["unmet_landmarks"].empty());
+  EXPECT_EQ(report["flipped_triangles"], 0);
+}
+
 // A mesh whose only defect is local (a duplicated triangle) is repaired, with
 // a message and the "repairs" report field; a clean mesh reports no repair; a
 // (numerically) zero-area triangle is refused, naming the file.

@@ -1075,6 +1075,9 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
     frame = std::move(*away);
   }
   R = frame.rotation * R;
+  // Landmark triangles in opposite order on the two spheres: a Beltrami
+  // solve with the landmarks held cannot turn them over, only the flow can.
+  const std::vector<std::array<int, 3>> crossed = crossedLandmarks(rowsOf(aligned, landmarks), targetsR);
   stage("alignment");
 
   // 3. landmark-constrained harmonic map with the north triangle pinned
@@ -1104,12 +1107,14 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
     loop.exact = o.exactLandmarks;
     r.patches = local.patches;
     r.largestPatch = local.largestPatch;
+    r.repair = "local repair";
   } else {
     std::optional<CoarseOutcome> coarse;
     if (coarseToo) {
       stage("local repair");
       coarse = coarseToFine(p, o, progress, r.solves);
       r.coarseVertices = coarse->coarseVertices;
+      stage("coarse-to-fine");
     }
     if (coarse && coarse->fine.done) {
       loop.map = std::move(coarse->fine.map);
@@ -1118,6 +1123,7 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
       loop.exact = true;
       r.patches = local.patches + coarse->fine.patches;
       r.largestPatch = std::max(local.largestPatch, coarse->fine.largestPatch);
+      r.repair = "coarse-to-fine";
       r.notes.push_back(std::string(o.coarseFirst        ? ""
                                     : local.overLimit ? "local repair would need a patch over " + std::to_string(o.coarsePatchLimit) + " vertices; "
                                                       : "local repair did not succeed; ") +
@@ -1130,6 +1136,7 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
       // Where only the patch limit stopped it, the local repair without the
       // limit still beats the whole-sphere loop.
       const LocalOutcome unlimited = local.overLimit ? localRepair(p, harmonic, o, progress, r.solves) : LocalOutcome{};
+      if (local.overLimit) stage("local repair without the limit");
       if (unlimited.done) {
         loop.map = unlimited.map;
         loop.initialOverlaps = unlimited.initialOverlaps;
@@ -1137,10 +1144,28 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
         loop.exact = true;
         r.patches = local.patches + unlimited.patches;
         r.largestPatch = std::max(local.largestPatch, unlimited.largestPatch);
+        r.repair = "local repair over the patch limit";
         r.notes.push_back("local repair with patches over the limit of " + std::to_string(o.coarsePatchLimit) + " vertices");
+      } else if (o.crossedToFlow && o.localRepair && o.exactLandmarks && !crossed.empty()) {
+        // The whole-sphere loop would fail as the local (and coarse) repair
+        // did, at the cost of most of the time (measured: docs/mapping.md
+        // "Session 10"): straight to the landmark flow. (Not before those
+        // repairs: nearly collinear corresponding landmarks make spurious
+        // turned-over triangles, which the coarse repair solves.)
+        if (!coarseToo) stage("local repair");
+        loop.map = harmonic;
+        loop.initialOverlaps = local.initialOverlaps;
+        loop.overlaps = std::max(1, local.initialOverlaps);
+        r.repair = "none";
+        r.notes.push_back("local repair did not succeed and " + std::to_string(crossed.size()) +
+                          " landmark triangles lie in opposite order on the two spheres: the landmark flow next (no "
+                          "whole-sphere loop)");
       } else {
         if (o.localRepair) r.notes.push_back("local repair did not succeed; bijectivity loop on the whole sphere");
+        if (!coarseToo) stage("local repair");
         loop = bijectivityLoop(p, harmonic, o, progress, r.solves);
+        stage("whole-sphere loop");
+        r.repair = loop.overlaps == 0 ? "whole-sphere loop" : "none";
       }
     }
   }
@@ -1161,14 +1186,27 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
       normalizeRows(from);
       if (countFlipped(from, source.F, orientation) > 0) continue;
       Progress flowProgress = progress.sub(0.8, 0.85);
-      LandmarkFlowResult f = flowLandmarks(source.F, orientation, std::move(from), landmarks, to, {}, flowProgress);
+      // First with steps bounded by the field's sampled strain (a few dozen
+      // steps where the analytic bound takes thousands); where that does
+      // not arrive, the flows as before session 10, whose smaller steps
+      // release fewer landmarks on the real pairs (docs/mapping.md "Session 10").
+      LandmarkFlowOptions sampled;
+      sampled.sampledLipschitz = true, sampled.maxStrain = 0.2;
+      LandmarkFlowResult f = flowLandmarks(source.F, orientation, from, landmarks, to, sampled, flowProgress);
       r.flowSteps += f.steps;
+      stage("flow, sampled strain");
+      if (!f.reached) {
+        f = flowLandmarks(source.F, orientation, std::move(from), landmarks, to, {}, flowProgress);
+        r.flowSteps += f.steps;
+        stage("flow");
+      }
       if (!f.reached && o.closestFoldFree && loop.overlaps > 0) {
         // Where it stopped, and on from there with the landmarks it is blocked at released.
         LandmarkFlowOptions release;
         release.releaseBlocked = true;
         LandmarkFlowResult g = flowLandmarks(source.F, orientation, f.sphere, landmarks, to, release, flowProgress);
         r.flowSteps += g.steps;
+        stage("flow releasing landmarks");
         if (!closest || landmarkCost(f) < landmarkCost(*closest)) closest = f;
         if (landmarkCost(g) < landmarkCost(*closest)) closest = std::move(g);
       }
@@ -1176,6 +1214,7 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
       if (f.reached) {
         flowed = f.sphere;
         loop.overlaps = 0, loop.exact = true;
+        r.repair = "landmark flow";
         r.notes.push_back("landmarks carried to their targets by a flow on the sphere " + what + " (" +
                           std::to_string(f.steps) + " steps, " + std::to_string(f.rejected) + " rejected)");
         break;
@@ -1191,7 +1230,7 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
     // unmet than the closest flow.
     const Matrix3Xr alignedLm = rowsOf(aligned, landmarks);
     const std::vector<int> out =
-        crossedLandmarks(alignedLm, targetsR).empty() ? std::vector<int>{} : consistentLeaveOut(alignedLm, targetsR);
+        crossed.empty() ? std::vector<int>{} : consistentLeaveOut(alignedLm, targetsR);
     int closestUnmet = int(landmarks.size());
     if (closest) {
       closestUnmet = 0;
@@ -1208,15 +1247,17 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
         l.after = landmarkMismatch(l.sphere, source.F, landmarks, targets);
         l.closestFoldFree = true;
         l.exactLandmarks = false; // not all of them
-        l.crossedTriangles = crossedLandmarks(alignedLm, targetsR);
+        l.crossedTriangles = crossed;
         l.unmetLandmarks.clear();
         for (size_t i = 0; i < landmarks.size(); ++i)
           if (const double d = (l.sphere.row(landmarks[i]) - targets.row(Eigen::Index(i))).norm(); !(d <= 0.01 * l.after.meanEdgeLength))
             l.unmetLandmarks.push_back({int(i), d});
         l.warnings.assign(1, unmetWarning(l, o.gamma));
+        l.repair = "leave-out, then " + l.repair;
         r.notes.push_back("FLASH again without the landmarks left out");
         l.notes.insert(l.notes.begin(), r.notes.begin(), r.notes.end());
         add(l.solves, r.solves);
+        for (auto& [name, seconds] : l.stageCpuSeconds) name = "leave-out " + name;
         l.stageCpuSeconds.insert(l.stageCpuSeconds.begin(), r.stageCpuSeconds.begin(), r.stageCpuSeconds.end());
         l.flowSteps += r.flowSteps;
         l.seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -1230,10 +1271,12 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
     if (closest) {
       flowed = closest->sphere;
       r.flowReleased = int(closest->released.size());
+      r.repair = "closest flow";
       r.notes.push_back("the flow's map nearest the targets returned (" + std::to_string(r.flowReleased) + " landmarks released)");
     } else if (Matrix3Xr conformal = sphereFromNorthPlane(p.domain); (normalizeRows(conformal), countFlipped(conformal, source.F, orientation) == 0)) {
       flowed = std::move(conformal);
       r.flowSteps = 0; // nothing to relax: the conformal map itself
+      r.repair = "aligned conformal map";
       r.notes.push_back("the aligned conformal map returned: the landmarks cannot be met without folding");
     }
     if (flowed) loop.overlaps = 0, loop.exact = false, r.closestFoldFree = true;
@@ -1267,7 +1310,7 @@ FlashResult flashMapWith(const TriMesh& source, const Matrix3Xr& sourceSphere, c
   r.sphere = S * R; // back to the target sphere's frame
   r.flippedTriangles = countFlipped(r.sphere, source.F, orientation);
   r.after = landmarkMismatch(r.sphere, source.F, landmarks, targets);
-  r.crossedTriangles = crossedLandmarks(rowsOf(aligned, landmarks), targetsR);
+  r.crossedTriangles = crossed;
   for (size_t i = 0; i < landmarks.size(); ++i)
     if (const double d = (r.sphere.row(landmarks[i]) - targets.row(Eigen::Index(i))).norm(); !(d <= 0.01 * r.after.meanEdgeLength))
       r.unmetLandmarks.push_back({int(i), d});

@@ -81,6 +81,13 @@ struct FlashOptions {
   /// comparing the two; off: the local repair's maps, closer to eq. 13's
   /// minimiser outside the patches, are kept wherever it succeeds).
   bool coarseFirst = false;
+  /// When the local (and coarse-to-fine) repair does not succeed and
+  /// landmark triangles lie in opposite order on the two spheres
+  /// (FlashResult::crossedTriangles), no whole-sphere loop (it failed on
+  /// every such real pair measured, and cost most of the time): the
+  /// landmark flow next. Off: the loop first, as before session 10
+  /// (docs/mapping.md "Session 10").
+  bool crossedToFlow = true;
   /// The landmark flow on the sphere (LandmarkFlow.h) runs when the loop
   /// leaves folds; with this also when it leaves a bijective map whose
   /// landmarks it could not make exact (off: such maps are returned with
@@ -131,6 +138,12 @@ struct FlashResult {
   std::vector<UnmetLandmark> unmetLandmarks;
   std::vector<std::array<int, 3>> crossedTriangles; // landmark triangles turned over on the target (1-based positions)
   double relaxedAngleBefore = 0.0, relaxedAngleAfter = 0.0; // mean angle distortion (deg) around the relaxation; 0: not run
+  /// The step that made the returned map (for reports): "local repair",
+  /// "coarse-to-fine", "local repair over the patch limit", "whole-sphere
+  /// loop", "landmark flow", "closest flow" (closestFoldFree, landmarks
+  /// released), "aligned conformal map" (nothing better was fold-free),
+  /// "leave-out, then <the run without them>", or "none" (the map folds).
+  std::string repair;
   std::vector<std::string> warnings; // for the user: landmarks not met, how far, and why
   std::vector<std::string> notes;
   double seconds = 0.0;

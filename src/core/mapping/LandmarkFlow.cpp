@@ -91,6 +91,23 @@ size_t blockingLandmark(const Matrix3Xr& S, const std::vector<int>& landmarks, c
   return best;
 }
 
+// The field's largest strain along the mesh's edges: max |V_a - V_b| / |S_a - S_b|
+// over the edges (a, b), V the field at the vertices S. The bumps are far
+// wider than the edges, so this samples the field's Lipschitz constant
+// closely, where the analytic bound (Field::lipschitz) adds up coefficients
+// that cancel: 300-500x too large where two landmarks pull apart
+// (docs/mapping.md "Session 10").
+double edgeStrain(const Matrix3Xr& S, const Matrix3Xr& V, const Faces& F) {
+  double worst = 0.0;
+  for (Eigen::Index t = 0; t < F.rows(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      const int a = F(t, c), b = F(t, (c + 1) % 3);
+      const double length = (S.row(a) - S.row(b)).norm();
+      if (length > 0) worst = std::max(worst, (V.row(a) - V.row(b)).norm() / length);
+    }
+  return worst;
+}
+
 std::vector<int> turnedCorners(const Matrix3Xr& S, const Faces& F, double orientation) {
   std::vector<int> out;
   const Eigen::VectorXd side = sphereOrientation(S, F);
@@ -151,13 +168,23 @@ LandmarkFlowResult flowLandmarks(const Faces& F, double orientation, Matrix3Xr S
     if (r.remaining < 1e-14) break;
     progress.report(std::clamp(1.0 - r.remaining / start, 0.0, 1.0), "moving the landmarks along the sphere");
     const Field unit = makeField(P, u, widths(), o.width); // the field is linear in the step
-    const double h = std::min(step, o.maxStrain / std::max(unit.lipschitz, 1e-300));
+    Matrix3Xr V; // the unit field at every vertex, when the bound needs it
+    if (o.sampledLipschitz) {
+      V.resize(S.rows(), 3);
+      for (Eigen::Index v = 0; v < S.rows(); ++v) V.row(v) = unit.at(S.row(v).transpose()).transpose();
+    }
+    const double lipschitz = o.sampledLipschitz ? edgeStrain(S, V, F) : unit.lipschitz;
+    const double h = std::min(step, o.maxStrain / std::max(lipschitz, 1e-300));
     if (h < o.minStep || phaseSteps >= o.maxSteps) {
       if (release(unit)) continue;
       break;
     }
     Matrix3Xr next(S.rows(), 3);
-    for (Eigen::Index v = 0; v < S.rows(); ++v) next.row(v) = exponential(S.row(v).transpose(), h * unit.at(S.row(v).transpose())).normalized().transpose();
+    for (Eigen::Index v = 0; v < S.rows(); ++v) {
+      const Eigen::Vector3d x = S.row(v).transpose();
+      const Eigen::Vector3d w = o.sampledLipschitz ? Eigen::Vector3d(V.row(v).transpose()) : unit.at(x);
+      next.row(v) = exponential(x, h * w).normalized().transpose();
+    }
     ++r.steps, ++phaseSteps;
     if (countFlipped(next, F, orientation) == 0) {
       S = std::move(next);

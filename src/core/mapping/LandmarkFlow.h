@@ -19,7 +19,18 @@ namespace hepatica {
 
 struct LandmarkFlowOptions {
   double width = 0.7;      // of the Gaussian bumps, radians (docs/mapping.md: 0.7 unfolds more tsmcn pairs than 0.3 or landmark-spacing widths)
-  double maxStrain = 0.5;  // bound on the field's Lipschitz estimate per step (an overestimate: the fold check decides)
+  /// Bound on the field's Lipschitz estimate per step (the fold check
+  /// decides). With the sampled strain FLASH uses 0.2: at 0.5 the large-twist
+  /// test's flow takes 8 steps and the relaxation after it finds no
+  /// fold-free gain, at 0.2 19 steps and it does.
+  double maxStrain = 0.5;
+  /// The Lipschitz estimate: the field's largest strain along the mesh's
+  /// edges (on), or the analytic bound sum_j |c_j| / sigma_j e^(-1/2) (off),
+  /// which sums coefficients that cancel: where two landmarks pull apart it
+  /// is 300-500x the sampled strain and the flow crawls thousands of steps
+  /// (docs/mapping.md "Session 10"). Its large steps stall (and release
+  /// landmarks) sooner where landmarks block each other, so off by default.
+  bool sampledLipschitz = false;
   int maxSteps = 1500;     // steps tried (kept or not); the successes measured took at most 603
   double minStep = 1e-7;   // fraction of the remaining way; below it the flow gives up
   /// Where the flow would give up (step below minStep, or maxSteps steps

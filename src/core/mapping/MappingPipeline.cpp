@@ -110,6 +110,12 @@ nlohmann::json unmetJson(const FlashResult& f, const std::vector<std::string>& l
   return j;
 }
 
+nlohmann::json leftOutJson(const FlashResult& f, const std::vector<std::string>& labels) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i : f.leftOutLandmarks) j.push_back(size_t(i) < labels.size() ? labels[size_t(i)] : std::to_string(i + 1));
+  return j;
+}
+
 std::vector<int> landmarkVertices(const TriMesh& mesh, const Matrix3Xr& points, const std::vector<std::string>& labels,
                                   std::vector<std::string>& warnings) {
   SnappedLandmarks s = snapToVertices(mesh, points, labels);

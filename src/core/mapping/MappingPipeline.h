@@ -56,6 +56,10 @@ struct FlashResult;
 /// unit sphere), mean_edges}] (empty when every landmark is met).
 nlohmann::json unmetJson(const FlashResult& f, const std::vector<std::string>& labels);
 
+/// The labels of the landmarks FLASH left out to meet the others
+/// (FlashResult::leftOutLandmarks; empty when none).
+nlohmann::json leftOutJson(const FlashResult& f, const std::vector<std::string>& labels);
+
 /// Snaps `points` to vertices, appending snapping warnings to `warnings`.
 std::vector<int> landmarkVertices(const TriMesh& mesh, const Matrix3Xr& points, const std::vector<std::string>& labels,
                                   std::vector<std::string>& warnings);

@@ -246,6 +246,44 @@ TEST(FlashMapTest, SwappedLandmarksLeftOutTheOthersMetExactly) {
               evaluateMap(source, old.sphere).angleDistortionMean, old.unmetLandmarks.size());
 }
 
+// Landmark triangles in opposite order: the whole-sphere loop and the
+// coarse-to-fine repair cannot turn them over, so after the local repair
+// FLASH goes straight to the landmark flow (crossedToFlow). The same closest
+// fold-free map, with the unmet landmarks named, for far fewer solves: no
+// loop iterations (before: the 40 of the whole-sphere loop).
+TEST(FlashMapTest, CrossedLandmarksSkipTheWholeSphereLoop) {
+  const TriMesh source = test::liverLike(10);
+  const auto s1 = sphericalConformalMap(source);
+  const std::vector<int> lm = test::sixExtremes(source);
+  std::vector<int> swapped = lm;
+  std::swap(swapped[0], swapped[2]);
+  const Matrix3Xr targets = test::landmarkRows(s1.sphere, swapped);
+  FlashOptions before;
+  before.crossedToFlow = false;
+  const FlashResult r = flashMap(source, s1.sphere, lm, targets), old = flashMap(source, s1.sphere, lm, targets, before);
+  auto solves = [](const FlashResult& f) { return f.solves.factorizations + f.solves.directSolves + f.solves.iterativeSolves; };
+  auto noted = [](const FlashResult& f, const std::string& what) {
+    return std::any_of(f.notes.begin(), f.notes.end(), [&](const std::string& n) { return n.find(what) != std::string::npos; });
+  };
+  ASSERT_FALSE(r.crossedTriangles.empty());
+  EXPECT_TRUE(noted(r, "lie in opposite order on the two spheres: the landmark flow next (no whole-sphere loop)"));
+  EXPECT_FALSE(noted(r, "bijectivity loop on the whole sphere"));
+  EXPECT_TRUE(noted(old, "bijectivity loop on the whole sphere")) << "the test needs a case where the loop ran before";
+  EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
+  EXPECT_TRUE(r.closestFoldFree);
+  ASSERT_FALSE(r.unmetLandmarks.empty());
+  ASSERT_EQ(r.warnings.size(), 1u);
+  for (const UnmetLandmark& u : r.unmetLandmarks)
+    EXPECT_NE(r.warnings.front().find(std::to_string(u.index + 1) + " ("), std::string::npos) << r.warnings.front();
+  EXPECT_EQ(r.unmetLandmarks.size(), old.unmetLandmarks.size());
+  EXPECT_LE(solves(r), 200) << "solves before: " << solves(old);
+  EXPECT_LT(solves(r), solves(old));
+  std::printf("crossed landmarks: %d solves, %d flow steps (before %d solves, %d loop iterations, %d flow steps); angle %.3f deg "
+              "(before %.3f), unmet %zu\n",
+              solves(r), r.flowSteps, solves(old), old.iterations, old.flowSteps, evaluateMap(source, r.sphere).angleDistortionMean,
+              evaluateMap(source, old.sphere).angleDistortionMean, r.unmetLandmarks.size());
+}
+
 // With closestFoldFree off, the same pair is refused with the turned-over
 // landmark triangles named, as before.
 TEST(FlashMapTest, SwappedLandmarksAreNamedInTheErrorWhenStrict) {

@@ -145,6 +145,20 @@ inline std::vector<int> sixExtremes(const TriMesh& m) {
   return out;
 }
 
+/// A sphere whose easternmost vertex is pushed sideways past its neighbours:
+/// the faces round it fold over each other (a pleat, as rebuilt liver
+/// surfaces have them at sharp creases), their angles opposite the shared
+/// edges sum beyond pi and the cotangent weights there turn negative, so the
+/// conformal map needs its positive-weight retry.
+inline TriMesh sphereWithPleat() {
+  TriMesh m = icosphere(12);
+  int v = 0;
+  for (int i = 0; i < m.vertexCount(); ++i)
+    if (m.V(i, 0) > m.V(v, 0)) v = i;
+  m.V(v, 1) += 0.3;
+  return m;
+}
+
 /// The rows `ids` of S, in that order (e.g. landmark targets on a sphere).
 inline Matrix3Xr landmarkRows(const Matrix3Xr& S, const std::vector<int>& ids) {
   Matrix3Xr out(Eigen::Index(ids.size()), 3);

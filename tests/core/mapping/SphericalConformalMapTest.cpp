@@ -63,25 +63,8 @@ TEST(SphericalConformalMapTest, InwardOrientedMeshKeepsItsOrientation) {
   EXPECT_EQ(evaluateMap(m, r.sphere).flippedTriangles, 0);
 }
 
-namespace {
-
-/// A sphere whose easternmost vertex is pushed sideways past its neighbours:
-/// the faces round it fold over each other (a pleat, as rebuilt liver
-/// surfaces have them at sharp creases), their angles opposite the shared
-/// edges sum beyond pi and the cotangent weights there turn negative.
-TriMesh sphereWithPleat() {
-  TriMesh m = test::icosphere(12);
-  int v = 0;
-  for (int i = 0; i < m.vertexCount(); ++i)
-    if (m.V(i, 0) > m.V(v, 0)) v = i;
-  m.V(v, 1) += 0.3;
-  return m;
-}
-
-} // namespace
-
 TEST(SphericalConformalMapTest, CreaseThatFoldsTheCotangentMapIsMappedWithPositiveWeights) {
-  const TriMesh m = sphereWithPleat();
+  const TriMesh m = test::sphereWithPleat();
   SphericalConformalOptions o;
   o.requireBijective = false;
   o.positiveWeightRetry = false;
