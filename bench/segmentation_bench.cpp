@@ -54,6 +54,22 @@ struct Case {
   Vec3 spacing{0.75, 0.75, 2.0};
 };
 
+/// A case of the accuracy grid: 384 x 384 at 0.75 mm, 240 mm of slices.
+Case gridCase(uint64_t seed, double noise, double sliceMM) {
+  Case c;
+  c.seed = seed;
+  c.noise = noise;
+  c.sliceMM = sliceMM;
+  c.spacing = {0.75, 0.75, sliceMM};
+  c.size = {384, 384, int(240.0 / sliceMM)};
+  return c;
+}
+
+/// The grid case named by argv[at + 1 .. at + 3] (SEED NOISE SLICE_MM).
+Case gridCaseFromArgs(char** argv, int at) {
+  return gridCase(std::stoull(argv[at + 1]), std::stod(argv[at + 2]), std::stod(argv[at + 3]));
+}
+
 bool explainErrors = false;  // --explain: per-organ false positives / negatives of every run
 
 Phantom makePhantom(const Case& c) {
@@ -372,12 +388,7 @@ int accuracy(bool quick, const char* only) {
   for (uint64_t seed : {1, 2, 3})
     for (double noise : {10.0, 20.0, 30.0})
       for (double dz : {1.0, 2.0, 3.0}) {
-        Case c;
-        c.seed = seed;
-        c.noise = noise;
-        c.sliceMM = dz;
-        c.spacing = {0.75, 0.75, dz};
-        c.size = {384, 384, int(240.0 / dz)};
+        const Case c = gridCase(seed, noise, dz);
         if (quick && !(dz == 2.0 && (noise == 20.0 || seed == 1))) continue;
         if (onlySeed && seed != onlySeed) continue;
         cases.push_back(c);
@@ -653,12 +664,7 @@ void writeErrorSlices(const Volume<float>& ct, const Mask& seg, const Mask& ref,
 // traced to the anatomy it fixes or breaks.
 //   --diagnose SEED NOISE SLICE_MM [--params P.json] [--preset paper]
 int diagnose(int argc, char** argv, int at) {
-  Case c;
-  c.seed = std::stoull(argv[at + 1]);
-  c.noise = std::stod(argv[at + 2]);
-  c.sliceMM = std::stod(argv[at + 3]);
-  c.spacing = {0.75, 0.75, c.sliceMM};
-  c.size = {384, 384, int(240.0 / c.sliceMM)};
+  const Case c = gridCaseFromArgs(argv, at);
   auto p = LiverSegmentationParameters::best();
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--preset") && !std::strcmp(argv[i + 1], "paper")) p = LiverSegmentationParameters::paper();
@@ -717,12 +723,7 @@ int diagnose(int argc, char** argv, int at) {
 // misses, and segmentation border voxels more than 1 mm inside the liver there).
 //   --contact SEED NOISE SLICE_MM [--params P.json]
 int contact(int argc, char** argv, int at) {
-  Case c;
-  c.seed = std::stoull(argv[at + 1]);
-  c.noise = std::stod(argv[at + 2]);
-  c.sliceMM = std::stod(argv[at + 3]);
-  c.spacing = {0.75, 0.75, c.sliceMM};
-  c.size = {384, 384, int(240.0 / c.sliceMM)};
+  const Case c = gridCaseFromArgs(argv, at);
   auto p = paramsFile ? withParams(LiverSegmentationParameters::best(), paramsFile) : LiverSegmentationParameters::best();
   (void)argc;
   p.computeSurface = false;

@@ -171,17 +171,30 @@ TEST(FlashMapTest, LargeTwistThatFoldedIsCarriedToExactLandmarks) {
             r.notes.end());
 }
 
+/// liverLike(10) on the sphere with its six extreme vertices as landmarks,
+/// and targets where the first and third (+x and +y) are swapped: the
+/// landmark triangles would have to turn inside out to meet them all.
+struct SwappedExtremes {
+  TriMesh source = test::liverLike(10);
+  SphericalConformalResult s1 = sphericalConformalMap(source);
+  std::vector<int> lm = test::sixExtremes(source);
+  Matrix3Xr targets = test::landmarkRows(s1.sphere, swappedFirstAndThird(lm));
+  static std::vector<int> swappedFirstAndThird(std::vector<int> v) {
+    std::swap(v[0], v[2]);
+    return v;
+  }
+};
+
 // Two landmarks' targets swapped: the map would have to turn triangles of
 // landmarks inside out, so no fold-free map meets them all. gamma being a
 // soft weight, FLASH returns the closest fold-free map it finds, with a
 // warning naming the landmarks not met and the turned-over triangles.
 TEST(FlashMapTest, SwappedLandmarksGiveTheClosestFoldFreeMapWithAWarning) {
-  const TriMesh source = test::liverLike(10);
-  const auto s1 = sphericalConformalMap(source);
-  const std::vector<int> lm = test::sixExtremes(source);
-  std::vector<int> swapped = lm;
-  std::swap(swapped[0], swapped[2]); // +x and +y
-  const Matrix3Xr targets = test::landmarkRows(s1.sphere, swapped);
+  const SwappedExtremes c;
+  const TriMesh& source = c.source;
+  const auto& s1 = c.s1;
+  const std::vector<int>& lm = c.lm;
+  const Matrix3Xr& targets = c.targets;
   const FlashResult r = flashMap(source, s1.sphere, lm, targets);
   EXPECT_EQ(r.flippedTriangles, 0);
   EXPECT_EQ(evaluateMap(source, r.sphere).flippedTriangles, 0);
@@ -211,12 +224,11 @@ TEST(FlashMapTest, SwappedLandmarksGiveTheClosestFoldFreeMapWithAWarning) {
 // third), FLASH meets the others exactly. Without the leave-out (session 6)
 // the closest flow misses more.
 TEST(FlashMapTest, SwappedLandmarksLeftOutTheOthersMetExactly) {
-  const TriMesh source = test::liverLike(10);
-  const auto s1 = sphericalConformalMap(source);
-  const std::vector<int> lm = test::sixExtremes(source);
-  std::vector<int> swapped = lm;
-  std::swap(swapped[0], swapped[2]);
-  const Matrix3Xr targets = test::landmarkRows(s1.sphere, swapped);
+  const SwappedExtremes c;
+  const TriMesh& source = c.source;
+  const auto& s1 = c.s1;
+  const std::vector<int>& lm = c.lm;
+  const Matrix3Xr& targets = c.targets;
   const FlashResult r = flashMap(source, s1.sphere, lm, targets);
   const std::vector<int>& out = r.leftOutLandmarks;
   ASSERT_FALSE(out.empty());
@@ -252,12 +264,11 @@ TEST(FlashMapTest, SwappedLandmarksLeftOutTheOthersMetExactly) {
 // fold-free map, with the unmet landmarks named, for far fewer solves: no
 // loop iterations (before: the 40 of the whole-sphere loop).
 TEST(FlashMapTest, CrossedLandmarksSkipTheWholeSphereLoop) {
-  const TriMesh source = test::liverLike(10);
-  const auto s1 = sphericalConformalMap(source);
-  const std::vector<int> lm = test::sixExtremes(source);
-  std::vector<int> swapped = lm;
-  std::swap(swapped[0], swapped[2]);
-  const Matrix3Xr targets = test::landmarkRows(s1.sphere, swapped);
+  const SwappedExtremes c;
+  const TriMesh& source = c.source;
+  const auto& s1 = c.s1;
+  const std::vector<int>& lm = c.lm;
+  const Matrix3Xr& targets = c.targets;
   FlashOptions before;
   before.crossedToFlow = false;
   const FlashResult r = flashMap(source, s1.sphere, lm, targets), old = flashMap(source, s1.sphere, lm, targets, before);
@@ -287,15 +298,11 @@ TEST(FlashMapTest, CrossedLandmarksSkipTheWholeSphereLoop) {
 // With closestFoldFree off, the same pair is refused with the turned-over
 // landmark triangles named, as before.
 TEST(FlashMapTest, SwappedLandmarksAreNamedInTheErrorWhenStrict) {
-  const TriMesh source = test::liverLike(10);
-  const auto s1 = sphericalConformalMap(source);
-  const std::vector<int> lm = test::sixExtremes(source);
-  std::vector<int> swapped = lm;
-  std::swap(swapped[0], swapped[2]);
+  const SwappedExtremes c;
   FlashOptions o;
   o.closestFoldFree = false;
   try {
-    const FlashResult r = flashMap(source, s1.sphere, lm, test::landmarkRows(s1.sphere, swapped), o);
+    const FlashResult r = flashMap(c.source, c.s1.sphere, c.lm, c.targets, o);
     FAIL() << "a map was returned for swapped landmarks (flips " << r.flippedTriangles << ")";
   } catch (const FoldedMapError& e) {
     const std::string m = e.what();

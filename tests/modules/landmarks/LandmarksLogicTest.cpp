@@ -34,6 +34,16 @@ struct LandmarksLogicTest : ::testing::Test {
   MarkupsNode* create(const std::string& id = "shape-model-11") {
     return logic.createLandmarks(liver, *logic.findTemplate(id));
   }
+  /// Shows the liver 40 mm to the patient's left and 10 mm up.
+  TransformNode* shiftLiver() {
+    auto* shift = scene->addNew<TransformNode>("shift");
+    vtkNew<vtkMatrix4x4> m;
+    m->SetElement(0, 3, 40);
+    m->SetElement(2, 3, 10);
+    shift->setMatrixToParent(m);
+    liver->setReference(role::Transform, shift->id());
+    return shift;
+  }
 };
 
 TEST_F(LandmarksLogicTest, CreatesOneUnplacedPointPerTemplateLandmarkForTheModel) {
@@ -243,12 +253,7 @@ TEST_F(LandmarksLogicTest, PathCurvesAreReadInTheModelsFrameWhenTheModelIsUnderA
   // The model is shown 40 mm to the left and 10 mm up; the plan's curves
   // were drawn in world coordinates (no transform), where the view shows the
   // model's top and bottom. The landmark is stored in the model's frame.
-  auto* shift = scene->addNew<TransformNode>("shift");
-  vtkNew<vtkMatrix4x4> m;
-  m->SetElement(0, 3, 40);
-  m->SetElement(2, 3, 10);
-  shift->setMatrixToParent(m);
-  liver->setReference(role::Transform, shift->id());
+  shiftLiver();
   logic.addTemplate(lhvEnds());
   MarkupsNode* node = create("lhv-ends");
   vtkPolyData* s = liver->polyData();
@@ -269,12 +274,7 @@ TEST_F(LandmarksLogicTest, PathCurvesAreReadInTheModelsFrameWhenTheModelIsUnderA
 
 TEST_F(LandmarksLogicTest, OnATransformedModelPlacementIsInTheModelsCoordinatesAndSurvivesFiles) {
   // The model is shown 40 mm to the patient's left and 10 mm up: clicks come in world coordinates.
-  auto* shift = scene->addNew<TransformNode>("shift");
-  vtkNew<vtkMatrix4x4> m;
-  m->SetElement(0, 3, 40);
-  m->SetElement(2, 3, 10);
-  shift->setMatrixToParent(m);
-  liver->setReference(role::Transform, shift->id());
+  TransformNode* shift = shiftLiver();
   MarkupsNode* node = create();
   EXPECT_EQ(node->referenceID(role::Transform), shift->id()) << "landmarks are drawn under their model's transform";
   Vec3 vertex;
