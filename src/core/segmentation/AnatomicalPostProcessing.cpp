@@ -649,6 +649,15 @@ float medianOf(std::vector<float> v) {
   return *mid;
 }
 
+// The median of a smoothed level over the voxels of `within` where it is
+// defined (NaN where none is): the level of the tissue `within` holds.
+float levelMedian(const Volume<float>& level, const Mask& within) {
+  std::vector<float> v;
+  for (size_t i = 0; i < within.size(); ++i)
+    if (within.data[i] && !std::isnan(level.data[i])) v.push_back(level.data[i]);
+  return medianOf(std::move(v));
+}
+
 // The 3D 6-connected components of `m` with at least minVoxels voxels.
 std::vector<std::vector<size_t>> components3D(const Mask& m, size_t minVoxels) {
   Mask seen(m.nx, m.ny, m.nz, m.spacing, 0);
@@ -765,10 +774,7 @@ void reassessCutPieces(Mask& mask, const Mask& before, const Volume<float>& ct, 
     window = {raw - float(p.pieceWindowHU), raw + float(p.pieceWindowHU)};
   }
   Volume<float> level = smoothedInMask(ct, mask, p.pieceSmoothingMM, 1, nullptr, window, nullptr, threads);
-  std::vector<float> keptLevels;
-  for (size_t i = 0; i < mask.size(); ++i)
-    if (mask.data[i] && !std::isnan(level.data[i])) keptLevels.push_back(level.data[i]);
-  const float liver = medianOf(std::move(keptLevels));
+  const float liver = levelMedian(level, mask);
   if (std::isnan(liver)) return;
   {
     const Volume<float> cut = smoothedInMask(ct, erased, p.pieceSmoothingMM, 1, nullptr, window, nullptr, threads);
@@ -858,10 +864,7 @@ Mask erasedOrganPieces(const Mask& cut, const Mask& kept, const Volume<float>& c
   if (pieces.empty()) return organ;
   // Each side smoothed on its own, as in reassessCutPieces.
   const Volume<float> keptLevel = smoothedInMask(ct, kept, p.pieceSmoothingMM, 1, nullptr, {}, nullptr, threads);
-  std::vector<float> levels;
-  for (size_t i = 0; i < kept.size(); ++i)
-    if (kept.data[i] && !std::isnan(keptLevel.data[i])) levels.push_back(keptLevel.data[i]);
-  const float liver = medianOf(std::move(levels));
+  const float liver = levelMedian(keptLevel, kept);
   if (std::isnan(liver)) return organ;
   // Only the pieces' levels are read: the erased slivers elsewhere need none.
   const Box around = boxOf(erased, pieces);
@@ -924,10 +927,7 @@ bool touches(const Mask& m, size_t i) {
 float coreLevel(const Volume<float>& ct, const Mask& mask, const PostProcessingParameters& p, int erodePx) {
   Mask core;
   const Volume<float> level = smoothedInMask(ct, mask, p.splitPieceSmoothingMM, erodePx, &core);
-  std::vector<float> v;
-  for (size_t i = 0; i < mask.size(); ++i)
-    if (core.data[i] && !std::isnan(level.data[i])) v.push_back(level.data[i]);
-  return medianOf(std::move(v));
+  return levelMedian(level, core);
 }
 
 // The pieces of a box (`erased`, with `main` the kept liver and `other` the
@@ -1032,10 +1032,7 @@ void eraseBrightInferiorParts(Mask& mask, const Volume<float>& ct, const PostPro
                               const PosteriorAxis& posterior, const SuperiorAxis& superior, int threads) {
   if (p.brightPartHU <= 0 || !ct.sameGrid(mask)) return;
   const Volume<float> level = smoothedInMask(ct, mask, p.pieceSmoothingMM, 1, nullptr, {}, nullptr, threads);
-  std::vector<float> levels;
-  for (size_t i = 0; i < mask.size(); ++i)
-    if (mask.data[i] && !std::isnan(level.data[i])) levels.push_back(level.data[i]);
-  const float liver = medianOf(std::move(levels));
+  const float liver = levelMedian(level, mask);
   if (std::isnan(liver)) return;
   Mask bright(mask.nx, mask.ny, mask.nz, mask.spacing, 0);
   const float above = liver + float(p.brightPartHU);

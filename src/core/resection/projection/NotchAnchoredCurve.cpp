@@ -1,5 +1,6 @@
 #include "resection/projection/NotchAnchoredCurve.h"
 
+#include <functional>
 #include <stdexcept>
 
 #include <vtkPolyData.h>
@@ -19,6 +20,23 @@ int nearestVertex(const TriMesh& m, const Vec3& p) {
   Eigen::Index best = 0;
   (m.V.rowwise() - Eigen::RowVector3d(p[0], p[1], p[2])).rowwise().squaredNorm().minCoeff(&best);
   return int(best);
+}
+
+/// Arc length from the curve's first point to each of its points.
+std::vector<double> arcFromFirst(const std::vector<Vec3>& curve) {
+  std::vector<double> arc{0};
+  for (size_t k = 1; k < curve.size(); ++k) arc.push_back(arc.back() + distance(curve[k - 1], curve[k]));
+  return arc;
+}
+
+/// Each point moved by shift(k) and put on its closest surface point.
+std::vector<Vec3> shiftedOntoSurface(const TriMesh& mesh, const std::vector<Vec3>& curve,
+                                     const std::function<Vec3(size_t)>& shift) {
+  const SurfaceLocator surface(toPolyData(mesh));
+  std::vector<Vec3> out;
+  out.reserve(curve.size());
+  for (size_t k = 0; k < curve.size(); ++k) out.push_back(surface.closest(add(curve[k], shift(k))).position);
+  return out;
 }
 
 /// One landmark of a built-in template proposed on the mesh (only that rule is run).
@@ -94,15 +112,12 @@ std::vector<Vec3> anchoredCurve(const TriMesh& mesh, const std::vector<Vec3>& cu
   if (curve.empty()) throw std::invalid_argument("anchored curve: the curve is empty");
   if (end != 0 && end != 1) throw std::invalid_argument("anchored curve: the end must be 0 (first) or 1 (last)");
   const Vec3 t = sub(anchor, end == 0 ? curve.front() : curve.back());
-  std::vector<double> arc{0}; // from the first point
-  for (size_t k = 1; k < curve.size(); ++k) arc.push_back(arc.back() + distance(curve[k - 1], curve[k]));
-  const SurfaceLocator surface(toPolyData(mesh));
-  std::vector<Vec3> out;
-  for (size_t k = 0; k < curve.size(); ++k) {
+  const std::vector<double> arc = arcFromFirst(curve);
+  std::vector<Vec3> out = shiftedOntoSurface(mesh, curve, [&](size_t k) {
     const double fromAnchor = arc.back() > 0 ? (end == 0 ? arc[k] : arc.back() - arc[k]) / arc.back() : 0.0;
     const double w = fade ? 1.0 - fromAnchor : 1.0;
-    out.push_back(surface.closest(add(curve[k], {w * t[0], w * t[1], w * t[2]})).position);
-  }
+    return Vec3{w * t[0], w * t[1], w * t[2]};
+  });
   if (end == 0) out.front() = anchor; // exactly there, not the closest point of the anchor's own translation
   else out.back() = anchor;
   return out;
@@ -112,15 +127,11 @@ std::vector<Vec3> bothEndsAnchoredCurve(const TriMesh& mesh, const std::vector<V
                                         const Vec3& last) {
   if (curve.size() < 2) throw std::invalid_argument("anchored curve: both ends anchored needs at least two points");
   const Vec3 t0 = sub(first, curve.front()), t1 = sub(last, curve.back());
-  std::vector<double> arc{0};
-  for (size_t k = 1; k < curve.size(); ++k) arc.push_back(arc.back() + distance(curve[k - 1], curve[k]));
-  const SurfaceLocator surface(toPolyData(mesh));
-  std::vector<Vec3> out;
-  for (size_t k = 0; k < curve.size(); ++k) {
+  const std::vector<double> arc = arcFromFirst(curve);
+  std::vector<Vec3> out = shiftedOntoSurface(mesh, curve, [&](size_t k) {
     const double f = arc.back() > 0 ? arc[k] / arc.back() : double(k) / double(curve.size() - 1);
-    const Vec3 t{(1 - f) * t0[0] + f * t1[0], (1 - f) * t0[1] + f * t1[1], (1 - f) * t0[2] + f * t1[2]};
-    out.push_back(surface.closest(add(curve[k], t)).position);
-  }
+    return Vec3{(1 - f) * t0[0] + f * t1[0], (1 - f) * t0[1] + f * t1[1], (1 - f) * t0[2] + f * t1[2]};
+  });
   out.front() = first, out.back() = last;
   return out;
 }
